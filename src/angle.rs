@@ -1,0 +1,55 @@
+//! Angle helpers: the library works in radians; files and flags use degrees.
+
+use std::f64::consts::{PI, TAU};
+
+/// Normalizes an angle to `[0, 2π)`.
+///
+/// Non-finite input is returned unchanged (callers validate their inputs first).
+pub fn normalize(theta: f64) -> f64 {
+    if !theta.is_finite() {
+        return theta;
+    }
+    let t = theta.rem_euclid(TAU);
+    // rem_euclid can return TAU itself for tiny negative inputs.
+    if t >= TAU {
+        0.0
+    } else {
+        t
+    }
+}
+
+/// Normalizes an angle to `[-π, π)`.
+pub fn normalize_signed(theta: f64) -> f64 {
+    let t = normalize(theta + PI);
+    t - PI
+}
+
+/// The wrapped difference `a - b`, in `[-π, π)`. Compare angles with this, never with `==`.
+pub fn diff(a: f64, b: f64) -> f64 {
+    normalize_signed(a - b)
+}
+
+/// The unit vector at angle `theta` (the paper's notation: `α⃗ = (cos α, sin α)`).
+pub fn unit(theta: f64) -> crate::Vec2 {
+    crate::Vec2::new(theta.cos(), theta.sin())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn normalize_wraps_into_range() {
+        assert_relative_eq!(normalize(-PI / 2.0), 1.5 * PI, epsilon = 1e-15);
+        assert_relative_eq!(normalize(5.0 * PI), PI, epsilon = 1e-12);
+        assert!(normalize(-1e-300) < TAU);
+        assert_eq!(normalize(0.0), 0.0);
+    }
+
+    #[test]
+    fn diff_is_wrapped() {
+        assert_relative_eq!(diff(0.1, TAU - 0.1), 0.2, epsilon = 1e-12);
+        assert_relative_eq!(diff(TAU - 0.1, 0.1), -0.2, epsilon = 1e-12);
+    }
+}

@@ -1,0 +1,28 @@
+//! The `pushplan` command line: parses flags and calls the library.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.
+#[derive(Debug, Parser)]
+#[command(name = "pushplan", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {}
+}

@@ -1,0 +1,35 @@
+//! # pushplan
+//!
+//! Sensorless orienting plans for flat parts sliding on a table or a conveyor, with a
+//! guaranteed push distance for every step.
+//!
+//! The mechanics come from Peshkin & Sanderson, *The Motion of a Pushed, Sliding Object,
+//! Part 1: Sliding Friction* (CMU-RI-TR-85-18, 1985): the locus of centers of rotation (COR)
+//! of a pushed disk over every support distribution bounds how slowly the part can rotate,
+//! and so how far a fence or jaw must push before the part is aligned. Push and squeeze
+//! functions follow Mason, Mani & Wilson and Goldberg (*Orienting polygonal parts without
+//! sensors*, 1993).
+//!
+//! | concept | module |
+//! | --- | --- |
+//! | tolerances, the only home of epsilons | [`tol`] |
+//! | angle helpers (radians inside, degrees at the edges) | [`angle`] |
+//! | errors | [`error`] |
+//! | part geometry: polygon, hull, radius and diameter functions, stable edges | [`geometry`] |
+//! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
+//! | SVG pictures | [`render`] |
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod angle;
+pub mod error;
+pub mod geometry;
+pub mod mechanics;
+pub mod render;
+pub mod tol;
+
+pub use error::{Error, Result};
+pub use tol::Tolerances;
+
+/// The 2-D vector type used throughout the crate.
+pub type Vec2 = nalgebra::Vector2<f64>;

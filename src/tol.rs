@@ -1,0 +1,33 @@
+//! Numeric tolerances: the only home of epsilons in the crate.
+//!
+//! Length tolerances are *relative*: multiply by a length scale of the problem (a part's
+//! circumscribed radius, a disk radius `a`). Angle tolerances are absolute radians.
+
+/// The tolerances every computation takes explicitly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative length tolerance (times the problem's length scale): two points closer than
+    /// this are the same point. Default `1e-9`, well above f64 round-off on centroid-centred
+    /// coordinates and far below any manufacturing tolerance.
+    pub length: f64,
+    /// Absolute angle tolerance in radians: two angles closer than this are the same angle.
+    /// Default `1e-9`.
+    pub angle: f64,
+    /// Relative area tolerance (times the squared length scale) below which three points are
+    /// collinear and a polygon has no area. Default `1e-12`.
+    pub collinear_area: f64,
+    /// Relative tolerance on the residual of iterative solvers (Newton, bisection),
+    /// default `1e-12`.
+    pub solver: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self {
+            length: 1e-9,
+            angle: 1e-9,
+            collinear_area: 1e-12,
+            solver: 1e-12,
+        }
+    }
+}
