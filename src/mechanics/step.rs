@@ -1,0 +1,187 @@
+//! Monotone step functions on the circle: the shape of push and squeeze functions.
+//!
+//! A push (or squeeze) function maps the part-frame direction `ψ` of the outward normal
+//! that faces the fence (or one jaw) to the part-frame direction of the outward normal of
+//! the stable edge the part settles on. It is constant between breakpoints (the unstable
+//! equilibria, local maxima of the radius or diameter function) and its value on each step
+//! is a fixed point inside that step (a local minimum).
+//!
+//! # Representation
+//!
+//! `steps` are contiguous and sorted: `steps[i].to == steps[i + 1].from`, and the last
+//! step ends one full turn after the first starts (`last.to == first.from + 2π`), so the
+//! steps cover the whole circle once, whatever the period. `from` of the first step is in
+//! `[0, 2π)`; later `from`/`to` values may exceed `2π` (unwrapped), and `result` lies in
+//! `[from, to]`, unwrapped the same way.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+use crate::angle;
+
+/// One step: every `ψ` strictly inside `(from, to)` leads to `result`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    /// Start of the step (radians, unwrapped; see the module docs).
+    pub from: f64,
+    /// End of the step (radians, unwrapped).
+    pub to: f64,
+    /// The stable direction reached (radians, in `[from, to]`).
+    pub result: f64,
+}
+
+impl Step {
+    /// The smaller distance from `result` to either end: how far `ψ` may err from the
+    /// stable direction and still come back to it.
+    pub fn margin(&self) -> f64 {
+        (self.result - self.from).min(self.to - self.result)
+    }
+}
+
+/// Where an angle falls in a [`StepFunction`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// Strictly inside step `i`.
+    Inside(usize),
+    /// Within the angle tolerance of the breakpoint that starts step `i` (an unstable
+    /// equilibrium: the part may go either way).
+    Breakpoint(usize),
+}
+
+/// A monotone step function on the circle with a period (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepFunction {
+    /// Steps, contiguous, covering the circle once.
+    pub steps: Vec<Step>,
+    /// The smallest period in radians (`2π / k` for some whole `k`).
+    pub period: f64,
+}
+
+impl StepFunction {
+    /// Locates `psi` (any real angle): strictly inside a step, or at a breakpoint within
+    /// `angle_tol` radians.
+    ///
+    /// # Panics
+    ///
+    /// Never; an empty function reports `Breakpoint(0)`.
+    pub fn locate(&self, psi: f64, angle_tol: f64) -> StepOutcome {
+        if self.steps.is_empty() {
+            return StepOutcome::Breakpoint(0);
+        }
+        let start = self.steps[0].from;
+        // Bring psi into [start, start + 2π).
+        let x = start + angle::normalize(psi - start);
+        // Binary search on `from`.
+        let i = match self
+            .steps
+            .binary_search_by(|s| s.from.partial_cmp(&x).expect("finite breakpoints"))
+        {
+            Ok(i) => i,
+            Err(0) => 0,
+            Err(i) => i - 1,
+        };
+        let s = &self.steps[i];
+        let n = self.steps.len();
+        if (x - s.from).abs() <= angle_tol {
+            StepOutcome::Breakpoint(i)
+        } else if (s.to - x).abs() <= angle_tol {
+            StepOutcome::Breakpoint((i + 1) % n)
+        } else {
+            StepOutcome::Inside(i)
+        }
+    }
+
+    /// The result (normalized to `[0, 2π)`) for `psi` strictly inside a step, `None` at a
+    /// breakpoint.
+    pub fn eval(&self, psi: f64, angle_tol: f64) -> Option<f64> {
+        match self.locate(psi, angle_tol) {
+            StepOutcome::Inside(i) => Some(angle::normalize(self.steps[i].result)),
+            StepOutcome::Breakpoint(_) => None,
+        }
+    }
+
+    /// The breakpoints (normalized to `[0, 2π)`), in step order.
+    pub fn breakpoints(&self) -> impl Iterator<Item = f64> + '_ {
+        self.steps.iter().map(|s| angle::normalize(s.from))
+    }
+
+    /// Checks the representation invariants: contiguous steps covering one turn, results
+    /// inside their steps. Returns a description of the first violation.
+    pub fn check_invariants(&self, angle_tol: f64) -> Result<(), String> {
+        let n = self.steps.len();
+        if n == 0 {
+            return Err("no steps".into());
+        }
+        let first = self.steps[0];
+        if !(0.0..TAU).contains(&first.from) {
+            return Err(format!(
+                "first step starts at {} outside [0, 2π)",
+                first.from
+            ));
+        }
+        for (i, s) in self.steps.iter().enumerate() {
+            if s.from.partial_cmp(&s.to) != Some(std::cmp::Ordering::Less) {
+                return Err(format!("step {i} is empty or reversed"));
+            }
+            if s.result < s.from - angle_tol || s.result > s.to + angle_tol {
+                return Err(format!("step {i} result outside its step"));
+            }
+            if i + 1 < n && (self.steps[i + 1].from - s.to).abs() > angle_tol {
+                return Err(format!("steps {i} and {} are not contiguous", i + 1));
+            }
+        }
+        let last = self.steps[n - 1];
+        if (last.to - first.from - TAU).abs() > angle_tol {
+            return Err("steps do not cover exactly one turn".into());
+        }
+        let k = TAU / self.period;
+        if self.period.is_nan() || self.period <= 0.0 || (k - k.round()).abs() > 1e-6 {
+            return Err(format!("period {} does not divide 2π", self.period));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn two_steps() -> StepFunction {
+        StepFunction {
+            steps: vec![
+                Step {
+                    from: 0.5,
+                    to: 0.5 + PI,
+                    result: 1.0,
+                },
+                Step {
+                    from: 0.5 + PI,
+                    to: 0.5 + TAU,
+                    result: 0.6 + PI,
+                },
+            ],
+            period: TAU,
+        }
+    }
+
+    #[test]
+    fn locate_wraps_and_finds_breakpoints() {
+        let f = two_steps();
+        f.check_invariants(1e-9).unwrap();
+        assert_eq!(f.locate(1.0, 1e-9), StepOutcome::Inside(0));
+        assert_eq!(f.locate(0.1, 1e-9), StepOutcome::Inside(1));
+        assert_eq!(f.locate(0.1 + TAU, 1e-9), StepOutcome::Inside(1));
+        assert_eq!(f.locate(0.5, 1e-9), StepOutcome::Breakpoint(0));
+        assert_eq!(f.locate(0.5 + PI - 1e-12, 1e-9), StepOutcome::Breakpoint(1));
+        assert_eq!(f.eval(0.1, 1e-9), Some(0.6 + PI));
+        assert_eq!(f.eval(0.5, 1e-9), None);
+    }
+
+    #[test]
+    fn invariants_catch_gaps() {
+        let mut f = two_steps();
+        f.steps[1].from += 0.1;
+        assert!(f.check_invariants(1e-9).is_err());
+    }
+}
