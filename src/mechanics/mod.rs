@@ -4,3 +4,4 @@
 pub mod step;
 
 pub use step::{Step, StepFunction, StepOutcome};
+pub mod distance;
