@@ -31,3 +31,38 @@ impl Default for Tolerances {
         }
     }
 }
+
+/// Iteration cap of the bracketed root searches and golden-section refinements of the COR
+/// locus (bisection-like methods halve the bracket at least every other step, so 200 steps
+/// reach f64 resolution from any bracket).
+pub const MAX_ROOT_ITERATIONS: usize = 200;
+
+/// Iteration cap of the safeguarded Newton method for the energy-minimizing COR. Newton
+/// converges quadratically near the minimum; 100 steps leave room for the damped phase from a
+/// poor start.
+pub const MAX_NEWTON_ITERATIONS: usize = 100;
+
+/// Relative slack (times the disk radius `a`) added to a COR-locus polyline's own sagitta
+/// before a sampled COR counts as outside the boundary: covers the root-search and Newton
+/// tolerances (`solver`), far below any physical effect. Default `1e-7`.
+pub const LOCUS_OUTSIDE_SLACK: f64 = 1e-7;
+
+/// Stationarity threshold of the energy-minimizing COR: Newton has converged when its step
+/// is below `solver · scale` and `|L ∇E| = |∇d + E e|` (dimensionless, of order 1 far from
+/// the minimum) is below this. Default `1e-7`: quadratic convergence takes it to round-off
+/// one step later, while a stall at a kink leaves it of order 1.
+pub const COR_STATIONARITY: f64 = 1e-7;
+
+/// Relative distance (times the support's scale) within which a Newton iterate is "at" a
+/// support point's kink, where the Hessian blows up; the iterate then leaves along the
+/// point's steepest-descent direction. Default `1e-9`.
+pub const COR_KINK_RADIUS: f64 = 1e-9;
+
+/// Largest turning angle (radians) between consecutive chords of the preliminary COR-locus
+/// polyline before its intervals are bisected, default `0.02` (a chord's sagitta is then
+/// below 1/400 of its length).
+pub const LOCUS_TURN: f64 = 0.02;
+
+/// Bisection passes of the preliminary COR-locus polyline (each can double the resolution
+/// where the boundary turns sharply).
+pub const LOCUS_REFINE_PASSES: usize = 24;
