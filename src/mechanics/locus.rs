@@ -82,7 +82,8 @@
 //! ```
 //! use pushplan::mechanics::locus::{PushGeometry, Rotation};
 //! use pushplan::{Tolerances, Vec2};
-//! let g = PushGeometry::new(1.0, Vec2::new(0.0, -0.5), 90f64.to_radians()).unwrap();
+//! // Pushing +x on a vertical edge above the CM turns the part clockwise.
+//! let g = PushGeometry::new(1.0, Vec2::new(0.0, 0.5), 90f64.to_radians()).unwrap();
 //! let tol = Tolerances::default();
 //! assert_eq!(g.rotation(&tol), Rotation::Cw);
 //! assert!((g.r_tip(&tol).unwrap() - 2.0).abs() < 1e-12);
