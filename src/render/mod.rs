@@ -1,1 +1,3 @@
 //! SVG pictures.
+
+pub mod locus;

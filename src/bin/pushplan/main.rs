@@ -4,6 +4,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod locus;
+
 /// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.
 #[derive(Debug, Parser)]
 #[command(name = "pushplan", version, about, long_about = None)]
@@ -13,7 +15,10 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// The COR locus of a pushed disk: extremes, boundary, sampled CORs, SVG.
+    Locus(locus::LocusArgs),
+}
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -24,5 +29,14 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match cli.command {}
+    let result = match cli.command {
+        Command::Locus(args) => locus::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
 }

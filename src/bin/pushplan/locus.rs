@@ -1,0 +1,280 @@
+//! `pushplan locus`: the COR locus of a pushed disk (Peshkin & Sanderson 1985).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use pushplan::mechanics::locus::{LocusShape, PushGeometry};
+use pushplan::mechanics::sample::{sample_cor_points, sample_cors, SupportKind};
+use pushplan::mechanics::support::SupportSampler;
+use pushplan::render::locus::{locus_svg, MAX_DOTS};
+use pushplan::{Tolerances, Vec2};
+use serde_json::{json, Value};
+
+/// Points of the dense boundary that sampled CORs are checked against (whatever `--points`).
+const CHECK_POINTS: usize = 4096;
+
+/// The COR locus of a disk pushed at a contact point on an edge: extremes, boundary and a
+/// Monte-Carlo check with random support tripods.
+#[derive(Debug, clap::Args)]
+pub struct LocusArgs {
+    /// Disk radius `a` about the CM (the part's circumscribed radius), > 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: f64,
+    /// Contact point `X,Y` in the CM frame (the pusher moves along +x).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub contact: Point,
+    /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees.
+    #[arg(long = "edge-angle", allow_hyphen_values = true)]
+    pub edge_angle: f64,
+    /// Number of boundary points (rounded up to even).
+    #[arg(long, default_value_t = 256)]
+    pub points: usize,
+    /// Number of random support tripods whose CORs are sampled.
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Seed of the random supports.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write an SVG picture to this file.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A parsed `X,Y`.
+#[derive(Debug, Clone, Copy)]
+pub struct Point(pub f64, pub f64);
+
+fn parse_point(s: &str) -> Result<Point, String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 2 {
+        return Err(format!(
+            "expected X,Y (two numbers separated by a comma), got {s:?}"
+        ));
+    }
+    let num = |t: &str, which: &str| -> Result<f64, String> {
+        let v: f64 = t
+            .trim()
+            .parse()
+            .map_err(|_| format!("{which} of X,Y is not a number: {t:?}"))?;
+        if !v.is_finite() {
+            return Err(format!("{which} of X,Y must be finite, got {t:?}"));
+        }
+        Ok(v)
+    };
+    Ok(Point(num(parts[0], "X")?, num(parts[1], "Y")?))
+}
+
+fn num(v: Option<f64>) -> Value {
+    match v {
+        Some(x) if x.is_finite() => json!(x),
+        _ => Value::Null,
+    }
+}
+
+fn pt(p: Vec2) -> Value {
+    json!([p.x, p.y])
+}
+
+/// Runs the command.
+pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
+    if !args.radius.is_finite() || args.radius <= 0.0 {
+        bail!("--radius must be a finite number > 0, got {}", args.radius);
+    }
+    if !args.edge_angle.is_finite() {
+        bail!(
+            "--edge-angle must be a finite number of degrees, got {}",
+            args.edge_angle
+        );
+    }
+    if args.points < 8 {
+        bail!("--points must be at least 8, got {}", args.points);
+    }
+    let tol = Tolerances::default();
+    let c = Vec2::new(args.contact.0, args.contact.1);
+    let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians())
+        .context("invalid --radius, --contact or --edge-angle")?;
+    let rotation = g.rotation(&tol);
+    let boundary = match g.lever(&tol) {
+        Some(_) => Some(
+            g.boundary(args.points, &tol)
+                .context("computing the boundary")?,
+        ),
+        None => None,
+    };
+    let slowest = match &boundary {
+        Some(b) => Some(
+            b.slowest_rotation()
+                .context("computing the slowest rotation")?,
+        ),
+        None => None,
+    };
+    let deg = |x: Option<f64>| x.map(f64::to_degrees);
+    let shape = g.shape(&tol).map(|s| match s {
+        LocusShape::TipBranch => "tip_branch",
+        LocusShape::TipBranchAndRim => "tip_branch_and_rim",
+        LocusShape::RimOnly => "rim_only",
+    });
+    let mut out = json!({
+        "radius": args.radius,
+        "contact": [c.x, c.y],
+        "edge_angle_deg": args.edge_angle,
+        "rotation": rotation.as_str(),
+        "alpha_dot_c": g.alpha_dot_c(),
+        "shape": shape,
+        "r_min": num(g.r_min(&tol)),
+        "r_tip": num(g.r_tip(&tol)),
+        "tip_angle_deg": num(deg(g.tip_angle(&tol))),
+        "tip_radius_of_curvature": num(g.tip_radius_of_curvature(&tol)),
+        "min_radius_of_curvature": num(g.min_radius_of_curvature(&tol)),
+        "disk_crossing_angles_deg": match g.disk_crossing_angles(&tol) {
+            Some([p, q]) => json!([p.to_degrees(), q.to_degrees()]),
+            None => Value::Null,
+        },
+        "boundary_max_distance": num(boundary.as_ref().map(|b| b.max_distance())),
+        "slowest_rotation": match slowest {
+            Some(s) => json!({
+                "cor": pt(s.cor),
+                "lever_arm": s.lever_arm,
+                "rate_rad_per_unit_push": s.rate,
+            }),
+            None => Value::Null,
+        },
+        "boundary": match &boundary {
+            Some(b) => Value::Array(b.points().iter().map(|p| pt(*p)).collect()),
+            None => Value::Null,
+        },
+    });
+    let sampler = SupportSampler::disk(args.radius)?;
+    let mut dots = Vec::new();
+    if let Some(m) = args.samples {
+        let samples = match g.lever(&tol) {
+            Some(_) => {
+                let check = g
+                    .boundary(CHECK_POINTS.max(args.points), &tol)
+                    .context("computing the check boundary")?;
+                let st = sample_cors(
+                    &g,
+                    &check,
+                    &sampler,
+                    SupportKind::Tripod,
+                    m,
+                    args.seed,
+                    &tol,
+                )
+                .context("sampling CORs")?;
+                json!({
+                    "kind": "tripod",
+                    "seed": args.seed,
+                    "count": st.count,
+                    "outside": st.outside,
+                    "outside_tolerance": st.tolerance,
+                    "max_radial_excess": num(Some(st.max_excess)),
+                    "max_distance": st.max_distance,
+                    "farthest": pt(st.farthest),
+                    "max_lever_arm": num(Some(st.max_lever_arm)),
+                    "at_support_point": st.at_support_point,
+                })
+            }
+            None => json!({
+                "kind": "tripod",
+                "seed": args.seed,
+                "count": 0,
+                "translations": m,
+                "outside": 0,
+                "max_distance": Value::Null,
+            }),
+        };
+        out["samples"] = samples;
+        if args.svg.is_some() && g.lever(&tol).is_some() {
+            dots = sample_cor_points(
+                &g,
+                &sampler,
+                SupportKind::Tripod,
+                m.min(MAX_DOTS),
+                args.seed,
+                &tol,
+            )
+            .context("sampling CORs for the picture")?;
+        }
+    }
+    if let Some(path) = &args.svg {
+        let svg = locus_svg(&g, boundary.as_ref(), &dots, &tol);
+        let tmp = path.with_extension("svg.tmp");
+        std::fs::write(&tmp, svg).with_context(|| format!("writing {}", tmp.display()))?;
+        std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        print_table(&out);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_table(v: &Value) {
+    let f = |key: &str| match &v[key] {
+        Value::Null => "— (at infinity)".to_string(),
+        Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
+        Value::String(s) => s.clone(),
+        Value::Array(a) => a
+            .iter()
+            .map(|x| format!("{:.3}", x.as_f64().unwrap_or(f64::NAN)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        other => other.to_string(),
+    };
+    println!("COR locus of a pushed disk (Peshkin & Sanderson 1985)");
+    println!("  {:<34} {}", "rotation", f("rotation"));
+    println!("  {:<34} {}", "α·c", f("alpha_dot_c"));
+    println!("  {:<34} {}", "r_min (eq. 31)", f("r_min"));
+    println!("  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"));
+    println!("  {:<34} {}", "tip polar angle (deg)", f("tip_angle_deg"));
+    println!(
+        "  {:<34} {}",
+        "radius of curvature at tip (eq. 42)",
+        f("tip_radius_of_curvature")
+    );
+    println!(
+        "  {:<34} {}",
+        "radius of curvature at r_min (eq. 34)",
+        f("min_radius_of_curvature")
+    );
+    println!(
+        "  {:<34} {}",
+        "disk crossing angles (deg, eq. 32)",
+        f("disk_crossing_angles_deg")
+    );
+    println!(
+        "  {:<34} {}",
+        "farthest boundary point",
+        f("boundary_max_distance")
+    );
+    if let Value::Object(s) = &v["slowest_rotation"] {
+        println!(
+            "  {:<34} {:.6} rad per unit push (lever arm {:.6})",
+            "slowest rotation",
+            s["rate_rad_per_unit_push"].as_f64().unwrap_or(f64::NAN),
+            s["lever_arm"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    if let Value::Object(s) = &v["samples"] {
+        println!(
+            "  {:<34} {} CORs, {} outside (tolerance {}), farthest {}",
+            "random tripods",
+            s["count"],
+            s["outside"],
+            s.get("outside_tolerance").map_or("—".into(), |t| format!(
+                "{:.2e}",
+                t.as_f64().unwrap_or(0.0)
+            )),
+            match &s["max_distance"] {
+                Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
+                _ => "— (translation)".into(),
+            }
+        );
+    }
+}
