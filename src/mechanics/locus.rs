@@ -36,9 +36,18 @@
 //! * `r_min = a k / (2a + k)` at `φ = π` (equation 31);
 //! * `r_tip = a² / k` at `φ = 0`, polar angle `π + α` (CW) (section 5.2.1);
 //! * radius of curvature at `r_min`: `a k (k + 2a)² / (k³ + 4a k² + 8a² k + 4a³)` (eq. 34);
-//! * radius of curvature at the tip: `r_tip / (1/2 + r_tip⁴/a⁴)` (eq. 42; the OCR drops the
-//!   exponent, restored from `d²r/dε² = r_tip(1/2 − r_tip⁴/a⁴)` and the polar curvature
-//!   formula);
+//! * radius of curvature at the tip: the paper's eq. 42 reads `r_tip / (1/2 + r_tip⁴/a⁴)`
+//!   (the OCR drops the exponent, restored from `d²r/dε² = r_tip(1/2 − r_tip⁴/a⁴)` and the
+//!   polar curvature formula `s = r / (1 − r''/r)` at an extremum). **This fails our test**:
+//!   the computed boundary and, independently, the Newton CORs of diametral dipods near the
+//!   tip have `s = a⁴ / (2 r_tip³) = (α·c)³ / (2a²)` to 1e-5 relative, i.e.
+//!   `d²r/dε² = r_tip(1 − 2 r_tip⁴/a⁴)`, twice the printed value. Eq. 42 is too large by
+//!   a factor tending to 2 for `r_tip ≫ a` (k = 0.2a: 0.00799 vs
+//!   0.00400; k = 0.8a: 0.425 vs 0.256). The paper's approximation `s ≈ a⁴/r_tip³`
+//!   (eq. 47) is therefore twice the truth too, which errs on the safe (long) side for the
+//!   push distance of eq. 46 as the paper intends. [`PushGeometry::tip_radius_of_curvature`]
+//!   returns the verified value, [`PushGeometry::tip_radius_of_curvature_eq42`] the printed
+//!   one;
 //! * the boundary crosses the disk at `cos φ = (√(k² + 4a²) − k) / (2a)` (eq. 32).
 //!
 //! # Quotient locus (section 4)
@@ -271,8 +280,20 @@ impl PushGeometry {
         Some(self.r_min(tol)? * self.axis())
     }
 
-    /// Radius of curvature of the boundary at the tip (equation 42). `None` for translation.
+    /// Radius of curvature of the boundary at the tip, `a⁴ / (2 r_tip³) = k³ / (2a²)`: the
+    /// value the computed boundary and the CORs of diametral dipods have (module docs; the
+    /// paper's equation 42 is about twice this, see
+    /// [`PushGeometry::tip_radius_of_curvature_eq42`]). `None` for translation; a boundary
+    /// property only when `k < a`.
     pub fn tip_radius_of_curvature(&self, tol: &Tolerances) -> Option<f64> {
+        let k = self.lever(tol)?;
+        Some(k.powi(3) / (2.0 * self.a * self.a))
+    }
+
+    /// The paper's equation 42, `r_tip / (1/2 + r_tip⁴/a⁴)`, as printed (exponent restored).
+    /// It disagrees with the boundary by a factor approaching 2 for `r_tip ≫ a` (module
+    /// docs). `None` for translation.
+    pub fn tip_radius_of_curvature_eq42(&self, tol: &Tolerances) -> Option<f64> {
         let rt = self.r_tip(tol)?;
         Some(rt / (0.5 + (rt / self.a).powi(4)))
     }

@@ -129,6 +129,7 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
         "r_tip": num(g.r_tip(&tol)),
         "tip_angle_deg": num(deg(g.tip_angle(&tol))),
         "tip_radius_of_curvature": num(g.tip_radius_of_curvature(&tol)),
+        "tip_radius_of_curvature_eq42": num(g.tip_radius_of_curvature_eq42(&tol)),
         "min_radius_of_curvature": num(g.min_radius_of_curvature(&tol)),
         "disk_crossing_angles_deg": match g.disk_crossing_angles(&tol) {
             Some([p, q]) => json!([p.to_degrees(), q.to_degrees()]),
@@ -235,7 +236,7 @@ fn print_table(v: &Value) {
     println!("  {:<34} {}", "tip polar angle (deg)", f("tip_angle_deg"));
     println!(
         "  {:<34} {}",
-        "radius of curvature at tip (eq. 42)",
+        "radius of curvature at tip",
         f("tip_radius_of_curvature")
     );
     println!(
