@@ -165,7 +165,12 @@ fn radius_of_curvature_matches_eq34_at_r_min_and_not_eq42_at_the_tip() {
                 .cor
                 .unwrap()
         };
-        let d = 2e-4;
+        // Step small enough that the three CORs are within s/50 of each other (the expected
+        // value only picks the step; the comparison below is against it).
+        let mut d = 1e-2;
+        while (c(d) - c(0.0)).norm() > 0.02 * g.tip_radius_of_curvature(&tol).unwrap() {
+            d *= 0.5;
+        }
         let s_dip = circumradius(c(-d), c(0.0), c(d));
         assert_relative_eq!(
             s_dip,
