@@ -31,3 +31,9 @@ impl Default for Tolerances {
         }
     }
 }
+
+/// Smallest accepted ratio `area / scale²` of a part, where `scale` is the diagonal of the
+/// vertices' bounding box. Below it a polygon is a sliver with no usable area (a 100 mm part
+/// would need less than 10⁻⁴ mm² of area): its CM and stable edges are ill-conditioned, and
+/// validation rejects it. Relative, so it does not depend on the part's units.
+pub const MIN_AREA_RATIO: f64 = 1e-8;
