@@ -11,6 +11,9 @@ pub enum Error {
     /// Invalid part geometry.
     #[error(transparent)]
     Geometry(#[from] crate::geometry::GeometryError),
+    /// A bad part file.
+    #[error(transparent)]
+    PartFile(#[from] crate::io::PartFileError),
 }
 
 /// Result alias of the crate.

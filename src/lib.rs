@@ -18,12 +18,16 @@
 //! | part geometry: polygon, hull, radius and diameter functions, stable edges | [`geometry`] |
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
 //! | SVG pictures | [`render`] |
+//! | part files (RON): load, validate, every problem at once | [`io`] |
+//! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod analysis;
 pub mod angle;
 pub mod error;
 pub mod geometry;
+pub mod io;
 pub mod mechanics;
 pub mod render;
 pub mod tol;

@@ -4,3 +4,5 @@
 pub mod step;
 
 pub use step::{Step, StepFunction, StepOutcome};
+pub mod push;
+pub mod squeeze;

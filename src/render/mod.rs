@@ -1,1 +1,2 @@
 //! SVG pictures.
+pub mod part;

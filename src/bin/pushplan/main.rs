@@ -4,6 +4,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod part;
+
 /// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.
 #[derive(Debug, Parser)]
 #[command(name = "pushplan", version, about, long_about = None)]
@@ -13,7 +15,11 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
+    /// and squeeze functions.
+    Part(part::PartArgs),
+}
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -24,5 +30,14 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match cli.command {}
+    let result = match &cli.command {
+        Command::Part(args) => part::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
 }

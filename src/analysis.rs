@@ -1,0 +1,188 @@
+//! Everything the `part` command shows about a part, computed once: stable edges, squeeze
+//! minima, push and squeeze functions, symmetry; and its JSON summary (degrees).
+//!
+//! This is the "analysis of a part" that the `part` bench times.
+
+use serde::Serialize;
+
+use crate::geometry::stable::{push_stable_edges, squeeze_stable_orientations};
+use crate::geometry::{Part, SqueezeStable, StableEdge};
+use crate::mechanics::push::push_function;
+use crate::mechanics::squeeze::squeeze_function;
+use crate::mechanics::StepFunction;
+use crate::Tolerances;
+
+/// The derived mechanics of one part (radians, part frame).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartAnalysis {
+    /// Rotational symmetry order of hull + CM.
+    pub symmetry_order: usize,
+    /// Push-stable edges.
+    pub stable_edges: Vec<StableEdge>,
+    /// Squeeze-stable orientations over the whole circle.
+    pub squeeze_stable: Vec<SqueezeStable>,
+    /// The push function.
+    pub push: StepFunction,
+    /// The squeeze function.
+    pub squeeze: StepFunction,
+}
+
+impl PartAnalysis {
+    /// Analyses a validated part.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pushplan::{analysis::PartAnalysis, io::parse_part, Tolerances};
+    /// let p = parse_part(r#"Part(name: "sq", units: "mm", vertices: [(0, 0), (30, 0), (30, 30), (0, 30)])"#, "sq").unwrap();
+    /// let a = PartAnalysis::new(&p, &Tolerances::default());
+    /// assert_eq!(a.symmetry_order, 4);
+    /// assert_eq!(a.stable_edges.len(), 4);
+    /// ```
+    pub fn new(part: &Part, tol: &Tolerances) -> PartAnalysis {
+        PartAnalysis {
+            symmetry_order: part.symmetry_order(tol),
+            stable_edges: push_stable_edges(part, tol),
+            squeeze_stable: squeeze_stable_orientations(part, tol),
+            push: push_function(part, tol),
+            squeeze: squeeze_function(part, tol),
+        }
+    }
+
+    /// The JSON summary (degrees, part frame).
+    pub fn summary(&self, part: &Part) -> PartSummary {
+        let c = part.center_of_mass();
+        let g = part.centroid();
+        PartSummary {
+            name: part.name().to_string(),
+            units: part.units().to_string(),
+            geometry_hash: part.geometry_hash(),
+            vertex_count: part.vertices().len(),
+            hull_vertex_count: part.hull().len(),
+            area: part.area(),
+            center_of_mass: [c.x, c.y],
+            center_of_mass_given: part.center_of_mass_given(),
+            centroid: [g.x, g.y],
+            radius: part.radius(),
+            symmetry_order: self.symmetry_order,
+            push_period_deg: self.push.period.to_degrees(),
+            squeeze_period_deg: self.squeeze.period.to_degrees(),
+            stable_edges: self
+                .stable_edges
+                .iter()
+                .map(|e| StableEdgeSummary {
+                    hull_edge: e.hull_edge,
+                    vertices: [e.vertices.0, e.vertices.1],
+                    normal_angle_deg: e.normal.to_degrees(),
+                    height: e.height,
+                    margin: e.margin,
+                    angular_margin_deg: e.angular_margin.to_degrees(),
+                    capture_range_deg: [e.capture.0.to_degrees(), e.capture.1.to_degrees()],
+                })
+                .collect(),
+            squeeze_stable: self
+                .squeeze_stable
+                .iter()
+                .map(|s| SqueezeStableSummary {
+                    normal_angle_deg: s.normal.to_degrees(),
+                    width: s.width,
+                    capture_range_deg: [s.capture.0.to_degrees(), s.capture.1.to_degrees()],
+                })
+                .collect(),
+            push_function: steps_deg(&self.push),
+            squeeze_function: steps_deg(&self.squeeze),
+        }
+    }
+}
+
+fn steps_deg(f: &StepFunction) -> Vec<StepSummary> {
+    f.steps
+        .iter()
+        .map(|s| StepSummary {
+            from_deg: s.from.to_degrees(),
+            to_deg: s.to.to_degrees(),
+            result_deg: s.result.to_degrees(),
+        })
+        .collect()
+}
+
+/// The JSON form of a part's analysis (`pushplan part --json`). Angles in degrees, part
+/// frame, unwrapped as in [`StepFunction`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PartSummary {
+    /// Part name.
+    pub name: String,
+    /// Length unit.
+    pub units: String,
+    /// [`Part::geometry_hash`].
+    pub geometry_hash: String,
+    /// Vertices as given.
+    pub vertex_count: usize,
+    /// Hull vertices (collinear ones dropped).
+    pub hull_vertex_count: usize,
+    /// Area (units²).
+    pub area: f64,
+    /// CM in file coordinates.
+    pub center_of_mass: [f64; 2],
+    /// Whether the file gave the CM.
+    pub center_of_mass_given: bool,
+    /// Area centroid.
+    pub centroid: [f64; 2],
+    /// Circumscribed radius `a` about the CM.
+    pub radius: f64,
+    /// Rotational symmetry order of hull + CM.
+    pub symmetry_order: usize,
+    /// Period of the push function.
+    pub push_period_deg: f64,
+    /// Period of the squeeze function.
+    pub squeeze_period_deg: f64,
+    /// Push-stable edges.
+    pub stable_edges: Vec<StableEdgeSummary>,
+    /// Squeeze-stable orientations.
+    pub squeeze_stable: Vec<SqueezeStableSummary>,
+    /// Push function steps.
+    pub push_function: Vec<StepSummary>,
+    /// Squeeze function steps.
+    pub squeeze_function: Vec<StepSummary>,
+}
+
+/// A stable edge in the JSON summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StableEdgeSummary {
+    /// Hull edge index.
+    pub hull_edge: usize,
+    /// End vertices (indices into the file's list).
+    pub vertices: [usize; 2],
+    /// Outward normal, part frame.
+    pub normal_angle_deg: f64,
+    /// Distance from the CM.
+    pub height: f64,
+    /// Distance of the CM's foot from the nearer end.
+    pub margin: f64,
+    /// The margin as an angle seen from the CM.
+    pub angular_margin_deg: f64,
+    /// `[from, to]`: the push directions that settle on this edge.
+    pub capture_range_deg: [f64; 2],
+}
+
+/// A squeeze-stable orientation in the JSON summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SqueezeStableSummary {
+    /// Direction `ψ` facing a jaw, part frame.
+    pub normal_angle_deg: f64,
+    /// Width between the jaws.
+    pub width: f64,
+    /// `[from, to]`: the squeeze directions that settle here.
+    pub capture_range_deg: [f64; 2],
+}
+
+/// One step in the JSON summary.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepSummary {
+    /// Start.
+    pub from_deg: f64,
+    /// End.
+    pub to_deg: f64,
+    /// Stable direction reached.
+    pub result_deg: f64,
+}

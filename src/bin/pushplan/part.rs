@@ -1,0 +1,117 @@
+//! `pushplan part PART.ron [--json] [--svg FILE]`: load, validate and analyse a part.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use pushplan::analysis::PartAnalysis;
+use pushplan::Tolerances;
+
+/// Show a part's hull, CM, circumscribed disk, stable edges, symmetry, and its push and
+/// squeeze functions.
+#[derive(Debug, clap::Args)]
+pub struct PartArgs {
+    /// The part file (RON).
+    pub part: PathBuf,
+    /// Print the analysis as JSON (angles in degrees, part frame).
+    #[arg(long)]
+    pub json: bool,
+    /// Also write an SVG picture of the part and its radius and width functions to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances::default();
+    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let analysis = PartAnalysis::new(&part, &tol);
+    if let Some(svg) = &args.svg {
+        let text = pushplan::render::part::part_svg(&part, &analysis, &tol);
+        write_atomically(svg, text.as_bytes())
+            .with_context(|| format!("writing {}", svg.display()))?;
+    }
+    let summary = analysis.summary(&part);
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &summary)?;
+        writeln!(out)?;
+    } else {
+        writeln!(out, "part {} ({})", summary.name, args.part.display())?;
+        writeln!(
+            out,
+            "  vertices {}, hull vertices {}, area {:.4} {u}², CM ({:.4}, {:.4}){}, radius a {:.4} {u}",
+            summary.vertex_count,
+            summary.hull_vertex_count,
+            summary.area,
+            summary.center_of_mass[0],
+            summary.center_of_mass[1],
+            if summary.center_of_mass_given { " given" } else { " (centroid)" },
+            summary.radius,
+            u = summary.units
+        )?;
+        writeln!(
+            out,
+            "  symmetry order {}, push period {:.3}°, squeeze period {:.3}°",
+            summary.symmetry_order, summary.push_period_deg, summary.squeeze_period_deg
+        )?;
+        writeln!(out, "  push-stable edges ({}):", summary.stable_edges.len())?;
+        for e in &summary.stable_edges {
+            writeln!(
+                out,
+                "    vertices {}-{}: normal {:.3}°, height {:.4}, margin {:.4} ({:.3}°), capture [{:.3}°, {:.3}°]",
+                e.vertices[0],
+                e.vertices[1],
+                e.normal_angle_deg,
+                e.height,
+                e.margin,
+                e.angular_margin_deg,
+                e.capture_range_deg[0],
+                e.capture_range_deg[1]
+            )?;
+        }
+        writeln!(
+            out,
+            "  squeeze-stable orientations ({}):",
+            summary.squeeze_stable.len()
+        )?;
+        for q in &summary.squeeze_stable {
+            writeln!(
+                out,
+                "    normal {:.3}°, width {:.4}, capture [{:.3}°, {:.3}°]",
+                q.normal_angle_deg, q.width, q.capture_range_deg[0], q.capture_range_deg[1]
+            )?;
+        }
+        writeln!(out, "  geometry hash {}", summary.geometry_hash)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes `bytes` to a temporary file next to `path`, then renames it into place, so that
+/// `path` is never left half-written.
+fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> anyhow::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
