@@ -52,7 +52,10 @@ fn blob_1000_matches_its_generator() {
         std::fs::write(&path, &want).unwrap();
     }
     let got = std::fs::read_to_string(&path).unwrap();
-    assert!(got == want, "parts/blob-1000.ron differs from its generator; rerun with UPDATE_PARTS=1");
+    assert!(
+        got == want,
+        "parts/blob-1000.ron differs from its generator; rerun with UPDATE_PARTS=1"
+    );
     let (p, a) = analyse("blob-1000.ron");
     assert_eq!(p.vertices().len(), 1000);
     assert!(!a.stable_edges.is_empty());
