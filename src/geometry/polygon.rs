@@ -76,7 +76,8 @@ impl Part {
         center_of_mass: Option<Vec2>,
         tol: &Tolerances,
     ) -> Result<Part, GeometryError> {
-        let mut problems = validate::validate(&vertices, center_of_mass, tol);
+        let (mut problems, hull_indices) =
+            validate::validate_with_hull(&vertices, center_of_mass, tol);
         match problems.len() {
             0 => {}
             1 => return Err(problems.pop().expect("one problem")),
@@ -84,7 +85,7 @@ impl Part {
         }
         let (signed, centroid) = signed_area_and_centroid(&vertices);
         let cm = center_of_mass.unwrap_or(centroid);
-        let hull_indices = hull::convex_hull(&vertices, tol);
+        let hull_indices = hull_indices.unwrap_or_else(|| hull::convex_hull(&vertices, tol));
         let hull: Vec<Vec2> = hull_indices.iter().map(|&i| vertices[i] - cm).collect();
         let radius = hull.iter().map(|v| v.norm()).fold(0.0, f64::max);
         Ok(Part {

@@ -14,7 +14,8 @@
 //! 5. no two non-adjacent edges touching or crossing ([`GeometryError::SelfIntersection`]),
 //!    by a sweep over edges sorted by their smallest `x`;
 //! 6. area at least [`crate::tol::MIN_AREA_RATIO`]` · scale²` ([`GeometryError::ZeroArea`]);
-//! 7. the CM strictly inside the convex hull, by more than `tol.length · scale` from every
+//! 7. the CM (given, or the centroid of a polygon with area) strictly inside the convex hull,
+//!    by more than `tol.length · scale` from every
 //!    hull edge ([`GeometryError::CenterOfMassOutsideHull`],
 //!    [`GeometryError::CenterOfMassOnHullBoundary`]).
 //!
@@ -45,6 +46,16 @@ use crate::{Tolerances, Vec2};
 /// assert!(problems.contains(&GeometryError::SelfIntersection { edge_a: 0, edge_b: 2 }));
 /// ```
 pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<GeometryError> {
+    validate_with_hull(vertices, cm, tol).0
+}
+
+/// [`validate`], also returning the convex hull's indices when it was computed (so that
+/// [`crate::geometry::Part::new`] need not compute it again).
+pub(crate) fn validate_with_hull(
+    vertices: &[Vec2],
+    cm: Option<Vec2>,
+    tol: &Tolerances,
+) -> (Vec<GeometryError>, Option<Vec<usize>>) {
     let mut problems = Vec::new();
     let n = vertices.len();
     if n < 3 {
@@ -62,7 +73,7 @@ pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<Ge
         problems.push(GeometryError::NonFiniteCenterOfMass);
     }
     if n < 3 || !finite {
-        return problems;
+        return (problems, None);
     }
     let scale = bbox_diagonal(vertices);
     let eps_len = tol.length * scale;
@@ -104,18 +115,28 @@ pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<Ge
     }
 
     // 5. Self-intersections of non-adjacent edges.
+    // Edge bounding boxes, widened by the length tolerance.
+    let bbox: Vec<[f64; 4]> = (0..n)
+        .map(|e| {
+            let (a, b) = (vertices[e], vertices[(e + 1) % n]);
+            [
+                a.x.min(b.x) - eps_len,
+                a.x.max(b.x) + eps_len,
+                a.y.min(b.y) - eps_len,
+                a.y.max(b.y) + eps_len,
+            ]
+        })
+        .collect();
     let mut edges: Vec<usize> = (0..n).collect();
-    let xmin = |e: usize| vertices[e].x.min(vertices[(e + 1) % n].x);
-    let xmax = |e: usize| vertices[e].x.max(vertices[(e + 1) % n].x);
-    edges.sort_by(|&a, &b| xmin(a).total_cmp(&xmin(b)));
+    edges.sort_by(|&a, &b| bbox[a][0].total_cmp(&bbox[b][0]));
     let mut active: Vec<usize> = Vec::new();
     let mut crossings = Vec::new();
     for &e in &edges {
-        let lo = xmin(e);
-        active.retain(|&f| xmax(f) >= lo - eps_len);
+        let [lo, _, ylo, yhi] = bbox[e];
+        active.retain(|&f| bbox[f][1] >= lo);
         for &f in &active {
             let adjacent = (e + 1) % n == f || (f + 1) % n == e;
-            if adjacent {
+            if adjacent || bbox[f][2] > yhi || bbox[f][3] < ylo {
                 continue;
             }
             let (a, b) = (vertices[e], vertices[(e + 1) % n]);
@@ -136,18 +157,21 @@ pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<Ge
     let area = signed.abs();
     if area.is_nan() || area < MIN_AREA_RATIO * scale * scale {
         problems.push(GeometryError::ZeroArea { area, scale });
-        return problems;
+        if cm.is_none() {
+            return (problems, None); // no centroid to check
+        }
     }
 
-    // 7. CM strictly inside the hull.
+    // 7. CM strictly inside the hull (a given CM is checked even when the polygon has
+    // other problems, as long as the hull has area).
     if !cm_finite {
-        return problems;
+        return (problems, None);
     }
     let c = cm.unwrap_or(centroid);
     let hull = convex_hull(vertices, tol);
     let m = hull.len();
     if m < 3 {
-        return problems;
+        return (problems, Some(hull));
     }
     let mut worst = (f64::INFINITY, 0usize);
     for k in 0..m {
@@ -173,7 +197,7 @@ pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<Ge
             to_vertex,
         });
     }
-    problems
+    (problems, Some(hull))
 }
 
 /// Whether the closed segments `ab` and `cd` share a point (degenerate orientations count

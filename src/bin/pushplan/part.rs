@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use pushplan::analysis::PartAnalysis;
+use pushplan::analysis::{PartAnalysis, PartSummary};
 use pushplan::Tolerances;
 
 /// Show a part's hull, CM, circumscribed disk, stable edges, symmetry, and its push and
@@ -33,6 +33,14 @@ pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("writing {}", svg.display()))?;
     }
     let summary = analysis.summary(&part);
+    match print(args, &summary) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &summary)?;
@@ -85,7 +93,7 @@ pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
         }
         writeln!(out, "  geometry hash {}", summary.geometry_hash)?;
     }
-    Ok(ExitCode::SUCCESS)
+    out.flush()
 }
 
 /// Writes `bytes` to a temporary file next to `path`, then renames it into place, so that

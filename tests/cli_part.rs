@@ -1,0 +1,185 @@
+//! Runs the real `pushplan part` binary on good and bad part files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+struct TestEnv {
+    dir: tempfile::TempDir,
+}
+
+impl TestEnv {
+    fn new() -> TestEnv {
+        TestEnv {
+            dir: tempfile::tempdir().unwrap(),
+        }
+    }
+
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        Command::new(env!("CARGO_BIN_EXE_pushplan"))
+            .current_dir(self.dir.path())
+            .args(args)
+            .output()
+            .unwrap()
+    }
+}
+
+fn part_file(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("parts")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn good_part_prints_json_with_every_key_and_writes_svg() {
+    let env = TestEnv::new();
+    let out = env.run(&[
+        "part",
+        &part_file("rectangle.ron"),
+        "--json",
+        "--svg",
+        "rect.svg",
+    ]);
+    assert!(out.status.success(), "stderr: {}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "name",
+        "vertex_count",
+        "hull_vertex_count",
+        "area",
+        "center_of_mass",
+        "radius",
+        "symmetry_order",
+        "push_period_deg",
+        "squeeze_period_deg",
+        "stable_edges",
+        "push_function",
+        "squeeze_function",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    // 60 x 25 rectangle: hand values.
+    assert_eq!(v["name"], "rectangle");
+    assert_eq!(v["vertex_count"], 4);
+    assert_eq!(v["area"], 1500.0);
+    assert_eq!(v["symmetry_order"], 2);
+    assert_eq!(v["push_period_deg"], 180.0);
+    assert_eq!(v["squeeze_period_deg"], 180.0);
+    let r = v["radius"].as_f64().unwrap();
+    assert!((r - (30f64.powi(2) + 12.5f64.powi(2)).sqrt()).abs() < 1e-9);
+    let edges = v["stable_edges"].as_array().unwrap();
+    assert_eq!(edges.len(), 4);
+    for e in edges {
+        let n = e["normal_angle_deg"].as_f64().unwrap();
+        assert!((n / 90.0 - (n / 90.0).round()).abs() < 1e-9, "normal {n}");
+        let c = e["capture_range_deg"].as_array().unwrap();
+        assert!(c[0].as_f64().unwrap() < n && n < c[1].as_f64().unwrap());
+    }
+    for s in v["push_function"].as_array().unwrap() {
+        for k in ["from_deg", "to_deg", "result_deg"] {
+            assert!(s[k].is_f64(), "{s}");
+        }
+    }
+    let svg = std::fs::read_to_string(env.dir.path().join("rect.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("</svg>"));
+    // No temporary file left behind.
+    let names: Vec<String> = std::fs::read_dir(env.dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["rect.svg".to_string()]);
+}
+
+#[test]
+fn text_output_names_the_part() {
+    let env = TestEnv::new();
+    let out = env.run(&["part", &part_file("l-bracket.ron")]);
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    assert!(
+        s.contains("part l-bracket") && s.contains("push-stable edges"),
+        "{s}"
+    );
+}
+
+#[test]
+fn bad_part_exits_2_naming_the_file_and_every_problem() {
+    let env = TestEnv::new();
+    let bad = env.write(
+        "bow.ron",
+        r#"Part(name: "bow", units: "mm", vertices: [(0, 0), (10, 10), (10, 0), (NaN, 10), (0, 10)],
+               center_of_mass: Some((50.0, 50.0)))"#,
+    );
+    let out = env.run(&["part", bad.to_str().unwrap(), "--svg", "x.svg"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("bow.ron"), "{err}");
+    assert!(
+        err.contains("vertices[3]") && err.contains("non-finite"),
+        "{err}"
+    );
+    assert!(!env.dir.path().join("x.svg").exists());
+
+    let bow = env.write(
+        "bow2.ron",
+        r#"Part(name: "bow", units: "mm", vertices: [(0, 0), (10, 10), (10, 0), (0, 10)], center_of_mass: Some((50.0, 50.0)))"#,
+    );
+    let out = env.run(&["part", bow.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("bow2.ron"), "{err}");
+    assert!(err.contains("edges 0 and 2 intersect"), "{err}");
+    assert!(
+        err.contains("center_of_mass: center of mass lies outside"),
+        "{err}"
+    );
+
+    let fields = env.write(
+        "fields.ron",
+        r#"Part(name: "f", colour: "red", vertices: [])"#,
+    );
+    let out = env.run(&["part", fields.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("colour: unknown field") && err.contains("units: missing field"),
+        "{err}"
+    );
+
+    let broken = env.write(
+        "broken.ron",
+        "Part(\n  name: \"b\",\n  units: \"mm\"\n  vertices: [],\n)",
+    );
+    let out = env.run(&["part", broken.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("broken.ron:4:"), "{err}");
+
+    let out = env.run(&["part", "missing.ron"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("missing.ron"));
+}
+
+#[test]
+fn svg_into_a_missing_directory_fails_cleanly() {
+    let env = TestEnv::new();
+    let out = env.run(&[
+        "part",
+        &part_file("square.ron"),
+        "--svg",
+        "no/such/dir/x.svg",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("no/such/dir/x.svg"));
+}
