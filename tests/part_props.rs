@@ -315,4 +315,32 @@ proptest! {
         let cut = cut.min(good.len());
         let _ = parse_part(&format!("{}{}{}", &good[..cut], s, &good[cut..]), "g.ron");
     }
+
+    #[test]
+    fn k_fold_symmetric_parts_have_matching_symmetry_and_periods(
+        k in 2usize..7, base in prop::collection::vec((0.05f64..0.95, 0.4f64..1.0), 1..4), scale in 5.0f64..50.0,
+    ) {
+        // A star-shaped polygon: `base` points in one sector of 2π/k, repeated k times.
+        let mut t: Vec<(f64, f64)> = base;
+        t.sort_by(|a, b| a.0.total_cmp(&b.0));
+        t.dedup_by(|a, b| (a.0 - b.0).abs() < 0.05);
+        let sector = TAU / k as f64;
+        let v: Vec<Vec2> = (0..k)
+            .flat_map(|j| t.iter().map(move |&(f, r)| {
+                let a = sector * (j as f64 + f);
+                Vec2::new(scale * r * a.cos(), scale * r * a.sin())
+            }))
+            .collect();
+        let p = part(v);
+        prop_assume!(p.is_some());
+        let p = p.unwrap();
+        let tol = Tolerances::default();
+        let a = PartAnalysis::new(&p, &tol);
+        prop_assert_eq!(a.symmetry_order % k, 0, "order {} for k {}", a.symmetry_order, k);
+        let kp = (TAU / a.push.period).round() as usize;
+        let ks = (TAU / a.squeeze.period).round() as usize;
+        prop_assert_eq!(kp % a.symmetry_order, 0);
+        let lcm = if a.symmetry_order % 2 == 0 { a.symmetry_order } else { 2 * a.symmetry_order };
+        prop_assert_eq!(ks % lcm, 0, "squeeze k {} for symmetry {}", ks, a.symmetry_order);
+    }
 }

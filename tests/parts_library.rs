@@ -75,6 +75,23 @@ fn every_part_file_loads_and_is_named_after_its_file() {
         let a = PartAnalysis::new(&p, &Tolerances::default());
         a.push.check_invariants(1e-9).unwrap();
         a.squeeze.check_invariants(1e-9).unwrap();
+        // Each stable edge is one push step: its capture range is the step, its normal the
+        // result; and the CM projects inside it with the margin reported.
+        assert_eq!(a.stable_edges.len(), a.push.steps.len());
+        for e in &a.stable_edges {
+            let hit = a.push.steps.iter().any(|s| {
+                angle::diff(s.from, e.capture.0).abs() < 1e-9
+                    && angle::diff(s.to, e.capture.1).abs() < 1e-9
+                    && angle::diff(s.result, e.normal).abs() < 1e-9
+            });
+            assert!(hit, "{}: edge {e:?} is no push step", p.name());
+            let h = p.hull();
+            let (u, v) = (h[e.hull_edge], h[(e.hull_edge + 1) % h.len()]);
+            let t = -u.dot(&(v - u)) / (v - u).norm_squared(); // foot parameter on u→v
+            let len = (v - u).norm();
+            assert!(((t * len).min((1.0 - t) * len) - e.margin).abs() < 1e-9 * len);
+            assert!(t > 0.0 && t < 1.0);
+        }
         count += 1;
     }
     assert!(count >= 12, "only {count} parts");

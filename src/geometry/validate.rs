@@ -287,4 +287,9 @@ mod tests {
         )
         .contains(&GeometryError::NonFiniteCenterOfMass));
     }
+
+    #[test]
+    fn collinear_vertex_inside_an_edge_is_allowed() {
+        assert!(check(&[(0., 0.), (1., 0.), (2., 0.), (2., 1.), (0., 1.)], None).is_empty());
+    }
 }

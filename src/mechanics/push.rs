@@ -220,4 +220,38 @@ mod tests {
         let t = world_result(&f, 5f64.to_radians(), PI / 2.0, &tol).unwrap();
         assert!(angle::diff(t, 0.0).abs() < 1e-12);
     }
+
+    #[test]
+    fn cm_over_a_hull_vertex_gives_no_stable_edge_there() {
+        // Triangle (0,0), (3,0), (-3,3): CM (0, 1) projects onto vertex (0, 0), the end of
+        // the bottom edge, so the bottom edge (normal 270°) is not stable: ρ only inflects.
+        let tol = Tolerances::default();
+        let v = [(0.0, 0.0), (3.0, 0.0), (-3.0, 3.0)];
+        let p = Part::new(
+            "t",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap();
+        let f = push_function(&p, &tol);
+        f.check_invariants(tol.angle).unwrap();
+        assert!(f
+            .steps
+            .iter()
+            .all(|s| angle::diff(s.result, 1.5 * PI).abs() > 1e-6));
+        // Just left and right of 270° the part goes to the same place, and the brute-force
+        // radius there is monotone (it increases through 270°).
+        let rho = |psi: f64| {
+            p.hull()
+                .iter()
+                .map(|v| v.dot(&angle::unit(psi)))
+                .fold(f64::MIN, f64::max)
+        };
+        assert!(rho(1.5 * PI - 1e-3) < rho(1.5 * PI) && rho(1.5 * PI) < rho(1.5 * PI + 1e-3));
+        let l = f.eval(1.5 * PI - 1e-3, tol.angle).unwrap();
+        let r = f.eval(1.5 * PI + 1e-3, tol.angle).unwrap();
+        assert!(angle::diff(l, r).abs() < 1e-12);
+    }
 }
