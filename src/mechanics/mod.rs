@@ -8,3 +8,5 @@ pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};
 pub mod distance;
+pub mod push;
+pub mod squeeze;

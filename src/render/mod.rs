@@ -1,3 +1,4 @@
 //! SVG pictures.
 
 pub mod locus;
+pub mod part;

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod locus;
+mod part;
 
 /// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.
 #[derive(Debug, Parser)]
@@ -18,6 +19,9 @@ struct Cli {
 enum Command {
     /// The COR locus of a pushed disk: extremes, boundary, sampled CORs, SVG.
     Locus(locus::LocusArgs),
+    /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
+    /// and squeeze functions.
+    Part(part::PartArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +35,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Locus(args) => locus::run(args),
+        Command::Part(args) => part::run(&args),
     };
     match result {
         Ok(code) => code,
