@@ -37,3 +37,12 @@ impl Default for Tolerances {
 /// would need less than 10⁻⁴ mm² of area): its CM and stable edges are ill-conditioned, and
 /// validation rejects it. Relative, so it does not depend on the part's units.
 pub const MIN_AREA_RATIO: f64 = 1e-8;
+
+/// Smallest depth of a potential well, relative to the part's circumscribed radius `a`: a
+/// local minimum of the radius or width function that lies less than
+/// `MIN_WELL_DEPTH_RATIO · a` below a neighbouring maximum is no stable orientation (the
+/// pair is merged away). 10⁻⁶ · a is 30 nm on a 30 mm part, far below any real part's
+/// flatness, and it keeps every remaining well at least about 10⁻³ rad wide (a well of
+/// angular width `θ` is about `ρ θ²/2` deep), so the step functions carry no steps that
+/// no physical push could resolve.
+pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;

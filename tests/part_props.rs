@@ -212,7 +212,11 @@ proptest! {
             let margin = (-pa.dot(&e)).min(pb.dot(&e));
             let n = (-e.x).atan2(e.y);
             let found = f.steps.iter().any(|s| angle::diff(s.result, n).abs() < 1e-9);
-            if margin > 1e-6 * a {
+            // The well is at least sqrt(h² + m²) − h deep (the nearer end vertex's ρ);
+            // wells shallower than MIN_WELL_DEPTH_RATIO · a are merged away on purpose.
+            let h = pa.dot(&angle::unit(n));
+            let depth = (h * h + margin * margin).sqrt() - h;
+            if margin > 0.0 && depth > 2.0 * pushplan::tol::MIN_WELL_DEPTH_RATIO * a {
                 prop_assert!(found, "stable edge {k} (margin {margin}) missing");
             } else if margin < -1e-6 * a {
                 prop_assert!(!found, "unstable edge {k} (margin {margin}) reported");
@@ -234,7 +238,22 @@ proptest! {
                 }
                 let want = descend(g, psi);
                 let got = f.eval(psi, tol.angle).unwrap();
-                prop_assert!(angle::diff(got, want).abs() < 1e-6, "ψ {psi}: step gives {got}, descent {want}");
+                if angle::diff(got, want).abs() < 1e-6 {
+                    continue;
+                }
+                // Otherwise the descent stopped in a well shallower than the depth tolerance
+                // that the library merges away on purpose: from `want` the function must reach
+                // `got` without rising more than that tolerance, and not end higher.
+                let depth = pushplan::tol::MIN_WELL_DEPTH_RATIO * p.radius();
+                let d = angle::diff(got, want);
+                let rise = (0..=2000)
+                    .map(|i| g(want + d * i as f64 / 2000.0))
+                    .fold(f64::MIN, f64::max)
+                    - g(want);
+                prop_assert!(
+                    rise <= 1.01 * depth && g(got) <= g(want) + depth,
+                    "ψ {psi}: step gives {got}, descent {want} (rise {rise}, depth tol {depth})"
+                );
             }
         }
     }

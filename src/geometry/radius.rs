@@ -28,9 +28,10 @@
 //! at a kink it can go from `−` to `+` (a local minimum: an edge flush with the fence, the
 //! CM projecting strictly inside it). Maxima and minima therefore alternate.
 //! [`PiecewiseSinusoid::critical_points`] finds them from the exact signs of the slopes at
-//! the piece ends and then removes adjacent max/min pairs closer than the angle tolerance
-//! (degenerate equilibria, e.g. a CM projecting onto a hull vertex), which keeps the
-//! alternation.
+//! the piece ends and then removes adjacent max/min pairs closer than the angle tolerance,
+//! or whose values differ by less than a depth tolerance ([`crate::tol::MIN_WELL_DEPTH_RATIO`]
+//! times `a`, shallowest first): degenerate equilibria, e.g. a CM projecting onto a hull
+//! vertex, or wells a few nanometres deep. Removing pairs keeps the alternation.
 //!
 //! # Properties
 //!
@@ -145,8 +146,9 @@ impl PiecewiseSinusoid {
     }
 
     /// The local extrema in angle order, alternating between maxima and minima, with
-    /// adjacent pairs closer than `angle_tol` removed (see the module docs).
-    pub fn critical_points(&self, angle_tol: f64) -> Vec<CriticalPoint> {
+    /// adjacent max/min pairs closer than `angle_tol` in angle or `depth_tol` in value
+    /// removed, shallowest first (see the module docs).
+    pub fn critical_points(&self, angle_tol: f64, depth_tol: f64) -> Vec<CriticalPoint> {
         let m = self.pieces.len();
         let mut out = Vec::new();
         if m == 0 {
@@ -197,13 +199,13 @@ impl PiecewiseSinusoid {
                 kink(k, a[k + 1], &mut out);
             }
         }
-        // Remove degenerate adjacent pairs.
+        // Remove degenerate adjacent pairs, shallowest first.
         loop {
             let n = out.len();
             if n <= 2 {
                 break;
             }
-            let mut removed = false;
+            let mut best: Option<(usize, f64)> = None;
             for i in 0..n {
                 let j = (i + 1) % n;
                 let gap = if j == 0 {
@@ -211,21 +213,15 @@ impl PiecewiseSinusoid {
                 } else {
                     out[j].angle - out[i].angle
                 };
-                if gap <= angle_tol {
-                    if j == 0 {
-                        out.remove(i);
-                        out.remove(0);
-                    } else {
-                        out.remove(j);
-                        out.remove(i);
-                    }
-                    removed = true;
-                    break;
+                let depth = (out[j].value - out[i].value).abs();
+                if (gap <= angle_tol || depth <= depth_tol) && best.is_none_or(|(_, d)| depth < d) {
+                    best = Some((i, depth));
                 }
             }
-            if !removed {
-                break;
-            }
+            let Some((i, _)) = best else { break };
+            let j = (i + 1) % n;
+            out.remove(i.max(j));
+            out.remove(i.min(j));
         }
         out
     }
@@ -379,7 +375,7 @@ mod tests {
         assert_eq!(rho.pieces.len(), 4);
         // At 45° the corner (2, 1) supports: (2 + 1)/√2.
         assert_relative_eq!(rho.eval(PI / 4.0), 3.0 / 2f64.sqrt(), epsilon = 1e-12);
-        let crit = rho.critical_points(1e-9);
+        let crit = rho.critical_points(1e-9, 1e-9);
         let mins: Vec<f64> = crit
             .iter()
             .filter(|c| c.kind == Extremum::Min)

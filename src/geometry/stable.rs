@@ -15,12 +15,17 @@
 //! A squeeze-stable orientation is a local minimum of the width function `w`, with its
 //! capture range between the neighbouring maxima of `w`.
 //!
+//! Edges whose well is shallower than [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a` (a CM
+//! projecting within a hair of an edge's end) are not reported: they are merged away with
+//! their neighbouring maximum, exactly as the push function merges them.
+//!
 //! All angles are part-frame directions of outward normals (radians).
 
 use std::f64::consts::TAU;
 
 use crate::angle;
 use crate::geometry::{CriticalPoint, Extremum, Part, PiecewiseSinusoid};
+use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Tolerances;
 
 /// A push-stable hull edge.
@@ -100,7 +105,7 @@ pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
     let rho = part.radius_function();
     let hull = part.hull();
     let m = hull.len();
-    minima_with_capture(&rho.critical_points(tol.angle))
+    minima_with_capture(&rho.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
         .into_iter()
         .filter(|(c, _, _)| c.at_kink)
         .map(|(c, from, to)| {
@@ -126,7 +131,7 @@ pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
 /// circle (each appears with its opposite, `ψ + π`).
 pub fn squeeze_stable_orientations(part: &Part, tol: &Tolerances) -> Vec<SqueezeStable> {
     let w: PiecewiseSinusoid = part.diameter_function(tol);
-    minima_with_capture(&w.critical_points(tol.angle))
+    minima_with_capture(&w.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
         .into_iter()
         .map(|(c, from, to)| SqueezeStable {
             normal: c.angle,

@@ -40,6 +40,7 @@ use std::f64::consts::{PI, TAU};
 use crate::angle;
 use crate::geometry::{CriticalPoint, Extremum, Part};
 use crate::mechanics::step::{Step, StepFunction};
+use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Tolerances;
 
 /// The push function of `part` (see the module docs for the convention).
@@ -58,7 +59,9 @@ use crate::Tolerances;
 /// assert!((r - 270f64.to_radians()).abs() < 1e-9);
 /// ```
 pub fn push_function(part: &Part, tol: &Tolerances) -> StepFunction {
-    let crit = part.radius_function().critical_points(tol.angle);
+    let crit = part
+        .radius_function()
+        .critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
     steps_from_critical(&crit, tol)
 }
 

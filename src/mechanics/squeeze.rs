@@ -20,6 +20,7 @@
 use crate::geometry::Part;
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::step::StepFunction;
+use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Tolerances;
 
 /// The squeeze function of `part` (see the module docs for the convention).
@@ -35,6 +36,8 @@ use crate::Tolerances;
 /// assert!((f.period - std::f64::consts::PI).abs() < 1e-12);
 /// ```
 pub fn squeeze_function(part: &Part, tol: &Tolerances) -> StepFunction {
-    let crit = part.diameter_function(tol).critical_points(tol.angle);
+    let crit = part
+        .diameter_function(tol)
+        .critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
     steps_from_critical(&crit, tol)
 }
