@@ -9,6 +9,11 @@
 //! | push-stable edges and squeeze-stable orientations ([`stable`]) | `stable.rs` |
 //! | rotational symmetry of hull + CM ([`symmetry::symmetry_order`]) | `symmetry.rs` |
 //!
+//! Angles: the *part frame* is the frame of the file's coordinates, translated to the CM.
+//! `ψ` always names a part-frame direction of an outward normal (the one facing a fence or a
+//! jaw); radians in `[0, 2π)` unless a type says it is unwrapped. How `ψ` relates to world
+//! orientations and fence directions is in [`crate::mechanics::push`].
+//!
 //! Indices: vertex `i` is the `i`-th vertex of the list as given; edge `i` of a vertex list
 //! runs from vertex `i` to vertex `(i + 1) % n`. Hull indices (`hull_index`) count the hull
 //! vertices of [`Part::hull`]; [`Part::hull_indices`] maps them back to the given vertices.

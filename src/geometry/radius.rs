@@ -57,6 +57,11 @@ pub struct SinusoidPiece {
     pub support: usize,
     /// For `w`: hull index of the vertex supporting `ψ + π` (`vⱼ`); `None` for `ρ`.
     pub opposite: Option<usize>,
+    /// `u(from)`, the unit vector at `from` (an edge normal, computed from the edge without
+    /// trigonometry; the slopes at the kinks use it).
+    pub from_dir: Vec2,
+    /// `u(to)`.
+    pub to_dir: Vec2,
 }
 
 impl SinusoidPiece {
@@ -78,6 +83,16 @@ impl SinusoidPiece {
     /// The slope `p·u(ψ + π/2)`.
     pub fn slope(&self, psi: f64) -> f64 {
         self.point.dot(&angle::unit(psi + FRAC_PI_2))
+    }
+
+    /// The slope at `from` (exact at the kink: uses [`SinusoidPiece::from_dir`]).
+    pub fn slope_at_from(&self) -> f64 {
+        -self.point.perp(&self.from_dir)
+    }
+
+    /// The slope at `to`.
+    pub fn slope_at_to(&self) -> f64 {
+        -self.point.perp(&self.to_dir)
     }
 
     /// The piece's angular width.
@@ -155,8 +170,12 @@ impl PiecewiseSinusoid {
             return out;
         }
         let s = self.start();
-        let a: Vec<bool> = self.pieces.iter().map(|p| p.slope(p.from) > 0.0).collect();
-        let b: Vec<bool> = self.pieces.iter().map(|p| p.slope(p.to) > 0.0).collect();
+        let a: Vec<bool> = self
+            .pieces
+            .iter()
+            .map(|p| p.slope_at_from() > 0.0)
+            .collect();
+        let b: Vec<bool> = self.pieces.iter().map(|p| p.slope_at_to() > 0.0).collect();
         // The kink at the start (end of the last piece).
         let kink = |k: usize, up: bool, out: &mut Vec<CriticalPoint>| {
             let p = &self.pieces[k];
@@ -166,7 +185,7 @@ impl PiecewiseSinusoid {
                 kind: if up { Extremum::Min } else { Extremum::Max },
                 piece: k,
                 at_kink: true,
-                value: p.value(at),
+                value: p.point.dot(&p.to_dir),
             });
         };
         if b[m - 1] != a[0] {
@@ -245,11 +264,13 @@ pub fn radius_function(hull: &[Vec2]) -> PiecewiseSinusoid {
     if m < 2 {
         return PiecewiseSinusoid { pieces: Vec::new() };
     }
-    let normal = |k: usize| {
-        let e = hull[(k + 1) % m] - hull[k];
-        (-e.x).atan2(e.y)
-    };
-    let normals: Vec<f64> = (0..m).map(normal).collect();
+    let dirs: Vec<Vec2> = (0..m)
+        .map(|k| {
+            let e = hull[(k + 1) % m] - hull[k];
+            Vec2::new(e.y, -e.x).normalize()
+        })
+        .collect();
+    let normals: Vec<f64> = dirs.iter().map(|d| d.y.atan2(d.x)).collect();
     let s = angle::normalize(normals[m - 1]);
     let mut pieces = Vec::with_capacity(m);
     let mut from = s;
@@ -266,6 +287,8 @@ pub fn radius_function(hull: &[Vec2]) -> PiecewiseSinusoid {
             point: hull[k],
             support: k,
             opposite: None,
+            from_dir: dirs[(k + m - 1) % m],
+            to_dir: dirs[k],
         });
         from = to;
     }
@@ -285,7 +308,8 @@ pub fn diameter_function(rho: &PiecewiseSinusoid, tol: &Tolerances) -> Piecewise
     let end = s + TAU;
     // Pieces of ρ(ψ + π) for ψ in [s, s + 2π), shifted back by π.
     let j0 = rho.locate(s + PI);
-    let mut q: Vec<(f64, f64, usize)> = Vec::with_capacity(m + 1);
+    // (from, to, support, to_dir) of ρ(· + π), directions turned by π.
+    let mut q: Vec<(f64, f64, usize, Vec2)> = Vec::with_capacity(m + 1);
     let mut offset = {
         // Unwrap p[j0] so that it contains s + π.
         let x = s + PI;
@@ -302,7 +326,7 @@ pub fn diameter_function(rho: &PiecewiseSinusoid, tol: &Tolerances) -> Piecewise
     loop {
         let from = (p[j].from + offset - PI).max(s);
         let to = (p[j].to + offset - PI).min(end);
-        q.push((from, to, p[j].support));
+        q.push((from, to, p[j].support, -p[j].to_dir));
         if to >= end {
             break;
         }
@@ -321,8 +345,13 @@ pub fn diameter_function(rho: &PiecewiseSinusoid, tol: &Tolerances) -> Piecewise
     let mut pieces: Vec<SinusoidPiece> = Vec::with_capacity(2 * m);
     let (mut i, mut k) = (0usize, 0usize);
     let mut cur = s;
+    let mut cur_dir = p[0].from_dir;
     while i < m && k < q.len() {
-        let stop = p[i].to.min(q[k].1);
+        let (stop, stop_dir) = if p[i].to <= q[k].1 {
+            (p[i].to, p[i].to_dir)
+        } else {
+            (q[k].1, q[k].3)
+        };
         let support = p[i].support;
         let opposite = q[k].2;
         if stop - cur > tol.angle || pieces.is_empty() {
@@ -332,11 +361,15 @@ pub fn diameter_function(rho: &PiecewiseSinusoid, tol: &Tolerances) -> Piecewise
                 point: p[i].point - rho.pieces[opposite].point,
                 support,
                 opposite: Some(opposite),
+                from_dir: cur_dir,
+                to_dir: stop_dir,
             });
         } else if let Some(last) = pieces.last_mut() {
             last.to = stop;
+            last.to_dir = stop_dir;
         }
         cur = stop;
+        cur_dir = stop_dir;
         if p[i].to <= stop {
             i += 1;
         }
@@ -348,9 +381,11 @@ pub fn diameter_function(rho: &PiecewiseSinusoid, tol: &Tolerances) -> Piecewise
     if pieces.len() > 1 && pieces[0].width() <= tol.angle {
         let first = pieces.remove(0);
         pieces[0].from = first.from;
+        pieces[0].from_dir = first.from_dir;
     }
     if let Some(last) = pieces.last_mut() {
         last.to = end;
+        last.to_dir = p[0].from_dir;
     }
     PiecewiseSinusoid { pieces }
 }
