@@ -5,11 +5,11 @@
 
 use serde::Serialize;
 
-use crate::geometry::stable::{push_stable_edges, squeeze_stable_orientations};
-use crate::geometry::{Part, SqueezeStable, StableEdge};
-use crate::mechanics::push::push_function;
-use crate::mechanics::squeeze::squeeze_function;
+use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
+use crate::geometry::{radius, Part, SqueezeStable, StableEdge};
+use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::StepFunction;
+use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Tolerances;
 
 /// The derived mechanics of one part (radians, part frame).
@@ -40,12 +40,19 @@ impl PartAnalysis {
     /// assert_eq!(a.stable_edges.len(), 4);
     /// ```
     pub fn new(part: &Part, tol: &Tolerances) -> PartAnalysis {
+        // The same results as push_stable_edges, squeeze_stable_orientations, push_function
+        // and squeeze_function, with ρ, w and their extrema computed once.
+        let rho = part.radius_function();
+        let w = radius::diameter_function(&rho, tol);
+        let depth = MIN_WELL_DEPTH_RATIO * part.radius();
+        let crit_rho = rho.critical_points(tol.angle, depth);
+        let crit_w = w.critical_points(tol.angle, depth);
         PartAnalysis {
             symmetry_order: part.symmetry_order(tol),
-            stable_edges: push_stable_edges(part, tol),
-            squeeze_stable: squeeze_stable_orientations(part, tol),
-            push: push_function(part, tol),
-            squeeze: squeeze_function(part, tol),
+            stable_edges: push_stable_edges_from(part, &rho, &crit_rho),
+            squeeze_stable: squeeze_stable_from(&crit_w),
+            push: steps_from_critical(&crit_rho, tol),
+            squeeze: steps_from_critical(&crit_w, tol),
         }
     }
 

@@ -75,6 +75,16 @@ fn every_part_file_loads_and_is_named_after_its_file() {
         let a = PartAnalysis::new(&p, &Tolerances::default());
         a.push.check_invariants(1e-9).unwrap();
         a.squeeze.check_invariants(1e-9).unwrap();
+        let tol = Tolerances::default();
+        assert_eq!(a.push, pushplan::mechanics::push::push_function(&p, &tol));
+        assert_eq!(
+            a.squeeze,
+            pushplan::mechanics::squeeze::squeeze_function(&p, &tol)
+        );
+        assert_eq!(
+            a.stable_edges,
+            pushplan::geometry::stable::push_stable_edges(&p, &tol)
+        );
         // Each stable edge is one push step: its capture range is the step, its normal the
         // result; and the CM projects inside it with the margin reported.
         assert_eq!(a.stable_edges.len(), a.push.steps.len());

@@ -103,9 +103,20 @@ pub fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f
 /// ```
 pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
     let rho = part.radius_function();
+    let crit = rho.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
+    push_stable_edges_from(part, &rho, &crit)
+}
+
+/// [`push_stable_edges`] from an already computed radius function `rho` of `part` and its
+/// critical points `crit` (as [`PiecewiseSinusoid::critical_points`] returns them).
+pub fn push_stable_edges_from(
+    part: &Part,
+    rho: &PiecewiseSinusoid,
+    crit: &[CriticalPoint],
+) -> Vec<StableEdge> {
     let hull = part.hull();
     let m = hull.len();
-    minima_with_capture(&rho.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
+    minima_with_capture(crit)
         .into_iter()
         .filter(|(c, _, _)| c.at_kink)
         .map(|(c, from, to)| {
@@ -131,7 +142,12 @@ pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
 /// circle (each appears with its opposite, `ψ + π`).
 pub fn squeeze_stable_orientations(part: &Part, tol: &Tolerances) -> Vec<SqueezeStable> {
     let w: PiecewiseSinusoid = part.diameter_function(tol);
-    minima_with_capture(&w.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
+    squeeze_stable_from(&w.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
+}
+
+/// [`squeeze_stable_orientations`] from the width function's critical points.
+pub fn squeeze_stable_from(crit: &[CriticalPoint]) -> Vec<SqueezeStable> {
+    minima_with_capture(crit)
         .into_iter()
         .map(|(c, from, to)| SqueezeStable {
             normal: c.angle,
