@@ -15,12 +15,17 @@
 //! A squeeze-stable orientation is a local minimum of the width function `w`, with its
 //! capture range between the neighbouring maxima of `w`.
 //!
+//! Edges whose well is shallower than [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a` (a CM
+//! projecting within a hair of an edge's end) are not reported: they are merged away with
+//! their neighbouring maximum, exactly as the push function merges them.
+//!
 //! All angles are part-frame directions of outward normals (radians).
 
 use std::f64::consts::TAU;
 
 use crate::angle;
 use crate::geometry::{CriticalPoint, Extremum, Part, PiecewiseSinusoid};
+use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Tolerances;
 
 /// A push-stable hull edge.
@@ -98,9 +103,20 @@ pub fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f
 /// ```
 pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
     let rho = part.radius_function();
+    let crit = rho.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
+    push_stable_edges_from(part, &rho, &crit)
+}
+
+/// [`push_stable_edges`] from an already computed radius function `rho` of `part` and its
+/// critical points `crit` (as [`PiecewiseSinusoid::critical_points`] returns them).
+pub fn push_stable_edges_from(
+    part: &Part,
+    rho: &PiecewiseSinusoid,
+    crit: &[CriticalPoint],
+) -> Vec<StableEdge> {
     let hull = part.hull();
     let m = hull.len();
-    minima_with_capture(&rho.critical_points(tol.angle))
+    minima_with_capture(crit)
         .into_iter()
         .filter(|(c, _, _)| c.at_kink)
         .map(|(c, from, to)| {
@@ -126,7 +142,12 @@ pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
 /// circle (each appears with its opposite, `ψ + π`).
 pub fn squeeze_stable_orientations(part: &Part, tol: &Tolerances) -> Vec<SqueezeStable> {
     let w: PiecewiseSinusoid = part.diameter_function(tol);
-    minima_with_capture(&w.critical_points(tol.angle))
+    squeeze_stable_from(&w.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
+}
+
+/// [`squeeze_stable_orientations`] from the width function's critical points.
+pub fn squeeze_stable_from(crit: &[CriticalPoint]) -> Vec<SqueezeStable> {
+    minima_with_capture(crit)
         .into_iter()
         .map(|(c, from, to)| SqueezeStable {
             normal: c.angle,
