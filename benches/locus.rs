@@ -31,7 +31,10 @@ fn bench(c: &mut Criterion) {
         })
     });
     let check = g.boundary(4096, &tol).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
     let mut group = c.benchmark_group("sampling");
     group.sample_size(10);
     group.bench_function("million_tripod_cors_2_threads", |b| {

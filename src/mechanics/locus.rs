@@ -431,7 +431,7 @@ impl PushGeometry {
         let mut pre: Vec<(f64, Vec2)> = Vec::with_capacity(4 * half);
         for i in 0..half {
             let s = total * i as f64 / (half - 1) as f64;
-            pre.push((s, self.world(param.eval(s, tol)?)));
+            pre.push((s, self.world(param.eval(s, None, tol)?)));
         }
         let turn_at = |pre: &[(f64, Vec2)], i: usize| -> f64 {
             let t0 = if i == 0 { ep } else { pre[i].1 - pre[i - 1].1 };
@@ -450,7 +450,7 @@ impl PushGeometry {
                     any = true;
                 }
             }
-            if !any || pre.len() > 8 * half {
+            if !any || pre.len() > 4 * half {
                 break;
             }
             let mut next = Vec::with_capacity(pre.len() * 2);
@@ -458,7 +458,7 @@ impl PushGeometry {
                 next.push(pre[i]);
                 if split[i] {
                     let s = 0.5 * (pre[i].0 + pre[i + 1].0);
-                    next.push((s, self.world(param.eval(s, tol)?)));
+                    next.push((s, self.world(param.eval(s, None, tol)?)));
                 }
             }
             next.push(pre[pre.len() - 1]);
@@ -497,7 +497,14 @@ impl PushGeometry {
                 pre[j - 1].0 + f * (pre[j].0 - pre[j - 1].0)
             };
             params.push(s);
-            polar.push(param.eval(s, tol)?);
+            let hint = if i == 0 || i == half - 1 {
+                None
+            } else {
+                let (s0, s1) = (pre[j - 1].0, pre[j].0);
+                let f = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+                Some(pre[j - 1].1.norm() * (1.0 - f) + pre[j].1.norm() * f)
+            };
+            polar.push(param.eval(s, hint, tol)?);
         }
         let mut points = Vec::with_capacity(2 * half - 2);
         for p in &polar {
@@ -509,25 +516,16 @@ impl PushGeometry {
                 phi: -p.phi,
             }));
         }
-        let mut out = LocusBoundary {
+        let out = LocusBoundary {
             geometry: *self,
             param,
             points,
             half_rho: polar.iter().map(|p| p.rho).collect(),
             half_phi: polar.iter().map(|p| p.phi).collect(),
             half_params: params,
-            max_sagitta: 0.0,
+            max_sagitta: std::sync::OnceLock::new(),
             tol: *tol,
         };
-        // Sagitta: radial excess of the exact midpoint of each parameter interval over the
-        // polyline (what `containment` measures).
-        let mut max_sagitta: f64 = 0.0;
-        for i in 0..half - 1 {
-            let s = 0.5 * (out.half_params[i] + out.half_params[i + 1]);
-            let mid = self.world(out.param.eval(s, tol)?);
-            max_sagitta = max_sagitta.max(out.containment(mid).radial_excess.abs());
-        }
-        out.max_sagitta = max_sagitta;
         Ok(out)
     }
 
@@ -618,7 +616,21 @@ fn eq36(a: f64, k: f64, delta: f64, w: f64) -> (f64, f64) {
 
 /// Solves equation 36 for `ρ = a + δ > a` at dipod angle `ω` (bracketed Illinois regula
 /// falsi on `δ`, to `tol.solver` relative in `δ`).
-fn solve_outer(a: f64, k: f64, w: f64, tol: &Tolerances) -> Result<Polar, MechanicsError> {
+fn solve_outer(
+    a: f64,
+    k: f64,
+    w: f64,
+    hint: Option<f64>,
+    tol: &Tolerances,
+) -> Result<Polar, MechanicsError> {
+    // A tight bracket around a good guess (from a neighbouring solution) when it holds.
+    if let Some(h) = hint.filter(|h| *h > 0.0) {
+        let (lo, hi) = (h * (1.0 - 1e-4), h * (1.0 + 1e-4));
+        let (flo, fhi) = (eq36(a, k, lo, w).0, eq36(a, k, hi, w).0);
+        if flo < 0.0 && fhi > 0.0 {
+            return illinois(a, k, w, lo, flo, hi, fhi, tol);
+        }
+    }
     let mut lo = 0.0;
     let (mut flo, _) = eq36(a, k, lo, w);
     if flo >= 0.0 {
@@ -642,6 +654,21 @@ fn solve_outer(a: f64, k: f64, w: f64, tol: &Tolerances) -> Result<Polar, Mechan
             });
         }
     }
+    illinois(a, k, w, lo, flo, hi, fhi, tol)
+}
+
+/// Illinois regula falsi on `δ` within a bracket `f(lo) < 0 < f(hi)`.
+#[allow(clippy::too_many_arguments)]
+fn illinois(
+    a: f64,
+    k: f64,
+    w: f64,
+    mut lo: f64,
+    mut flo: f64,
+    mut hi: f64,
+    mut fhi: f64,
+    tol: &Tolerances,
+) -> Result<Polar, MechanicsError> {
     let mut side = 0i8;
     for _ in 0..tol::MAX_ROOT_ITERATIONS {
         let x = (lo * fhi - hi * flo) / (fhi - flo);
@@ -758,7 +785,7 @@ impl HalfParam {
         self.nseg as f64
     }
 
-    fn eval(&self, s: f64, tol: &Tolerances) -> Result<Polar, MechanicsError> {
+    fn eval(&self, s: f64, hint: Option<f64>, tol: &Tolerances) -> Result<Polar, MechanicsError> {
         let s = s.clamp(0.0, self.total());
         let i = (s.floor() as usize).min(self.nseg - 1);
         let t = s - i as f64;
@@ -776,7 +803,7 @@ impl HalfParam {
                     })
                 } else {
                     let w = FRAC_PI_2 - t * (FRAC_PI_2 - self.omega_end);
-                    solve_outer(self.a, self.k, w, tol)
+                    solve_outer(self.a, self.k, w, hint.map(|h| h - self.a), tol)
                 }
             }
             Seg::Rim => Ok(Polar {
@@ -808,7 +835,7 @@ pub struct LocusBoundary {
     half_rho: Vec<f64>,
     half_phi: Vec<f64>,
     half_params: Vec<f64>,
-    max_sagitta: f64,
+    max_sagitta: std::sync::OnceLock<f64>,
     tol: Tolerances,
 }
 
@@ -835,8 +862,24 @@ impl LocusBoundary {
     /// The largest radial distance (along the ray from the CM) between the polyline and the
     /// exact boundary, measured at the parameter midpoints: the polyline's approximation
     /// error as [`LocusBoundary::containment`] sees it.
+    ///
+    /// Computed on first use (one exact boundary evaluation per polyline interval) and cached;
+    /// an interval whose exact point cannot be evaluated counts as infinite.
     pub fn max_sagitta(&self) -> f64 {
-        self.max_sagitta
+        *self.max_sagitta.get_or_init(|| {
+            let mut m: f64 = 0.0;
+            for i in 0..self.half_params.len() - 1 {
+                let s = 0.5 * (self.half_params[i] + self.half_params[i + 1]);
+                match self.param.eval(s, None, &self.tol) {
+                    Ok(p) => {
+                        let ex = self.containment(self.geometry.world(p)).radial_excess;
+                        m = m.max(ex.abs());
+                    }
+                    Err(_) => return f64::INFINITY,
+                }
+            }
+            m
+        })
     }
 
     /// The polar angles `φ` (local frame, module docs) of the half polyline, from 0 to π.
@@ -888,7 +931,7 @@ impl LocusBoundary {
         } else {
             (2.0 * t_half - tau, -1.0)
         };
-        let p = self.param.eval(s, &self.tol)?;
+        let p = self.param.eval(s, None, &self.tol)?;
         Ok(self.geometry.world(Polar {
             rho: p.rho,
             phi: sign * p.phi,

@@ -279,7 +279,6 @@ pub fn cor_from(
     let k = kc.abs();
     let lever = |r: Vec2| k - e.dot(&r);
     let pts = &support.points;
-    let ws = &support.weights;
 
     // Subgradient test at every support point; remember the best one as a start.
     let mut best: Option<(f64, usize, Vec2)> = None;
@@ -335,28 +334,17 @@ pub fn cor_from(
     let runaway = scale * 1e6 + scale * scale / (k * tol.length).max(f64::MIN_POSITIVE);
     let mut en = energy(support, r, k, e);
     let mut escapes = 0;
+    let mut cur = local(support, r);
     for it in 1..=tol::MAX_NEWTON_ITERATIONS {
         let l = lever(r);
-        let mut d = 0.0;
-        let mut g = Vec2::zeros();
-        let (mut hxx, mut hxy, mut hyy) = (0.0, 0.0, 0.0);
-        let mut nearest = (0usize, f64::INFINITY);
-        for (j, (wj, sj)) in pts.iter().zip(ws).enumerate() {
-            let dv = r - wj;
-            let n = dv.norm();
-            if n < nearest.1 {
-                nearest = (j, n);
-            }
-            if n > 0.0 {
-                d += sj * n;
-                let uj = dv / n;
-                g += *sj * uj;
-                let f = sj / n;
-                hxx += f * (1.0 - uj.x * uj.x);
-                hxy -= f * uj.x * uj.y;
-                hyy += f * (1.0 - uj.y * uj.y);
-            }
-        }
+        let Local {
+            d,
+            g,
+            hxx,
+            hxy,
+            hyy,
+            nearest,
+        } = cur;
         let il = 1.0 / l;
         let grad = g * il + e * (d * il * il);
         // Full Hessian.
@@ -399,11 +387,14 @@ pub fn cor_from(
         let mut accepted = false;
         for _ in 0..60 {
             let cand = r + t * step;
-            if lever(cand) > 0.0 {
-                let ec = energy(support, cand, k, e);
+            let lc = lever(cand);
+            if lc > 0.0 {
+                let lo = local(support, cand);
+                let ec = lo.d / lc;
                 if ec <= en + 1e-4 * t * slope {
                     r = cand;
                     en = ec;
+                    cur = lo;
                     accepted = true;
                     break;
                 }
@@ -457,6 +448,7 @@ pub fn cor_from(
                     if ec < en {
                         r = cand;
                         en = ec;
+                        cur = local(support, r);
                         found = true;
                         break;
                     }
@@ -507,6 +499,47 @@ fn kink(s: &Support, i: usize, k: f64, e: Vec2) -> (Vec2, f64, f64) {
     }
     let en = d / (k - e.dot(&wi));
     (g + en * e, si, en)
+}
+
+/// `d`, `∇d`, `∇²d` and the nearest support point at one COR.
+#[derive(Debug, Clone, Copy)]
+struct Local {
+    d: f64,
+    g: Vec2,
+    hxx: f64,
+    hxy: f64,
+    hyy: f64,
+    nearest: (usize, f64),
+}
+
+fn local(s: &Support, r: Vec2) -> Local {
+    let mut o = Local {
+        d: 0.0,
+        g: Vec2::zeros(),
+        hxx: 0.0,
+        hxy: 0.0,
+        hyy: 0.0,
+        nearest: (0, f64::INFINITY),
+    };
+    for (j, (wj, sj)) in s.points.iter().zip(&s.weights).enumerate() {
+        let dv = r - wj;
+        let n = (dv.x * dv.x + dv.y * dv.y).sqrt();
+        if n < o.nearest.1 {
+            o.nearest = (j, n);
+        }
+        if n > 0.0 {
+            o.d += sj * n;
+            let inv = 1.0 / n;
+            let (ux, uy) = (dv.x * inv, dv.y * inv);
+            o.g.x += sj * ux;
+            o.g.y += sj * uy;
+            let f = sj * inv;
+            o.hxx += f * (1.0 - ux * ux);
+            o.hxy -= f * ux * uy;
+            o.hyy += f * (1.0 - uy * uy);
+        }
+    }
+    o
 }
 
 /// `E(r) = d(r) / (k − e·r)`.
