@@ -59,9 +59,10 @@ pub const COR_STATIONARITY: f64 = 1e-7;
 pub const COR_KINK_RADIUS: f64 = 1e-9;
 
 /// Largest turning angle (radians) between consecutive chords of the preliminary COR-locus
-/// polyline before its intervals are bisected, default `0.02` (a chord's sagitta is then
-/// below 1/400 of its length).
-pub const LOCUS_TURN: f64 = 0.02;
+/// polyline before its intervals are bisected, default `0.05` (a chord's sagitta is then
+/// below 1/160 of its length; the final polyline is re-spaced by turning and arc length
+/// anyway, so this only has to resolve where the turning is).
+pub const LOCUS_TURN: f64 = 0.05;
 
 /// Bisection passes of the preliminary COR-locus polyline (each can double the resolution
 /// where the boundary turns sharply).

@@ -78,6 +78,18 @@
 //! disk: its farthest points are on the rim. [`LocusShape`] names the three cases; random
 //! tripods confirm them (tests/locus_sampling.rs).
 //!
+//! ## Do dipods generate the boundary? (paper, section 4, an empirical claim)
+//!
+//! Checked, not trusted (tests/locus_sampling.rs): the CORs of 131,072 random tripods,
+//! k-point supports and rim-corner tripods over 32 random geometries (proptest), and of
+//! supports in a non-convex polygon, never fall outside the boundary (beyond twice the
+//! polyline's sagitta plus `1e-7 a`); the Newton CORs of diametral dipods lie on the outer
+//! branch; rim-corner tripods reach the outer branch and the rim arc to 0.99 of its radius
+//! in every direction bin; and the eq. 30 branch is exactly where the figure 4-5 dipod (one
+//! leg at the COR, one at `−a r̂`) stops pinning the COR at its inner leg. So the claim holds
+//! wherever we looked. Interior random tripods fill the locus but approach the eq. 30 branch
+//! slowly (about 0.95 of it near the disk crossing, 0.93–0.97 of `r_min`, in 10⁵ samples).
+//!
 //! ## Is the tip the slowest rotation?
 //!
 //! The slowest rotation `sin α / (α⃗·(c − r))` comes from the COR maximizing `α⃗·(c − r)`,
@@ -428,21 +440,24 @@ impl PushGeometry {
         let total = param.total();
         let e = self.axis();
         let ep = Vec2::new(-e.y, e.x); // tangent at the tip, φ increasing
+        let world = |p: Polar| p.rho * (p.phi.cos() * (-e) + p.phi.sin() * ep);
         let mut pre: Vec<(f64, Vec2)> = Vec::with_capacity(4 * half);
         for i in 0..half {
             let s = total * i as f64 / (half - 1) as f64;
-            pre.push((s, self.world(param.eval(s, None, tol)?)));
+            pre.push((s, world(param.eval(s, None, tol)?)));
         }
         let turn_at = |pre: &[(f64, Vec2)], i: usize| -> f64 {
             let t0 = if i == 0 { ep } else { pre[i].1 - pre[i - 1].1 };
             let t1 = pre[i + 1].1 - pre[i].1;
             t0.perp(&t1).atan2(t0.dot(&t1)).abs()
         };
+        // Only vertices next to an insertion need their turning re-measured.
+        let mut dirty = vec![true; pre.len()];
         for _ in 0..tol::LOCUS_REFINE_PASSES {
             let mut split = vec![false; pre.len() - 1];
             let mut any = false;
             for i in 0..pre.len() - 1 {
-                if turn_at(&pre, i) > tol::LOCUS_TURN {
+                if dirty[i] && turn_at(&pre, i) > tol::LOCUS_TURN {
                     if i > 0 {
                         split[i - 1] = true;
                     }
@@ -454,15 +469,21 @@ impl PushGeometry {
                 break;
             }
             let mut next = Vec::with_capacity(pre.len() * 2);
+            let mut next_dirty = Vec::with_capacity(pre.len() * 2);
             for i in 0..pre.len() - 1 {
                 next.push(pre[i]);
+                next_dirty.push(split[i] || (i > 0 && split[i - 1]));
                 if split[i] {
                     let s = 0.5 * (pre[i].0 + pre[i + 1].0);
-                    next.push((s, self.world(param.eval(s, None, tol)?)));
+                    let hint = (0.5 * (pre[i].1.norm() + pre[i + 1].1.norm()), 1e-2);
+                    next.push((s, world(param.eval(s, Some(hint), tol)?)));
+                    next_dirty.push(true);
                 }
             }
             next.push(pre[pre.len() - 1]);
+            next_dirty.push(true);
             pre = next;
+            dirty = next_dirty;
         }
         let m = pre.len();
         let mut len = 0.0;
@@ -502,16 +523,16 @@ impl PushGeometry {
             } else {
                 let (s0, s1) = (pre[j - 1].0, pre[j].0);
                 let f = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
-                Some(pre[j - 1].1.norm() * (1.0 - f) + pre[j].1.norm() * f)
+                Some((pre[j - 1].1.norm() * (1.0 - f) + pre[j].1.norm() * f, 1e-4))
             };
             polar.push(param.eval(s, hint, tol)?);
         }
         let mut points = Vec::with_capacity(2 * half - 2);
         for p in &polar {
-            points.push(self.world(*p));
+            points.push(world(*p));
         }
         for p in polar[1..half - 1].iter().rev() {
-            points.push(self.world(Polar {
+            points.push(world(Polar {
                 rho: p.rho,
                 phi: -p.phi,
             }));
@@ -588,30 +609,52 @@ pub struct SlowestRotation {
     pub rate: f64,
 }
 
+/// The trigonometry of a diametral dipod at angle `ω`: `(sin ω, cos ω, sin²(ω/2))`.
+#[derive(Debug, Clone, Copy)]
+struct Trig {
+    s: f64,
+    c: f64,
+    h2: f64,
+}
+
+impl Trig {
+    fn new(w: f64) -> Self {
+        let (s, c) = w.sin_cos();
+        let h = (0.5 * w).sin();
+        Self { s, c, h2: h * h }
+    }
+}
+
 /// Diametral dipod `±a ω⃗` (angle `ω` from `r̂`) seen from a COR at distance `a + delta`:
 /// `(v_∥, v_⊥, d)` in the frame `(r̂, r̂⊥)` (equation 21). Written in `delta = ρ − a` and
 /// `sin²(ω/2)` so that the near leg's distance `d₊` keeps its relative precision when both
 /// are small (the end of the tip branch on the rim, where `φ` depends on `delta/ω`).
 fn dipod_moments(a: f64, delta: f64, w: f64) -> (f64, f64, f64) {
+    moments(a, delta, Trig::new(w))
+}
+
+fn moments(a: f64, delta: f64, t: Trig) -> (f64, f64, f64) {
     let rho = a + delta;
-    let (s, c) = w.sin_cos();
-    let h = (0.5 * w).sin();
-    let h2 = h * h;
-    let dp = (delta * delta + 4.0 * a * rho * h2).sqrt();
-    let dm = (rho * rho + a * a + 2.0 * a * rho * c).sqrt();
-    let near = -(delta + 2.0 * a * h2); // a cos ω − ρ
-    let vpar = 0.5 * (near / dp + (-a * c - rho) / dm);
-    let vperp = 0.5 * a * s * (1.0 / dp - 1.0 / dm);
+    let dp = (delta * delta + 4.0 * a * rho * t.h2).sqrt();
+    let dm = (rho * rho + a * a + 2.0 * a * rho * t.c).sqrt();
+    let near = -(delta + 2.0 * a * t.h2); // a cos ω − ρ
+    let vpar = 0.5 * (near / dp + (-a * t.c - rho) / dm);
+    let vperp = 0.5 * a * t.s * (1.0 / dp - 1.0 / dm);
     (vpar, vperp, 0.5 * (dp + dm))
 }
 
-/// Equation 36 as `f = |v| k − ρ v_∥ − d` (zero on the boundary, increasing through it) and
-/// the direction `|φ|` of equation 35 (the branch is symmetric; `ω < π/2` gives `φ < 0` in
-/// the dipod's frame, we return the `φ ≥ 0` half), at `ρ = a + delta`.
-fn eq36(a: f64, k: f64, delta: f64, w: f64) -> (f64, f64) {
-    let (vpar, vperp, d) = dipod_moments(a, delta, w);
-    let vn = vpar.hypot(vperp);
-    (vn * k - (a + delta) * vpar - d, vperp.abs().atan2(-vpar))
+/// Equation 36 as `f = |v| k − ρ v_∥ − d` (zero on the boundary, increasing through it), at
+/// `ρ = a + delta`.
+fn eq36(a: f64, k: f64, delta: f64, t: Trig) -> f64 {
+    let (vpar, vperp, d) = moments(a, delta, t);
+    (vpar * vpar + vperp * vperp).sqrt() * k - (a + delta) * vpar - d
+}
+
+/// The direction `|φ|` of equation 35 at `ρ = a + delta` (the branch is symmetric; `ω < π/2`
+/// gives `φ < 0` in the dipod's frame, we return the `φ ≥ 0` half).
+fn eq35_phi(a: f64, delta: f64, t: Trig) -> f64 {
+    let (vpar, vperp, _) = moments(a, delta, t);
+    vperp.abs().atan2(-vpar)
 }
 
 /// Solves equation 36 for `ρ = a + δ > a` at dipod angle `ω` (bracketed Illinois regula
@@ -620,37 +663,41 @@ fn solve_outer(
     a: f64,
     k: f64,
     w: f64,
-    hint: Option<f64>,
+    hint: Option<(f64, f64)>,
     tol: &Tolerances,
 ) -> Result<Polar, MechanicsError> {
-    // A tight bracket around a good guess (from a neighbouring solution) when it holds.
-    if let Some(h) = hint.filter(|h| *h > 0.0) {
-        let (lo, hi) = (h * (1.0 - 1e-4), h * (1.0 + 1e-4));
-        let (flo, fhi) = (eq36(a, k, lo, w).0, eq36(a, k, hi, w).0);
+    let w = Trig::new(w);
+    // A tight bracket `δ (1 ± width)` around a good guess (interpolated from neighbouring
+    // solutions) when it holds.
+    if let Some((h, width)) = hint.filter(|(h, _)| *h > 0.0) {
+        let (lo, hi) = (h * (1.0 - width), h * (1.0 + width));
+        let (flo, fhi) = (eq36(a, k, lo, w), eq36(a, k, hi, w));
         if flo < 0.0 && fhi > 0.0 {
             return illinois(a, k, w, lo, flo, hi, fhi, tol);
         }
     }
     let mut lo = 0.0;
-    let (mut flo, _) = eq36(a, k, lo, w);
+    let mut flo = eq36(a, k, lo, w);
     if flo >= 0.0 {
         // At the end of the branch; the root is the rim itself.
-        let (_, phi) = eq36(a, k, 0.0, w);
-        return Ok(Polar { rho: a, phi });
+        return Ok(Polar {
+            rho: a,
+            phi: eq35_phi(a, 0.0, w),
+        });
     }
     let mut hi = ((a * a / k).max(a) * (1.0 + 1e-3) - a).max(a * 1e-3);
-    let (mut fhi, _) = eq36(a, k, hi, w);
+    let mut fhi = eq36(a, k, hi, w);
     let mut guard = 0;
     while fhi <= 0.0 {
         lo = hi;
         flo = fhi;
         hi *= 2.0;
-        fhi = eq36(a, k, hi, w).0;
+        fhi = eq36(a, k, hi, w);
         guard += 1;
         if guard > 200 {
             return Err(MechanicsError::NoConvergence {
                 solver: "equation 36 bracket",
-                reason: format!("no sign change for ω = {w}"),
+                reason: format!("no sign change for sin ω = {}", w.s),
             });
         }
     }
@@ -662,7 +709,7 @@ fn solve_outer(
 fn illinois(
     a: f64,
     k: f64,
-    w: f64,
+    w: Trig,
     mut lo: f64,
     mut flo: f64,
     mut hi: f64,
@@ -673,7 +720,7 @@ fn illinois(
     for _ in 0..tol::MAX_ROOT_ITERATIONS {
         let x = (lo * fhi - hi * flo) / (fhi - flo);
         let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
-        let fx = eq36(a, k, x, w).0;
+        let fx = eq36(a, k, x, w);
         if fx > 0.0 {
             hi = x;
             fhi = fx;
@@ -691,17 +738,17 @@ fn illinois(
         }
         if hi - lo <= tol.solver * hi || fx == 0.0 {
             let delta = if fx == 0.0 { x } else { 0.5 * (lo + hi) };
-            let (_, phi) = eq36(a, k, delta, w);
             return Ok(Polar {
                 rho: a + delta,
-                phi,
+                phi: eq35_phi(a, delta, w),
             });
         }
     }
     Err(MechanicsError::NoConvergence {
         solver: "equation 36 root search",
         reason: format!(
-            "ω = {w}: bracket [{lo}, {hi}] after {} steps",
+            "sin ω = {}: bracket [{lo}, {hi}] after {} steps",
+            w.s,
             tol::MAX_ROOT_ITERATIONS
         ),
     })
@@ -785,7 +832,14 @@ impl HalfParam {
         self.nseg as f64
     }
 
-    fn eval(&self, s: f64, hint: Option<f64>, tol: &Tolerances) -> Result<Polar, MechanicsError> {
+    /// The half-boundary point at `s`; `hint` is a guess `(ρ, relative width)` for the
+    /// outer branch's root search.
+    fn eval(
+        &self,
+        s: f64,
+        hint: Option<(f64, f64)>,
+        tol: &Tolerances,
+    ) -> Result<Polar, MechanicsError> {
         let s = s.clamp(0.0, self.total());
         let i = (s.floor() as usize).min(self.nseg - 1);
         let t = s - i as f64;
@@ -803,7 +857,7 @@ impl HalfParam {
                     })
                 } else {
                     let w = FRAC_PI_2 - t * (FRAC_PI_2 - self.omega_end);
-                    solve_outer(self.a, self.k, w, hint.map(|h| h - self.a), tol)
+                    solve_outer(self.a, self.k, w, hint.map(|(h, wd)| (h - self.a, wd)), tol)
                 }
             }
             Seg::Rim => Ok(Polar {
