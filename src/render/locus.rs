@@ -41,7 +41,8 @@ pub fn locus_svg(
     let width = 820.0;
     let margin = 60.0;
     let s = (width - 2.0 * margin) / (hi.x - lo.x).max(hi.y - lo.y);
-    let w = (hi.x - lo.x) * s + 2.0 * margin;
+    // Wide enough for the title and the labels right of the plot.
+    let w = ((hi.x - lo.x) * s + 2.0 * margin).max(1080.0);
     let h = (hi.y - lo.y) * s + 2.0 * margin + 70.0;
     let px =
         |p: Vec2| -> (f64, f64) { (margin + (p.x - lo.x) * s, margin + 70.0 + (hi.y - p.y) * s) };
@@ -62,7 +63,8 @@ pub fn locus_svg(
     );
     let _ = writeln!(
         o,
-        r#"<text x="{margin}" y="46">every center of rotation (COR) of the disk for any support distribution lies inside the blue boundary; gray dots: CORs of random supports; pusher moves along +x</text>"#
+        r#"<text x="{margin}" y="46">every center of rotation (COR) of the disk for any support distribution lies inside the blue boundary;</text>
+<text x="{margin}" y="64">gray dots: CORs of random supports; the pusher moves along +x</text>"#
     );
     // Grid / axes in units of a.
     let (x0, y0) = px(Vec2::zeros());
