@@ -11,6 +11,9 @@ pub enum Error {
     /// Invalid part geometry.
     #[error(transparent)]
     Geometry(#[from] crate::geometry::GeometryError),
+    /// Planning or verification failed, or no plan exists.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
 }
 
 /// Result alias of the crate.
@@ -35,6 +38,49 @@ pub enum MechanicsError {
         /// Which solver.
         solver: &'static str,
         /// Why.
+        reason: String,
+    },
+}
+
+/// Errors of the planners and of plan verification.
+///
+/// [`PlanError::Unorientable`] is a normal outcome ("no plan exists"), not a bug.
+#[derive(Debug, Clone, PartialEq, ThisError)]
+pub enum PlanError {
+    /// No plan can meet the request; `reason` says why.
+    #[error("no plan exists: {reason}")]
+    Unorientable {
+        /// Why no plan exists.
+        reason: String,
+    },
+    /// The step function given to a planner or verifier is malformed.
+    #[error("invalid step function: {reason}")]
+    InvalidFunction {
+        /// The violated invariant.
+        reason: String,
+    },
+    /// The distance callback returned a negative or non-finite value.
+    #[error("guaranteed distance for psi = {psi} rad must be finite and >= 0, got {value}")]
+    InvalidDistance {
+        /// The start direction at which it was evaluated.
+        psi: f64,
+        /// The value returned.
+        value: f64,
+    },
+    /// The search met more states than allowed.
+    #[error("search stopped after {states} states (limit {limit})")]
+    SearchLimit {
+        /// States generated.
+        states: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A plan or strategy file is malformed.
+    #[error("invalid plan: field `{field}`: {reason}")]
+    InvalidPlan {
+        /// The offending field.
+        field: String,
+        /// What is wrong with it.
         reason: String,
     },
 }

@@ -17,6 +17,9 @@
 //! | errors | [`error`] |
 //! | part geometry: polygon, hull, radius and diameter functions, stable edges | [`geometry`] |
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
+//! | plan and strategy-file types | [`plan`] |
+//! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
+//! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | SVG pictures | [`render`] |
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -25,10 +28,13 @@ pub mod angle;
 pub mod error;
 pub mod geometry;
 pub mod mechanics;
+pub mod plan;
+pub mod planners;
 pub mod render;
 pub mod tol;
+pub mod verify;
 
-pub use error::{Error, Result};
+pub use error::{Error, PlanError, Result};
 pub use tol::Tolerances;
 
 /// The 2-D vector type used throughout the crate.

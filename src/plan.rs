@@ -1,0 +1,354 @@
+//! Plan types: push and squeeze plans (radians, in memory) and the strategy files written
+//! to disk (degrees, RON or JSON).
+//!
+//! # Conventions
+//!
+//! World orientation `θ` is the CCW rotation of the part frame. An action at world angle
+//! `φ` moves a fence along world direction `φ` (push) or closes parallel jaws along `φ`
+//! (squeeze). The part-frame direction of the outward normal facing the fence (or one jaw)
+//! is `ψ = φ + π − θ`; a step function maps `ψ` to the stable normal `r`, and the part ends
+//! at `θ' = φ + π − r`. Orientations are identified modulo the period of the function.
+//!
+//! A [`Plan`] holds world action angles. Only differences between consecutive angles
+//! matter to the mechanics; the first angle fixes the world frame of the final orientation.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::PlanError;
+
+/// Pushes with a fence, or squeezes with frictionless parallel jaws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlanKind {
+    /// Fence pushes (push function, Mani & Wilson).
+    Push,
+    /// Parallel-jaw squeezes (squeeze function, Goldberg 1993).
+    Squeeze,
+}
+
+impl PlanKind {
+    /// The key of a step's angle in files: `push_angle_deg` or `squeeze_angle_deg`.
+    pub fn angle_key(self) -> &'static str {
+        match self {
+            PlanKind::Push => "push_angle_deg",
+            PlanKind::Squeeze => "squeeze_angle_deg",
+        }
+    }
+}
+
+/// One action of a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanStep {
+    /// World action angle `φ` in radians, in `[0, 2π)`.
+    pub angle: f64,
+    /// Smallest distance (radians) from any orientation entering this step to a breakpoint
+    /// of the function: the angle (or the part's geometry) may err by less than this and the
+    /// step still acts the same. `None` for the first step, which acts alike at every angle.
+    pub margin: Option<f64>,
+    /// Guaranteed push (or squeeze) distance of this step, for the worst orientation that
+    /// enters it, in the part's length units (from the distance callback).
+    pub guaranteed_distance: f64,
+}
+
+/// A sensorless plan: after its steps a part in any initial orientation ends in one
+/// orientation, modulo `period`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Push or squeeze.
+    pub kind: PlanKind,
+    /// The actions, in order.
+    pub steps: Vec<PlanStep>,
+    /// The final world orientation(s) `θ` in `[0, 2π)`, sorted: one per period in a turn.
+    pub final_orientations: Vec<f64>,
+    /// The part-frame outward normal facing the last fence (or jaw) at the end, in
+    /// `[0, period)`.
+    pub final_normal: f64,
+    /// The period of the function (radians): orientations are known modulo this.
+    pub period: f64,
+}
+
+impl Plan {
+    /// The world action angles `φ` of the steps.
+    pub fn angles(&self) -> Vec<f64> {
+        self.steps.iter().map(|s| s.angle).collect()
+    }
+
+    /// The sum of the steps' guaranteed distances.
+    pub fn total_distance(&self) -> f64 {
+        self.steps.iter().map(|s| s.guaranteed_distance).sum()
+    }
+
+    /// The smallest margin of the steps after the first (`None` for a one-step plan).
+    pub fn min_margin(&self) -> Option<f64> {
+        self.steps
+            .iter()
+            .filter_map(|s| s.margin)
+            .min_by(|a, b| a.total_cmp(b))
+    }
+}
+
+/// Evidence that a plan was replayed over every initial orientation class.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VerificationEvidence {
+    /// Whether every class reached the same orientation modulo the period.
+    pub verified: bool,
+    /// Initial orientation classes replayed (open intervals between breakpoints).
+    pub classes_checked: usize,
+    /// Initial orientations at breakpoints (unstable equilibria), reported and not replayed.
+    pub unstable_equilibria: usize,
+    /// Smallest distance (degrees) of any replayed orientation to a breakpoint, after the
+    /// first step; absent for one-step plans.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub min_margin_deg: Option<f64>,
+    /// The distinct final orientations modulo the period, in degrees (one when verified).
+    pub final_orientations_deg: Vec<f64>,
+}
+
+/// One step of a strategy file. Exactly one of the two angle keys is present, the one of
+/// the file's kind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrategyStep {
+    /// World push angle in degrees (push plans).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub push_angle_deg: Option<f64>,
+    /// World squeeze angle in degrees (squeeze plans).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub squeeze_angle_deg: Option<f64>,
+    /// Margin to the nearest breakpoint in degrees; absent for the first step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub margin_deg: Option<f64>,
+    /// Guaranteed distance of the step, in the part's units.
+    pub guaranteed_distance: f64,
+}
+
+/// A strategy file (RON under `strategies/`, or JSON with `--json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrategyFile {
+    /// The part's name.
+    pub part: String,
+    /// A hash of the part's geometry, filled by the caller; verification refuses a plan
+    /// whose hash differs from the part's.
+    pub geometry_hash: String,
+    /// Push or squeeze.
+    pub kind: PlanKind,
+    /// The steps, in order.
+    pub steps: Vec<StrategyStep>,
+    /// The final world orientations in degrees, one per period in a turn.
+    pub final_orientations_deg: Vec<f64>,
+    /// The part-frame normal facing the last fence or jaw, in degrees.
+    pub final_normal_deg: f64,
+    /// The period of the function in degrees.
+    pub period_deg: f64,
+    /// The sum of the steps' guaranteed distances.
+    pub total_guaranteed_distance: f64,
+    /// Verification evidence.
+    pub verification: VerificationEvidence,
+}
+
+impl StrategyFile {
+    /// Builds the file content of `plan` for part `part` with geometry hash `geometry_hash`.
+    pub fn from_plan(
+        part: impl Into<String>,
+        geometry_hash: impl Into<String>,
+        plan: &Plan,
+        verification: VerificationEvidence,
+    ) -> Self {
+        let steps = plan
+            .steps
+            .iter()
+            .map(|s| {
+                let deg = Some(s.angle.to_degrees());
+                StrategyStep {
+                    push_angle_deg: if plan.kind == PlanKind::Push {
+                        deg
+                    } else {
+                        None
+                    },
+                    squeeze_angle_deg: if plan.kind == PlanKind::Squeeze {
+                        deg
+                    } else {
+                        None
+                    },
+                    margin_deg: s.margin.map(f64::to_degrees),
+                    guaranteed_distance: s.guaranteed_distance,
+                }
+            })
+            .collect();
+        StrategyFile {
+            part: part.into(),
+            geometry_hash: geometry_hash.into(),
+            kind: plan.kind,
+            steps,
+            final_orientations_deg: plan
+                .final_orientations
+                .iter()
+                .map(|t| t.to_degrees())
+                .collect(),
+            final_normal_deg: plan.final_normal.to_degrees(),
+            period_deg: plan.period.to_degrees(),
+            total_guaranteed_distance: plan.total_distance(),
+            verification,
+        }
+    }
+
+    /// Converts back to a [`Plan`] in radians, checking the fields.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::InvalidPlan`] naming the field when a step lacks the angle key of the
+    /// file's kind or has the other kind's key, when a number is not finite, a distance or
+    /// margin is negative, the period does not divide 360° or there are no steps.
+    pub fn to_plan(&self) -> Result<Plan, PlanError> {
+        let bad = |field: String, reason: &str| PlanError::InvalidPlan {
+            field,
+            reason: reason.to_string(),
+        };
+        if self.steps.is_empty() {
+            return Err(bad("steps".into(), "a plan needs at least one step"));
+        }
+        let k = 360.0 / self.period_deg;
+        if !self.period_deg.is_finite() || self.period_deg <= 0.0 || (k - k.round()).abs() > 1e-6 {
+            return Err(bad("period_deg".into(), "must divide 360"));
+        }
+        let mut steps = Vec::with_capacity(self.steps.len());
+        for (i, s) in self.steps.iter().enumerate() {
+            let (mine, other) = match self.kind {
+                PlanKind::Push => (s.push_angle_deg, s.squeeze_angle_deg),
+                PlanKind::Squeeze => (s.squeeze_angle_deg, s.push_angle_deg),
+            };
+            let key = self.kind.angle_key();
+            let field = |name: &str| format!("steps[{i}].{name}");
+            if other.is_some() {
+                return Err(bad(field(key), "angle key of the other plan kind"));
+            }
+            let Some(angle) = mine else {
+                return Err(bad(field(key), "missing"));
+            };
+            if !angle.is_finite() {
+                return Err(bad(field(key), "must be finite"));
+            }
+            if !(s.guaranteed_distance.is_finite() && s.guaranteed_distance >= 0.0) {
+                return Err(bad(field("guaranteed_distance"), "must be finite and >= 0"));
+            }
+            if let Some(m) = s.margin_deg {
+                if !(m.is_finite() && m >= 0.0) {
+                    return Err(bad(field("margin_deg"), "must be finite and >= 0"));
+                }
+            }
+            steps.push(PlanStep {
+                angle: crate::angle::normalize(angle.to_radians()),
+                margin: s.margin_deg.map(f64::to_radians),
+                guaranteed_distance: s.guaranteed_distance,
+            });
+        }
+        if self.final_orientations_deg.iter().any(|t| !t.is_finite()) {
+            return Err(bad("final_orientations_deg".into(), "must be finite"));
+        }
+        if !self.final_normal_deg.is_finite() {
+            return Err(bad("final_normal_deg".into(), "must be finite"));
+        }
+        Ok(Plan {
+            kind: self.kind,
+            steps,
+            final_orientations: self
+                .final_orientations_deg
+                .iter()
+                .map(|t| crate::angle::normalize(t.to_radians()))
+                .collect(),
+            final_normal: self.final_normal_deg.to_radians(),
+            period: self.period_deg.to_radians(),
+        })
+    }
+}
+
+fn ser_some<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => s.serialize_f64(*x),
+        None => s.serialize_none(),
+    }
+}
+
+fn de_some<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    f64::deserialize(d).map(Some)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn sample() -> StrategyFile {
+        let plan = Plan {
+            kind: PlanKind::Squeeze,
+            steps: vec![
+                PlanStep {
+                    angle: 0.0,
+                    margin: None,
+                    guaranteed_distance: 1.5,
+                },
+                PlanStep {
+                    angle: PI / 4.0,
+                    margin: Some(0.1),
+                    guaranteed_distance: 0.5,
+                },
+            ],
+            final_orientations: vec![0.5, 0.5 + PI],
+            final_normal: 0.25,
+            period: PI,
+        };
+        let ev = VerificationEvidence {
+            verified: true,
+            classes_checked: 4,
+            unstable_equilibria: 4,
+            min_margin_deg: Some(5.0),
+            final_orientations_deg: vec![28.6],
+        };
+        StrategyFile::from_plan("rect", "abc", &plan, ev)
+    }
+
+    #[test]
+    fn strategy_round_trips_through_ron_and_json_with_kind_specific_keys() {
+        let f = sample();
+        let text = ron::ser::to_string_pretty(&f, ron::ser::PrettyConfig::default()).unwrap();
+        assert!(text.contains("squeeze_angle_deg: 45.0"), "{text}");
+        assert!(!text.contains("push_angle_deg"));
+        assert!(!text.contains("Some("), "{text}");
+        let back: StrategyFile = ron::from_str(&text).unwrap();
+        assert_eq!(back, f);
+        let json = serde_json::to_value(&f).unwrap();
+        assert_eq!(json["kind"], "squeeze");
+        assert_eq!(json["steps"][1]["squeeze_angle_deg"], 45.0);
+        assert_eq!(json["steps"][0]["guaranteed_distance"], 1.5);
+        assert_eq!(json["period_deg"], 180.0);
+        let back: StrategyFile = serde_json::from_value(json).unwrap();
+        assert_eq!(back, f);
+        let plan = back.to_plan().unwrap();
+        assert!((plan.steps[1].angle - PI / 4.0).abs() < 1e-12);
+        assert_eq!(plan.steps[0].margin, None);
+    }
+
+    #[test]
+    fn to_plan_names_the_bad_field() {
+        let mut f = sample();
+        f.steps[1].squeeze_angle_deg = None;
+        f.steps[1].push_angle_deg = Some(3.0);
+        let e = f.to_plan().unwrap_err();
+        assert!(e.to_string().contains("steps[1].squeeze_angle_deg"), "{e}");
+        let mut f = sample();
+        f.steps[0].guaranteed_distance = f64::NAN;
+        let e = f.to_plan().unwrap_err();
+        assert!(
+            e.to_string().contains("steps[0].guaranteed_distance"),
+            "{e}"
+        );
+        let mut f = sample();
+        f.period_deg = 70.0;
+        assert!(f.to_plan().unwrap_err().to_string().contains("period_deg"));
+    }
+}

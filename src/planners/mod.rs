@@ -1,0 +1,495 @@
+//! Push and squeeze planners on step functions.
+//!
+//! # Model
+//!
+//! A plan is a sequence of actions at world angles `φ₁, φ₂, …` (see [`crate::plan`] for the
+//! conventions). Only the differences `δ = φ_{k+1} − φ_k` matter: if the part rests with
+//! part-frame normal `r` facing the last action, the next action meets it at
+//! `ψ = r + δ` and leaves it at `f(ψ)`, where `f` is the push or squeeze function.
+//!
+//! The **state** is the set of part-frame normals the part may rest on. Before the first
+//! action it is the whole circle; the first action (at any angle) maps the circle onto the
+//! set `R` of all stable normals, one per step of `f` in a period. Every later state is a
+//! subset of `R` modulo the period `p`, held exactly as a sorted list of step indices (no
+//! tolerance is involved in telling states apart). The goal is a single normal.
+//!
+//! For a state `S`, the relative angle `δ` acts alike between the *critical values*
+//! `b_j − s` (`b_j` a breakpoint, `s ∈ S`), taken modulo `p`: at most `|S|·m` classes, for
+//! `m` steps per period. The planner uses the middle of each class, so the chosen angle has
+//! the largest margin `(hi − lo)/2` to a breakpoint for every orientation entering the step,
+//! and the plan reports that margin.
+//!
+//! # Planners
+//!
+//! - [`plan`]: graph search ([`search`]) over states with petgraph's A*: fewest actions
+//!   first, then least total guaranteed distance. Each step's distance is the worst over
+//!   the orientations entering it, `max_{s∈S} d(s + δ, f(s + δ))`, from a caller's callback
+//!   `d(ψ_start, result)` (for the first step, the supremum over each continuous step,
+//!   approached at the step's end farthest from its result). By default the search is
+//!   pruned with the exact remaining-length bound of Goldberg's interval widths
+//!   ([`goldberg`]); [`PlanOptions::interval_pruning`] `= false` runs plain breadth-first
+//!   layers instead (independent of Goldberg, for tests).
+//! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
+//!   a plan of the same (optimal) length.
+//!
+//! # Properties
+//!
+//! - every plan verifies ([`crate::verify`]) to one orientation modulo the period;
+//! - Goldberg's algorithm and the search give the same length;
+//! - plans of an `n`-gon have at most `2n − 1` steps (Chen & Ierardi 1995);
+//! - the length does not change when the function is shifted (the part rotated).
+
+use std::f64::consts::{PI, TAU};
+
+use crate::angle;
+use crate::error::PlanError;
+use crate::mechanics::StepFunction;
+use crate::plan::{Plan, PlanKind, PlanStep};
+use crate::tol::Tolerances;
+
+pub mod goldberg;
+pub mod search;
+
+pub use goldberg::plan_goldberg;
+
+/// Default for [`PlanOptions::max_states`].
+pub const DEFAULT_MAX_STATES: usize = 200_000;
+
+/// What a caller asks of a plan, and how to search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// Tolerances; `angle` is the smallest margin to a breakpoint an action may have.
+    pub tolerances: Tolerances,
+    /// The wanted final world orientation (radians, modulo the period). `None`: the first
+    /// action is at world angle 0.
+    pub final_orientation: Option<f64>,
+    /// The part-frame normal (radians) that must face the last fence or jaw at the end;
+    /// it must be a stable normal of the function. `None`: any.
+    pub final_normal: Option<f64>,
+    /// Ask for one final orientation modulo a full turn. A function whose period is less
+    /// than 2π (a symmetric part, every squeeze function) cannot give that.
+    pub unique_modulo_full_turn: bool,
+    /// Prune the search with Goldberg's remaining-length bound (fast, default). When
+    /// `false`, search breadth-first without it.
+    pub interval_pruning: bool,
+    /// Stop with [`PlanError::SearchLimit`] after this many states.
+    pub max_states: usize,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            tolerances: Tolerances::default(),
+            final_orientation: None,
+            final_normal: None,
+            unique_modulo_full_turn: false,
+            interval_pruning: true,
+            max_states: DEFAULT_MAX_STATES,
+        }
+    }
+}
+
+/// Finds a shortest plan (fewest actions, then least total guaranteed distance) that
+/// orients the part whose push or squeeze function is `f`.
+///
+/// `distance(ψ_start, result)` is the guaranteed distance for a part that meets the fence
+/// (or jaw) with part-frame normal `ψ_start ∈ [0, 2π)` and rotates to the stable normal
+/// `result` (`result − ψ_start` is the signed rotation).
+///
+/// # Errors
+///
+/// - [`PlanError::Unorientable`] when the request cannot be met: a unique orientation
+///   modulo a full turn for a function with a smaller period, a final normal that is not
+///   stable, or a function whose intervals stop shrinking;
+/// - [`PlanError::InvalidFunction`] for a malformed or non-periodic function;
+/// - [`PlanError::InvalidDistance`] when the callback returns a negative or non-finite value;
+/// - [`PlanError::SearchLimit`] when more than `opts.max_states` states are met.
+///
+/// # Examples
+///
+/// A rectangle-like squeeze function (period π, a wide and a narrow step) needs 2 squeezes:
+///
+/// ```
+/// use pushplan::mechanics::{Step, StepFunction};
+/// use pushplan::plan::PlanKind;
+/// use pushplan::planners::{plan, PlanOptions};
+/// use std::f64::consts::PI;
+///
+/// let w = 0.6; // half-width of the wide step
+/// let mut steps = Vec::new();
+/// for j in 0..2 {
+///     let o = j as f64 * PI;
+///     steps.push(Step { from: o + PI - w, to: o + PI + w, result: o + PI });
+///     steps.push(Step { from: o + PI + w, to: o + 2.0 * PI - w, result: o + 1.5 * PI });
+/// }
+/// let f = StepFunction { steps, period: PI };
+/// let p = plan(PlanKind::Squeeze, &f, |a: f64, b: f64| (b - a).abs(), &PlanOptions::default())
+///     .unwrap();
+/// assert_eq!(p.steps.len(), 2);
+/// ```
+pub fn plan(
+    kind: PlanKind,
+    f: &StepFunction,
+    distance: impl Fn(f64, f64) -> f64,
+    opts: &PlanOptions,
+) -> Result<Plan, PlanError> {
+    let t = Table::new(f, &opts.tolerances)?;
+    check_symmetry(&t, opts)?;
+    let target = match opts.final_normal {
+        None => None,
+        Some(n) => Some(t.normal_index(n).ok_or_else(|| PlanError::Unorientable {
+            reason: format!(
+                "normal {:.6}° is not a stable normal of the {} function (stable normals modulo {:.6}°: {})",
+                n.to_degrees(),
+                kind_name(kind),
+                t.p.to_degrees(),
+                t.r.iter()
+                    .map(|r| format!("{:.3}°", r.rem_euclid(t.p).to_degrees()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })?),
+    };
+    let (moves, last) = search::search(&t, &distance, opts, target)?;
+    Ok(t.assemble(kind, &moves, last, opts))
+}
+
+fn kind_name(kind: PlanKind) -> &'static str {
+    match kind {
+        PlanKind::Push => "push",
+        PlanKind::Squeeze => "squeeze",
+    }
+}
+
+pub(crate) fn check_symmetry(t: &Table, opts: &PlanOptions) -> Result<(), PlanError> {
+    if opts.unique_modulo_full_turn && t.k > 1 {
+        return Err(PlanError::Unorientable {
+            reason: format!(
+                "the function has period {:.6}° ({}-fold symmetry): orientations can only be \
+                 told apart modulo the period, not modulo 360°",
+                t.p.to_degrees(),
+                t.k
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// One action found by a planner, relative to the previous one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Move {
+    /// `φ_k − φ_{k−1}` (0 for the first).
+    pub delta: f64,
+    /// Margin to the nearest breakpoint; `None` for the first action.
+    pub margin: Option<f64>,
+    /// Guaranteed distance of the action.
+    pub cost: f64,
+}
+
+/// A step function reduced to one period: breakpoints `b[i]` and results `r[i]`,
+/// `i < m`, with `b[0] ∈ [0, 2π)` and everything unwrapped above it.
+#[derive(Debug, Clone)]
+pub(crate) struct Table {
+    /// Steps per period.
+    pub m: usize,
+    /// Period.
+    pub p: f64,
+    /// Periods per turn.
+    pub k: usize,
+    /// Breakpoints (step starts) of one period, increasing.
+    pub b: Vec<f64>,
+    /// Results of one period, `r[i] ∈ [b[i], b[i+1]]`.
+    pub r: Vec<f64>,
+    /// Smallest admissible margin to a breakpoint.
+    pub tol: f64,
+}
+
+impl Table {
+    pub fn new(f: &StepFunction, tol: &Tolerances) -> Result<Self, PlanError> {
+        let invalid = |reason: String| PlanError::InvalidFunction { reason };
+        f.check_invariants(tol.angle).map_err(invalid)?;
+        let n = f.steps.len();
+        let k = (TAU / f.period).round() as usize;
+        if k == 0 || n % k != 0 {
+            return Err(invalid(format!(
+                "{n} steps cannot repeat {k} times in a turn (period {})",
+                f.period
+            )));
+        }
+        let m = n / k;
+        let p = f.period;
+        for i in m..n {
+            let (a, b) = (f.steps[i - m], f.steps[i]);
+            if (b.from - a.from - p).abs() > tol.angle
+                || (b.result - a.result - p).abs() > tol.angle
+            {
+                return Err(invalid(format!(
+                    "steps {} and {i} differ by more than the period {p}",
+                    i - m
+                )));
+            }
+        }
+        for (i, s) in f.steps[..m].iter().enumerate() {
+            if s.margin() <= tol.angle {
+                return Err(invalid(format!(
+                    "step {i}: its result lies on a breakpoint (not a stable orientation)"
+                )));
+            }
+        }
+        Ok(Self {
+            m,
+            p,
+            k,
+            b: f.steps[..m].iter().map(|s| s.from).collect(),
+            r: f.steps[..m].iter().map(|s| s.result).collect(),
+            tol: tol.angle,
+        })
+    }
+
+    /// Unwrapped breakpoint `l` (any `l`, periodic continuation).
+    pub fn bu(&self, l: usize) -> f64 {
+        self.b[l % self.m] + (l / self.m) as f64 * self.p
+    }
+
+    /// Unwrapped result `l`.
+    pub fn ru(&self, l: usize) -> f64 {
+        self.r[l % self.m] + (l / self.m) as f64 * self.p
+    }
+
+    /// The step index (`< m`) containing `psi`, the rotation `result − psi`, and the margin
+    /// to the nearest breakpoint; `None` within `tol` of a breakpoint.
+    pub fn locate(&self, psi: f64) -> Option<(usize, f64, f64)> {
+        let b0 = self.b[0];
+        let x = b0 + (psi - b0).rem_euclid(self.p);
+        let i = self.b.partition_point(|&b| b <= x).max(1) - 1;
+        let upper = self.bu(i + 1);
+        let margin = (x - self.b[i]).min(upper - x);
+        if margin <= self.tol {
+            None
+        } else {
+            Some((i, self.r[i] - x, margin))
+        }
+    }
+
+    /// The index of the stable normal `n` (modulo the period), if any.
+    pub fn normal_index(&self, n: f64) -> Option<usize> {
+        (0..self.m).find(|&i| {
+            let d = (self.r[i] - n).rem_euclid(self.p);
+            d.min(self.p - d) <= self.tol
+        })
+    }
+
+    /// Extent of a state (length of the smallest arc modulo `p` holding it) and the
+    /// position in `s` where that arc starts.
+    pub fn extent(&self, s: &[usize]) -> (f64, usize) {
+        if s.len() <= 1 {
+            return (0.0, 0);
+        }
+        let mut best = (f64::NEG_INFINITY, 0);
+        for t in 0..s.len() {
+            let next = if t + 1 < s.len() {
+                self.r[s[t + 1]]
+            } else {
+                self.r[s[0]] + self.p
+            };
+            let gap = next - self.r[s[t]];
+            if gap > best.0 {
+                best = (gap, (t + 1) % s.len());
+            }
+        }
+        (self.p - best.0, best.1)
+    }
+
+    /// The action classes of state `s`: open intervals `(lo, hi)` of `δ` (in `[0, 2p)`,
+    /// `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i` modulo `p`.
+    pub fn classes(&self, s: &[usize]) -> Vec<(f64, f64)> {
+        let mut c: Vec<f64> = Vec::with_capacity(s.len() * self.m);
+        for &si in s {
+            for &bj in &self.b {
+                c.push((bj - self.r[si]).rem_euclid(self.p));
+            }
+        }
+        c.sort_by(f64::total_cmp);
+        let mut out = Vec::with_capacity(c.len());
+        for w in 0..c.len() {
+            let lo = c[w];
+            let hi = if w + 1 < c.len() {
+                c[w + 1]
+            } else {
+                c[0] + self.p
+            };
+            if hi - lo > 2.0 * self.tol {
+                out.push((lo, hi));
+            }
+        }
+        out
+    }
+
+    /// The image of state `s` under relative action `delta` and the guaranteed distance
+    /// (worst over `s`); `Ok(None)` if some orientation meets a breakpoint.
+    pub fn apply(
+        &self,
+        s: &[usize],
+        delta: f64,
+        distance: &dyn Fn(f64, f64) -> f64,
+    ) -> Result<Option<(Vec<usize>, f64)>, PlanError> {
+        let mut img = Vec::with_capacity(s.len());
+        let mut cost = 0.0f64;
+        for &si in s {
+            let Some((j, rot, _)) = self.locate(self.r[si] + delta) else {
+                return Ok(None);
+            };
+            let psi = angle::normalize(self.r[si] + delta);
+            cost = cost.max(checked(distance, psi, psi + rot)?);
+            img.push(j);
+        }
+        img.sort_unstable();
+        img.dedup();
+        Ok(Some((img, cost)))
+    }
+
+    /// The guaranteed distance of the first action: over every step, the supremum of the
+    /// distance, approached at the step end farthest from the result.
+    pub fn first_cost(&self, distance: &dyn Fn(f64, f64) -> f64) -> Result<f64, PlanError> {
+        let mut cost = 0.0f64;
+        for i in 0..self.m {
+            let (from, to, r) = (self.bu(i), self.bu(i + 1), self.r[i]);
+            let end = if r - from >= to - r { from } else { to };
+            let psi = angle::normalize(end);
+            cost = cost.max(checked(distance, psi, psi + (r - end))?);
+        }
+        Ok(cost)
+    }
+
+    /// Turns relative moves into a world plan.
+    pub fn assemble(
+        &self,
+        kind: PlanKind,
+        moves: &[Move],
+        last: usize,
+        opts: &PlanOptions,
+    ) -> Plan {
+        let mut phi = 0.0;
+        let mut angles = Vec::with_capacity(moves.len());
+        for (i, mv) in moves.iter().enumerate() {
+            if i > 0 {
+                phi += mv.delta;
+            }
+            angles.push(phi);
+        }
+        let theta = phi + PI - self.r[last];
+        let shift = match opts.final_orientation {
+            Some(want) => want - theta,
+            None => 0.0,
+        };
+        let theta = theta + shift;
+        let steps = moves
+            .iter()
+            .zip(&angles)
+            .map(|(mv, &a)| PlanStep {
+                angle: angle::normalize(a + shift),
+                margin: mv.margin,
+                guaranteed_distance: mv.cost,
+            })
+            .collect();
+        let base = theta.rem_euclid(self.p);
+        let finals: Vec<f64> = (0..self.k).map(|j| base + j as f64 * self.p).collect();
+        Plan {
+            kind,
+            steps,
+            final_orientations: finals,
+            final_normal: self.r[last].rem_euclid(self.p),
+            period: self.p,
+        }
+    }
+}
+
+fn checked(distance: &dyn Fn(f64, f64) -> f64, psi: f64, result: f64) -> Result<f64, PlanError> {
+    let d = distance(psi, result);
+    if d.is_finite() && d >= 0.0 {
+        Ok(d)
+    } else {
+        Err(PlanError::InvalidDistance { psi, value: d })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::Step;
+
+    /// A square-like function: period π/2, one step per period.
+    fn square() -> StepFunction {
+        let steps = (0..4)
+            .map(|j| {
+                let o = 0.25 * PI + j as f64 * 0.5 * PI;
+                Step {
+                    from: o,
+                    to: o + 0.5 * PI,
+                    result: o + 0.25 * PI,
+                }
+            })
+            .collect();
+        StepFunction {
+            steps,
+            period: 0.5 * PI,
+        }
+    }
+
+    #[test]
+    fn one_step_per_period_needs_one_action() {
+        let p = plan(
+            PlanKind::Push,
+            &square(),
+            |_, _| 1.0,
+            &PlanOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(p.steps.len(), 1);
+        assert_eq!(p.final_orientations.len(), 4);
+        // The square's normal 90° faces the fence at φ = 0: θ = φ + π − r = π/2 mod π/2.
+        assert!(p.final_orientations[0].abs() < 1e-12);
+    }
+
+    #[test]
+    fn symmetric_part_cannot_be_unique_modulo_a_full_turn() {
+        let opts = PlanOptions {
+            unique_modulo_full_turn: true,
+            ..Default::default()
+        };
+        let e = plan(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
+        assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
+        assert!(e.to_string().contains("4-fold"), "{e}");
+    }
+
+    #[test]
+    fn unstable_final_normal_is_unorientable() {
+        let opts = PlanOptions {
+            final_normal: Some(0.25 * PI),
+            ..Default::default()
+        };
+        let e = plan(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
+        assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
+    }
+
+    #[test]
+    fn bad_distance_is_an_error_not_a_panic() {
+        let e = plan(
+            PlanKind::Push,
+            &square(),
+            |_, _| f64::NAN,
+            &PlanOptions::default(),
+        )
+        .unwrap_err();
+        assert!(matches!(e, PlanError::InvalidDistance { .. }));
+    }
+
+    #[test]
+    fn classes_split_at_critical_values() {
+        let t = Table::new(&square(), &Tolerances::default()).unwrap();
+        // One normal, one breakpoint per period: one class of width p.
+        let c = t.classes(&[0]);
+        assert_eq!(c.len(), 1);
+        assert!((c[0].1 - c[0].0 - 0.5 * PI).abs() < 1e-12);
+    }
+}

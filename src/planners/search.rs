@@ -1,0 +1,209 @@
+//! Graph search over orientation states with petgraph.
+//!
+//! Nodes are states (sorted step indices; the empty list stands for the whole circle
+//! before the first action), edges are action classes, weighted by
+//! [`Cost`]` { steps: 1, distance }`. The graph is generated breadth-first from the
+//! whole circle; between two states only the cheapest class is kept (ties: the larger
+//! margin, then the first in angle order). [`petgraph::algo::astar`] then finds the path
+//! of least cost in lexicographic order: fewest actions, then least total guaranteed
+//! distance.
+//!
+//! With [`super::PlanOptions::interval_pruning`], a state is generated only when its depth
+//! plus the exact remaining length from Goldberg's widths does not exceed the bound (the
+//! optimal length, one more when a final normal is asked for and the bound fails), and the
+//! remaining length is the A* estimate. Without pruning, generation stops after the first
+//! layer holding a goal, and the estimate is zero.
+
+use std::collections::HashMap;
+use std::ops::Add;
+
+use petgraph::graph::{DiGraph, NodeIndex};
+
+use super::goldberg::{remaining, widths, Interval};
+use super::{Move, PlanOptions, Table};
+use crate::error::PlanError;
+
+/// Lexicographic cost of a path: fewest actions first, then least total distance.
+#[derive(Debug, Clone, Copy, Default, PartialEq, PartialOrd)]
+pub struct Cost {
+    /// Number of actions.
+    pub steps: u32,
+    /// Total guaranteed distance.
+    pub distance: f64,
+}
+
+impl Add for Cost {
+    type Output = Cost;
+    fn add(self, o: Cost) -> Cost {
+        Cost {
+            steps: self.steps + o.steps,
+            distance: self.distance + o.distance,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    mv: Move,
+}
+
+/// Runs the search; returns the moves and the index of the final normal.
+pub(crate) fn search(
+    t: &Table,
+    distance: &dyn Fn(f64, f64) -> f64,
+    opts: &PlanOptions,
+    target: Option<usize>,
+) -> Result<(Vec<Move>, usize), PlanError> {
+    if opts.interval_pruning {
+        let ws = widths(t)?;
+        let base = ws.len();
+        for bound in [base, base + 1] {
+            if let Some(found) = run(t, distance, opts, target, Some((&ws, bound)))? {
+                return Ok(found);
+            }
+            if target.is_none() {
+                break;
+            }
+        }
+        Err(PlanError::Unorientable {
+            reason: format!(
+                "no plan of at most {} actions reaches the requested normal",
+                base + 1
+            ),
+        })
+    } else {
+        run(t, distance, opts, target, None)?.ok_or_else(|| PlanError::Unorientable {
+            reason: "the search exhausted every state without orienting the part".into(),
+        })
+    }
+}
+
+fn run(
+    t: &Table,
+    distance: &dyn Fn(f64, f64) -> f64,
+    opts: &PlanOptions,
+    target: Option<usize>,
+    prune: Option<(&[Interval], usize)>,
+) -> Result<Option<(Vec<Move>, usize)>, PlanError> {
+    let is_goal = |s: &[usize]| s.len() == 1 && target.is_none_or(|g| s[0] == g);
+    let h = |s: &[usize]| -> usize {
+        match prune {
+            Some((ws, _)) => remaining(ws, t.tol, s.len(), t.extent(s).0),
+            None => 0,
+        }
+    };
+    let mut g: DiGraph<Vec<usize>, Edge> = DiGraph::new();
+    let mut ids: HashMap<Vec<usize>, NodeIndex> = HashMap::new();
+    let mut heur: Vec<usize> = Vec::new();
+    let start = g.add_node(Vec::new());
+    heur.push(h(&(0..t.m).collect::<Vec<_>>()) + 1);
+    let all: Vec<usize> = (0..t.m).collect();
+    let n1 = g.add_node(all.clone());
+    heur.push(h(&all));
+    ids.insert(all.clone(), n1);
+    g.add_edge(
+        start,
+        n1,
+        Edge {
+            mv: Move {
+                delta: 0.0,
+                margin: None,
+                cost: t.first_cost(distance)?,
+            },
+        },
+    );
+    let bound = prune.map_or(usize::MAX, |(_, b)| b);
+    if 1 + heur[n1.index()] > bound {
+        return Ok(None);
+    }
+    let mut goal_seen = is_goal(&all);
+    let mut frontier = vec![n1];
+    let mut depth = 1usize;
+    let mut edge_of: HashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> = HashMap::new();
+    while !frontier.is_empty() && depth < bound && !(prune.is_none() && goal_seen) {
+        let mut next = Vec::new();
+        for &u in &frontier {
+            let s = g[u].clone();
+            if is_goal(&s) {
+                continue;
+            }
+            for (lo, hi) in t.classes(&s) {
+                let delta = 0.5 * (lo + hi);
+                let margin = 0.5 * (hi - lo);
+                let Some((img, cost)) = t.apply(&s, delta, distance)? else {
+                    continue;
+                };
+                let v = match ids.get(&img) {
+                    Some(&v) => v,
+                    None => {
+                        let hv = h(&img);
+                        if depth + 1 + hv > bound {
+                            continue;
+                        }
+                        if g.node_count() >= opts.max_states {
+                            return Err(PlanError::SearchLimit {
+                                states: g.node_count(),
+                                limit: opts.max_states,
+                            });
+                        }
+                        goal_seen |= is_goal(&img);
+                        let v = g.add_node(img.clone());
+                        heur.push(hv);
+                        ids.insert(img, v);
+                        next.push(v);
+                        v
+                    }
+                };
+                if v == u {
+                    continue;
+                }
+                let mv = Move {
+                    delta,
+                    margin: Some(margin),
+                    cost,
+                };
+                match edge_of.get(&(u, v)) {
+                    Some(&e) => {
+                        let old = g[e].mv;
+                        if cost < old.cost
+                            || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
+                        {
+                            g[e].mv = mv;
+                        }
+                    }
+                    None => {
+                        let e = g.add_edge(u, v, Edge { mv });
+                        edge_of.insert((u, v), e);
+                    }
+                }
+            }
+        }
+        frontier = next;
+        depth += 1;
+    }
+    let found = petgraph::algo::astar(
+        &g,
+        start,
+        |n| is_goal(&g[n]),
+        |e| Cost {
+            steps: 1,
+            distance: e.weight().mv.cost,
+        },
+        |n| Cost {
+            steps: heur[n.index()] as u32,
+            distance: 0.0,
+        },
+    );
+    let Some((_, path)) = found else {
+        return Ok(None);
+    };
+    let moves = path
+        .windows(2)
+        .map(|w| {
+            let e = g.find_edge(w[0], w[1]).expect("path edges exist");
+            g[e].mv
+        })
+        .collect();
+    let last = *path.last().expect("non-empty path");
+    Ok(Some((moves, g[last][0])))
+}
