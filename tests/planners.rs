@@ -202,7 +202,9 @@ proptest! {
             prop_assert_eq!(g.steps.len(), p.steps.len());
             let rg = verify_plan(&f, &g.angles(), &Tolerances::default()).unwrap();
             prop_assert!(rg.is_verified(), "Goldberg {kind:?} {verts:?}: {rg:?}");
-            // Goldberg's plan is one of the candidates the search compares.
+            // Goldberg's plan is one of the candidates the exact search compares.
+            let exact = PlanOptions { beam_width: usize::MAX, ..Default::default() };
+            let p = plan(kind, &f, stand_in_distance, &exact).unwrap();
             prop_assert!(p.total_distance() <= g.total_distance() + 1e-9);
             // Breadth-first search without Goldberg's bound finds the same length.
             let plain = PlanOptions { interval_pruning: false, max_states: 20_000, ..Default::default() };

@@ -55,6 +55,9 @@ pub use goldberg::plan_goldberg;
 /// Default for [`PlanOptions::max_states`].
 pub const DEFAULT_MAX_STATES: usize = 200_000;
 
+/// Default for [`PlanOptions::beam_width`].
+pub const DEFAULT_BEAM_WIDTH: usize = 8;
+
 /// What a caller asks of a plan, and how to search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanOptions {
@@ -74,6 +77,11 @@ pub struct PlanOptions {
     pub interval_pruning: bool,
     /// Stop with [`PlanError::SearchLimit`] after this many states.
     pub max_states: usize,
+    /// With `interval_pruning`, the most states expanded per layer (the cheapest so far).
+    /// Plans stay shortest; the total distance is exactly least only when no layer holds
+    /// more states than this (`usize::MAX`: always exact, may be slow for functions with
+    /// many steps).
+    pub beam_width: usize,
 }
 
 impl Default for PlanOptions {
@@ -85,6 +93,7 @@ impl Default for PlanOptions {
             unique_modulo_full_turn: false,
             interval_pruning: true,
             max_states: DEFAULT_MAX_STATES,
+            beam_width: DEFAULT_BEAM_WIDTH,
         }
     }
 }

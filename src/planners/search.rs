@@ -11,7 +11,11 @@
 //! With [`super::PlanOptions::interval_pruning`], a state is generated only when its depth
 //! plus the exact remaining length from Goldberg's widths does not exceed the bound (the
 //! optimal length, one more when a final normal is asked for and the bound fails), and the
-//! remaining length is the A* estimate. Without pruning, generation stops after the first
+//! remaining length is the A* estimate. The bound is exact, so every generated state lies
+//! on a shortest plan and the graph is layered by depth; when a layer holds more than
+//! [`super::PlanOptions::beam_width`] states, only the cheapest (least distance so far)
+//! are expanded. The plan is then still shortest, and least-distance among the expanded
+//! states (exactly least-distance when no layer was cut). Without pruning, generation stops after the first
 //! layer holding a goal, and the estimate is zero.
 
 use std::collections::HashMap;
@@ -95,12 +99,17 @@ fn run(
     let mut g: DiGraph<Vec<usize>, Edge> = DiGraph::new();
     let mut ids: HashMap<Vec<usize>, NodeIndex> = HashMap::new();
     let mut heur: Vec<usize> = Vec::new();
+    // Best cost so far of each node (the graph is layered under exact pruning).
+    let mut best: Vec<f64> = Vec::new();
     let start = g.add_node(Vec::new());
     heur.push(h(&(0..t.m).collect::<Vec<_>>()) + 1);
+    best.push(0.0);
     let all: Vec<usize> = (0..t.m).collect();
     let n1 = g.add_node(all.clone());
     heur.push(h(&all));
     ids.insert(all.clone(), n1);
+    let first = t.first_cost(distance)?;
+    best.push(first);
     g.add_edge(
         start,
         n1,
@@ -108,7 +117,7 @@ fn run(
             mv: Move {
                 delta: 0.0,
                 margin: None,
-                cost: t.first_cost(distance)?,
+                cost: first,
             },
         },
     );
@@ -149,6 +158,7 @@ fn run(
                         goal_seen |= is_goal(&img);
                         let v = g.add_node(img.clone());
                         heur.push(hv);
+                        best.push(f64::INFINITY);
                         ids.insert(img, v);
                         next.push(v);
                         v
@@ -157,6 +167,7 @@ fn run(
                 if v == u {
                     continue;
                 }
+                best[v.index()] = best[v.index()].min(best[u.index()] + cost);
                 let mv = Move {
                     delta,
                     margin: Some(margin),
@@ -177,6 +188,11 @@ fn run(
                     }
                 }
             }
+        }
+        if prune.is_some() && next.len() > opts.beam_width {
+            // Keep the cheapest states (stable: ties keep generation order).
+            next.sort_by(|a, b| best[a.index()].total_cmp(&best[b.index()]));
+            next.truncate(opts.beam_width);
         }
         frontier = next;
         depth += 1;

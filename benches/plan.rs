@@ -1,0 +1,94 @@
+//! Planner speed: a 20-vertex part's functions (target < 1 ms), a 1,000-vertex part's
+//! functions (target < 50 ms), and synthetic step functions with many steps.
+//!
+//! Functions come from the test-only sampling helper in `tests/common` (not timed).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::f64::consts::TAU;
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use pushplan::mechanics::{Step, StepFunction};
+use pushplan::plan::PlanKind;
+use pushplan::planners::{plan, plan_goldberg, PlanOptions};
+use rand::{Rng, SeedableRng};
+
+/// `n` vertices at random angles on an ellipse with axes 2 and 1: a convex `n`-gon.
+fn ellipse_polygon(n: usize, seed: u64) -> Vec<(f64, f64)> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut a: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
+    a.sort_by(f64::total_cmp);
+    a.iter().map(|&t| (2.0 * t.cos(), t.sin())).collect()
+}
+
+/// A synthetic function with `n` steps of random widths over a turn (period 2π).
+fn synthetic(n: usize, seed: u64) -> StepFunction {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let w: Vec<f64> = (0..n).map(|_| rng.random_range(0.2..1.0)).collect();
+    let total: f64 = w.iter().sum();
+    let mut from = 0.1;
+    let steps = w
+        .iter()
+        .map(|&wi| {
+            let width = wi / total * TAU;
+            let s = Step {
+                from,
+                to: from + width,
+                result: from + width * rng.random_range(0.1..0.9),
+            };
+            from += width;
+            s
+        })
+        .collect::<Vec<_>>();
+    let mut steps = steps;
+    let last = steps.len() - 1;
+    steps[last].to = steps[0].from + TAU;
+    StepFunction { steps, period: TAU }
+}
+
+fn bench(c: &mut Criterion) {
+    let opts = PlanOptions::default();
+    let d = common::stand_in_distance;
+    let mut cases: Vec<(String, PlanKind, StepFunction)> = Vec::new();
+    for n in [20usize, 1000] {
+        let v = ellipse_polygon(n, 1);
+        let cm = common::centroid(&v);
+        if let Some(f) = common::push_function(&v, cm) {
+            cases.push((format!("push_{n}_vertices"), PlanKind::Push, f));
+        }
+        if let Some(f) = common::squeeze_function(&v) {
+            cases.push((format!("squeeze_{n}_vertices"), PlanKind::Squeeze, f));
+        }
+    }
+    for n in [20usize, 100] {
+        cases.push((
+            format!("synthetic_{n}_steps"),
+            PlanKind::Push,
+            synthetic(n, 2),
+        ));
+    }
+    for (name, kind, f) in &cases {
+        let p = plan(*kind, f, d, &opts).expect("plan");
+        eprintln!(
+            "{name}: {} steps per turn, period {:.1}°, plan of {} actions",
+            f.steps.len(),
+            f.period.to_degrees(),
+            p.steps.len()
+        );
+        c.bench_function(&format!("search/{name}"), |b| {
+            b.iter(|| plan(*kind, black_box(f), d, &opts).expect("plan"))
+        });
+        c.bench_function(&format!("goldberg/{name}"), |b| {
+            b.iter(|| plan_goldberg(*kind, black_box(f), d, &opts).expect("plan"))
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = bench
+}
+criterion_main!(benches);
