@@ -4,7 +4,7 @@
 //! before the first action), edges are action classes, weighted by
 //! [`Cost`]` { steps: 1, distance }`. The graph is generated breadth-first from the
 //! whole circle; between two states only the cheapest class is kept (ties: the larger
-//! margin, then the first in angle order). [`petgraph::algo::astar`] then finds the path
+//! margin, then the first in angle order). [`petgraph::algo::astar()`] then finds the path
 //! of least cost in lexicographic order: fewest actions, then least total guaranteed
 //! distance.
 //!
