@@ -134,8 +134,12 @@ impl StepFunction {
         if (last.to - first.from - TAU).abs() > angle_tol {
             return Err("steps do not cover exactly one turn".into());
         }
-        let k = TAU / self.period;
-        if self.period.is_nan() || self.period <= 0.0 || (k - k.round()).abs() > 1e-6 {
+        // The period must divide the turn: k periods of it span 2π within k angle tolerances.
+        let k = (TAU / self.period).round();
+        if self.period.is_nan()
+            || self.period <= 0.0
+            || (k * self.period - TAU).abs() > k * angle_tol
+        {
             return Err(format!("period {} does not divide 2π", self.period));
         }
         Ok(())
