@@ -7,6 +7,7 @@ pub mod step;
 pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};
+pub mod align;
 pub mod distance;
 pub mod push;
 pub mod squeeze;
