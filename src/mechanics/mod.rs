@@ -3,6 +3,7 @@
 
 pub mod locus;
 pub mod sample;
+pub mod simulate;
 pub mod step;
 pub mod support;
 
