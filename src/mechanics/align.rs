@@ -167,6 +167,48 @@ pub struct Alignment {
     pub bound: AdvanceBound,
 }
 
+impl Alignment {
+    /// The exact bound as a function of the rotation so far: `n + 1` points
+    /// `(|rotation|, advance)` from the start to the stable edge (for plots), from the same
+    /// closed form as [`AdvanceBound::exact`] on partial ranges.
+    pub fn bound_trace(&self, part: &Part, n: usize) -> Vec<(f64, f64)> {
+        let h = part.hull();
+        let a = part.radius();
+        let total = self.rotation.abs();
+        let n = n.max(1);
+        let mut out = Vec::with_capacity(n + 1);
+        for j in 0..=n {
+            let target = total * j as f64 / n as f64;
+            let (mut done, mut x) = (0.0, 0.0);
+            for p in &self.contacts {
+                let len = (p.psi_to - p.psi_from).abs();
+                let take = len.min(target - done);
+                if take <= 0.0 {
+                    break;
+                }
+                let t0 = t_of(h[p.hull_vertex], p.psi_from, self.sense);
+                x += piece_integral(h[p.hull_vertex].norm(), a, t0, t0 + take).0;
+                done += len;
+            }
+            out.push((target, x / self.alpha.sin()));
+        }
+        out
+    }
+}
+
+/// The exact bound of the disk geometry as a function of the rotation, `n + 1` points
+/// `(β − β₀, advance)` (see [`disk_exact_bound`]).
+pub fn disk_bound_trace(g: &DiskFence, beta_from: f64, beta_to: f64, n: usize) -> Vec<(f64, f64)> {
+    let n = n.max(1);
+    let t0 = g.alpha + beta_from - FRAC_PI_2;
+    (0..=n)
+        .map(|j| {
+            let d = (beta_to - beta_from) * j as f64 / n as f64;
+            (d, piece_integral(g.c, g.a, t0, t0 + d).0 / g.alpha.sin())
+        })
+        .collect()
+}
+
 fn check_alpha(alpha: f64, tol: &Tolerances) -> Result<(), MechanicsError> {
     if !(alpha.is_finite() && alpha > tol.angle && alpha < PI - tol.angle) {
         return Err(MechanicsError::InvalidParameter {

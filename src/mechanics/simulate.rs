@@ -87,6 +87,8 @@ pub struct Simulation {
     pub rotation: f64,
     /// The final paper-frame orientation `Θ` (unwrapped: start + rotation).
     pub final_orientation: f64,
+    /// The CM's final position, paper frame, relative to its start.
+    pub final_position: Vec2,
     /// The contact vertices in order (indices into the body's vertices).
     pub contacts: Vec<usize>,
     /// The number of steps.
@@ -189,6 +191,7 @@ pub fn simulate(
         advance: 0.0,
         rotation: 0.0,
         final_orientation: th,
+        final_position: Vec2::zeros(),
         contacts: Vec::new(),
         steps: 0,
         trace: Vec::new(),
@@ -310,6 +313,7 @@ pub fn simulate(
             }
             out.rotation = sense * turned;
             out.final_orientation = th;
+            out.final_position = p;
             return Ok(out);
         }
         if reached {
@@ -325,6 +329,7 @@ pub fn simulate(
     }
     out.rotation = sense * turned;
     out.final_orientation = th;
+    out.final_position = p;
     Ok(out)
 }
 

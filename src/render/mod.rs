@@ -1,4 +1,5 @@
 //! SVG pictures.
 
+pub mod align;
 pub mod locus;
 pub mod part;

@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod align;
 mod locus;
 mod part;
 
@@ -17,6 +18,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The stable orientation against a fence and the guaranteed fence advance to reach it.
+    Align(align::AlignArgs),
     /// The COR locus of a pushed disk: extremes, boundary, sampled CORs, SVG.
     Locus(locus::LocusArgs),
     /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
@@ -34,6 +37,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Align(args) => align::run(args),
         Command::Locus(args) => locus::run(args),
         Command::Part(args) => part::run(&args),
     };

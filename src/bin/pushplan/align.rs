@@ -1,0 +1,547 @@
+//! `pushplan align`: the orientation a part reaches against a fence, and the guaranteed fence
+//! advance (paper's closed forms, exact bound) checked by simulation with random supports.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use pushplan::geometry::Part;
+use pushplan::mechanics::align::{
+    align, disk_bound_trace, disk_exact_bound, orientation_after, psi_facing_fence, AdvanceBound,
+    Alignment,
+};
+use pushplan::mechanics::distance::DiskFence;
+use pushplan::mechanics::locus::PushGeometry;
+use pushplan::mechanics::push::push_function;
+use pushplan::mechanics::sample::chunk_rng;
+use pushplan::mechanics::simulate::{simulate_disk, simulate_part, SimOptions, Simulation};
+use pushplan::mechanics::support::{corner_tripods, diametral_dipod, Support, SupportSampler};
+use pushplan::render::align::{align_svg, AlignPicture};
+use pushplan::{angle, Tolerances, Vec2};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+
+/// The stable orientation a part reaches against a straight frictionless fence and the
+/// guaranteed fence advance to reach it, checked by simulating random supports. Part mode:
+/// `pushplan align PART.ron --orientation DEG`; disk mode (the paper's section 6 geometry):
+/// `pushplan align --disk --radius A --contact-distance C --edge-angle DEG --from DEG --to DEG`.
+#[derive(Debug, clap::Args)]
+pub struct AlignArgs {
+    /// The part file (RON); omit with --disk.
+    pub part: Option<PathBuf>,
+    /// The part's world orientation, degrees (counter-clockwise rotation of the part frame).
+    #[arg(long, allow_hyphen_values = true)]
+    pub orientation: Option<f64>,
+    /// The fence's world direction of motion, degrees.
+    #[arg(long = "push-angle", default_value_t = 0.0, allow_hyphen_values = true)]
+    pub push_angle: f64,
+    /// The fence face's angle from its line of motion, degrees, in (0, 180); 90 is
+    /// perpendicular (head-on).
+    #[arg(
+        long = "fence-angle",
+        default_value_t = 90.0,
+        allow_hyphen_values = true
+    )]
+    pub fence_angle: f64,
+    /// Number of simulated supports (random tripods, corner tripods; in disk mode also
+    /// diametral dipods). 0 skips the simulation.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed of the random supports.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write an SVG picture to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// The paper's disk geometry instead of a part.
+    #[arg(long)]
+    pub disk: bool,
+    /// Disk mode: radius `a` of the disk about the CM.
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    /// Disk mode: distance `c` of the contact corner from the CM (at most the radius).
+    #[arg(long = "contact-distance", allow_hyphen_values = true)]
+    pub contact_distance: Option<f64>,
+    /// Disk mode: the fence face's angle `α` from the line of motion, degrees.
+    #[arg(long = "edge-angle", allow_hyphen_values = true)]
+    pub edge_angle: Option<f64>,
+    /// Disk mode: start angle `β` (degrees) of the CM seen from the contact.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// Disk mode: end angle `β` (degrees).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<f64>,
+}
+
+fn finite(name: &str, v: f64) -> anyhow::Result<f64> {
+    if !v.is_finite() {
+        bail!("{name} must be a finite number, got {v}");
+    }
+    Ok(v)
+}
+
+fn need(name: &str, v: Option<f64>) -> anyhow::Result<f64> {
+    finite(name, v.with_context(|| format!("--disk needs {name}"))?)
+}
+
+fn num(v: Option<f64>) -> Value {
+    match v {
+        Some(x) if x.is_finite() => json!(x),
+        _ => Value::Null,
+    }
+}
+
+/// Simulated statistics as JSON and the curves (when recorded).
+struct SimStats {
+    json: Value,
+    curves: Vec<Vec<(f64, f64)>>,
+    max: Option<f64>,
+}
+
+fn stats(sims: Vec<Result<Simulation, String>>, bound: f64, step: f64, seed: u64) -> SimStats {
+    let mut ok = Vec::new();
+    let mut failed = 0;
+    let mut first_error = None;
+    for s in sims {
+        match s {
+            Ok(s) => ok.push(s),
+            Err(e) => {
+                failed += 1;
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    let adv: Vec<f64> = ok.iter().map(|s| s.advance).collect();
+    let max = adv
+        .iter()
+        .copied()
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+    let min = adv
+        .iter()
+        .copied()
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))));
+    let mean = if adv.is_empty() {
+        None
+    } else {
+        Some(adv.iter().sum::<f64>() / adv.len() as f64)
+    };
+    let exceed = adv.iter().filter(|&&x| x > bound).count();
+    SimStats {
+        json: json!({
+            "count": ok.len(),
+            "failed": failed,
+            "first_error": first_error,
+            "max": num(max),
+            "min": num(min),
+            "mean": num(mean),
+            "max_over_bound": num(max.map(|m| if bound > 0.0 { m / bound } else { f64::NAN })),
+            "exceeding_bound": exceed,
+            "seed": seed,
+            "step_deg": step.to_degrees(),
+        }),
+        curves: ok.into_iter().map(|s| s.trace).collect(),
+        max,
+    }
+}
+
+fn bound_json(b: &AdvanceBound) -> Value {
+    json!({
+        "exact": num(Some(b.exact)),
+        "error": num(Some(b.error)),
+        "paper_eq45": num(b.paper_eq45),
+        "paper_eq45_48": num(b.paper_eq45_48),
+    })
+}
+
+/// Runs the command.
+pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
+    let (out, table, picture) = if args.disk {
+        if args.part.is_some() || args.orientation.is_some() {
+            bail!("--disk takes no part file and no --orientation");
+        }
+        disk(&args)?
+    } else {
+        if args.radius.is_some()
+            || args.contact_distance.is_some()
+            || args.edge_angle.is_some()
+            || args.from.is_some()
+            || args.to.is_some()
+        {
+            bail!("--radius, --contact-distance, --edge-angle, --from and --to need --disk");
+        }
+        part_mode(&args)?
+    };
+    if let Some(svg) = &args.svg {
+        write_atomically(svg, align_svg(&picture).as_bytes())
+            .with_context(|| format!("writing {}", svg.display()))?;
+    }
+    let result = (|| -> std::io::Result<()> {
+        let mut o = std::io::stdout().lock();
+        if args.json {
+            serde_json::to_writer_pretty(&mut o, &out)?;
+            writeln!(o)?;
+        } else {
+            write!(o, "{table}")?;
+        }
+        o.flush()
+    })();
+    match result {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+fn fence_angle(deg: f64, flag: &str) -> anyhow::Result<f64> {
+    finite(flag, deg)?;
+    if !(deg > 0.0 && deg < 180.0) {
+        bail!("{flag} must be strictly between 0 and 180 degrees, got {deg}");
+    }
+    Ok(deg.to_radians())
+}
+
+/// `n` supports: every corner tripod (polygon vertices whose triangle holds the CM, at most
+/// `n/4`), then alternately random tripods and random corner 4-point supports (on the rim for
+/// the disk), falling back to a random tripod where no corner support exists.
+fn supports(
+    sampler: &SupportSampler,
+    corners: &[Vec2],
+    n: usize,
+    seed: u64,
+) -> anyhow::Result<Vec<Support>> {
+    let mut out = if corners.is_empty() {
+        Vec::new()
+    } else {
+        corner_tripods(corners, n / 4)
+    };
+    let start = out.len();
+    let rest: Vec<Support> = (start..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut rng = chunk_rng(seed, i);
+            if i % 2 == 0 {
+                sampler.tripod(&mut rng)
+            } else {
+                sampler
+                    .corner_k_point(&mut rng, 4)
+                    .or_else(|_| sampler.tripod(&mut rng))
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .context("drawing random supports")?;
+    out.extend(rest);
+    Ok(out)
+}
+
+type Output = (Value, String, AlignPicture);
+
+fn rotate(v: Vec2, t: f64) -> Vec2 {
+    let (s, c) = t.sin_cos();
+    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
+    let tol = Tolerances::default();
+    let path = args
+        .part
+        .as_ref()
+        .context("a part file is required (or --disk)")?;
+    let deg = args
+        .orientation
+        .context("--orientation DEG is required with a part file")?;
+    let theta = finite("--orientation", deg)?.to_radians();
+    let phi = finite("--push-angle", args.push_angle)?.to_radians();
+    let alpha = fence_angle(args.fence_angle, "--fence-angle")?;
+    let part = pushplan::io::load_part_with(path, &tol)?;
+    let psi = psi_facing_fence(theta, phi, alpha);
+    let al = align(&part, psi, alpha, &tol).with_context(|| {
+        format!(
+            "--orientation {deg}: the part's outward normal facing the fence is {:.6}° (part frame)",
+            psi.to_degrees()
+        )
+    })?;
+    let final_theta = orientation_after(angle::normalize(al.psi_final), phi, alpha);
+    let push_result = push_function(&part, &tol).eval(psi, tol.angle);
+    let rot = al.rotation.abs();
+    let step = if rot > 0.0 {
+        (rot / 400.0).min(1.0 / 400.0)
+    } else {
+        1.0 / 400.0
+    };
+    let hull = part.hull();
+    let sims: Vec<Result<Simulation, String>> = if args.samples > 0 {
+        let sampler = SupportSampler::polygon(hull, &tol)?;
+        let sup = supports(&sampler, hull, args.samples, args.seed)?;
+        let opts = SimOptions {
+            max_step: step,
+            record: args.svg.is_some(),
+        };
+        sup.par_iter()
+            .map(|s| simulate_part(hull, s, psi, alpha, &opts, &tol).map_err(|e| e.to_string()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let st = stats(sims, al.bound.exact, step, args.seed);
+    let b = &al.bound;
+    let contacts: Vec<Value> = al
+        .contacts
+        .iter()
+        .map(|c| {
+            json!({
+                "vertex": c.vertex,
+                "hull_vertex": c.hull_vertex,
+                "psi_from_deg": c.psi_from.to_degrees(),
+                "psi_to_deg": c.psi_to.to_degrees(),
+            })
+        })
+        .collect();
+    let m = hull.len();
+    let idx = part.hull_indices();
+    let out = json!({
+        "mode": "part",
+        "part": part.name(),
+        "file": path.display().to_string(),
+        "units": part.units(),
+        "radius": part.radius(),
+        "orientation_deg": deg,
+        "push_angle_deg": args.push_angle,
+        "fence_angle_deg": args.fence_angle,
+        "psi_start_deg": al.psi_start.to_degrees(),
+        "psi_final_deg": angle::normalize(al.psi_final).to_degrees(),
+        "push_function_psi_deg": num(push_result.map(f64::to_degrees)),
+        "sense": al.sense.as_str(),
+        "rotation_deg": al.rotation.to_degrees(),
+        "final_orientation_deg": final_theta.to_degrees(),
+        "first_contact_vertex": al.contacts.first().map(|c| c.vertex),
+        "contacts": contacts,
+        "stable_edge": {
+            "hull_edge": al.stable_edge,
+            "vertices": [idx[al.stable_edge], idx[(al.stable_edge + 1) % m]],
+        },
+        "bound": bound_json(b),
+        "simulated": st.json,
+    });
+    let mut t = String::new();
+    let u = part.units();
+    t += &format!(
+        "align {} ({}) at {deg}°, fence moving along {}°, face at {}°\n",
+        part.name(),
+        path.display(),
+        args.push_angle,
+        args.fence_angle
+    );
+    t += &format!(
+        "  normal facing the fence ψ {:.4}° → stable edge {} (vertices {}–{}), rotation {:.4}° ({})\n",
+        al.psi_start.to_degrees(),
+        al.stable_edge,
+        idx[al.stable_edge],
+        idx[(al.stable_edge + 1) % m],
+        al.rotation.to_degrees(),
+        al.sense.as_str()
+    );
+    t += &format!(
+        "  final orientation {:.4}°, contact vertices {:?}\n",
+        final_theta.to_degrees(),
+        al.contacts.iter().map(|c| c.vertex).collect::<Vec<_>>()
+    );
+    t += &table_rows(b, &st, u);
+    let picture = part_picture(&part, &al, psi, alpha, st.curves, b.exact);
+    Ok((out, t, picture))
+}
+
+fn table_rows(b: &AdvanceBound, st: &SimStats, u: &str) -> String {
+    let f = |x: Option<f64>| x.map_or("n/a".to_string(), |v| format!("{v:.6} {u}"));
+    let mut t = String::new();
+    t += "  guaranteed fence advance\n";
+    t += &format!(
+        "    exact bound (eq. 3, disk locus)  {} (± {:.1e})\n",
+        f(Some(b.exact)),
+        b.error
+    );
+    t += &format!("    paper eq. 45                     {}\n", f(b.paper_eq45));
+    t += &format!(
+        "    paper eq. 45 + 48                {}\n",
+        f(b.paper_eq45_48)
+    );
+    t += &format!(
+        "  simulated ({} supports)           max {}, min {}, max/bound {}\n",
+        st.json["count"],
+        f(st.json["max"].as_f64()),
+        f(st.json["min"].as_f64()),
+        st.json["max_over_bound"]
+            .as_f64()
+            .map_or("n/a".into(), |v| format!("{v:.4}"))
+    );
+    if st.max.is_some_and(|m| m > b.exact) {
+        t += "  WARNING: a simulated advance exceeds the exact bound\n";
+    }
+    t
+}
+
+fn loci(a: f64, contacts: &[Vec2], alpha: f64, tol: &Tolerances) -> Vec<Vec<Vec2>> {
+    contacts
+        .iter()
+        .filter_map(|c| {
+            let g = PushGeometry::new(a, *c, alpha).ok()?;
+            g.lever(tol)?;
+            Some(g.boundary(128, tol).ok()?.points().to_vec())
+        })
+        .collect()
+}
+
+fn part_picture(
+    part: &Part,
+    al: &Alignment,
+    psi: f64,
+    alpha: f64,
+    curves: Vec<Vec<(f64, f64)>>,
+    _bound: f64,
+) -> AlignPicture {
+    let tol = Tolerances::default();
+    let th0 = alpha + FRAC_PI_2 - psi;
+    let hull = part.hull();
+    let outline = |t: f64| hull.iter().map(|v| rotate(*v, t)).collect::<Vec<_>>();
+    // Contacts (paper frame, about the CM) at a few points of the rotation.
+    let mut cs = Vec::new();
+    let total = al.rotation;
+    for j in 0..=6 {
+        let r = total * j as f64 / 6.0;
+        let mut done = 0.0;
+        let mut v = al.contacts.first().map(|c| c.hull_vertex);
+        for c in &al.contacts {
+            let len = (c.psi_to - c.psi_from).abs();
+            v = Some(c.hull_vertex);
+            if done + len >= r.abs() {
+                break;
+            }
+            done += len;
+        }
+        if let Some(v) = v {
+            cs.push(rotate(hull[v], th0 + r));
+        }
+    }
+    AlignPicture {
+        title: format!(
+            "{}: fence alignment, face at {:.1}° to the motion (+x), rotation {:.2}°, exact bound {:.4} {}",
+            part.name(),
+            alpha.to_degrees(),
+            al.rotation.to_degrees(),
+            al.bound.exact,
+            part.units()
+        ),
+        start_outline: outline(th0),
+        end_outline: outline(th0 + al.rotation),
+        start_contact: cs.first().copied().unwrap_or_else(Vec2::zeros),
+        alpha,
+        loci: loci(part.radius(), &cs, alpha, &tol),
+        bound: al.bound_trace(part, 200),
+        simulated: curves,
+    }
+}
+
+fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
+    let tol = Tolerances::default();
+    let a = need("--radius", args.radius)?;
+    let c = need("--contact-distance", args.contact_distance)?;
+    let alpha_deg = need("--edge-angle", args.edge_angle)?;
+    let alpha = fence_angle(alpha_deg, "--edge-angle")?;
+    let b0d = need("--from", args.from)?;
+    let b1d = need("--to", args.to)?;
+    let (b0, b1) = (b0d.to_radians(), b1d.to_radians());
+    let g = DiskFence::new(a, c, alpha)
+        .context("invalid --radius, --contact-distance or --edge-angle")?;
+    let b = disk_exact_bound(&g, b0, b1).context("invalid --from/--to for this geometry")?;
+    let rot = b1 - b0;
+    let step = if rot > 0.0 {
+        (rot / 400.0).min(1.0 / 400.0)
+    } else {
+        1.0 / 400.0
+    };
+    let sims: Vec<Result<Simulation, String>> = if args.samples > 0 {
+        let sampler = SupportSampler::disk(a)?;
+        let n_dipods = args.samples / 4;
+        let mut sup = supports(&sampler, &[], args.samples - n_dipods, args.seed)?;
+        sup.extend((0..n_dipods).map(|i| diametral_dipod(a, PI * i as f64 / n_dipods as f64)));
+        let opts = SimOptions {
+            max_step: step,
+            record: args.svg.is_some(),
+        };
+        sup.par_iter()
+            .map(|s| simulate_disk(&g, b0, b1, s, &opts, &tol).map_err(|e| e.to_string()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let st = stats(sims, b.exact, step, args.seed);
+    let out = json!({
+        "mode": "disk",
+        "radius": a,
+        "contact_distance": c,
+        "edge_angle_deg": alpha_deg,
+        "from_deg": b0d,
+        "to_deg": b1d,
+        "sense": "cw",
+        "rotation_deg": -(b1d - b0d),
+        "final_orientation_deg": Value::Null,
+        "bound": bound_json(&b),
+        "simulated": st.json,
+    });
+    let mut t = format!(
+        "align --disk: a {a}, c {c}, edge angle {alpha_deg}°, β {b0d}° → {b1d}° (clockwise, rotation {:.4}°)\n",
+        -(b1d - b0d)
+    );
+    t += &table_rows(&b, &st, "");
+    let c0 = c * Vec2::new(-b0.cos(), b0.sin());
+    let circle: Vec<Vec2> = (0..96)
+        .map(|i| a * angle::unit(i as f64 * std::f64::consts::TAU / 96.0))
+        .collect();
+    let cs: Vec<Vec2> = (0..=6).map(|j| rotate(c0, -rot * j as f64 / 6.0)).collect();
+    let picture = AlignPicture {
+        title: format!(
+            "disk a = {a}, c = {c}, α = {alpha_deg}°, β {b0d}° to {b1d}°: exact bound {:.4}, eq. 45 {:.4}",
+            b.exact,
+            b.paper_eq45.unwrap_or(f64::NAN)
+        ),
+        start_outline: circle,
+        end_outline: vec![Vec2::zeros(), rotate(c0, -rot)],
+        start_contact: c0,
+        alpha,
+        loci: loci(a, &cs, alpha, &tol),
+        bound: disk_bound_trace(&g, b0, b1, 200),
+        simulated: st.curves,
+    };
+    Ok((out, t, picture))
+}
+
+/// Writes `bytes` to a temporary file next to `path`, then renames it into place.
+fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> anyhow::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
