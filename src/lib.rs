@@ -17,6 +17,7 @@
 //! | errors | [`error`] |
 //! | part geometry: polygon, hull, radius and diameter functions, stable edges | [`geometry`] |
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
+//! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
 //! | SVG pictures | [`render`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |

@@ -37,7 +37,6 @@ fn disk_max(g: &DiskFence, b0: f64, b1: f64, supports: &[Support], h: f64) -> (f
 
 #[test]
 fn papers_example_simulated_advance_stays_under_the_exact_bound_and_exceeds_eq45() {
-    let tol = Tolerances::default();
     let g = DiskFence::new(1.0, 0.8125, 70f64.to_radians()).unwrap();
     let (b0, b1) = (40f64.to_radians(), 60f64.to_radians());
     let b = disk_exact_bound(&g, b0, b1).unwrap();
@@ -72,7 +71,6 @@ fn papers_example_simulated_advance_stays_under_the_exact_bound_and_exceeds_eq45
     assert!(hi > b.paper_eq45_48.unwrap(), "{hi} vs eq45+48");
     // The worst dipods come close to the bound.
     assert!(hi_d > 0.99 * b.exact, "worst dipod {hi_d} vs {}", b.exact);
-    let _ = tol;
 }
 
 #[test]
@@ -107,7 +105,7 @@ fn random_parts_never_exceed_the_bound_and_reach_the_push_functions_orientation(
     let mut ratios = Vec::new();
     let mut cases = 0;
     let mut seed = 0u64;
-    while cases < 12 {
+    while cases < 16 {
         seed += 1;
         let mut rng = chunk_rng(1000 + seed, 0);
         let Some(p) = random_part(&mut rng) else {

@@ -78,7 +78,10 @@
 //! `β = t − π/2 + α`). Otherwise they are `None`. With the eq-3 lever the exact bound for one
 //! contact is [`crate::mechanics::distance::tip_lever_advance`]; equation 45 uses the
 //! distance from the line of motion instead and is smaller for a slanted fence. The
-//! simulator ([`crate::mechanics::simulate`]) settles which is right (its module docs).
+//! simulator ([`crate::mechanics::simulate`]) settles it: for the paper's example it exceeds
+//! equations 45 and 45 + 48 by about 3 % and stays under the exact bound (0.991 of it), so
+//! equation 3's lever arm is the right one and the paper's closed forms are not upper bounds
+//! for a slanted fence (they are for a head-on one, where they equal the exact bound).
 //!
 //! # Examples
 //!

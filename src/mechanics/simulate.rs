@@ -33,12 +33,28 @@
 //!
 //! # Outcome for the paper's example (tests/align_sim.rs)
 //!
-//! `α = 70°`, `c = 0.8125a`, `β` from 40° to 60°: equation 45 gives `1.0543a`, 45 + 48
-//! `1.0558a`, equation 3 with the tip (pushplan's `bound.exact`) `1.0994a`. With 4,000 random
-//! tripods in the disk, rim tripods and 720 diametral dipods, the largest simulated advance is
-//! reported by the test; it exceeds equations 45 and 45 + 48 (the paper's "upper bound" does
-//! not hold for a slanted fence) and stays below `bound.exact`: the simulation confirms
-//! equation 3's lever arm `α⃗·(c − r)/sin α`, not the distance from the line of motion.
+//! `α = 70°`, `c = 0.8125a`, `β` from 40° to 60°: equation 45 gives `1.0543a` (the paper's
+//! 1.054a), 45 + 48 `1.0559a`, equation 3 with the tip of the disk's locus (pushplan's
+//! `bound.exact`) `1.0994a`. Simulated with 2,000 random tripods and 2,000 rim tripods in the
+//! disk, the largest advance is `1.0892a`; with 720 diametral dipods `1.0898a`. So:
+//!
+//! - **the paper's "upper bound" does not hold for a slanted fence**: the simulation exceeds
+//!   equation 45 (by 3.4 %) and equation 45 + 48 (by 3.2 %);
+//! - the simulation stays under `bound.exact`, and the worst dipod reaches 0.991 of it:
+//!   **the simulation confirms equation 3's lever arm `α⃗·(c − r)/sin α`**, not the distance
+//!   of the COR from the line of motion that equations 44–48 use (the two agree head-on).
+//!
+//! # Tightness
+//!
+//! The bound is reached only by a support whose COR sits at the locus tip for the whole
+//! rotation; a fixed support can do that at one instant. Disk, head-on, `c = 0.6a`, `β` from
+//! 0.2 to 0.9 rad (40° of rotation): the worst of 720 diametral dipods reaches 0.964 of the
+//! bound; the paper's example (20°): 0.991. For random convex parts (3–8 vertices, random
+//! orientation, push and fence angles, supports inside the part's own polygon: its corner
+//! tripods, random tripods and corner 4-point supports, 1,000 a case) the simulated maximum
+//! over the bound ranges from about 0.44 to 0.78 (median about 0.70, printed by the test):
+//! the disk bounds the polygon's locus with room to spare. The rectangle at 20° from flush,
+//! whose corners lie on the circumscribed disk, reaches 0.966 with corner supports.
 
 use crate::error::MechanicsError;
 use crate::mechanics::distance::DiskFence;
