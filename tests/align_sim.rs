@@ -173,3 +173,33 @@ fn random_parts_never_exceed_the_bound_and_reach_the_push_functions_orientation(
         ratios[ratios.len() - 1]
     );
 }
+
+#[test]
+fn contact_walk_agrees_with_the_push_function_on_many_random_parts() {
+    let tol = Tolerances::default();
+    let mut checked = 0;
+    for seed in 0..300u64 {
+        let mut rng = chunk_rng(5000 + seed, 0);
+        let Some(p) = random_part(&mut rng) else {
+            continue;
+        };
+        let f = push_function(&p, &tol);
+        for _ in 0..20 {
+            let psi = rng.random_range(0.0..TAU);
+            let alpha = rng.random_range(0.1..PI - 0.1);
+            let (Ok(al), Some(r)) = (align(&p, psi, alpha, &tol), f.eval(psi, tol.angle)) else {
+                continue;
+            };
+            assert!(
+                angle::diff(al.psi_final, r).abs() < 1e-9,
+                "seed {seed} ψ {psi}: walk {} vs push function {r}",
+                al.psi_final
+            );
+            // Consecutive contact pieces join, and the rotation is their total.
+            let total: f64 = al.contacts.iter().map(|c| c.psi_to - c.psi_from).sum();
+            assert!((total + al.rotation).abs() < 1e-12);
+            checked += 1;
+        }
+    }
+    assert!(checked > 4000, "{checked}");
+}
