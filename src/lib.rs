@@ -20,6 +20,7 @@
 //! | plan and strategy-file types | [`plan`] |
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
+//! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
 //! | SVG pictures | [`render`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |

@@ -3,10 +3,12 @@
 
 pub mod locus;
 pub mod sample;
+pub mod simulate;
 pub mod step;
 pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};
+pub mod align;
 pub mod distance;
 pub mod push;
 pub mod squeeze;
