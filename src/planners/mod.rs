@@ -47,7 +47,9 @@ use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, PlanStep};
 use crate::tol::Tolerances;
 
+pub mod distance;
 pub mod goldberg;
+pub mod part;
 pub mod search;
 
 pub use goldberg::plan_goldberg;

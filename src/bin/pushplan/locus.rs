@@ -204,9 +204,8 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(path) = &args.svg {
         let svg = locus_svg(&g, boundary.as_ref(), &dots, &tol);
-        let tmp = path.with_extension("svg.tmp");
-        std::fs::write(&tmp, svg).with_context(|| format!("writing {}", tmp.display()))?;
-        std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
+        crate::output::write_atomically(path, svg.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out)?);

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod locus;
+mod output;
 mod part;
 
 /// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.

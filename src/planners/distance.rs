@@ -1,0 +1,177 @@
+//! Guaranteed distances of push and squeeze steps, for the planners' cost callback.
+//!
+//! The planners ([`super::plan`], [`super::plan_goldberg`]) take a callback
+//! `d(ψ_start, result)`: the distance the fence (or the jaws) must travel so that a part
+//! meeting it with part-frame normal `ψ_start` has certainly turned to the stable normal
+//! `result` (`result − ψ_start` is the signed rotation, unwrapped). They take the worst over
+//! the orientations entering each step. This module holds the two callbacks of the real
+//! part model.
+//!
+//! # Squeeze (exact under the model)
+//!
+//! Frictionless parallel jaws, **both touching**: the contact forces are normal to the jaws,
+//! so the part can only turn the way that lowers the jaw separation, and the separation is
+//! the width `w(ψ) = ρ(ψ) + ρ(ψ + π)` at every instant. The rotation is therefore fixed by
+//! the width function alone, whatever the support distribution (the pressure on the table
+//! changes how fast the part slides sideways, not the separation at a given orientation):
+//! while the part turns from `ψ_start` to `result`, the jaws close by exactly
+//!
+//! ```text
+//! d_squeeze(ψ_start, result) = w(ψ_start) − w(result).
+//! ```
+//!
+//! [`squeeze_step_distance`] evaluates `w` exactly from the hull about the CM
+//! (`ρ(ψ) = max_v ⟨v, (cos ψ, sin ψ)⟩`, which is the part's diameter function at `ψ`).
+//!
+//! **Assumption, not included:** the phase before the second jaw touches. A part lying off
+//! the jaws' centre line is first pushed by one jaw alone, sliding and turning as under a
+//! fence; that travel depends on the initial position and on the support distribution
+//! (issue 4's COR-locus bound covers a single pusher), and is not part of this distance.
+//! The squeeze distance here is the jaw closure *from the moment both jaws touch*.
+//!
+//! # Push (placeholder lower bound)
+//!
+//! Every push distance goes through ONE function, [`push_step_distance`]. The exact
+//! guaranteed fence advance comes from the COR-locus bound of issue 4 (Peshkin & Sanderson
+//! 1985: the slowest possible rotation over every support distribution). Until that bound
+//! is merged, [`push_step_distance`] returns the rotation-free **lower** estimate
+//! `ρ(ψ_start) − ρ(result)`: a rigid part turning from `ψ_start` to `result` in contact
+//! with the fence lowers the CM's height above the fence by exactly that, so the fence
+//! must advance at least that far (it is a lower bound on the distance needed, not a
+//! guarantee; the true guaranteed distance is larger, often much larger).
+
+use crate::geometry::Part;
+use crate::Tolerances;
+
+/// The support height `ρ(ψ) = max_v ⟨v, (cos ψ, sin ψ)⟩` of the hull about the CM: the
+/// radius function at `ψ`, evaluated exactly (any `ψ`, not only `[0, 2π)`).
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::{geometry::Part, planners::distance::support_height, Tolerances, Vec2};
+/// let tol = Tolerances::default();
+/// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// assert!((support_height(&p, 0.0) - 20.0).abs() < 1e-12);
+/// assert!((support_height(&p, -std::f64::consts::FRAC_PI_2) - 10.0).abs() < 1e-12);
+/// ```
+pub fn support_height(part: &Part, psi: f64) -> f64 {
+    let (s, c) = psi.sin_cos();
+    part.hull()
+        .iter()
+        .map(|v| v.x * c + v.y * s)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The width `w(ψ) = ρ(ψ) + ρ(ψ + π)`: the jaw separation of parallel jaws along `ψ`.
+pub fn width(part: &Part, psi: f64) -> f64 {
+    let (s, c) = psi.sin_cos();
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    for v in part.hull() {
+        let h = v.x * c + v.y * s;
+        hi = hi.max(h);
+        lo = lo.min(h);
+    }
+    hi - lo
+}
+
+/// The jaw closure of a squeeze step, `w(ψ_start) − w(result)` (see the module docs: exact
+/// for frictionless jaws once both touch; the one-jaw phase before is not included),
+/// clamped at 0 against round-off.
+///
+/// # Examples
+///
+/// A 40 × 20 rectangle squeezed from its diagonal direction down onto its short width:
+///
+/// ```
+/// use pushplan::{geometry::Part, planners::distance::squeeze_step_distance, Tolerances, Vec2};
+/// let tol = Tolerances::default();
+/// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// let diag = (20.0f64).atan2(40.0); // normal along the diagonal: the widest direction
+/// let d = squeeze_step_distance(&p, diag, std::f64::consts::FRAC_PI_2);
+/// assert!((d - (20.0f64.hypot(40.0) - 20.0)).abs() < 1e-9);
+/// ```
+pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
+    (width(part, psi_start) - width(part, result)).max(0.0)
+}
+
+/// The guaranteed fence advance of a push step that meets the part with part-frame normal
+/// `psi_start` and leaves it on the stable normal `result` (radians, `result − psi_start`
+/// the signed rotation).
+///
+/// **Placeholder LOWER bound**, to be replaced by issue 4's exact COR-locus bound: for now
+/// this returns the rotation-free estimate `ρ(ψ_start) − ρ(result)` (clamped at 0), the drop
+/// of the radius function, which the fence must at least advance while the part turns in
+/// contact. It underestimates the true guaranteed distance. Every push distance in the
+/// crate and the CLI goes through this one function, so replacing its body updates all
+/// plans and strategy files.
+///
+/// # Errors
+///
+/// None yet; the exact bound may fail (a solver that does not converge), hence the
+/// `Result`.
+pub fn push_step_distance(
+    part: &Part,
+    psi_start: f64,
+    result: f64,
+    tol: &Tolerances,
+) -> Result<f64, crate::Error> {
+    let _ = tol;
+    Ok((support_height(part, psi_start) - support_height(part, result)).max(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec2;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn rect() -> Part {
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        Part::new(
+            "r",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &Tolerances::default(),
+        )
+        .unwrap()
+    }
+
+    /// The squeeze distance equals the closure of a rigid rectangle rotated in small steps
+    /// between two parallel lines, measured from its vertices directly.
+    #[test]
+    fn squeeze_distance_matches_rotated_vertices() {
+        let p = rect();
+        let verts: Vec<Vec2> = p
+            .vertices()
+            .iter()
+            .map(|v| v - p.center_of_mass())
+            .collect();
+        let sep = |psi: f64| {
+            let u = Vec2::new(psi.cos(), psi.sin());
+            let d: Vec<f64> = verts.iter().map(|v| v.dot(&u)).collect();
+            d.iter().cloned().fold(f64::MIN, f64::max) - d.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        for psi in [0.1, 0.7, 1.2, 2.0, 3.0] {
+            let r = FRAC_PI_2 * (psi / FRAC_PI_2).round();
+            let want = (sep(psi) - sep(r)).max(0.0);
+            assert!((squeeze_step_distance(&p, psi, r) - want).abs() < 1e-9);
+        }
+        // From the 60-wide side onto the 25-wide side: the diagonal is the breakpoint.
+        let diag = 25f64.atan2(60.0);
+        let d = squeeze_step_distance(&p, diag, 0.0);
+        assert!((d - (65.0 - 60.0)).abs() < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn push_lower_bound_is_the_drop_of_the_cm_height() {
+        let p = rect();
+        // From the corner (CM height = half-diagonal 32.5) down onto the long side (12.5).
+        let corner = (12.5f64).atan2(30.0); // direction of a corner
+        let d = push_step_distance(&p, corner, FRAC_PI_2, &Tolerances::default()).unwrap();
+        assert!((d - (32.5 - 12.5)).abs() < 1e-9, "{d}");
+    }
+}
