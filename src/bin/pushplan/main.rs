@@ -7,6 +7,9 @@ use clap::{Parser, Subcommand};
 mod locus;
 mod output;
 mod part;
+mod plan;
+mod strategies;
+mod verify;
 
 /// Plans sensorless orienting strategies for flat parts, with guaranteed push distances.
 #[derive(Debug, Parser)]
@@ -23,6 +26,12 @@ enum Command {
     /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
     /// and squeeze functions.
     Part(part::PartArgs),
+    /// Plan pushes or squeezes that orient a part; verify, then write the strategy file.
+    Plan(plan::PlanArgs),
+    /// Replay a strategy file exactly over every initial orientation.
+    Verify(verify::VerifyArgs),
+    /// Write (or --check) the strategy files of every part in a folder.
+    Strategies(strategies::StrategiesArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +46,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Locus(args) => locus::run(args),
         Command::Part(args) => part::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Verify(args) => verify::run(&args),
+        Command::Strategies(args) => strategies::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use pushplan::plan::StrategyFile;
 
 /// Writes `bytes` to a temporary file next to `path`, then renames it into place, so that
 /// `path` is never left half-written.
@@ -31,4 +32,100 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Push or squeeze, as a command-line value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum KindArg {
+    /// Fence pushes.
+    Push,
+    /// Frictionless parallel-jaw squeezes.
+    Squeeze,
+}
+
+impl From<KindArg> for pushplan::plan::PlanKind {
+    fn from(k: KindArg) -> Self {
+        match k {
+            KindArg::Push => pushplan::plan::PlanKind::Push,
+            KindArg::Squeeze => pushplan::plan::PlanKind::Squeeze,
+        }
+    }
+}
+
+/// Decimal places kept in strategy files (degrees and lengths): far below any error that
+/// matters to a plan (margins are whole degrees), and enough to make the files byte-stable
+/// across builds so that `pushplan strategies --check` can compare text.
+pub const FILE_DECIMALS: i32 = 9;
+
+fn round(x: f64) -> f64 {
+    let s = 10f64.powi(FILE_DECIMALS);
+    let r = (x * s).round() / s;
+    if r == 0.0 {
+        0.0 // no "-0.0" in files
+    } else {
+        r
+    }
+}
+
+/// `file` with every number rounded to [`FILE_DECIMALS`] places.
+pub fn rounded(mut file: StrategyFile) -> StrategyFile {
+    for s in &mut file.steps {
+        s.push_angle_deg = s.push_angle_deg.map(round);
+        s.squeeze_angle_deg = s.squeeze_angle_deg.map(round);
+        s.margin_deg = s.margin_deg.map(round);
+        s.guaranteed_distance = round(s.guaranteed_distance);
+    }
+    for t in &mut file.final_orientations_deg {
+        *t = round(*t);
+    }
+    file.final_normal_deg = round(file.final_normal_deg);
+    file.period_deg = round(file.period_deg);
+    file.total_guaranteed_distance = round(file.total_guaranteed_distance);
+    let v = &mut file.verification;
+    v.min_margin_deg = v.min_margin_deg.map(round);
+    for t in &mut v.final_orientations_deg {
+        *t = round(*t);
+    }
+    file
+}
+
+/// The RON text of a strategy file, with a header comment naming the command that wrote
+/// it.
+pub fn strategy_ron(file: &StrategyFile, header: &str) -> anyhow::Result<String> {
+    let body = ron::ser::to_string_pretty(file, ron::ser::PrettyConfig::default())
+        .context("serializing the strategy file")?;
+    let mut text = String::new();
+    for line in header.lines() {
+        text.push_str("// ");
+        text.push_str(line);
+        text.push('\n');
+    }
+    text.push_str(&body);
+    text.push('\n');
+    Ok(text)
+}
+
+/// Reads a strategy file (RON), naming the file and the field or position on error.
+pub fn read_strategy(path: &Path) -> anyhow::Result<StrategyFile> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    ron::from_str::<StrategyFile>(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))
+}
+
+/// Formats a margin in degrees, or `—` when absent.
+pub fn opt_deg(x: Option<f64>) -> String {
+    match x {
+        Some(v) => format!("{v:.3}"),
+        None => "—".into(),
+    }
+}
+
+/// Formats degrees with 3 decimals, without a `-0.000` for values that round to zero.
+pub fn deg3(x: f64) -> String {
+    let s = format!("{x:.3}");
+    if s == "-0.000" {
+        "0.000".into()
+    } else {
+        s
+    }
 }

@@ -1,0 +1,192 @@
+//! `pushplan plan push|squeeze PART.ron [-o FILE] [--json] [--final-orientation DEG]`:
+//! plan, verify, write the strategy file.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use pushplan::error::PlanError;
+use pushplan::plan::{PlanKind, StrategyFile};
+use pushplan::planners::part::{plan_part, PartPlan, PlannerUsed};
+use pushplan::planners::PlanOptions;
+use pushplan::Tolerances;
+
+use crate::output::{opt_deg, rounded, strategy_ron, write_atomically, KindArg};
+
+/// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
+/// orientation; replay the plan exactly before writing it.
+///
+/// Exit status: 0 plan found and verified, 1 no plan exists (the reason is printed),
+/// 2 error (bad part file, unwritable output).
+#[derive(Debug, clap::Args)]
+pub struct PlanArgs {
+    /// Push (fence) or squeeze (parallel jaws).
+    #[arg(value_enum)]
+    pub kind: KindArg,
+    /// The part file (RON).
+    pub part: PathBuf,
+    /// Write the strategy file (RON) to FILE, atomically.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Print the strategy as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Ask for this final world orientation in degrees, unique modulo 360°. A part whose
+    /// function has a smaller period (any symmetric part, every squeeze) cannot give that:
+    /// exit 1 with the reason, unless --modulo-period.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub final_orientation: Option<f64>,
+    /// With --final-orientation: accept the orientation modulo the function's period.
+    #[arg(long, requires = "final_orientation")]
+    pub modulo_period: bool,
+}
+
+/// Header of written strategy files.
+pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan verify`.";
+
+/// Runs the command.
+pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances::default();
+    if let Some(d) = args.final_orientation {
+        anyhow::ensure!(d.is_finite(), "--final-orientation must be finite, got {d}");
+    }
+    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let kind = PlanKind::from(args.kind);
+    let opts = PlanOptions {
+        tolerances: tol,
+        final_orientation: args.final_orientation.map(f64::to_radians),
+        unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
+        ..PlanOptions::default()
+    };
+    let pp = match plan_part(&part, kind, &opts) {
+        Ok(pp) => pp,
+        Err(pushplan::Error::Plan(PlanError::Unorientable { reason })) => {
+            eprintln!(
+                "{}: no {} plan exists: {reason}",
+                args.part.display(),
+                kind_word(kind)
+            );
+            return Ok(ExitCode::from(1));
+        }
+        Err(e) => {
+            return Err(anyhow::Error::new(e).context(format!("planning {}", args.part.display())))
+        }
+    };
+    anyhow::ensure!(
+        pp.report.is_verified(),
+        "internal error: the {} plan for {} did not verify ({} failing classes, {} final \
+         orientations); nothing written",
+        kind_word(kind),
+        args.part.display(),
+        pp.report.failures.len(),
+        pp.report.final_orientations.len()
+    );
+    let file = rounded(pp.strategy_file(&part));
+    if let Some(out) = &args.output {
+        let text = strategy_ron(&file, HEADER)?;
+        write_atomically(out, text.as_bytes())
+            .with_context(|| format!("writing {}", out.display()))?;
+    }
+    match print(args, &pp, &file) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+/// `push` or `squeeze`.
+pub fn kind_word(kind: PlanKind) -> &'static str {
+    match kind {
+        PlanKind::Push => "push",
+        PlanKind::Squeeze => "squeeze",
+    }
+}
+
+/// The cross-check of the search against Goldberg's algorithm, in words.
+pub fn cross_check(pp: &PartPlan) -> String {
+    match (pp.planner, pp.search_steps, pp.goldberg_steps) {
+        (PlannerUsed::Search, Some(s), Some(g)) if s == g => {
+            format!("search; Goldberg's algorithm: {g} steps, equal")
+        }
+        (PlannerUsed::Search, Some(s), Some(g)) => {
+            format!("search ({s} steps); Goldberg's algorithm: {g} steps, DIFFERENT")
+        }
+        (PlannerUsed::Search, _, None) => "search; Goldberg's algorithm failed".into(),
+        (PlannerUsed::Goldberg, ..) => {
+            "Goldberg's algorithm (the search hit its state limit)".into()
+        }
+        (PlannerUsed::Search, None, Some(_)) => "search".into(),
+    }
+}
+
+fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, file)?;
+        writeln!(out)?;
+        return out.flush();
+    }
+    writeln!(
+        out,
+        "part {} ({}): {} plan of {} step{} ({})",
+        file.part,
+        args.part.display(),
+        kind_word(file.kind),
+        file.steps.len(),
+        if file.steps.len() == 1 { "" } else { "s" },
+        cross_check(pp)
+    )?;
+    let key = file.kind.angle_key();
+    writeln!(
+        out,
+        "  {:>4}  {:>18}  {:>10}  {:>19}",
+        "step", key, "margin_deg", "guaranteed_distance"
+    )?;
+    for (i, s) in file.steps.iter().enumerate() {
+        let a = s.push_angle_deg.or(s.squeeze_angle_deg).unwrap_or(f64::NAN);
+        writeln!(
+            out,
+            "  {:>4}  {:>18.3}  {:>10}  {:>19.4}",
+            i + 1,
+            a,
+            opt_deg(s.margin_deg),
+            s.guaranteed_distance
+        )?;
+    }
+    writeln!(
+        out,
+        "  final orientation{}: {} (period {:.3}°); total guaranteed distance {:.4}",
+        if file.final_orientations_deg.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+        file.final_orientations_deg
+            .iter()
+            .map(|t| format!("{}°", crate::output::deg3(*t)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        file.period_deg,
+        file.total_guaranteed_distance
+    )?;
+    let v = &file.verification;
+    writeln!(
+        out,
+        "  verified: {} classes, {} unstable equilibria, smallest margin {}°",
+        v.classes_checked,
+        v.unstable_equilibria,
+        opt_deg(v.min_margin_deg)
+    )?;
+    if file.kind == PlanKind::Push {
+        writeln!(
+            out,
+            "  note: push distances are a placeholder lower bound (drop of the radius function)"
+        )?;
+    }
+    writeln!(out, "  geometry hash {}", file.geometry_hash)?;
+    if let Some(o) = &args.output {
+        writeln!(out, "  wrote {}", o.display())?;
+    }
+    out.flush()
+}

@@ -1,0 +1,236 @@
+//! `pushplan verify PLAN.ron [--part PART.ron] [--json]`: replay a strategy file exactly
+//! over every initial orientation (with `pushplan::verify`, not the planners' search).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use pushplan::plan::StrategyFile;
+use pushplan::planners::part::step_function;
+use pushplan::verify::{verify_plan, VerifyReport};
+use pushplan::Tolerances;
+use serde_json::json;
+
+use crate::output::{opt_deg, read_strategy};
+
+/// Replay a strategy file exactly over every class of initial orientations and check that
+/// it leaves the part in one orientation modulo the period.
+///
+/// Exit status: 0 verified, 1 the plan does not orient the part (or the file's stated
+/// outcome is not what the replay gives), 2 error (bad file, part not found, geometry hash
+/// differs).
+#[derive(Debug, clap::Args)]
+pub struct VerifyArgs {
+    /// The strategy file (RON).
+    pub plan: PathBuf,
+    /// The part file. Default: `parts/<part name>.ron` in the folder above the strategy
+    /// file's folder (the layout `parts/` next to `strategies/`).
+    #[arg(long, value_name = "PART.ron")]
+    pub part: Option<PathBuf>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The default part file of a strategy file: `<parent of its folder>/parts/<name>.ron`.
+pub fn default_part_path(plan: &Path, name: &str) -> PathBuf {
+    let abs = if plan.is_absolute() {
+        plan.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map(|d| d.join(plan))
+            .unwrap_or_else(|_| plan.to_path_buf())
+    };
+    let root = abs
+        .parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    root.join("parts").join(format!("{name}.ron"))
+}
+
+/// Distance of `a` to `b` modulo `p`.
+fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
+    let d = (a - b).rem_euclid(p);
+    d.min(p - d)
+}
+
+/// Angle tolerance (degrees) for comparing a file's stated final orientation and period
+/// with the replay's: the files keep 9 decimals.
+const STATED_TOLERANCE_DEG: f64 = 1e-6;
+
+/// Runs the command.
+pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances::default();
+    let file = read_strategy(&args.plan)?;
+    let plan = file
+        .to_plan()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
+    let part_path = match &args.part {
+        Some(p) => p.clone(),
+        None => default_part_path(&args.plan, &file.part),
+    };
+    let part = pushplan::io::load_part_with(&part_path, &tol)?;
+    let hash = part.geometry_hash();
+    anyhow::ensure!(
+        hash == file.geometry_hash,
+        "{}: geometry hash differs: the plan was made for geometry {} but {} has {}; \
+         refusing to verify a plan for another part (re-plan with `pushplan plan`)",
+        args.plan.display(),
+        file.geometry_hash,
+        part_path.display(),
+        hash
+    );
+    let f = step_function(&part, file.kind, &tol);
+    let report = verify_plan(&f, &plan.angles(), &tol)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
+    let mismatches = stated_mismatches(&file, &report);
+    let ok = report.is_verified() && mismatches.is_empty();
+    let printed = if args.json {
+        print_json(args, &part_path, &file, &report, &mismatches, ok)
+    } else {
+        print_table(args, &part_path, &file, &report, &mismatches, ok)
+    };
+    match printed {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => return Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => {}
+    }
+    Ok(if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Where the file's stated period or final orientation disagrees with the replay.
+fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> {
+    let mut m = Vec::new();
+    let p = report.period.to_degrees();
+    if (file.period_deg - p).abs() > STATED_TOLERANCE_DEG {
+        m.push(format!(
+            "period_deg: the file states {:.6}°, the part's function has {p:.6}°",
+            file.period_deg
+        ));
+    }
+    if report.is_verified() {
+        let got = report.final_orientations[0].to_degrees();
+        if file.final_orientations_deg.is_empty()
+            || file
+                .final_orientations_deg
+                .iter()
+                .any(|&t| dist_mod(t, got, p) > STATED_TOLERANCE_DEG)
+        {
+            m.push(format!(
+                "final_orientations_deg: the file states {:?}, the replay ends at {got:.6}° \
+                 modulo {p:.3}°",
+                file.final_orientations_deg
+            ));
+        }
+    }
+    m
+}
+
+fn print_json(
+    args: &VerifyArgs,
+    part_path: &Path,
+    file: &StrategyFile,
+    report: &VerifyReport,
+    mismatches: &[String],
+    ok: bool,
+) -> std::io::Result<()> {
+    let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
+    let v = json!({
+        "plan": args.plan.display().to_string(),
+        "part": part_path.display().to_string(),
+        "part_name": file.part,
+        "kind": file.kind,
+        "steps": file.steps.len(),
+        "verified": ok,
+        "classes_checked": report.classes_checked,
+        "unstable_equilibria_deg": deg(&report.unstable_equilibria),
+        "final_orientations_deg": deg(&report.final_orientations),
+        "period_deg": report.period.to_degrees(),
+        "min_margin_deg": report.min_margin.map(f64::to_degrees),
+        "failures": report.failures.iter().map(|c| json!({
+            "initial_deg": [c.initial.0.to_degrees(), c.initial.1.to_degrees()],
+            "step": c.step,
+        })).collect::<Vec<_>>(),
+        "mismatches": mismatches,
+    });
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut out, &v)?;
+    writeln!(out)?;
+    out.flush()
+}
+
+fn print_table(
+    args: &VerifyArgs,
+    part_path: &Path,
+    file: &StrategyFile,
+    report: &VerifyReport,
+    mismatches: &[String],
+    ok: bool,
+) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "{}: {} plan of {} steps for part {} ({})",
+        args.plan.display(),
+        crate::plan::kind_word(file.kind),
+        file.steps.len(),
+        file.part,
+        part_path.display()
+    )?;
+    writeln!(
+        out,
+        "  classes checked {}, unstable equilibria {}: {}",
+        report.classes_checked,
+        report.unstable_equilibria.len(),
+        report
+            .unstable_equilibria
+            .iter()
+            .map(|t| format!("{}°", crate::output::deg3(t.to_degrees())))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )?;
+    writeln!(
+        out,
+        "  final orientation{} modulo {:.3}°: {}; smallest margin {}°",
+        if report.final_orientations.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+        report.period.to_degrees(),
+        report
+            .final_orientations
+            .iter()
+            .map(|t| format!("{}°", crate::output::deg3(t.to_degrees())))
+            .collect::<Vec<_>>()
+            .join(", "),
+        opt_deg(report.min_margin.map(f64::to_degrees))
+    )?;
+    for c in &report.failures {
+        writeln!(
+            out,
+            "  initial orientations ({:.3}°, {:.3}°) meet a breakpoint at step {}",
+            c.initial.0.to_degrees(),
+            c.initial.1.to_degrees(),
+            c.step + 1
+        )?;
+    }
+    for m in mismatches {
+        writeln!(out, "  mismatch: {m}")?;
+    }
+    writeln!(
+        out,
+        "  {}",
+        if ok {
+            "VERIFIED: every initial orientation ends in one orientation modulo the period"
+        } else {
+            "NOT VERIFIED: the plan does not orient the part"
+        }
+    )?;
+    out.flush()
+}
