@@ -1,7 +1,8 @@
 //! Planner speed: a 20-vertex part's functions (target < 1 ms), a 1,000-vertex part's
 //! functions (target < 50 ms), and synthetic step functions with many steps.
 //!
-//! Functions come from the test-only sampling helper in `tests/common` (not timed).
+//! Functions come from the test-only sampling helper in `tests/common` (not timed);
+//! `part/*` runs `planners::part::plan_part` end to end on real parts.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -86,9 +87,49 @@ fn bench(c: &mut Criterion) {
     }
 }
 
+/// End to end on real parts (function building with the part model, guaranteed
+/// distances, search + Goldberg cross-check, exact replay): a regular 20-gon (target
+/// < 1 ms) and parts/blob-1000.ron (target < 50 ms).
+fn bench_parts(c: &mut Criterion) {
+    use pushplan::geometry::Part;
+    use pushplan::planners::part::plan_part;
+    use pushplan::{Tolerances, Vec2};
+    let tol = Tolerances::default();
+    // A 20-gon with one vertex pulled in, so the push function has period 360°.
+    let mut v: Vec<Vec2> = (0..20)
+        .map(|i| {
+            let t = TAU * i as f64 / 20.0;
+            let r = if i == 0 {
+                0.9
+            } else {
+                1.0 + 0.05 * (3.0 * t).sin()
+            };
+            Vec2::new(30.0 * r * t.cos(), 30.0 * r * t.sin())
+        })
+        .collect();
+    v.rotate_left(3);
+    let gon = Part::new("20-gon", "mm", v, None, &tol).expect("20-gon");
+    let blob_path = concat!(env!("CARGO_MANIFEST_DIR"), "/parts/blob-1000.ron");
+    let blob = pushplan::io::load_part(blob_path).expect("blob-1000");
+    let opts = PlanOptions::default();
+    for (name, part) in [("20_gon", &gon), ("blob_1000", &blob)] {
+        for kind in [PlanKind::Push, PlanKind::Squeeze] {
+            let pp = plan_part(part, kind, &opts).expect("plan");
+            eprintln!(
+                "{name} {kind:?}: {} steps per turn, plan of {} actions",
+                pp.function.steps.len(),
+                pp.plan.steps.len()
+            );
+            c.bench_function(&format!("part/{name}/{kind:?}"), |b| {
+                b.iter(|| plan_part(black_box(part), kind, &opts).expect("plan"))
+            });
+        }
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = bench
+    targets = bench, bench_parts
 }
 criterion_main!(benches);
