@@ -31,6 +31,8 @@
 //!   layers instead (independent of Goldberg, for tests).
 //! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
 //!   a plan of the same (optimal) length.
+//! - [`part::plan_part`]: a real part end to end (its function, the guaranteed distances
+//!   of [`distance`], search cross-checked with Goldberg, exact replay).
 //!
 //! # Properties
 //!
