@@ -31,6 +31,8 @@
 //!   layers instead (independent of Goldberg, for tests).
 //! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
 //!   a plan of the same (optimal) length.
+//! - [`part::plan_part`]: a real part end to end (its function, the guaranteed distances
+//!   of [`distance`], search cross-checked with Goldberg, exact replay).
 //!
 //! # Properties
 //!
@@ -47,7 +49,9 @@ use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, PlanStep};
 use crate::tol::Tolerances;
 
+pub mod distance;
 pub mod goldberg;
+pub mod part;
 pub mod search;
 
 pub use goldberg::plan_goldberg;
