@@ -63,7 +63,7 @@ pub enum PlanError {
         reason: String,
     },
     /// The distance callback returned a negative or non-finite value.
-    #[error("guaranteed distance for psi = {psi} rad must be finite and >= 0, got {value}")]
+    #[error("guaranteed distance for psi = {psi} rad must be >= 0 (or +inf), got {value}")]
     InvalidDistance {
         /// The start direction at which it was evaluated.
         psi: f64,

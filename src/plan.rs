@@ -65,6 +65,10 @@ pub struct Plan {
     pub final_normal: f64,
     /// The period of the function (radians): orientations are known modulo this.
     pub period: f64,
+    /// The first step's guaranteed distance covers the initial orientations at least this
+    /// far (radians) from an unstable equilibrium (see
+    /// [`crate::planners::PlanOptions::start_margin`]).
+    pub start_margin: f64,
 }
 
 impl Plan {
@@ -122,7 +126,8 @@ pub struct StrategyStep {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
     pub margin_deg: Option<f64>,
-    /// Guaranteed distance of the step, in the part's units.
+    /// Guaranteed distance of the step, in the part's units; `inf` in RON (`null` in JSON)
+    /// when no finite distance is guaranteed (see [`crate::planners::distance`]).
     pub guaranteed_distance: f64,
 }
 
@@ -147,6 +152,10 @@ pub struct StrategyFile {
     pub period_deg: f64,
     /// The sum of the steps' guaranteed distances.
     pub total_guaranteed_distance: f64,
+    /// The first step's guaranteed distance covers every initial orientation at least this
+    /// many degrees from an unstable equilibrium (a part balanced there may take arbitrarily
+    /// long to leave it).
+    pub start_margin_deg: f64,
     /// Verification evidence.
     pub verification: VerificationEvidence,
 }
@@ -193,6 +202,7 @@ impl StrategyFile {
             final_normal_deg: plan.final_normal.to_degrees(),
             period_deg: plan.period.to_degrees(),
             total_guaranteed_distance: plan.total_distance(),
+            start_margin_deg: plan.start_margin.to_degrees(),
             verification,
         }
     }
@@ -233,8 +243,9 @@ impl StrategyFile {
             if !angle.is_finite() {
                 return Err(bad(field(key), "must be finite"));
             }
-            if !(s.guaranteed_distance.is_finite() && s.guaranteed_distance >= 0.0) {
-                return Err(bad(field("guaranteed_distance"), "must be finite and >= 0"));
+            // `inf`: no finite distance is guaranteed for this step.
+            if s.guaranteed_distance.is_nan() || s.guaranteed_distance < 0.0 {
+                return Err(bad(field("guaranteed_distance"), "must be >= 0 (or inf)"));
             }
             if let Some(m) = s.margin_deg {
                 if !(m.is_finite() && m >= 0.0) {
@@ -253,6 +264,12 @@ impl StrategyFile {
         if !self.final_normal_deg.is_finite() {
             return Err(bad("final_normal_deg".into(), "must be finite"));
         }
+        if !(self.start_margin_deg.is_finite() && self.start_margin_deg >= 0.0) {
+            return Err(bad(
+                "start_margin_deg".into(),
+                "must be finite and not negative",
+            ));
+        }
         Ok(Plan {
             kind: self.kind,
             steps,
@@ -263,6 +280,7 @@ impl StrategyFile {
                 .collect(),
             final_normal: self.final_normal_deg.to_radians(),
             period: self.period_deg.to_radians(),
+            start_margin: self.start_margin_deg.to_radians(),
         })
     }
 }
@@ -301,6 +319,7 @@ mod tests {
             final_orientations: vec![0.5, 0.5 + PI],
             final_normal: 0.25,
             period: PI,
+            start_margin: 0.0,
         };
         let ev = VerificationEvidence {
             verified: true,

@@ -58,10 +58,16 @@ fn json_has_the_issue_keys_and_the_squeeze_distance_is_the_width_drop() {
         assert!(s.get("push_angle_deg").is_none());
         assert!(s["guaranteed_distance"].is_number());
     }
-    // A 60 x 25 rectangle: the first squeeze may start at the diagonal (width 65) and end
-    // on the narrow width 25, the worst case: 40 mm of jaw closure.
+    // A 60 x 25 rectangle, width w(ψ) = 60|cos ψ| + 25|sin ψ|: the first squeeze may start
+    // just past the diagonal (the widest direction, 65 mm) and end on the narrow width 25.
+    // The guarantee covers starts at least the default start margin (1°) from that
+    // unstable equilibrium: the worst is 1° past the diagonal, towards the narrow side.
+    assert!((v["start_margin_deg"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    let worst = 25f64.atan2(60.0) + 1f64.to_radians();
+    let want = 60.0 * worst.cos() + 25.0 * worst.sin() - 25.0;
     let d0 = v["steps"][0]["guaranteed_distance"].as_f64().unwrap();
-    assert!((d0 - 40.0).abs() < 1e-6, "{d0}");
+    assert!((d0 - want).abs() < 1e-6, "{d0} vs {want}");
+    assert!(d0 < 40.0 && d0 > 39.0, "{d0}");
     assert_eq!(v["final_orientations_deg"].as_array().unwrap().len(), 2);
     assert!((v["period_deg"].as_f64().unwrap() - 180.0).abs() < 1e-9);
     assert_eq!(v["verification"]["verified"], true);

@@ -29,16 +29,21 @@
 //! (issue 4's COR-locus bound covers a single pusher), and is not part of this distance.
 //! The squeeze distance here is the jaw closure *from the moment both jaws touch*.
 //!
-//! # Push (placeholder lower bound)
+//! # Push (exact COR-locus bound)
 //!
-//! Every push distance goes through ONE function, [`push_step_distance`]. The exact
-//! guaranteed fence advance comes from the COR-locus bound of issue 4 (Peshkin & Sanderson
-//! 1985: the slowest possible rotation over every support distribution). Until that bound
-//! is merged, [`push_step_distance`] returns the rotation-free **lower** estimate
-//! `ρ(ψ_start) − ρ(result)`: a rigid part turning from `ψ_start` to `result` in contact
-//! with the fence lowers the CM's height above the fence by exactly that, so the fence
-//! must advance at least that far (it is a lower bound on the distance needed, not a
-//! guarantee; the true guaranteed distance is larger, often much larger).
+//! Every push distance goes through ONE function, [`push_step_distance`]: the guaranteed
+//! fence advance of [`crate::mechanics::align::guaranteed_advance`] for a fence face
+//! perpendicular to its motion. It integrates the slowest rotation over the COR locus of the
+//! part's circumscribed disk (Peshkin & Sanderson 1985, equation 3), contact vertex by
+//! contact vertex, so it holds for every support distribution; the quasi-static simulator
+//! checks it (`tests/align_sim.rs`). The bound grows without limit as the start approaches an
+//! unstable equilibrium (a vertex pointing straight at the fence), which is why the first
+//! action of a plan is costed over starts at least [`super::PlanOptions::start_margin`] from
+//! every breakpoint.
+//!
+//! The drop of the radius function, `ρ(ψ_start) − ρ(result)`, is a lower bound on the same
+//! advance (the fence must at least follow the CM's height above it); the tests check that
+//! the exact bound never falls below it.
 
 use crate::geometry::Part;
 use crate::Tolerances;
@@ -99,27 +104,35 @@ pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
 
 /// The guaranteed fence advance of a push step that meets the part with part-frame normal
 /// `psi_start` and leaves it on the stable normal `result` (radians, `result − psi_start`
-/// the signed rotation).
-///
-/// **Placeholder LOWER bound**, to be replaced by issue 4's exact COR-locus bound: for now
-/// this returns the rotation-free estimate `ρ(ψ_start) − ρ(result)` (clamped at 0), the drop
-/// of the radius function, which the fence must at least advance while the part turns in
-/// contact. It underestimates the true guaranteed distance. Every push distance in the
-/// crate and the CLI goes through this one function, so replacing its body updates all
-/// plans and strategy files.
+/// the signed rotation), for a fence face perpendicular to its motion.
 ///
 /// # Errors
 ///
-/// None yet; the exact bound may fail (a solver that does not converge), hence the
-/// `Result`.
+/// Those of [`crate::mechanics::align::align`]: a start at an unstable equilibrium (within
+/// `tol.angle` of a breakpoint).
+///
+/// # Unbounded
+///
+/// `+∞` (no finite guarantee) when the walk meets a zero-torque contact (a hull edge whose
+/// CM projection falls exactly on its end vertex: the part may translate without turning),
+/// or stops at a stable edge too shallow for the push function to count before `result`.
 pub fn push_step_distance(
     part: &Part,
     psi_start: f64,
     result: f64,
     tol: &Tolerances,
 ) -> Result<f64, crate::Error> {
-    let _ = tol;
-    Ok((support_height(part, psi_start) - support_height(part, result)).max(0.0))
+    let psi = crate::angle::normalize(psi_start);
+    let a = crate::mechanics::align::align(part, psi, std::f64::consts::FRAC_PI_2, tol)?;
+    // `result` is unwrapped relative to `psi_start`; compare the end normals on the circle.
+    if crate::angle::diff(a.psi_final, result).abs() > tol.angle {
+        // The contact walk stops at a stable edge before `result`: a well of the radius
+        // function shallower than `tol::MIN_WELL_DEPTH_RATIO · a`, which the push function
+        // treats as flat (see `geometry::radius`). An ideal quasi-static part may stay in
+        // it, so no finite distance guarantees that it reaches `result`.
+        return Ok(f64::INFINITY);
+    }
+    Ok(a.bound.exact)
 }
 
 #[cfg(test)]
@@ -167,11 +180,26 @@ mod tests {
     }
 
     #[test]
-    fn push_lower_bound_is_the_drop_of_the_cm_height() {
+    fn push_distance_is_at_least_the_drop_of_the_cm_height() {
         let p = rect();
-        // From the corner (CM height = half-diagonal 32.5) down onto the long side (12.5).
-        let corner = (12.5f64).atan2(30.0); // direction of a corner
-        let d = push_step_distance(&p, corner, FRAC_PI_2, &Tolerances::default()).unwrap();
-        assert!((d - (32.5 - 12.5)).abs() < 1e-9, "{d}");
+        let tol = Tolerances::default();
+        // From just past the corner direction (CM height = half-diagonal 32.5) down onto the
+        // long side (12.5 below the CM): the fence follows the CM at least that far.
+        let corner = (12.5f64).atan2(30.0);
+        for start in [
+            corner + 0.01,
+            corner + 0.3,
+            FRAC_PI_2 - 0.2,
+            FRAC_PI_2 - 0.01,
+        ] {
+            let d = push_step_distance(&p, start, FRAC_PI_2, &tol).unwrap();
+            let drop = support_height(&p, start) - support_height(&p, FRAC_PI_2);
+            assert!(d >= drop - 1e-9, "start {start}: {d} < drop {drop}");
+        }
+        // At the unstable corner direction itself no distance is guaranteed.
+        assert!(push_step_distance(&p, corner, FRAC_PI_2, &tol).is_err());
+        // A result the part does not reach is not guaranteed at any finite distance.
+        let d = push_step_distance(&p, corner + 0.3, 0.0, &tol).unwrap();
+        assert!(d.is_infinite());
     }
 }

@@ -153,7 +153,7 @@ pub fn plan_goldberg(
     let mut moves = vec![Move {
         delta: 0.0,
         margin: None,
-        cost: t.first_cost(&distance)?,
+        cost: t.first_cost(&distance, opts.start_margin)?,
     }];
     let mut state: Vec<usize> = (0..t.m).collect();
     for theta in ws[..ws.len() - 1].iter().rev() {

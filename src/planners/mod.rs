@@ -86,7 +86,18 @@ pub struct PlanOptions {
     /// more states than this (`usize::MAX`: always exact, may be slow for functions with
     /// many steps).
     pub beam_width: usize,
+    /// How far (radians) from an unstable equilibrium an initial orientation must be for the
+    /// first action's guaranteed distance to cover it. A part balanced on a breakpoint (a
+    /// vertex pointing straight at the fence) may take arbitrarily long to leave it: the
+    /// COR-locus bound grows without limit there, so the first step's distance is the worst
+    /// over the starts at least this far from every breakpoint. Default
+    /// [`DEFAULT_START_MARGIN`].
+    pub start_margin: f64,
 }
+
+/// Default [`PlanOptions::start_margin`]: 1° (0.01745 rad), well inside any real part's
+/// orientation uncertainty, and where the bound for a push is still finite and moderate.
+pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;
 
 impl Default for PlanOptions {
     fn default() -> Self {
@@ -98,6 +109,7 @@ impl Default for PlanOptions {
             interval_pruning: true,
             max_states: DEFAULT_MAX_STATES,
             beam_width: DEFAULT_BEAM_WIDTH,
+            start_margin: DEFAULT_START_MARGIN,
         }
     }
 }
@@ -115,7 +127,7 @@ impl Default for PlanOptions {
 ///   modulo a full turn for a function with a smaller period, a final normal that is not
 ///   stable, or a function whose intervals stop shrinking;
 /// - [`PlanError::InvalidFunction`] for a malformed or non-periodic function;
-/// - [`PlanError::InvalidDistance`] when the callback returns a negative or non-finite value;
+/// - [`PlanError::InvalidDistance`] when the callback returns a negative value or NaN;
 /// - [`PlanError::SearchLimit`] when more than `opts.max_states` states are met.
 ///
 /// # Examples
@@ -363,13 +375,23 @@ impl Table {
 
     /// The guaranteed distance of the first action: over every step, the supremum of the
     /// distance, approached at the step end farthest from the result.
-    pub fn first_cost(&self, distance: &dyn Fn(f64, f64) -> f64) -> Result<f64, PlanError> {
+    pub fn first_cost(
+        &self,
+        distance: &dyn Fn(f64, f64) -> f64,
+        start_margin: f64,
+    ) -> Result<f64, PlanError> {
         let mut cost = 0.0f64;
         for i in 0..self.m {
             let (from, to, r) = (self.bu(i), self.bu(i + 1), self.r[i]);
-            let end = if r - from >= to - r { from } else { to };
-            let psi = angle::normalize(end);
-            cost = cost.max(checked(distance, psi, psi + (r - end))?);
+            // The distance grows from the result towards either breakpoint, so the worst
+            // covered start on each side is the one `start_margin` inside the breakpoint.
+            for end in [from + start_margin, to - start_margin] {
+                if end <= from || end >= to || (end - r).abs() <= self.tol {
+                    continue;
+                }
+                let psi = angle::normalize(end);
+                cost = cost.max(checked(distance, psi, psi + (r - end))?);
+            }
         }
         Ok(cost)
     }
@@ -413,13 +435,16 @@ impl Table {
             final_orientations: finals,
             final_normal: self.r[last].rem_euclid(self.p),
             period: self.p,
+            start_margin: opts.start_margin,
         }
     }
 }
 
 fn checked(distance: &dyn Fn(f64, f64) -> f64, psi: f64, result: f64) -> Result<f64, PlanError> {
     let d = distance(psi, result);
-    if d.is_finite() && d >= 0.0 {
+    // +∞ is a legitimate answer: no finite distance is guaranteed (a start whose walk meets
+    // a zero-torque contact, where the part may translate without turning).
+    if d >= 0.0 {
         Ok(d)
     } else {
         Err(PlanError::InvalidDistance { psi, value: d })

@@ -27,13 +27,43 @@ use super::goldberg::{remaining, widths, Interval};
 use super::{Move, PlanOptions, Table};
 use crate::error::PlanError;
 
-/// Lexicographic cost of a path: fewest actions first, then least total distance.
+/// Lexicographic cost of a path: fewest actions first, then fewest steps without a finite
+/// guaranteed distance, then least total finite distance.
 #[derive(Debug, Clone, Copy, Default, PartialEq, PartialOrd)]
 pub struct Cost {
     /// Number of actions.
     pub steps: u32,
-    /// Total guaranteed distance.
+    /// Number of actions whose guaranteed distance is unbounded (+∞).
+    pub unbounded: u32,
+    /// Total of the finite guaranteed distances.
     pub distance: f64,
+}
+
+impl Cost {
+    /// The cost of `steps` actions with total guaranteed distance `d` (+∞ counts as one
+    /// unbounded action).
+    fn of(steps: u32, d: f64) -> Cost {
+        if d.is_finite() {
+            Cost {
+                steps,
+                unbounded: 0,
+                distance: d,
+            }
+        } else {
+            Cost {
+                steps,
+                unbounded: 1,
+                distance: 0.0,
+            }
+        }
+    }
+
+    /// Orders costs, NaN-free by construction.
+    fn cmp_total(&self, o: &Cost) -> std::cmp::Ordering {
+        (self.steps, self.unbounded)
+            .cmp(&(o.steps, o.unbounded))
+            .then(self.distance.total_cmp(&o.distance))
+    }
 }
 
 impl Add for Cost {
@@ -41,6 +71,7 @@ impl Add for Cost {
     fn add(self, o: Cost) -> Cost {
         Cost {
             steps: self.steps + o.steps,
+            unbounded: self.unbounded + o.unbounded,
             distance: self.distance + o.distance,
         }
     }
@@ -100,16 +131,16 @@ fn run(
     let mut ids: HashMap<Vec<usize>, NodeIndex> = HashMap::new();
     let mut heur: Vec<usize> = Vec::new();
     // Best cost so far of each node (the graph is layered under exact pruning).
-    let mut best: Vec<f64> = Vec::new();
+    let mut best: Vec<Cost> = Vec::new();
     let start = g.add_node(Vec::new());
     heur.push(h(&(0..t.m).collect::<Vec<_>>()) + 1);
-    best.push(0.0);
+    best.push(Cost::default());
     let all: Vec<usize> = (0..t.m).collect();
     let n1 = g.add_node(all.clone());
     heur.push(h(&all));
     ids.insert(all.clone(), n1);
-    let first = t.first_cost(distance)?;
-    best.push(first);
+    let first = t.first_cost(distance, opts.start_margin)?;
+    best.push(Cost::of(0, first));
     g.add_edge(
         start,
         n1,
@@ -158,7 +189,10 @@ fn run(
                         goal_seen |= is_goal(&img);
                         let v = g.add_node(img.clone());
                         heur.push(hv);
-                        best.push(f64::INFINITY);
+                        best.push(Cost {
+                            steps: u32::MAX,
+                            ..Cost::default()
+                        });
                         ids.insert(img, v);
                         next.push(v);
                         v
@@ -167,7 +201,10 @@ fn run(
                 if v == u {
                     continue;
                 }
-                best[v.index()] = best[v.index()].min(best[u.index()] + cost);
+                let through = best[u.index()] + Cost::of(0, cost);
+                if through.cmp_total(&best[v.index()]).is_lt() {
+                    best[v.index()] = through;
+                }
                 let mv = Move {
                     delta,
                     margin: Some(margin),
@@ -178,6 +215,7 @@ fn run(
                         let old = g[e].mv;
                         if cost < old.cost
                             || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
+                            || (old.cost.is_infinite() && cost.is_finite())
                         {
                             g[e].mv = mv;
                         }
@@ -191,7 +229,7 @@ fn run(
         }
         if prune.is_some() && next.len() > opts.beam_width {
             // Keep the cheapest states (stable: ties keep generation order).
-            next.sort_by(|a, b| best[a.index()].total_cmp(&best[b.index()]));
+            next.sort_by(|a, b| best[a.index()].cmp_total(&best[b.index()]));
             next.truncate(opts.beam_width);
         }
         frontier = next;
@@ -201,13 +239,10 @@ fn run(
         &g,
         start,
         |n| is_goal(&g[n]),
-        |e| Cost {
-            steps: 1,
-            distance: e.weight().mv.cost,
-        },
+        |e| Cost::of(1, e.weight().mv.cost),
         |n| Cost {
             steps: heur[n.index()] as u32,
-            distance: 0.0,
+            ..Cost::default()
         },
     );
     let Some((_, path)) = found else {

@@ -81,6 +81,7 @@ pub fn rounded(mut file: StrategyFile) -> StrategyFile {
     file.final_normal_deg = round(file.final_normal_deg);
     file.period_deg = round(file.period_deg);
     file.total_guaranteed_distance = round(file.total_guaranteed_distance);
+    file.start_margin_deg = round(file.start_margin_deg);
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -127,5 +128,14 @@ pub fn deg3(x: f64) -> String {
         "0.000".into()
     } else {
         s
+    }
+}
+
+/// A guaranteed distance for a table: `unbounded` where no finite distance is guaranteed.
+pub fn distance_text(d: f64) -> String {
+    if d.is_finite() {
+        format!("{d:.4}")
+    } else {
+        "unbounded".to_string()
     }
 }

@@ -40,6 +40,11 @@ pub struct PlanArgs {
     /// With --final-orientation: accept the orientation modulo the function's period.
     #[arg(long, requires = "final_orientation")]
     pub modulo_period: bool,
+    /// The first step's guaranteed distance covers every initial orientation at least DEG
+    /// degrees from an unstable equilibrium (a part balanced on a vertex may take
+    /// arbitrarily long to leave it, so no finite distance covers those).
+    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    pub start_margin: f64,
 }
 
 /// Header of written strategy files.
@@ -51,12 +56,18 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     if let Some(d) = args.final_orientation {
         anyhow::ensure!(d.is_finite(), "--final-orientation must be finite, got {d}");
     }
+    anyhow::ensure!(
+        args.start_margin.is_finite() && args.start_margin > 0.0 && args.start_margin < 90.0,
+        "--start-margin must be between 0 and 90 degrees (exclusive), got {}",
+        args.start_margin
+    );
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
     let kind = PlanKind::from(args.kind);
     let opts = PlanOptions {
         tolerances: tol,
         final_orientation: args.final_orientation.map(f64::to_radians),
         unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
+        start_margin: args.start_margin.to_radians(),
         ..PlanOptions::default()
     };
     let pp = match plan_part(&part, kind, &opts) {
@@ -88,7 +99,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         write_atomically(out, text.as_bytes())
             .with_context(|| format!("writing {}", out.display()))?;
     }
-    match print(args, &pp, &file) {
+    match print(args, &pp, &file, part.units()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
         Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
         Ok(()) => Ok(ExitCode::SUCCESS),
@@ -120,7 +131,7 @@ pub fn cross_check(pp: &PartPlan) -> String {
     }
 }
 
-fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile) -> std::io::Result<()> {
+fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, file)?;
@@ -147,16 +158,16 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile) -> std::io::Result
         let a = s.push_angle_deg.or(s.squeeze_angle_deg).unwrap_or(f64::NAN);
         writeln!(
             out,
-            "  {:>4}  {:>18.3}  {:>10}  {:>19.4}",
+            "  {:>4}  {:>18.3}  {:>10}  {:>19}",
             i + 1,
             a,
             opt_deg(s.margin_deg),
-            s.guaranteed_distance
+            crate::output::distance_text(s.guaranteed_distance)
         )?;
     }
     writeln!(
         out,
-        "  final orientation{}: {} (period {:.3}°); total guaranteed distance {:.4}",
+        "  final orientation{}: {} (period {:.3}°); total guaranteed distance {}",
         if file.final_orientations_deg.len() == 1 {
             ""
         } else {
@@ -168,7 +179,17 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile) -> std::io::Result
             .collect::<Vec<_>>()
             .join(", "),
         file.period_deg,
-        file.total_guaranteed_distance
+        crate::output::distance_text(file.total_guaranteed_distance)
+    )?;
+    writeln!(
+        out,
+        "  distances are in {}: {}; step 1 covers starts at least {}° from an unstable equilibrium",
+        units,
+        match file.kind {
+            PlanKind::Push => "fence advance, exact COR-locus bound for any support distribution",
+            PlanKind::Squeeze => "jaw closure once both jaws touch (exact for frictionless jaws)",
+        },
+        crate::output::deg3(file.start_margin_deg)
     )?;
     let v = &file.verification;
     writeln!(
@@ -178,12 +199,6 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile) -> std::io::Result
         v.unstable_equilibria,
         opt_deg(v.min_margin_deg)
     )?;
-    if file.kind == PlanKind::Push {
-        writeln!(
-            out,
-            "  note: push distances are a placeholder lower bound (drop of the radius function)"
-        )?;
-    }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;
     if let Some(o) = &args.output {
         writeln!(out, "  wrote {}", o.display())?;
