@@ -3,7 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
@@ -177,7 +177,7 @@ pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
         part_mode(&args)?
     };
     if let Some(svg) = &args.svg {
-        write_atomically(svg, align_svg(&picture).as_bytes())
+        crate::output::write_atomically(svg, align_svg(&picture).as_bytes())
             .with_context(|| format!("writing {}", svg.display()))?;
     }
     let result = (|| -> std::io::Result<()> {
@@ -517,31 +517,4 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
         simulated: st.curves,
     };
     Ok((out, t, picture))
-}
-
-/// Writes `bytes` to a temporary file next to `path`, then renames it into place.
-fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> anyhow::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
