@@ -224,8 +224,10 @@ pub fn simulate(
             // An edge lies flush: order it along the hull (from `e` to `e + 1`).
             let (e, f) = if (j + 1) % m == l { (j, l) } else { (l, j) };
             let (se, sf) = (sense_of(e, th), sense_of(f, th));
-            if se > 0.0 && sf < 0.0 {
-                return Ok(out); // stable edge already flush
+            if se * sf < 0.0 {
+                // The two ends turn the part opposite ways: the CM projects inside the edge,
+                // a stable edge already flush (either order along the hull).
+                return Ok(out);
             }
             if sf < 0.0 || (se < 0.0 && sf <= 0.0) {
                 i = f;
@@ -410,6 +412,33 @@ mod tests {
     use super::*;
     use crate::mechanics::support::diametral_dipod;
     use approx::assert_relative_eq;
+
+    /// Regression: a start with a stable edge already flush must not turn the part, in
+    /// either order of the edge's ends along the hull (one order used to rotate it away).
+    #[test]
+    fn a_flush_stable_edge_does_not_move() {
+        let tol = Tolerances::default();
+        let hull = [
+            Vec2::new(-30.0, -12.5),
+            Vec2::new(30.0, -12.5),
+            Vec2::new(30.0, 12.5),
+            Vec2::new(-30.0, 12.5),
+        ];
+        let support = Support::new(vec![Vec2::zeros()], vec![1.0], &tol).unwrap();
+        for normal_deg in [0.0f64, 90.0, 180.0, 270.0] {
+            let s = simulate_part(
+                &hull,
+                &support,
+                normal_deg.to_radians(),
+                std::f64::consts::FRAC_PI_2,
+                &SimOptions::default(),
+                &tol,
+            )
+            .unwrap();
+            assert_eq!(s.advance, 0.0, "edge normal {normal_deg}°");
+            assert_eq!(s.rotation, 0.0, "edge normal {normal_deg}°");
+        }
+    }
 
     #[test]
     fn support_at_the_cm_turns_about_the_cm_and_the_fence_follows_the_contact() {
