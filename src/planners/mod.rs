@@ -24,8 +24,9 @@
 //! - [`plan`]: graph search ([`search`]) over states with petgraph's A*: fewest actions
 //!   first, then least total guaranteed distance. Each step's distance is the worst over
 //!   the orientations entering it, `max_{s∈S} d(s + δ, f(s + δ))`, from a caller's callback
-//!   `d(ψ_start, result)` (for the first step, the supremum over each continuous step,
-//!   approached at the step's end farthest from its result). By default the search is
+//!   `d(ψ_start, result)` (for the first step, the worst over every start at least
+//!   [`PlanOptions::start_margin`] from a breakpoint, at the covered ends of each step;
+//!   `+∞` counts as an unbounded step, which the search avoids first). By default the search is
 //!   pruned with the exact remaining-length bound of Goldberg's interval widths
 //!   ([`goldberg`]); [`PlanOptions::interval_pruning`] `= false` runs plain breadth-first
 //!   layers instead (independent of Goldberg, for tests).
@@ -373,8 +374,9 @@ impl Table {
         Ok(Some((img, cost)))
     }
 
-    /// The guaranteed distance of the first action: over every step, the supremum of the
-    /// distance, approached at the step end farthest from the result.
+    /// The guaranteed distance of the first action: the worst over every start at least
+    /// `start_margin` from a breakpoint (the distance grows from each step's result towards
+    /// both of its breakpoints, so the worst is at one of the two covered ends).
     pub fn first_cost(
         &self,
         distance: &dyn Fn(f64, f64) -> f64,
