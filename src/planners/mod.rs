@@ -351,6 +351,39 @@ impl Table {
         out
     }
 
+    /// The image of state `s` under relative action `delta`, without its cost; `None` if
+    /// some orientation meets a breakpoint.
+    pub fn image(&self, s: &[usize], delta: f64) -> Option<Vec<usize>> {
+        let mut img = Vec::with_capacity(s.len());
+        for &si in s {
+            let (j, _, _) = self.locate(self.r[si] + delta)?;
+            img.push(j);
+        }
+        img.sort_unstable();
+        img.dedup();
+        Some(img)
+    }
+
+    /// The guaranteed distance of relative action `delta` on state `s`: the worst over the
+    /// orientations of `s` (each must lie strictly inside a step, as [`Table::image`]
+    /// checks).
+    pub fn cost(
+        &self,
+        s: &[usize],
+        delta: f64,
+        distance: &dyn Fn(f64, f64) -> f64,
+    ) -> Result<f64, PlanError> {
+        let mut cost = 0.0f64;
+        for &si in s {
+            let Some((_, rot, _)) = self.locate(self.r[si] + delta) else {
+                continue;
+            };
+            let psi = angle::normalize(self.r[si] + delta);
+            cost = cost.max(checked(distance, psi, psi + rot)?);
+        }
+        Ok(cost)
+    }
+
     /// The image of state `s` under relative action `delta` and the guaranteed distance
     /// (worst over `s`); `Ok(None)` if some orientation meets a breakpoint.
     pub fn apply(
@@ -359,19 +392,10 @@ impl Table {
         delta: f64,
         distance: &dyn Fn(f64, f64) -> f64,
     ) -> Result<Option<(Vec<usize>, f64)>, PlanError> {
-        let mut img = Vec::with_capacity(s.len());
-        let mut cost = 0.0f64;
-        for &si in s {
-            let Some((j, rot, _)) = self.locate(self.r[si] + delta) else {
-                return Ok(None);
-            };
-            let psi = angle::normalize(self.r[si] + delta);
-            cost = cost.max(checked(distance, psi, psi + rot)?);
-            img.push(j);
-        }
-        img.sort_unstable();
-        img.dedup();
-        Ok(Some((img, cost)))
+        let Some(img) = self.image(s, delta) else {
+            return Ok(None);
+        };
+        Ok(Some((img, self.cost(s, delta, distance)?)))
     }
 
     /// The guaranteed distance of the first action: the worst over every start at least

@@ -170,16 +170,23 @@ fn run(
             for (lo, hi) in t.classes(&s) {
                 let delta = 0.5 * (lo + hi);
                 let margin = 0.5 * (hi - lo);
-                let Some((img, cost)) = t.apply(&s, delta, distance)? else {
+                // The image first (cheap), pruned by the remaining-length bound before its
+                // guaranteed distance (the expensive part) is computed.
+                let Some(img) = t.image(&s, delta) else {
                     continue;
                 };
-                let v = match ids.get(&img) {
-                    Some(&v) => v,
+                let known = ids.get(&img).copied();
+                let hv = match known {
+                    Some(v) => heur[v.index()],
+                    None => h(&img),
+                };
+                if depth + 1 + hv > bound || known == Some(u) {
+                    continue;
+                }
+                let cost = t.cost(&s, delta, distance)?;
+                let v = match known {
+                    Some(v) => v,
                     None => {
-                        let hv = h(&img);
-                        if depth + 1 + hv > bound {
-                            continue;
-                        }
                         if g.node_count() >= opts.max_states {
                             return Err(PlanError::SearchLimit {
                                 states: g.node_count(),
