@@ -367,7 +367,8 @@ fn piece_integral(r: f64, a: f64, t0: f64, t1: f64) -> (f64, f64) {
     (lin + log, lin.abs() + log.abs() + r + a * a / r)
 }
 
-fn bound_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> Result<AdvanceBound, MechanicsError> {
+/// The exact bound of a walk and its round-off estimate: `(exact, error)`.
+fn exact_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> (f64, f64) {
     let sa = alpha.sin();
     let (mut total, mut mag) = (0.0, 0.0);
     for &(v, from, to) in &w.pieces {
@@ -377,8 +378,11 @@ fn bound_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> Result<AdvanceBound, Me
         total += x;
         mag += m;
     }
-    let exact = total / sa;
-    let error = 32.0 * f64::EPSILON * mag / sa;
+    (total / sa, 32.0 * f64::EPSILON * mag / sa)
+}
+
+fn bound_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> Result<AdvanceBound, MechanicsError> {
+    let (exact, error) = exact_of(h, a, alpha, w);
     let (mut eq45, mut eq45_48) = (None, None);
     if let [(v, from, to)] = w.pieces[..] {
         let t0 = t_of(h[v], from, w.sense);
@@ -415,10 +419,8 @@ pub fn align(
     alpha: f64,
     tol: &Tolerances,
 ) -> Result<Alignment, MechanicsError> {
-    check_alpha(alpha, tol)?;
-    check_psi(psi_start)?;
     let h = part.hull();
-    let w = walk(h, psi_start, tol)?;
+    let w = checked_walk(h, psi_start, alpha, tol)?;
     let bound = bound_of(h, part.radius(), alpha, &w)?;
     let idx = part.hull_indices();
     Ok(Alignment {
@@ -440,6 +442,18 @@ pub fn align(
         stable_edge: w.stable_edge,
         bound,
     })
+}
+
+/// Checks the fence angle and the start, then walks the contacts.
+fn checked_walk(
+    h: &[Vec2],
+    psi: f64,
+    alpha: f64,
+    tol: &Tolerances,
+) -> Result<Walk, MechanicsError> {
+    check_alpha(alpha, tol)?;
+    check_psi(psi)?;
+    walk(h, psi, tol)
 }
 
 fn check_psi(psi: f64) -> Result<(), MechanicsError> {
@@ -468,11 +482,27 @@ pub fn guaranteed_advance(
     alpha: f64,
     tol: &Tolerances,
 ) -> Result<AdvanceBound, MechanicsError> {
-    check_alpha(alpha, tol)?;
-    check_psi(psi_start)?;
     let h = part.hull();
-    let w = walk(h, psi_start, tol)?;
+    let w = checked_walk(h, psi_start, alpha, tol)?;
     bound_of(h, part.radius(), alpha, &w)
+}
+
+/// The exact bound alone, and where the push ends: `(bound.exact, ψ_final)` of [`align`]
+/// (`ψ_final` unwrapped as in [`Alignment::psi_final`]), without the paper's closed forms or
+/// the contact list. The planners call it for every orientation of every candidate step.
+///
+/// # Errors
+///
+/// As [`align`].
+pub fn exact_advance(
+    part: &Part,
+    psi_start: f64,
+    alpha: f64,
+    tol: &Tolerances,
+) -> Result<(f64, f64), MechanicsError> {
+    let h = part.hull();
+    let w = checked_walk(h, psi_start, alpha, tol)?;
+    Ok((exact_of(h, part.radius(), alpha, &w).0, w.psi_final))
 }
 
 /// The largest exact bound over every start `ψ ∈ [psi_lo, psi_hi]` (one push-function step:

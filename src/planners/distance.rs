@@ -108,7 +108,7 @@ pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
 ///
 /// # Errors
 ///
-/// Those of [`crate::mechanics::align::align`]: a start at an unstable equilibrium (within
+/// Those of [`crate::mechanics::align::exact_advance`]: a start at an unstable equilibrium (within
 /// `tol.angle` of a breakpoint).
 ///
 /// # Unbounded
@@ -123,16 +123,17 @@ pub fn push_step_distance(
     tol: &Tolerances,
 ) -> Result<f64, crate::Error> {
     let psi = crate::angle::normalize(psi_start);
-    let a = crate::mechanics::align::align(part, psi, std::f64::consts::FRAC_PI_2, tol)?;
+    let (exact, psi_final) =
+        crate::mechanics::align::exact_advance(part, psi, std::f64::consts::FRAC_PI_2, tol)?;
     // `result` is unwrapped relative to `psi_start`; compare the end normals on the circle.
-    if crate::angle::diff(a.psi_final, result).abs() > tol.angle {
+    if crate::angle::diff(psi_final, result).abs() > tol.angle {
         // The contact walk stops at a stable edge before `result`: a well of the radius
         // function shallower than `tol::MIN_WELL_DEPTH_RATIO · a`, which the push function
         // treats as flat (see `geometry::radius`). An ideal quasi-static part may stay in
         // it, so no finite distance guarantees that it reaches `result`.
         return Ok(f64::INFINITY);
     }
-    Ok(a.bound.exact)
+    Ok(exact)
 }
 
 #[cfg(test)]
