@@ -226,6 +226,17 @@ impl Part {
     }
 }
 
+/// Test fixture: a valid part in mm from `(x, y)` vertices, CM at the area centroid.
+///
+/// # Panics
+///
+/// When the vertices do not form a valid part (a broken fixture).
+#[cfg(test)]
+pub(crate) fn test_part(name: &str, v: &[(f64, f64)], tol: &Tolerances) -> Part {
+    let vertices = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+    Part::new(name, "mm", vertices, None, tol).expect("a valid test part")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

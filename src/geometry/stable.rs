@@ -97,7 +97,7 @@ pub fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f
 /// use pushplan::{geometry::{stable::push_stable_edges, Part}, Tolerances, Vec2};
 /// let v = [(0.0, 0.0), (4.0, 0.0), (0.0, 3.0)];
 /// let tol = Tolerances::default();
-/// let p = Part::new("t", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// let p = crate::geometry::polygon::test_part("t", &v, &tol);
 /// // The CM (4/3, 1) projects inside the two legs and the hypotenuse: all three are stable.
 /// assert_eq!(push_stable_edges(&p, &tol).len(), 3);
 /// ```
@@ -160,21 +160,13 @@ pub fn squeeze_stable_from(crit: &[CriticalPoint]) -> Vec<SqueezeStable> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
     use approx::assert_relative_eq;
 
     #[test]
     fn rectangle_edges_margins_by_hand() {
         let tol = Tolerances::default();
         let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-        let p = Part::new(
-            "r",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap();
+        let p = crate::geometry::polygon::test_part("r", &v, &tol);
         let e = push_stable_edges(&p, &tol);
         assert_eq!(e.len(), 4);
         for s in &e {

@@ -90,7 +90,7 @@
 //! use pushplan::{geometry::Part, Tolerances, Vec2};
 //! let tol = Tolerances::default();
 //! let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-//! let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+//! let p = crate::geometry::polygon::test_part("r", &v, &tol);
 //! // The bottom edge's normal (270°) 10° away from the fence, head-on fence: one contact.
 //! let al = align(&p, 280f64.to_radians(), 90f64.to_radians(), &tol).unwrap();
 //! assert!((al.psi_final - 270f64.to_radians()).abs() < 1e-12);
@@ -652,14 +652,7 @@ mod tests {
     use std::f64::consts::TAU;
 
     fn part(v: &[(f64, f64)]) -> Part {
-        Part::new(
-            "p",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &Tolerances::default(),
-        )
-        .unwrap()
+        crate::geometry::polygon::test_part("p", v, &Tolerances::default())
     }
 
     fn rect() -> Part {

@@ -51,7 +51,7 @@ use crate::Tolerances;
 /// use pushplan::{geometry::Part, mechanics::push::push_function, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
 /// let f = push_function(&p, &tol);
 /// assert_eq!(f.steps.len(), 4);
 /// // Facing the fence at 10° from the bottom edge's normal (270°): settles on it.
@@ -168,7 +168,6 @@ pub fn detect_period(steps: &[Step], angle_tol: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
 
     #[test]
     fn right_triangle_push_function_by_hand() {
@@ -176,14 +175,7 @@ mod tests {
         // normals 270° (bottom leg), 180° (left leg), atan2(4, 3) (hypotenuse).
         let tol = Tolerances::default();
         let v = [(0.0, 0.0), (4.0, 0.0), (0.0, 3.0)];
-        let p = Part::new(
-            "t",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap();
+        let p = crate::geometry::polygon::test_part("t", &v, &tol);
         let f = push_function(&p, &tol);
         f.check_invariants(tol.angle).unwrap();
         assert_eq!(f.steps.len(), 3);
@@ -209,14 +201,7 @@ mod tests {
     fn world_convention_puts_the_edge_normal_against_the_fence() {
         let tol = Tolerances::default();
         let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-        let p = Part::new(
-            "r",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap();
+        let p = crate::geometry::polygon::test_part("r", &v, &tol);
         let f = push_function(&p, &tol);
         // Fence moving along +y (φ = 90°) against a part turned by 5°: the bottom edge
         // (part normal 270°) faces the fence at world 275°; it ends with θ' = 0.
@@ -230,14 +215,7 @@ mod tests {
         // the bottom edge, so the bottom edge (normal 270°) is not stable: ρ only inflects.
         let tol = Tolerances::default();
         let v = [(0.0, 0.0), (3.0, 0.0), (-3.0, 3.0)];
-        let p = Part::new(
-            "t",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap();
+        let p = crate::geometry::polygon::test_part("t", &v, &tol);
         let f = push_function(&p, &tol);
         f.check_invariants(tol.angle).unwrap();
         assert!(f
