@@ -1,6 +1,9 @@
 //! Runs the real `pushplan part` binary on good and bad part files.
 
-use std::path::{Path, PathBuf};
+mod cli_support;
+use cli_support::{part_file, text};
+
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 struct TestEnv {
@@ -27,18 +30,6 @@ impl TestEnv {
             .output()
             .unwrap()
     }
-}
-
-fn part_file(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("parts")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 #[test]

@@ -1,29 +1,12 @@
 //! Runs the real `pushplan plan` and `pushplan verify` binaries on the parts in `parts/`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod cli_support;
+use cli_support::{part_file, root, run, text};
+
+use std::path::PathBuf;
+use std::process::Output;
 
 use serde_json::Value;
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn part_file(name: &str) -> String {
-    root().join("parts").join(name).display().to_string()
-}
-
-fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pushplan"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 fn plan_json(kind: &str, part: &str) -> Value {
     let out = run(root(), &["plan", kind, &part_file(part), "--json"]);
