@@ -97,7 +97,7 @@ pub fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f
 /// use pushplan::{geometry::{stable::push_stable_edges, Part}, Tolerances, Vec2};
 /// let v = [(0.0, 0.0), (4.0, 0.0), (0.0, 3.0)];
 /// let tol = Tolerances::default();
-/// let p = crate::geometry::polygon::test_part("t", &v, &tol);
+/// let p = Part::new("t", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// // The CM (4/3, 1) projects inside the two legs and the hypotenuse: all three are stable.
 /// assert_eq!(push_stable_edges(&p, &tol).len(), 3);
 /// ```

@@ -90,7 +90,7 @@
 //! use pushplan::{geometry::Part, Tolerances, Vec2};
 //! let tol = Tolerances::default();
 //! let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-//! let p = crate::geometry::polygon::test_part("r", &v, &tol);
+//! let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 //! // The bottom edge's normal (270°) 10° away from the fence, head-on fence: one contact.
 //! let al = align(&p, 280f64.to_radians(), 90f64.to_radians(), &tol).unwrap();
 //! assert!((al.psi_final - 270f64.to_radians()).abs() < 1e-12);

@@ -51,7 +51,7 @@ use crate::Tolerances;
 /// use pushplan::{geometry::Part, mechanics::push::push_function, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// let f = push_function(&p, &tol);
 /// assert_eq!(f.steps.len(), 4);
 /// // Facing the fence at 10° from the bottom edge's normal (270°): settles on it.

@@ -31,7 +31,7 @@ use crate::Tolerances;
 /// use pushplan::{geometry::Part, mechanics::squeeze::squeeze_function, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// let f = squeeze_function(&p, &tol);
 /// assert!((f.period - std::f64::consts::PI).abs() < 1e-12);
 /// ```

@@ -57,7 +57,7 @@ use crate::Tolerances;
 /// use pushplan::{geometry::Part, planners::distance::support_height, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// assert!((support_height(&p, 0.0) - 20.0).abs() < 1e-12);
 /// assert!((support_height(&p, -std::f64::consts::FRAC_PI_2) - 10.0).abs() < 1e-12);
 /// ```
@@ -93,7 +93,7 @@ pub fn width(part: &Part, psi: f64) -> f64 {
 /// use pushplan::{geometry::Part, planners::distance::squeeze_step_distance, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// let diag = (20.0f64).atan2(40.0); // normal along the diagonal: the widest direction
 /// let d = squeeze_step_distance(&p, diag, std::f64::consts::FRAC_PI_2);
 /// assert!((d - (20.0f64.hypot(40.0) - 20.0)).abs() < 1e-9);

@@ -104,7 +104,7 @@ pub fn step_distance(
 /// use pushplan::{Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-/// let p = crate::geometry::polygon::test_part("r", &v, &tol);
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
 /// let pp = plan_part(&p, PlanKind::Squeeze, &PlanOptions::default()).unwrap();
 /// assert_eq!(pp.plan.steps.len(), 2);
 /// assert!(pp.report.is_verified());
