@@ -71,17 +71,33 @@ fn potential(verts: &[Vec2], kind: PlanKind, psi: f64) -> f64 {
 /// Walks downhill from `psi` to the local minimum of the potential. Like the part model
 /// (`pushplan::tol::MIN_WELL_DEPTH_RATIO`), a well shallower than `depth` is walked over:
 /// the walk climbs on while the potential stays within `depth` of the well's bottom, and
-/// resumes the descent when it drops below the bottom again.
+/// resumes the descent when it drops below the bottom again. The bottom is refined by
+/// ternary search before the climb, so the depth is measured from the true minimum and not
+/// from the last grid point (at a kink the two differ by up to slope × `H`, far more than
+/// the depth tolerance).
 fn descend(verts: &[Vec2], kind: PlanKind, psi: f64, depth: f64) -> f64 {
     let g = |x: f64| potential(verts, kind, x);
     const H: f64 = 1e-4;
     const MAX_CLIMB: usize = 5_000;
     let dir = if g(psi + H) < g(psi - H) { 1.0 } else { -1.0 };
     let mut x = psi;
+    let refine = |x: f64| {
+        let (mut lo, mut hi) = (x - H, x + H);
+        for _ in 0..60 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if g(m1) < g(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        0.5 * (lo + hi)
+    };
     'walk: loop {
         while g(x + dir * H) < g(x) {
             x += dir * H;
         }
+        x = refine(x);
         let base = g(x);
         let mut y = x;
         for _ in 0..MAX_CLIMB {
@@ -97,17 +113,7 @@ fn descend(verts: &[Vec2], kind: PlanKind, psi: f64, depth: f64) -> f64 {
         }
         break;
     }
-    // Refine in [x - H, x + H] by ternary search.
-    let (mut lo, mut hi) = (x - H, x + H);
-    for _ in 0..60 {
-        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
-        if g(m1) < g(m2) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
-    }
-    0.5 * (lo + hi)
+    x
 }
 
 fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
@@ -136,15 +142,23 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
         );
         prop_assert_eq!(pp.goldberg_steps, Some(pp.plan.steps.len()));
         // Independent simulation, when the plan's margins leave room for the walk's step.
+        // A well whose depth is within a factor of two of the depth tolerance is kept or
+        // merged by the part model on a knife edge (its exact depth against the threshold),
+        // so the walk runs at half and at twice the tolerance and a trajectory on which the
+        // two disagree is not judged.
         let margin_ok = pp.plan.min_margin().is_none_or(|m| m > 1e-2);
         if margin_ok {
             let per = pp.report.period;
             let want = pp.report.final_orientations[0];
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-            for _ in 0..8 {
+            'start: for _ in 0..8 {
                 let mut theta: f64 = rng.random_range(0.0..TAU);
                 for s in &pp.plan.steps {
-                    let r = descend(&verts, kind, s.angle + PI - theta, depth);
+                    let psi = s.angle + PI - theta;
+                    let r = descend(&verts, kind, psi, 0.5 * depth);
+                    if dist_mod(r, descend(&verts, kind, psi, 2.0 * depth), TAU) > 1e-6 {
+                        continue 'start;
+                    }
                     theta = s.angle + PI - r;
                 }
                 prop_assert!(
