@@ -327,7 +327,9 @@ impl Table {
     }
 
     /// The action classes of state `s`: open intervals `(lo, hi)` of `δ` (in `[0, 2p)`,
-    /// `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i` modulo `p`.
+    /// `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i` modulo `p`. The
+    /// reference that the tests hold [`Table::class_images`] to.
+    #[cfg(test)]
     pub fn classes(&self, s: &[usize]) -> Vec<(f64, f64)> {
         let mut c: Vec<f64> = Vec::with_capacity(s.len() * self.m);
         for &si in s {
@@ -346,6 +348,62 @@ impl Table {
             };
             if hi - lo > 2.0 * self.tol {
                 out.push((lo, hi));
+            }
+        }
+        out
+    }
+
+    /// Every action class of state `s` with its image: the open intervals `(lo, hi)` of `δ`
+    /// (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i`
+    /// modulo `p`, in increasing order, each with the image [`Table::image`] gives at its
+    /// middle.
+    ///
+    /// One sweep over the sorted critical values instead of locating every orientation in
+    /// every class: crossing `b_j − s_i` moves orientation `s_i` into step `j`, so the
+    /// sweep updates one orientation per critical value and reads the image off a bitset of
+    /// occupied steps. `O(|s|·m·log(|s|·m))` for the sort, then `O(m/64 + |image|)` per class.
+    pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
+        let mut crit: Vec<(f64, usize, usize)> = Vec::with_capacity(s.len() * self.m);
+        for (pos, &si) in s.iter().enumerate() {
+            for (j, &bj) in self.b.iter().enumerate() {
+                crit.push(((bj - self.r[si]).rem_euclid(self.p), pos, j));
+            }
+        }
+        crit.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // Just above δ = 0 every orientation is still in its own step.
+        let mut step: Vec<usize> = s.to_vec();
+        let mut count = vec![0u32; self.m];
+        let mut bits = vec![0u64; self.m.div_ceil(64)];
+        for &si in s {
+            count[si] += 1;
+            bits[si / 64] |= 1 << (si % 64);
+        }
+        let mut out = Vec::with_capacity(crit.len());
+        for w in 0..crit.len() {
+            let (lo, pos, j) = crit[w];
+            let old = step[pos];
+            count[old] -= 1;
+            if count[old] == 0 {
+                bits[old / 64] &= !(1 << (old % 64));
+            }
+            step[pos] = j;
+            count[j] += 1;
+            bits[j / 64] |= 1 << (j % 64);
+            let hi = if w + 1 < crit.len() {
+                crit[w + 1].0
+            } else {
+                crit[0].0 + self.p
+            };
+            if hi - lo > 2.0 * self.tol {
+                let mut img = Vec::with_capacity(s.len());
+                for (k, &word) in bits.iter().enumerate() {
+                    let mut word = word;
+                    while word != 0 {
+                        img.push(k * 64 + word.trailing_zeros() as usize);
+                        word &= word - 1;
+                    }
+                }
+                out.push((lo, hi, img));
             }
         }
         out
@@ -555,5 +613,58 @@ mod tests {
         let c = t.classes(&[0]);
         assert_eq!(c.len(), 1);
         assert!((c[0].1 - c[0].0 - 0.5 * PI).abs() < 1e-12);
+    }
+
+    /// A function with `n` steps of uneven widths over one period `2π / k`, repeated `k` times.
+    fn uneven(n: usize, k: usize) -> StepFunction {
+        let p = TAU / k as f64;
+        let w: Vec<f64> = (0..n)
+            .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 5.0)
+            .collect();
+        let total: f64 = w.iter().sum();
+        let mut steps = Vec::new();
+        let mut from = 0.3;
+        for _ in 0..k {
+            for (i, wi) in w.iter().enumerate() {
+                let width = wi / total * p;
+                let frac = 0.2 + 0.6 * ((i * 31) % 17) as f64 / 17.0;
+                steps.push(Step {
+                    from,
+                    to: from + width,
+                    result: from + width * frac,
+                });
+                from += width;
+            }
+        }
+        let last = steps.len() - 1;
+        steps[last].to = steps[0].from + TAU;
+        StepFunction { steps, period: p }
+    }
+
+    /// The sweep gives the classes of `classes` and, for each, the image that locating
+    /// every orientation at the class's middle gives.
+    #[test]
+    fn class_images_agree_with_locating_every_orientation() {
+        for (n, k) in [(7, 1), (12, 2), (70, 1), (5, 3)] {
+            let t = Table::new(&uneven(n, k), &Tolerances::default()).unwrap();
+            let states: Vec<Vec<usize>> = vec![
+                (0..t.m).collect(),
+                vec![0],
+                (0..t.m).step_by(2).collect(),
+                (0..t.m).filter(|i| i % 3 != 1).collect(),
+            ];
+            for s in states {
+                let swept = t.class_images(&s);
+                let classes = t.classes(&s);
+                assert_eq!(swept.len(), classes.len(), "n {n}, k {k}, state {s:?}");
+                for ((lo, hi, img), (clo, chi)) in swept.iter().zip(&classes) {
+                    assert_eq!((*lo, *hi), (*clo, *chi));
+                    let want = t
+                        .image(&s, 0.5 * (lo + hi))
+                        .expect("class middles are inside steps");
+                    assert_eq!(img, &want, "n {n}, k {k}, state {s:?}, class ({lo}, {hi})");
+                }
+            }
+        }
     }
 }

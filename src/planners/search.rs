@@ -167,14 +167,11 @@ fn run(
             if is_goal(&s) {
                 continue;
             }
-            for (lo, hi) in t.classes(&s) {
+            // The images first (one sweep), pruned by the remaining-length bound before
+            // their guaranteed distance (the expensive part) is computed.
+            for (lo, hi, img) in t.class_images(&s) {
                 let delta = 0.5 * (lo + hi);
                 let margin = 0.5 * (hi - lo);
-                // The image first (cheap), pruned by the remaining-length bound before its
-                // guaranteed distance (the expensive part) is computed.
-                let Some(img) = t.image(&s, delta) else {
-                    continue;
-                };
                 let known = ids.get(&img).copied();
                 let hv = match known {
                     Some(v) => heur[v.index()],
