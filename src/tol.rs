@@ -81,3 +81,10 @@ pub const MIN_AREA_RATIO: f64 = 1e-8;
 /// angular width `θ` is about `ρ θ²/2` deep), so the step functions carry no steps that
 /// no physical push could resolve.
 pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;
+
+/// How many angle tolerances ([`Tolerances::angle`]) a push start must lie from every edge
+/// normal and from its support vertex's direction for
+/// [`crate::mechanics::align::AdvanceTable`] to look its bound up; nearer starts, where
+/// the contact walk's tolerance-based decisions (a flush edge, an unstable equilibrium)
+/// apply, go to the walk itself.
+pub const ADVANCE_TABLE_GUARD: f64 = 8.0;

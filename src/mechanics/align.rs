@@ -101,6 +101,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
+mod table;
+pub use table::AdvanceTable;
+
 use crate::error::MechanicsError;
 use crate::geometry::Part;
 use crate::mechanics::distance::{paper_eq45, paper_eq48, DiskFence};

@@ -45,7 +45,10 @@
 //! advance (the fence must at least follow the CM's height above it); the tests check that
 //! the exact bound never falls below it.
 
+use std::f64::consts::FRAC_PI_2;
+
 use crate::geometry::Part;
+use crate::mechanics::align::{exact_advance, AdvanceTable};
 use crate::Tolerances;
 
 /// The support height `ρ(ψ) = max_v ⟨v, (cos ψ, sin ψ)⟩` of the hull about the CM: the
@@ -123,17 +126,67 @@ pub fn push_step_distance(
     tol: &Tolerances,
 ) -> Result<f64, crate::Error> {
     let psi = crate::angle::normalize(psi_start);
-    let (exact, psi_final) =
-        crate::mechanics::align::exact_advance(part, psi, std::f64::consts::FRAC_PI_2, tol)?;
+    let walked = exact_advance(part, psi, FRAC_PI_2, tol)?;
+    Ok(reaching(walked, result, tol))
+}
+
+/// The advance `exact` if the walk ends at `result`, else `+∞`.
+fn reaching((exact, psi_final): (f64, f64), result: f64, tol: &Tolerances) -> f64 {
     // `result` is unwrapped relative to `psi_start`; compare the end normals on the circle.
     if crate::angle::diff(psi_final, result).abs() > tol.angle {
         // The contact walk stops at a stable edge before `result`: a well of the radius
         // function shallower than `tol::MIN_WELL_DEPTH_RATIO · a`, which the push function
         // treats as flat (see `geometry::radius`). An ideal quasi-static part may stay in
         // it, so no finite distance guarantees that it reaches `result`.
-        return Ok(f64::INFINITY);
+        return f64::INFINITY;
     }
-    Ok(exact)
+    exact
+}
+
+/// [`push_step_distance`] for many steps of one part: the same bound, looked up in the
+/// part's precomputed contact walks ([`AdvanceTable`], head-on fence) instead of walking
+/// the hull for every call. The planners call it for every orientation of every
+/// candidate step.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::planners::distance::{push_step_distance, PushStepDistances};
+/// use pushplan::{geometry::Part, Tolerances, Vec2};
+/// let tol = Tolerances::default();
+/// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// let d = PushStepDistances::new(&p, &tol);
+/// // 1.2 rad lies past the corner (20, 10) about the CM: the part turns onto its long side.
+/// let up = std::f64::consts::FRAC_PI_2;
+/// let (fast, walked) = (d.get(1.2, up).unwrap(), push_step_distance(&p, 1.2, up, &tol).unwrap());
+/// assert!(fast.is_finite() && (fast - walked).abs() < 1e-12);
+/// // A normal the push does not reach has no finite distance, in both.
+/// assert!(d.get(1.2, 0.0).unwrap().is_infinite());
+/// ```
+#[derive(Debug, Clone)]
+pub struct PushStepDistances<'p> {
+    table: AdvanceTable<'p>,
+    tol: Tolerances,
+}
+
+impl<'p> PushStepDistances<'p> {
+    /// The table of `part`.
+    pub fn new(part: &'p Part, tol: &Tolerances) -> Self {
+        let table = AdvanceTable::new(part, FRAC_PI_2, tol)
+            .expect("a head-on fence angle is valid for every part");
+        Self { table, tol: *tol }
+    }
+
+    /// [`push_step_distance`]`(part, psi_start, result, tol)`, to round-off.
+    ///
+    /// # Errors
+    ///
+    /// As [`push_step_distance`].
+    pub fn get(&self, psi_start: f64, result: f64) -> Result<f64, crate::Error> {
+        let looked_up = self.table.exact_advance(psi_start)?;
+        Ok(reaching(looked_up, result, &self.tol))
+    }
 }
 
 #[cfg(test)]

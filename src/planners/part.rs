@@ -16,7 +16,7 @@ use crate::mechanics::push::push_function;
 use crate::mechanics::squeeze::squeeze_function;
 use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, StrategyFile};
-use crate::planners::distance::{push_step_distance, squeeze_step_distance};
+use crate::planners::distance::{push_step_distance, squeeze_step_distance, PushStepDistances};
 use crate::planners::{plan, plan_goldberg, PlanOptions};
 use crate::verify::{verify_plan, VerifyReport};
 use crate::Tolerances;
@@ -117,7 +117,13 @@ pub fn plan_part(
     let tol = opts.tolerances;
     let function = step_function(part, kind, &tol);
     let failure: RefCell<Option<crate::Error>> = RefCell::new(None);
-    let distance = |psi: f64, result: f64| match step_distance(part, kind, psi, result, &tol) {
+    // `step_distance`, with the push bound looked up in the part's precomputed walks.
+    let pushes = PushStepDistances::new(part, &tol);
+    let step = |psi: f64, result: f64| match kind {
+        PlanKind::Push => pushes.get(psi, result),
+        PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
+    };
+    let distance = |psi: f64, result: f64| match step(psi, result) {
         Ok(d) => d,
         Err(e) => {
             failure.borrow_mut().get_or_insert(e);
