@@ -6,6 +6,15 @@ use std::f64::consts::{PI, TAU};
 ///
 /// Non-finite input is returned unchanged (callers validate their inputs first).
 pub fn normalize(theta: f64) -> f64 {
+    // Fast paths, bit for bit what `rem_euclid` gives: inside one turn of the range the
+    // remainder is `θ ∓ 2π`, exact for `θ ∈ [2π, 4π)` (Sterbenz) and rounded exactly as
+    // `rem_euclid` rounds it for `θ ∈ [−2π, 0)`.
+    if (0.0..TAU).contains(&theta) {
+        return theta;
+    }
+    if (TAU..2.0 * TAU).contains(&theta) {
+        return theta - TAU;
+    }
     if !theta.is_finite() {
         return theta;
     }
@@ -45,6 +54,28 @@ mod tests {
         assert_relative_eq!(normalize(5.0 * PI), PI, epsilon = 1e-12);
         assert!(normalize(-1e-300) < TAU);
         assert_eq!(normalize(0.0), 0.0);
+    }
+
+    /// The fast paths give exactly what the remainder gives.
+    #[test]
+    fn normalize_is_the_euclidean_remainder_bit_for_bit() {
+        let mut x = -3.0 * TAU;
+        while x < 5.0 * TAU {
+            for y in [x, x.next_up(), x.next_down()] {
+                let want = y.rem_euclid(TAU);
+                let want = if want >= TAU { 0.0 } else { want };
+                assert_eq!(normalize(y).to_bits(), want.to_bits(), "{y}");
+            }
+            x += 0.001_234_567;
+        }
+        for k in -2..=4 {
+            let y = k as f64 * TAU;
+            for z in [y, y.next_up(), y.next_down()] {
+                let want = z.rem_euclid(TAU);
+                let want = if want >= TAU { 0.0 } else { want };
+                assert_eq!(normalize(z).to_bits(), want.to_bits(), "{z}");
+            }
+        }
     }
 
     #[test]

@@ -201,6 +201,20 @@ pub(crate) fn check_symmetry(t: &Table, opts: &PlanOptions) -> Result<(), PlanEr
     Ok(())
 }
 
+/// One action class met by [`Table::sweep_classes`].
+#[derive(Debug)]
+pub(crate) struct ClassView<'a> {
+    /// The class is the open interval `(lo, hi)` of relative angles.
+    pub lo: f64,
+    pub hi: f64,
+    /// The image: bit `j` set when some orientation ends in step `j`.
+    pub image: &'a [u64],
+    /// Whether the image differs from the previous class's (always true for the first).
+    pub changed: bool,
+    /// The step of each orientation of the state, in the state's order.
+    pub steps: &'a [usize],
+}
+
 /// One action found by a planner, relative to the previous one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Move {
@@ -305,6 +319,60 @@ impl Table {
         })
     }
 
+    /// Whether the state `bits` has at most one normal or an extent below `limit`:
+    /// [`Table::extent_of_bits`]`(bits) < limit` for two or more normals (the same
+    /// comparison, rounding included: `p − gap < limit` for some gap between consecutive
+    /// normals), stopping at the first such gap.
+    pub fn fits(&self, bits: &[u64], limit: f64) -> bool {
+        let mut first: Option<usize> = None;
+        let mut prev = 0usize;
+        for (k, &word) in bits.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let i = k * 64 + word.trailing_zeros() as usize;
+                word &= word - 1;
+                if first.is_some() && self.p - (self.r[i] - self.r[prev]) < limit {
+                    return true;
+                }
+                first.get_or_insert(i);
+                prev = i;
+            }
+        }
+        match first {
+            Some(f) if f != prev => self.p - (self.r[f] + self.p - self.r[prev]) < limit,
+            _ => true,
+        }
+    }
+
+    /// [`Table::extent`]`(members(bits)).0`, without building the list.
+    pub fn extent_of_bits(&self, bits: &[u64]) -> f64 {
+        let mut first: Option<usize> = None;
+        let mut prev = 0usize;
+        let mut widest = f64::NEG_INFINITY;
+        let mut n = 0usize;
+        for (k, &word) in bits.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let i = k * 64 + word.trailing_zeros() as usize;
+                word &= word - 1;
+                n += 1;
+                if first.is_none() {
+                    first = Some(i);
+                } else {
+                    widest = widest.max(self.r[i] - self.r[prev]);
+                }
+                prev = i;
+            }
+        }
+        match first {
+            Some(f) if n > 1 => {
+                let gap = self.r[f] + self.p - self.r[prev];
+                self.p - widest.max(gap)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Extent of a state (length of the smallest arc modulo `p` holding it) and the
     /// position in `s` where that arc starts.
     pub fn extent(&self, s: &[usize]) -> (f64, usize) {
@@ -357,19 +425,46 @@ impl Table {
     /// (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i`
     /// modulo `p`, in increasing order, each with the image [`Table::image`] gives at its
     /// middle.
+    #[cfg(test)]
+    pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
+        let mut out = Vec::new();
+        self.sweep_classes(s, |c| {
+            out.push((c.lo, c.hi, self.members(c.image)));
+            Ok(())
+        })
+        .expect("the callback does not fail");
+        out
+    }
+
+    /// Calls `visit` for every action class of state `s`, in increasing order of `δ`: the
+    /// open intervals `(lo, hi)` (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive
+    /// critical values `b_j − s_i` modulo `p`, each with its image as a bitset of steps and
+    /// the step of every orientation of `s` (what [`Table::locate`] gives at the class's
+    /// middle). Stops at the first error of `visit`.
     ///
     /// One sweep over the sorted critical values instead of locating every orientation in
     /// every class: crossing `b_j − s_i` moves orientation `s_i` into step `j`, so the
-    /// sweep updates one orientation per critical value and reads the image off a bitset of
-    /// occupied steps. `O(|s|·m·log(|s|·m))` for the sort, then `O(m/64 + |image|)` per class.
-    pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
-        let mut crit: Vec<(f64, usize, usize)> = Vec::with_capacity(s.len() * self.m);
+    /// sweep updates one orientation per critical value. `O(|s|·m·log |s|)` for the sort
+    /// (each orientation's critical values come in two sorted runs), then `O(1)` per
+    /// crossing.
+    pub fn sweep_classes(
+        &self,
+        s: &[usize],
+        mut visit: impl FnMut(&ClassView) -> Result<(), PlanError>,
+    ) -> Result<(), PlanError> {
+        // (critical value, position in s, step entered), sorted by value. The values are
+        // non-negative, so their bit patterns sort as they do; the order among equal values
+        // does not matter (the zero-width classes between them are skipped).
+        // Each orientation's values come in increasing order from the step after its own
+        // (one sorted run per orientation), which the stable sort merges.
+        let mut crit: Vec<(f64, u32, u32)> = Vec::with_capacity(s.len() * self.m);
         for (pos, &si) in s.iter().enumerate() {
-            for (j, &bj) in self.b.iter().enumerate() {
-                crit.push(((bj - self.r[si]).rem_euclid(self.p), pos, j));
+            for j in (si + 1..self.m).chain(0..=si) {
+                let c = rem_period(self.b[j] - self.r[si], self.p);
+                crit.push((c, pos as u32, j as u32));
             }
         }
-        crit.sort_by(|x, y| x.0.total_cmp(&y.0));
+        crit.sort_by_key(|c| c.0.to_bits());
         // Just above δ = 0 every orientation is still in its own step.
         let mut step: Vec<usize> = s.to_vec();
         let mut count = vec![0u32; self.m];
@@ -378,32 +473,49 @@ impl Table {
             count[si] += 1;
             bits[si / 64] |= 1 << (si % 64);
         }
-        let mut out = Vec::with_capacity(crit.len());
+        let mut changed = true;
         for w in 0..crit.len() {
             let (lo, pos, j) = crit[w];
+            let (pos, j) = (pos as usize, j as usize);
             let old = step[pos];
             count[old] -= 1;
             if count[old] == 0 {
                 bits[old / 64] &= !(1 << (old % 64));
+                changed = true;
             }
             step[pos] = j;
             count[j] += 1;
-            bits[j / 64] |= 1 << (j % 64);
+            if count[j] == 1 {
+                bits[j / 64] |= 1 << (j % 64);
+                changed = true;
+            }
             let hi = if w + 1 < crit.len() {
                 crit[w + 1].0
             } else {
                 crit[0].0 + self.p
             };
             if hi - lo > 2.0 * self.tol {
-                let mut img = Vec::with_capacity(s.len());
-                for (k, &word) in bits.iter().enumerate() {
-                    let mut word = word;
-                    while word != 0 {
-                        img.push(k * 64 + word.trailing_zeros() as usize);
-                        word &= word - 1;
-                    }
-                }
-                out.push((lo, hi, img));
+                visit(&ClassView {
+                    lo,
+                    hi,
+                    image: &bits,
+                    changed,
+                    steps: &step,
+                })?;
+                changed = false;
+            }
+        }
+        Ok(())
+    }
+
+    /// The steps in bitset `bits`, increasing.
+    pub fn members(&self, bits: &[u64]) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (k, &word) in bits.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                out.push(k * 64 + word.trailing_zeros() as usize);
+                word &= word - 1;
             }
         }
         out
@@ -440,6 +552,32 @@ impl Table {
             cost = cost.max(checked(distance, psi, psi + rot)?);
         }
         Ok(cost)
+    }
+
+    /// [`Table::cost`] with the step of every orientation known (`steps[k]` for `s[k]`, as
+    /// [`Table::sweep_classes`] gives them): the same value without locating the
+    /// orientations. Stops early, with `None`, as soon as the worst exceeds `limit`.
+    pub fn cost_in_class(
+        &self,
+        s: &[usize],
+        steps: &[usize],
+        delta: f64,
+        limit: f64,
+        distance: &dyn Fn(f64, f64) -> f64,
+    ) -> Result<Option<f64>, PlanError> {
+        let b0 = self.b[0];
+        let mut cost = 0.0f64;
+        for (&si, &j) in s.iter().zip(steps) {
+            let psi = self.r[si] + delta;
+            let x = b0 + rem_period(psi - b0, self.p);
+            let rot = self.r[j] - x;
+            let psi = angle::normalize(psi);
+            cost = cost.max(checked(distance, psi, psi + rot)?);
+            if cost > limit {
+                return Ok(None);
+            }
+        }
+        Ok(Some(cost))
     }
 
     /// The image of state `s` under relative action `delta` and the guaranteed distance
@@ -521,6 +659,20 @@ impl Table {
             period: self.p,
             start_margin: opts.start_margin,
         }
+    }
+}
+
+/// `x.rem_euclid(p)`, bit for bit, with the remainder taken by subtraction for
+/// `x ∈ [−p, 2p)` (exact there by Sterbenz's lemma, or rounded as `rem_euclid` rounds it).
+fn rem_period(x: f64, p: f64) -> f64 {
+    if (0.0..p).contains(&x) {
+        x
+    } else if (p..2.0 * p).contains(&x) {
+        x - p
+    } else if x > -p && x < 0.0 {
+        x + p
+    } else {
+        x.rem_euclid(p)
     }
 }
 
@@ -607,6 +759,33 @@ mod tests {
     }
 
     #[test]
+    fn rem_period_is_rem_euclid_bit_for_bit() {
+        for p in [TAU, PI, TAU / 3.0, 0.7] {
+            let mut x = -3.0 * p;
+            while x < 4.0 * p {
+                for y in [x, x.next_up(), x.next_down()] {
+                    assert_eq!(
+                        rem_period(y, p).to_bits(),
+                        y.rem_euclid(p).to_bits(),
+                        "{y} mod {p}"
+                    );
+                }
+                x += 0.000_987_6 * p;
+            }
+            for k in -3..=4 {
+                let y = k as f64 * p;
+                for z in [y, y.next_up(), y.next_down()] {
+                    assert_eq!(
+                        rem_period(z, p).to_bits(),
+                        z.rem_euclid(p).to_bits(),
+                        "{z} mod {p}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn classes_split_at_critical_values() {
         let t = Table::new(&square(), &Tolerances::default()).unwrap();
         // One normal, one breakpoint per period: one class of width p.
@@ -664,6 +843,27 @@ mod tests {
                         .expect("class middles are inside steps");
                     assert_eq!(img, &want, "n {n}, k {k}, state {s:?}, class ({lo}, {hi})");
                 }
+                // Each orientation's step, the cost from it, and the image's extent.
+                let d = |psi: f64, result: f64| 1.0 + psi.sin() + (result - psi).abs();
+                t.sweep_classes(&s, |c| {
+                    let mid = 0.5 * (c.lo + c.hi);
+                    for (&si, &j) in s.iter().zip(c.steps) {
+                        assert_eq!(t.locate(t.r[si] + mid).map(|l| l.0), Some(j));
+                    }
+                    let full = t.cost(&s, mid, &d).unwrap();
+                    let fast = t.cost_in_class(&s, c.steps, mid, f64::INFINITY, &d);
+                    assert_eq!(fast.unwrap(), Some(full));
+                    let cut = t.cost_in_class(&s, c.steps, mid, 0.5 * full, &d);
+                    assert_eq!(cut.unwrap(), None);
+                    let members = t.members(c.image);
+                    let e = t.extent(&members).0;
+                    assert_eq!(t.extent_of_bits(c.image), e);
+                    for limit in [e, e.next_up(), 0.5 * e, 2.0 * e + 0.1] {
+                        assert_eq!(t.fits(c.image, limit), members.len() <= 1 || e < limit);
+                    }
+                    Ok(())
+                })
+                .unwrap();
             }
         }
     }

@@ -18,7 +18,7 @@
 //! states (exactly least-distance when no layer was cut). Without pruning, generation stops after the first
 //! layer holding a goal, and the estimate is zero.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::ops::Add;
 
 use petgraph::graph::{DiGraph, NodeIndex};
@@ -127,8 +127,18 @@ fn run(
             None => 0,
         }
     };
+    let h_bits = |bits: &[u64]| -> usize {
+        match prune {
+            Some((ws, _)) => {
+                let n = bits.iter().map(|w| w.count_ones() as usize).sum();
+                remaining(ws, t.tol, n, t.extent_of_bits(bits))
+            }
+            None => 0,
+        }
+    };
     let mut g: DiGraph<Vec<usize>, Edge> = DiGraph::new();
-    let mut ids: HashMap<Vec<usize>, NodeIndex> = HashMap::new();
+    // States by their bitset of steps.
+    let mut ids: FxHashMap<Vec<u64>, NodeIndex> = FxHashMap::default();
     let mut heur: Vec<usize> = Vec::new();
     // Best cost so far of each node (the graph is layered under exact pruning).
     let mut best: Vec<Cost> = Vec::new();
@@ -138,7 +148,11 @@ fn run(
     let all: Vec<usize> = (0..t.m).collect();
     let n1 = g.add_node(all.clone());
     heur.push(h(&all));
-    ids.insert(all.clone(), n1);
+    let mut all_bits = vec![0u64; t.m.div_ceil(64)];
+    for &i in &all {
+        all_bits[i / 64] |= 1 << (i % 64);
+    }
+    ids.insert(all_bits, n1);
     let first = t.first_cost(distance, opts.start_margin)?;
     best.push(Cost::of(0, first));
     g.add_edge(
@@ -159,7 +173,8 @@ fn run(
     let mut goal_seen = is_goal(&all);
     let mut frontier = vec![n1];
     let mut depth = 1usize;
-    let mut edge_of: HashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> = HashMap::new();
+    let mut edge_of: FxHashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> =
+        FxHashMap::default();
     while !frontier.is_empty() && depth < bound && !(prune.is_none() && goal_seen) {
         let mut next = Vec::new();
         for &u in &frontier {
@@ -167,20 +182,50 @@ fn run(
             if is_goal(&s) {
                 continue;
             }
-            // The images first (one sweep), pruned by the remaining-length bound before
-            // their guaranteed distance (the expensive part) is computed.
-            for (lo, hi, img) in t.class_images(&s) {
-                let delta = 0.5 * (lo + hi);
-                let margin = 0.5 * (hi - lo);
-                let known = ids.get(&img).copied();
-                let hv = match known {
-                    Some(v) => heur[v.index()],
-                    None => h(&img),
-                };
-                if depth + 1 + hv > bound || known == Some(u) {
-                    continue;
+            // The image and its bound first (one sweep; consecutive classes often share an
+            // image), pruned by the remaining-length bound before the guaranteed distance
+            // (the expensive part) is computed.
+            // An image passes the bound when it needs at most `budget` more actions, which
+            // (Goldberg's widths increase) is an extent below one width: `limit`, or no
+            // test at all when the budget covers every remaining length.
+            let budget = bound - depth - 1;
+            let limit = match prune {
+                Some((ws, _)) if budget < ws.len() => Some(match budget {
+                    0 => f64::NEG_INFINITY,
+                    b => ws[b - 1].width - 2.0 * t.tol,
+                }),
+                _ => None,
+            };
+            // (passes the bound, the state if known, its remaining length) of the last image.
+            let mut seen: (bool, Option<NodeIndex>, usize) = (false, None, 0);
+            t.sweep_classes(&s, |c| {
+                if c.changed {
+                    // A known state's estimate is this same bound, so the bound is checked
+                    // first and only an image that passes is looked up.
+                    let pass = limit.is_none_or(|l| t.fits(c.image, l));
+                    let (known, hv) = if pass {
+                        let known = ids.get(c.image).copied();
+                        let hv = known.map_or_else(|| h_bits(c.image), |v| heur[v.index()]);
+                        debug_assert!(depth + 1 + hv <= bound, "{depth} + 1 + {hv} > {bound}");
+                        (known, hv)
+                    } else {
+                        (None, 0)
+                    };
+                    seen = (pass, known, hv);
                 }
-                let cost = t.cost(&s, delta, distance)?;
+                let (pass, known, hv) = seen;
+                if !pass || known == Some(u) {
+                    return Ok(());
+                }
+                let delta = 0.5 * (c.lo + c.hi);
+                let margin = 0.5 * (c.hi - c.lo);
+                // A class costlier than the edge already found between the same states
+                // can change nothing (neither the edge nor the best cost of its end).
+                let old = known.and_then(|v| edge_of.get(&(u, v)).map(|&e| g[e].mv));
+                let limit = old.map_or(f64::INFINITY, |o| o.cost);
+                let Some(cost) = t.cost_in_class(&s, c.steps, delta, limit, distance)? else {
+                    return Ok(());
+                };
                 let v = match known {
                     Some(v) => v,
                     None => {
@@ -190,21 +235,20 @@ fn run(
                                 limit: opts.max_states,
                             });
                         }
+                        let img = t.members(c.image);
                         goal_seen |= is_goal(&img);
-                        let v = g.add_node(img.clone());
+                        let v = g.add_node(img);
                         heur.push(hv);
                         best.push(Cost {
                             steps: u32::MAX,
                             ..Cost::default()
                         });
-                        ids.insert(img, v);
+                        ids.insert(c.image.to_vec(), v);
                         next.push(v);
+                        seen = (true, Some(v), hv);
                         v
                     }
                 };
-                if v == u {
-                    continue;
-                }
                 let through = best[u.index()] + Cost::of(0, cost);
                 if through.cmp_total(&best[v.index()]).is_lt() {
                     best[v.index()] = through;
@@ -214,13 +258,13 @@ fn run(
                     margin: Some(margin),
                     cost,
                 };
-                match edge_of.get(&(u, v)) {
-                    Some(&e) => {
-                        let old = g[e].mv;
+                match old {
+                    Some(old) => {
                         if cost < old.cost
                             || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
                             || (old.cost.is_infinite() && cost.is_finite())
                         {
+                            let e = edge_of[&(u, v)];
                             g[e].mv = mv;
                         }
                     }
@@ -229,7 +273,8 @@ fn run(
                         edge_of.insert((u, v), e);
                     }
                 }
-            }
+                Ok(())
+            })?;
         }
         if prune.is_some() && next.len() > opts.beam_width {
             // Keep the cheapest states (stable: ties keep generation order).

@@ -51,6 +51,7 @@ type Tail = Option<(f64, usize)>;
 pub struct AdvanceTable<'p> {
     part: &'p Part,
     alpha: f64,
+    sin_alpha: f64,
     tol: Tolerances,
     /// `(normal of the edge ending at v, v)`, sorted by angle: vertex `v` supports the
     /// part for `ψ` from there to the normal of the edge starting at `v`.
@@ -148,6 +149,7 @@ impl<'p> AdvanceTable<'p> {
         Ok(Self {
             part,
             alpha,
+            sin_alpha: alpha.sin(),
             tol: *tol,
             starts,
             vertex,
@@ -209,7 +211,7 @@ impl<'p> AdvanceTable<'p> {
         let (sin_t0, cos_t0) = t0.sin_cos();
         let lin = e.r * (cos_t0 - cos_t1);
         let log = e.a2_over_r * (ln_tan_t1 - (sin_t0 / (1.0 + cos_t0)).ln());
-        Ok(((lin + log + tail) / self.alpha.sin(), end))
+        Ok(((lin + log + tail) / self.sin_alpha, end))
     }
 }
 
