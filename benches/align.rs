@@ -55,5 +55,54 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
+/// The planners' step distances: 1,000 starts spread over the circle per iteration, looked
+/// up in the precomputed tables and, for comparison, by walking the hull.
+fn bench_step_distances(c: &mut Criterion) {
+    use pushplan::planners::distance::{
+        push_step_distance, squeeze_step_distance, PushStepDistances, SqueezeStepDistances,
+    };
+    let tol = Tolerances::default();
+    let starts: Vec<f64> = (0..1000).map(|i| 0.001 + i as f64 * 0.006_281).collect();
+    for name in ["gear-24.ron", "blob-1000.ron"] {
+        let p = load(name, &tol);
+        let pushes = PushStepDistances::new(&p, &tol);
+        let squeezes = SqueezeStepDistances::new(&p);
+        c.bench_function(&format!("step_distances/{name}/push_table_x1000"), |b| {
+            b.iter(|| {
+                let mut total = 0.0;
+                for &s in &starts {
+                    total += pushes.get(black_box(s), 0.0).unwrap_or(0.0);
+                }
+                total
+            })
+        });
+        c.bench_function(&format!("step_distances/{name}/push_walk_x1000"), |b| {
+            b.iter(|| {
+                let mut total = 0.0;
+                for &s in &starts {
+                    total += push_step_distance(&p, black_box(s), 0.0, &tol).unwrap_or(0.0);
+                }
+                total
+            })
+        });
+        c.bench_function(&format!("step_distances/{name}/squeeze_table_x1000"), |b| {
+            b.iter(|| {
+                starts
+                    .iter()
+                    .map(|&s| squeezes.get(black_box(s), 0.3))
+                    .sum::<f64>()
+            })
+        });
+        c.bench_function(&format!("step_distances/{name}/squeeze_hull_x1000"), |b| {
+            b.iter(|| {
+                starts
+                    .iter()
+                    .map(|&s| squeeze_step_distance(&p, black_box(s), 0.3))
+                    .sum::<f64>()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench, bench_step_distances);
 criterion_main!(benches);

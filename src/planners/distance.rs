@@ -47,6 +47,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
 use crate::mechanics::align::{exact_advance, AdvanceTable};
 use crate::Tolerances;
@@ -103,6 +104,62 @@ pub fn width(part: &Part, psi: f64) -> f64 {
 /// ```
 pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
     (width(part, psi_start) - width(part, result)).max(0.0)
+}
+
+/// [`squeeze_step_distance`] for many steps of one part: the same widths, from the two
+/// support vertices of a [`SupportIndex`] lookup instead of a pass over the hull.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::planners::distance::{squeeze_step_distance, SqueezeStepDistances};
+/// use pushplan::{geometry::Part, Tolerances, Vec2};
+/// let tol = Tolerances::default();
+/// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
+/// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// let d = SqueezeStepDistances::new(&p);
+/// let up = std::f64::consts::FRAC_PI_2;
+/// assert!((d.get(1.2, up) - squeeze_step_distance(&p, 1.2, up)).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct SqueezeStepDistances<'p> {
+    part: &'p Part,
+    support: SupportIndex,
+}
+
+impl<'p> SqueezeStepDistances<'p> {
+    /// The index of `part`'s hull.
+    pub fn new(part: &'p Part) -> Self {
+        Self {
+            part,
+            support: SupportIndex::new(part.hull()),
+        }
+    }
+
+    /// [`width`]`(part, psi)`, bit for bit: the highest and lowest heights are taken over
+    /// the looked-up support vertices and their neighbours, which hold the extreme even at
+    /// a cone boundary (a flush edge, where the lookup may return either end).
+    pub fn width(&self, psi: f64) -> f64 {
+        let h = self.part.hull();
+        let m = h.len();
+        let (s, c) = psi.sin_cos();
+        let height = |v: usize| h[v].x * c + h[v].y * s;
+        let around = |v: usize| [(v + m - 1) % m, v, (v + 1) % m].map(height);
+        let up = crate::angle::normalize(psi);
+        let down = crate::angle::normalize(up + std::f64::consts::PI);
+        let hi = around(self.support.vertex(up))
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let lo = around(self.support.vertex(down))
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        hi - lo
+    }
+
+    /// [`squeeze_step_distance`]`(part, psi_start, result)`, to round-off.
+    pub fn get(&self, psi_start: f64, result: f64) -> f64 {
+        (self.width(psi_start) - self.width(result)).max(0.0)
+    }
 }
 
 /// The guaranteed fence advance of a push step that meets the part with part-frame normal

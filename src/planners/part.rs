@@ -10,13 +10,17 @@
 
 use std::cell::RefCell;
 
+use rustc_hash::FxHashMap;
+
 use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::mechanics::push::push_function;
 use crate::mechanics::squeeze::squeeze_function;
 use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, StrategyFile};
-use crate::planners::distance::{push_step_distance, squeeze_step_distance, PushStepDistances};
+use crate::planners::distance::{
+    push_step_distance, squeeze_step_distance, PushStepDistances, SqueezeStepDistances,
+};
 use crate::planners::{plan, plan_goldberg, PlanOptions};
 use crate::verify::{verify_plan, VerifyReport};
 use crate::Tolerances;
@@ -119,15 +123,29 @@ pub fn plan_part(
     let failure: RefCell<Option<crate::Error>> = RefCell::new(None);
     // `step_distance`, with the push bound looked up in the part's precomputed walks.
     let pushes = PushStepDistances::new(part, &tol);
+    let squeezes = SqueezeStepDistances::new(part);
     let step = |psi: f64, result: f64| match kind {
         PlanKind::Push => pushes.get(psi, result),
-        PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
+        PlanKind::Squeeze => Ok(squeezes.get(psi, result)),
     };
-    let distance = |psi: f64, result: f64| match step(psi, result) {
-        Ok(d) => d,
-        Err(e) => {
-            failure.borrow_mut().get_or_insert(e);
-            f64::NAN
+    // The planners ask for the same start many times (the states of a layer share
+    // orientations and class boundaries, and Goldberg's algorithm repeats the search's
+    // steps), so the answers are kept, keyed by the exact arguments.
+    let known: RefCell<FxHashMap<(u64, u64), f64>> = RefCell::new(FxHashMap::default());
+    let distance = |psi: f64, result: f64| {
+        let key = (psi.to_bits(), result.to_bits());
+        if let Some(&d) = known.borrow().get(&key) {
+            return d;
+        }
+        match step(psi, result) {
+            Ok(d) => {
+                known.borrow_mut().insert(key, d);
+                d
+            }
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                f64::NAN
+            }
         }
     };
     let take_failure = |e: PlanError| -> crate::Error {

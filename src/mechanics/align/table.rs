@@ -19,6 +19,7 @@
 use super::{check_alpha, check_psi, exact_advance};
 use super::{edge_normal, piece_integral, slope, t_of};
 use crate::error::MechanicsError;
+use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
 use crate::mechanics::locus::Rotation;
 use crate::tol::ADVANCE_TABLE_GUARD;
@@ -53,9 +54,8 @@ pub struct AdvanceTable<'p> {
     alpha: f64,
     sin_alpha: f64,
     tol: Tolerances,
-    /// `(normal of the edge ending at v, v)`, sorted by angle: vertex `v` supports the
-    /// part for `ψ` from there to the normal of the edge starting at `v`.
-    starts: Vec<(f64, usize)>,
+    /// The support vertex of each direction.
+    support: SupportIndex,
     /// Per hull vertex, what a start on it needs.
     vertex: Vec<VertexEntry>,
 }
@@ -97,8 +97,6 @@ impl<'p> AdvanceTable<'p> {
         let a = part.radius();
         let prev = |v: usize| (v + m - 1) % m;
         let nu: Vec<f64> = (0..m).map(|e| edge_normal(h, e)).collect();
-        let mut starts: Vec<(f64, usize)> = (0..m).map(|v| (nu[prev(v)], v)).collect();
-        starts.sort_by(|x, y| x.0.total_cmp(&y.0));
         // Whole pieces, computed as the walk computes them (t from the piece's start).
         let cw_piece: Vec<f64> = (0..m)
             .map(|v| {
@@ -151,7 +149,7 @@ impl<'p> AdvanceTable<'p> {
             alpha,
             sin_alpha: alpha.sin(),
             tol: *tol,
-            starts,
+            support: SupportIndex::new(h),
             vertex,
         })
     }
@@ -170,10 +168,8 @@ impl<'p> AdvanceTable<'p> {
             angle::normalize(psi_start)
         };
         let walk = || exact_advance(self.part, psi, self.alpha, &self.tol);
-        // The support vertex: the last range starting at or below ψ (cyclically).
-        let k = self.starts.partition_point(|s| s.0 <= psi);
-        let n = self.starts.len();
-        let v = self.starts[(k + n - 1) % n].1;
+        let v = self.support.vertex(psi);
+        let n = self.vertex.len();
         let e = &self.vertex[v];
         // Offsets into the range and from the vertex direction, each wrapped once.
         let wrap = |x: f64| {

@@ -1,8 +1,11 @@
-//! The precomputed contact walks (`AdvanceTable`, which the planners use) against the
-//! contact walk itself (`align::exact_advance`): on every part of the library and on random
-//! star-shaped parts, at random starts and right next to every edge normal and every hull
-//! vertex direction (where the table hands over to the walk), for three fence angles. The
-//! two must agree on the bound, on where the push ends, and on which starts are errors.
+//! The planners' precomputed step distances against the direct computations, on every part
+//! of the library and on random star-shaped parts, at random starts and right next to every
+//! edge normal and every hull vertex direction:
+//!
+//! - the contact walks of `AdvanceTable` against the walk itself (`align::exact_advance`),
+//!   for three fence angles: the same bound, the same end, the same starts refused;
+//! - the widths of `SqueezeStepDistances` against the pass over the hull
+//!   (`planners::distance::width`): equal bit for bit.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
@@ -11,6 +14,7 @@ use proptest::prelude::*;
 use pushplan::geometry::Part;
 use pushplan::io::load_part;
 use pushplan::mechanics::align::{exact_advance, AdvanceTable};
+use pushplan::planners::distance::{width, SqueezeStepDistances};
 use pushplan::{Tolerances, Vec2};
 use rand::{Rng, SeedableRng};
 
@@ -43,6 +47,18 @@ fn gap_to_vertex_direction(p: &Part, psi: f64) -> f64 {
         .iter()
         .map(|v| pushplan::angle::diff(psi, v.y.atan2(v.x)).abs())
         .fold(f64::INFINITY, f64::min)
+}
+
+fn widths_agree(p: &Part, seed: u64) -> Result<(), String> {
+    let tol = Tolerances::default();
+    let d = SqueezeStepDistances::new(p);
+    for psi in starts(p, &tol, seed) {
+        let (fast, slow) = (d.width(psi), width(p, psi));
+        if fast.to_bits() != slow.to_bits() {
+            return Err(format!("{}: ψ {psi}: width {fast} vs {slow}", p.name()));
+        }
+    }
+    Ok(())
 }
 
 fn agree(p: &Part, seed: u64) -> Result<usize, String> {
@@ -99,6 +115,7 @@ fn table_agrees_with_the_walk_on_every_library_part() {
     for f in files {
         let p = load_part(&f).unwrap();
         let n = agree(&p, 7).unwrap_or_else(|e| panic!("{e}"));
+        widths_agree(&p, 7).unwrap_or_else(|e| panic!("{e}"));
         assert!(n > 3 * 2000, "{}: only {n} starts with a bound", p.name());
     }
 }
@@ -132,5 +149,6 @@ proptest! {
             return Ok(());
         };
         agree(&p, seed).map_err(TestCaseError::fail)?;
+        widths_agree(&p, seed).map_err(TestCaseError::fail)?;
     }
 }
