@@ -211,6 +211,8 @@ pub(crate) struct ClassView<'a> {
     pub image: &'a [u64],
     /// Whether the image differs from the previous class's (always true for the first).
     pub changed: bool,
+    /// The number of steps in the image.
+    pub size: usize,
     /// The step of each orientation of the state, in the state's order.
     pub steps: &'a [usize],
 }
@@ -344,6 +346,25 @@ impl Table {
         }
     }
 
+    /// For each size `n ≤ m`, the smallest extent any state of `n` normals can have: the
+    /// narrowest run of `n` consecutive results (0 for `n ≤ 1`). `O(m²)`; all zeros (no
+    /// information) for more than [`Table::MIN_EXTENT_STEPS`] steps.
+    pub fn min_extents(&self) -> Vec<f64> {
+        let mut out = vec![0.0; self.m + 1];
+        if self.m > Self::MIN_EXTENT_STEPS {
+            return out;
+        }
+        for (n, e) in out.iter_mut().enumerate().skip(2) {
+            *e = (0..self.m)
+                .map(|i| self.ru(i + n - 1) - self.ru(i))
+                .fold(f64::INFINITY, f64::min);
+        }
+        out
+    }
+
+    /// Above this many steps per period [`Table::min_extents`] is not computed.
+    pub const MIN_EXTENT_STEPS: usize = 512;
+
     /// [`Table::extent`]`(members(bits)).0`, without building the list.
     pub fn extent_of_bits(&self, bits: &[u64]) -> f64 {
         let mut first: Option<usize> = None;
@@ -474,6 +495,7 @@ impl Table {
             bits[si / 64] |= 1 << (si % 64);
         }
         let mut changed = true;
+        let mut size = s.len();
         for w in 0..crit.len() {
             let (lo, pos, j) = crit[w];
             let (pos, j) = (pos as usize, j as usize);
@@ -482,12 +504,14 @@ impl Table {
             if count[old] == 0 {
                 bits[old / 64] &= !(1 << (old % 64));
                 changed = true;
+                size -= 1;
             }
             step[pos] = j;
             count[j] += 1;
             if count[j] == 1 {
                 bits[j / 64] |= 1 << (j % 64);
                 changed = true;
+                size += 1;
             }
             let hi = if w + 1 < crit.len() {
                 crit[w + 1].0
@@ -500,6 +524,7 @@ impl Table {
                     hi,
                     image: &bits,
                     changed,
+                    size,
                     steps: &step,
                 })?;
                 changed = false;
@@ -856,6 +881,9 @@ mod tests {
                     let cut = t.cost_in_class(&s, c.steps, mid, 0.5 * full, &d);
                     assert_eq!(cut.unwrap(), None);
                     let members = t.members(c.image);
+                    assert_eq!(c.size, members.len());
+                    // The search's prefilter allows the same 1e-12·p for round-off.
+                    assert!(t.min_extents()[c.size] <= t.extent(&members).0 + 1e-12 * t.p);
                     let e = t.extent(&members).0;
                     assert_eq!(t.extent_of_bits(c.image), e);
                     for limit in [e, e.next_up(), 0.5 * e, 2.0 * e + 0.1] {

@@ -131,7 +131,9 @@ pub fn plan_part(
     // The planners ask for the same start many times (the states of a layer share
     // orientations and class boundaries, and Goldberg's algorithm repeats the search's
     // steps), so the answers are kept, keyed by the exact arguments.
-    let known: RefCell<FxHashMap<(u64, u64), f64>> = RefCell::new(FxHashMap::default());
+    let known: RefCell<FxHashMap<(u64, u64), f64>> = RefCell::new(
+        FxHashMap::with_capacity_and_hasher(4096, Default::default()),
+    );
     let distance = |psi: f64, result: f64| {
         let key = (psi.to_bits(), result.to_bits());
         if let Some(&d) = known.borrow().get(&key) {

@@ -171,6 +171,7 @@ fn run(
         return Ok(None);
     }
     let mut goal_seen = is_goal(&all);
+    let min_extent = t.min_extents();
     let mut frontier = vec![n1];
     let mut depth = 1usize;
     let mut edge_of: FxHashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> =
@@ -202,7 +203,12 @@ fn run(
                 if c.changed {
                     // A known state's estimate is this same bound, so the bound is checked
                     // first and only an image that passes is looked up.
-                    let pass = limit.is_none_or(|l| t.fits(c.image, l));
+                    // A single normal always fits; else no state of this size may be
+                    // narrow enough (with room for round-off between the two extents),
+                    // or else the exact test.
+                    let pass = limit.is_none_or(|l| {
+                        c.size <= 1 || (min_extent[c.size] <= l + 1e-12 * t.p && t.fits(c.image, l))
+                    });
                     let (known, hv) = if pass {
                         let known = ids.get(c.image).copied();
                         let hv = known.map_or_else(|| h_bits(c.image), |v| heur[v.index()]);
