@@ -473,19 +473,15 @@ impl Table {
         s: &[usize],
         mut visit: impl FnMut(&ClassView) -> Result<(), PlanError>,
     ) -> Result<(), PlanError> {
-        // (critical value, position in s, step entered), sorted by value. The values are
-        // non-negative, so their bit patterns sort as they do; the order among equal values
-        // does not matter (the zero-width classes between them are skipped).
-        // Each orientation's values come in increasing order from the step after its own
-        // (one sorted run per orientation), which the stable sort merges.
+        // (critical value, position in s, step entered), sorted by value; the order among
+        // equal values does not matter (the zero-width classes between them are skipped).
         let mut crit: Vec<(f64, u32, u32)> = Vec::with_capacity(s.len() * self.m);
         for (pos, &si) in s.iter().enumerate() {
-            for j in (si + 1..self.m).chain(0..=si) {
-                let c = rem_period(self.b[j] - self.r[si], self.p);
-                crit.push((c, pos as u32, j as u32));
+            for (j, &bj) in self.b.iter().enumerate() {
+                crit.push((rem_period(bj - self.r[si], self.p), pos as u32, j as u32));
             }
         }
-        crit.sort_by_key(|c| c.0.to_bits());
+        let crit = bucket_sort(crit, self.p);
         // Just above δ = 0 every orientation is still in its own step.
         let mut step: Vec<usize> = s.to_vec();
         let mut count = vec![0u32; self.m];
@@ -687,6 +683,44 @@ impl Table {
     }
 }
 
+/// Sorts `(value, _, _)` entries with values in `[0, p)` by value: a counting pass into
+/// as many buckets as entries (the bucket of a value, `⌊value · n / p⌋`, never decreases
+/// with the value), then insertion sort inside each bucket. `O(n)` expected for values
+/// spread over the period, as critical values are.
+fn bucket_sort(v: Vec<(f64, u32, u32)>, p: f64) -> Vec<(f64, u32, u32)> {
+    let n = v.len();
+    if n < 2 {
+        return v;
+    }
+    let scale = n as f64 / p;
+    let bucket = |x: f64| ((x * scale) as usize).min(n - 1);
+    let mut start = vec![0u32; n + 1];
+    for e in &v {
+        start[bucket(e.0) + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut out = vec![(0.0, 0, 0); n];
+    for e in v {
+        let b = bucket(e.0);
+        out[fill[b] as usize] = e;
+        fill[b] += 1;
+    }
+    for k in 0..n {
+        let (lo, hi) = (start[k] as usize, start[k + 1] as usize);
+        for i in lo + 1..hi {
+            let mut j = i;
+            while j > lo && out[j - 1].0 > out[j].0 {
+                out.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+    out
+}
+
 /// `x.rem_euclid(p)`, bit for bit, with the remainder taken by subtraction for
 /// `x ∈ [−p, 2p)` (exact there by Sterbenz's lemma, or rounded as `rem_euclid` rounds it).
 fn rem_period(x: f64, p: f64) -> f64 {
@@ -781,6 +815,25 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, PlanError::InvalidDistance { .. }));
+    }
+
+    #[test]
+    fn bucket_sort_sorts() {
+        let mut x = 0.123f64;
+        for n in [0usize, 1, 2, 7, 100, 1000] {
+            let v: Vec<(f64, u32, u32)> = (0..n)
+                .map(|i| {
+                    // A clustered sequence in [0, p): many values share a bucket.
+                    x = (x * 3.7 + 0.31).fract();
+                    (if i % 3 == 0 { 0.5 * x * x } else { x } * 2.0, i as u32, 0)
+                })
+                .collect();
+            let mut want = v.clone();
+            want.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let got = bucket_sort(v, 2.0);
+            let values = |w: &[(f64, u32, u32)]| w.iter().map(|e| e.0).collect::<Vec<_>>();
+            assert_eq!(values(&got), values(&want), "n {n}");
+        }
     }
 
     #[test]
