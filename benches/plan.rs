@@ -88,8 +88,9 @@ fn bench(c: &mut Criterion) {
 }
 
 /// End to end on real parts (function building with the part model, guaranteed
-/// distances, search + Goldberg cross-check, exact replay): a regular 20-gon (target
-/// < 1 ms) and parts/blob-1000.ron (target < 50 ms).
+/// distances, search + Goldberg cross-check, exact replay): a near-regular 20-gon (the
+/// hard case: many stable edges of nearly equal width, long plans) and a random convex
+/// 20-gon (target < 1 ms), and parts/blob-1000.ron (target < 50 ms).
 fn bench_parts(c: &mut Criterion) {
     use pushplan::geometry::Part;
     use pushplan::planners::part::plan_part;
@@ -109,10 +110,20 @@ fn bench_parts(c: &mut Criterion) {
         .collect();
     v.rotate_left(3);
     let gon = Part::new("20-gon", "mm", v, None, &tol).expect("20-gon");
+    // A convex 20-gon with vertices at random angles on an ellipse (as in `bench`).
+    let random: Vec<Vec2> = ellipse_polygon(20, 1)
+        .iter()
+        .map(|&(x, y)| Vec2::new(30.0 * x, 30.0 * y))
+        .collect();
+    let random = Part::new("20-random", "mm", random, None, &tol).expect("20-random");
     let blob_path = concat!(env!("CARGO_MANIFEST_DIR"), "/parts/blob-1000.ron");
     let blob = pushplan::io::load_part(blob_path).expect("blob-1000");
     let opts = PlanOptions::default();
-    for (name, part) in [("20_gon", &gon), ("blob_1000", &blob)] {
+    for (name, part) in [
+        ("20_gon", &gon),
+        ("20_random", &random),
+        ("blob_1000", &blob),
+    ] {
         for kind in [PlanKind::Push, PlanKind::Squeeze] {
             let pp = plan_part(part, kind, &opts).expect("plan");
             eprintln!(

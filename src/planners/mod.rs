@@ -449,7 +449,7 @@ impl Table {
     #[cfg(test)]
     pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
         let mut out = Vec::new();
-        self.sweep_classes(s, |c| {
+        self.sweep_classes(s, &mut Scratch::default(), |c| {
             out.push((c.lo, c.hi, self.members(c.image)));
             Ok(())
         })
@@ -471,17 +471,25 @@ impl Table {
     pub fn sweep_classes(
         &self,
         s: &[usize],
+        scratch: &mut Scratch,
         mut visit: impl FnMut(&ClassView) -> Result<(), PlanError>,
     ) -> Result<(), PlanError> {
         // (critical value, position in s, step entered), sorted by value; the order among
         // equal values does not matter (the zero-width classes between them are skipped).
-        let mut crit: Vec<(f64, u32, u32)> = Vec::with_capacity(s.len() * self.m);
+        let Scratch {
+            entries,
+            sorted,
+            starts,
+            fill,
+        } = scratch;
+        entries.clear();
         for (pos, &si) in s.iter().enumerate() {
             for (j, &bj) in self.b.iter().enumerate() {
-                crit.push((rem_period(bj - self.r[si], self.p), pos as u32, j as u32));
+                entries.push((rem_period(bj - self.r[si], self.p), pos as u32, j as u32));
             }
         }
-        let crit = bucket_sort(crit, self.p);
+        bucket_sort(entries, self.p, sorted, starts, fill);
+        let crit = &sorted[..];
         // Just above δ = 0 every orientation is still in its own step.
         let mut step: Vec<usize> = s.to_vec();
         let mut count = vec![0u32; self.m];
@@ -683,27 +691,46 @@ impl Table {
     }
 }
 
-/// Sorts `(value, _, _)` entries with values in `[0, p)` by value: a counting pass into
-/// as many buckets as entries (the bucket of a value, `⌊value · n / p⌋`, never decreases
-/// with the value), then insertion sort inside each bucket. `O(n)` expected for values
-/// spread over the period, as critical values are.
-fn bucket_sort(v: Vec<(f64, u32, u32)>, p: f64) -> Vec<(f64, u32, u32)> {
+/// Buffers that [`Table::sweep_classes`] reuses from one call to the next.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    entries: Vec<(f64, u32, u32)>,
+    sorted: Vec<(f64, u32, u32)>,
+    starts: Vec<u32>,
+    fill: Vec<u32>,
+}
+
+/// Sorts `(value, _, _)` entries with values in `[0, p)` by value into `out`: a counting
+/// pass into as many buckets as entries (the bucket of a value, `⌊value · n / p⌋`, never
+/// decreases with the value), then insertion sort inside each bucket. `O(n)` expected for
+/// values spread over the period, as critical values are.
+fn bucket_sort(
+    v: &[(f64, u32, u32)],
+    p: f64,
+    out: &mut Vec<(f64, u32, u32)>,
+    start: &mut Vec<u32>,
+    fill: &mut Vec<u32>,
+) {
     let n = v.len();
+    out.clear();
     if n < 2 {
-        return v;
+        out.extend_from_slice(v);
+        return;
     }
     let scale = n as f64 / p;
     let bucket = |x: f64| ((x * scale) as usize).min(n - 1);
-    let mut start = vec![0u32; n + 1];
-    for e in &v {
+    start.clear();
+    start.resize(n + 1, 0);
+    for e in v {
         start[bucket(e.0) + 1] += 1;
     }
     for k in 0..n {
         start[k + 1] += start[k];
     }
-    let mut fill = start.clone();
-    let mut out = vec![(0.0, 0, 0); n];
-    for e in v {
+    fill.clear();
+    fill.extend_from_slice(start);
+    out.resize(n, (0.0, 0, 0));
+    for &e in v {
         let b = bucket(e.0);
         out[fill[b] as usize] = e;
         fill[b] += 1;
@@ -718,7 +745,6 @@ fn bucket_sort(v: Vec<(f64, u32, u32)>, p: f64) -> Vec<(f64, u32, u32)> {
             }
         }
     }
-    out
 }
 
 /// `x.rem_euclid(p)`, bit for bit, with the remainder taken by subtraction for
@@ -830,7 +856,8 @@ mod tests {
                 .collect();
             let mut want = v.clone();
             want.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let got = bucket_sort(v, 2.0);
+            let mut got = Vec::new();
+            bucket_sort(&v, 2.0, &mut got, &mut Vec::new(), &mut Vec::new());
             let values = |w: &[(f64, u32, u32)]| w.iter().map(|e| e.0).collect::<Vec<_>>();
             assert_eq!(values(&got), values(&want), "n {n}");
         }
@@ -923,7 +950,7 @@ mod tests {
                 }
                 // Each orientation's step, the cost from it, and the image's extent.
                 let d = |psi: f64, result: f64| 1.0 + psi.sin() + (result - psi).abs();
-                t.sweep_classes(&s, |c| {
+                t.sweep_classes(&s, &mut Scratch::default(), |c| {
                     let mid = 0.5 * (c.lo + c.hi);
                     for (&si, &j) in s.iter().zip(c.steps) {
                         assert_eq!(t.locate(t.r[si] + mid).map(|l| l.0), Some(j));

@@ -24,7 +24,7 @@ use std::ops::Add;
 use petgraph::graph::{DiGraph, NodeIndex};
 
 use super::goldberg::{remaining, widths, Interval};
-use super::{Move, PlanOptions, Table};
+use super::{Move, PlanOptions, Scratch, Table};
 use crate::error::PlanError;
 
 /// Lexicographic cost of a path: fewest actions first, then fewest steps without a finite
@@ -172,6 +172,7 @@ fn run(
     }
     let mut goal_seen = is_goal(&all);
     let min_extent = t.min_extents();
+    let mut scratch = Scratch::default();
     let mut frontier = vec![n1];
     let mut depth = 1usize;
     let mut edge_of: FxHashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> =
@@ -199,7 +200,7 @@ fn run(
             };
             // (passes the bound, the state if known, its remaining length) of the last image.
             let mut seen: (bool, Option<NodeIndex>, usize) = (false, None, 0);
-            t.sweep_classes(&s, |c| {
+            t.sweep_classes(&s, &mut scratch, |c| {
                 if c.changed {
                     // A known state's estimate is this same bound, so the bound is checked
                     // first and only an image that passes is looked up.
