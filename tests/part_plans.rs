@@ -71,7 +71,8 @@ fn potential(verts: &[Vec2], kind: PlanKind, psi: f64) -> f64 {
 /// Walks downhill from `psi` to the local minimum of the potential. Like the part model
 /// (`pushplan::tol::MIN_WELL_DEPTH_RATIO`), a well shallower than `depth` is walked over:
 /// the walk climbs on while the potential stays within `depth` of the well's bottom, and
-/// resumes the descent when it drops below the bottom again. The bottom is refined by
+/// resumes the descent when it drops below the bottom again, onwards or, failing that, back
+/// over the wall it came down (a start on a shallow well's low wall). The bottom is refined by
 /// ternary search before the climb, so the depth is measured from the true minimum and not
 /// from the last grid point (at a kink the two differ by up to slope × `H`, far more than
 /// the depth tolerance).
@@ -79,7 +80,7 @@ fn descend(verts: &[Vec2], kind: PlanKind, psi: f64, depth: f64) -> f64 {
     let g = |x: f64| potential(verts, kind, x);
     const H: f64 = 1e-4;
     const MAX_CLIMB: usize = 5_000;
-    let dir = if g(psi + H) < g(psi - H) { 1.0 } else { -1.0 };
+    let mut dir: f64 = if g(psi + H) < g(psi - H) { 1.0 } else { -1.0 };
     let mut x = psi;
     let refine = |x: f64| {
         let (mut lo, mut hi) = (x - H, x + H);
@@ -99,16 +100,21 @@ fn descend(verts: &[Vec2], kind: PlanKind, psi: f64, depth: f64) -> f64 {
         }
         x = refine(x);
         let base = g(x);
-        let mut y = x;
-        for _ in 0..MAX_CLIMB {
-            y += dir * H;
-            let gy = g(y);
-            if gy > base + depth {
-                break;
-            }
-            if gy < base {
-                x = y;
-                continue 'walk;
+        // Onwards first, then back: a start just inside a shallow well's lower wall is
+        // also merged away by the model, which then sends it over the low side.
+        for side in [dir, -dir] {
+            let mut y = x;
+            for _ in 0..MAX_CLIMB {
+                y += side * H;
+                let gy = g(y);
+                if gy > base + depth {
+                    break;
+                }
+                if gy < base {
+                    x = y;
+                    dir = side;
+                    continue 'walk;
+                }
             }
         }
         break;
