@@ -48,6 +48,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use crate::geometry::support_index::SupportIndex;
+use crate::error::MechanicsError;
 use crate::geometry::Part;
 use crate::mechanics::align::{exact_advance, AdvanceTable};
 use crate::Tolerances;
@@ -239,8 +240,9 @@ impl<'p> PushStepDistances<'p> {
     ///
     /// # Errors
     ///
-    /// As [`push_step_distance`].
-    pub fn get(&self, psi_start: f64, result: f64) -> Result<f64, crate::Error> {
+    /// As [`push_step_distance`] (a [`MechanicsError`], which converts into
+    /// [`crate::Error`]; the small error type keeps this hot call cheap).
+    pub fn get(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         let looked_up = self.table.exact_advance(psi_start)?;
         Ok(reaching(looked_up, result, &self.tol))
     }

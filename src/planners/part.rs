@@ -145,7 +145,7 @@ pub fn plan_part(
                 d
             }
             Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
+                failure.borrow_mut().get_or_insert(e.into());
                 f64::NAN
             }
         }
