@@ -47,8 +47,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::geometry::support_index::SupportIndex;
 use crate::error::MechanicsError;
+use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
 use crate::mechanics::align::{exact_advance, AdvanceTable};
 use crate::Tolerances;

@@ -211,8 +211,9 @@ pub(crate) struct ClassView<'a> {
     pub image: &'a [u64],
     /// Whether the image differs from the previous class's (always true for the first).
     pub changed: bool,
-    /// The number of steps in the image.
-    pub size: usize,
+    /// Whether the image has at most one normal or an extent below the sweep's limit
+    /// (always true without one), kept up to date crossing by crossing.
+    pub fits: bool,
     /// The step of each orientation of the state, in the state's order.
     pub steps: &'a [usize],
 }
@@ -325,6 +326,8 @@ impl Table {
     /// [`Table::extent_of_bits`]`(bits) < limit` for two or more normals (the same
     /// comparison, rounding included: `p − gap < limit` for some gap between consecutive
     /// normals), stopping at the first such gap.
+    /// The reference the tests hold [`ClassView::fits`] to.
+    #[cfg(test)]
     pub fn fits(&self, bits: &[u64], limit: f64) -> bool {
         let mut first: Option<usize> = None;
         let mut prev = 0usize;
@@ -345,25 +348,6 @@ impl Table {
             _ => true,
         }
     }
-
-    /// For each size `n ≤ m`, the smallest extent any state of `n` normals can have: the
-    /// narrowest run of `n` consecutive results (0 for `n ≤ 1`). `O(m²)`; all zeros (no
-    /// information) for more than [`Table::MIN_EXTENT_STEPS`] steps.
-    pub fn min_extents(&self) -> Vec<f64> {
-        let mut out = vec![0.0; self.m + 1];
-        if self.m > Self::MIN_EXTENT_STEPS {
-            return out;
-        }
-        for (n, e) in out.iter_mut().enumerate().skip(2) {
-            *e = (0..self.m)
-                .map(|i| self.ru(i + n - 1) - self.ru(i))
-                .fold(f64::INFINITY, f64::min);
-        }
-        out
-    }
-
-    /// Above this many steps per period [`Table::min_extents`] is not computed.
-    pub const MIN_EXTENT_STEPS: usize = 512;
 
     /// [`Table::extent`]`(members(bits)).0`, without building the list.
     pub fn extent_of_bits(&self, bits: &[u64]) -> f64 {
@@ -449,7 +433,7 @@ impl Table {
     #[cfg(test)]
     pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
         let mut out = Vec::new();
-        self.sweep_classes(s, &mut Scratch::default(), |c| {
+        self.sweep_classes(s, None, &mut Scratch::default(), |c| {
             out.push((c.lo, c.hi, self.members(c.image)));
             Ok(())
         })
@@ -471,6 +455,7 @@ impl Table {
     pub fn sweep_classes(
         &self,
         s: &[usize],
+        limit: Option<f64>,
         scratch: &mut Scratch,
         mut visit: impl FnMut(&ClassView) -> Result<(), PlanError>,
     ) -> Result<(), PlanError> {
@@ -481,6 +466,10 @@ impl Table {
             sorted,
             starts,
             fill,
+            step,
+            count,
+            bits,
+            pair_good,
         } = scratch;
         entries.clear();
         for (pos, &si) in s.iter().enumerate() {
@@ -491,15 +480,38 @@ impl Table {
         bucket_sort(entries, self.p, sorted, starts, fill);
         let crit = &sorted[..];
         // Just above δ = 0 every orientation is still in its own step.
-        let mut step: Vec<usize> = s.to_vec();
-        let mut count = vec![0u32; self.m];
-        let mut bits = vec![0u64; self.m.div_ceil(64)];
+        step.clear();
+        step.extend_from_slice(s);
+        count.clear();
+        count.resize(self.m, 0);
+        bits.clear();
+        bits.resize(self.m.div_ceil(64), 0);
         for &si in s {
             count[si] += 1;
             bits[si / 64] |= 1 << (si % 64);
         }
         let mut changed = true;
         let mut size = s.len();
+        // With a limit, whether the image fits (see `ClassView::fits`): the occupied steps
+        // in cyclic order are the orientations' steps in the state's order, so the gaps
+        // between consecutive occupied steps are those between consecutive orientations
+        // (pair k: orientation k and the next), and a crossing changes two of them.
+        let n = s.len();
+        let good = |step: &[usize], k: usize| -> bool {
+            let Some(limit) = limit else { return false };
+            let (a, b) = (step[k], step[if k + 1 == n { 0 } else { k + 1 }]);
+            // The same comparisons, rounding included, as `Table::fits`.
+            if b > a {
+                self.p - (self.r[b] - self.r[a]) < limit
+            } else if b < a {
+                self.p - (self.r[b] + self.p - self.r[a]) < limit
+            } else {
+                false
+            }
+        };
+        pair_good.clear();
+        pair_good.extend((0..n).map(|k| good(step, k)));
+        let mut n_good = pair_good.iter().filter(|&&g| g).count();
         for w in 0..crit.len() {
             let (lo, pos, j) = crit[w];
             let (pos, j) = (pos as usize, j as usize);
@@ -511,6 +523,19 @@ impl Table {
                 size -= 1;
             }
             step[pos] = j;
+            if limit.is_some() {
+                for k in [if pos == 0 { n - 1 } else { pos - 1 }, pos] {
+                    let now = good(step, k);
+                    if now != pair_good[k] {
+                        pair_good[k] = now;
+                        if now {
+                            n_good += 1;
+                        } else {
+                            n_good -= 1;
+                        }
+                    }
+                }
+            }
             count[j] += 1;
             if count[j] == 1 {
                 bits[j / 64] |= 1 << (j % 64);
@@ -526,10 +551,10 @@ impl Table {
                 visit(&ClassView {
                     lo,
                     hi,
-                    image: &bits,
+                    image: bits,
                     changed,
-                    size,
-                    steps: &step,
+                    fits: limit.is_none() || size <= 1 || n_good > 0,
+                    steps: step,
                 })?;
                 changed = false;
             }
@@ -607,6 +632,35 @@ impl Table {
             }
         }
         Ok(Some(cost))
+    }
+
+    /// A lower bound on [`Table::cost_in_class`] (without limit): the distance of the one
+    /// orientation nearest a breakpoint of its step (where the distance grows without
+    /// limit, so often the worst).
+    pub fn cost_lower_bound(
+        &self,
+        s: &[usize],
+        steps: &[usize],
+        delta: f64,
+        distance: &dyn Fn(f64, f64) -> f64,
+    ) -> Result<f64, PlanError> {
+        let b0 = self.b[0];
+        let mut pick = (f64::INFINITY, 0.0, 0.0);
+        for (&si, &j) in s.iter().zip(steps) {
+            let psi = self.r[si] + delta;
+            let x = b0 + rem_period(psi - b0, self.p);
+            let upper = if j + 1 < self.m {
+                self.b[j + 1]
+            } else {
+                self.b[0] + self.p
+            };
+            let margin = (x - self.b[j]).min(upper - x);
+            if margin < pick.0 {
+                pick = (margin, psi, self.r[j] - x);
+            }
+        }
+        let psi = angle::normalize(pick.1);
+        checked(distance, psi, psi + pick.2)
     }
 
     /// The image of state `s` under relative action `delta` and the guaranteed distance
@@ -698,6 +752,10 @@ pub(crate) struct Scratch {
     sorted: Vec<(f64, u32, u32)>,
     starts: Vec<u32>,
     fill: Vec<u32>,
+    step: Vec<usize>,
+    count: Vec<u32>,
+    bits: Vec<u64>,
+    pair_good: Vec<bool>,
 }
 
 /// Sorts `(value, _, _)` entries with values in `[0, p)` by value into `out`: a counting
@@ -950,7 +1008,18 @@ mod tests {
                 }
                 // Each orientation's step, the cost from it, and the image's extent.
                 let d = |psi: f64, result: f64| 1.0 + psi.sin() + (result - psi).abs();
-                t.sweep_classes(&s, &mut Scratch::default(), |c| {
+                for limit in [None, Some(0.3 * t.p), Some(0.7 * t.p)] {
+                    t.sweep_classes(&s, limit, &mut Scratch::default(), |c| {
+                        if let Some(l) = limit {
+                            assert_eq!(c.fits, t.fits(c.image, l), "limit {l}, state {s:?}");
+                        } else {
+                            assert!(c.fits);
+                        }
+                        Ok(())
+                    })
+                    .unwrap();
+                }
+                t.sweep_classes(&s, None, &mut Scratch::default(), |c| {
                     let mid = 0.5 * (c.lo + c.hi);
                     for (&si, &j) in s.iter().zip(c.steps) {
                         assert_eq!(t.locate(t.r[si] + mid).map(|l| l.0), Some(j));
@@ -961,9 +1030,6 @@ mod tests {
                     let cut = t.cost_in_class(&s, c.steps, mid, 0.5 * full, &d);
                     assert_eq!(cut.unwrap(), None);
                     let members = t.members(c.image);
-                    assert_eq!(c.size, members.len());
-                    // The search's prefilter allows the same 1e-12·p for round-off.
-                    assert!(t.min_extents()[c.size] <= t.extent(&members).0 + 1e-12 * t.p);
                     let e = t.extent(&members).0;
                     assert_eq!(t.extent_of_bits(c.image), e);
                     for limit in [e, e.next_up(), 0.5 * e, 2.0 * e + 0.1] {

@@ -17,6 +17,14 @@
 //! are expanded. The plan is then still shortest, and least-distance among the expanded
 //! states (exactly least-distance when no layer was cut). Without pruning, generation stops after the first
 //! layer holding a goal, and the estimate is zero.
+//!
+//! Distances are computed per layer, after its images: every move into a goal, into an
+//! older state, or into a new state that may be among the beam's cheapest is costed
+//! exactly (the cheapest class per pair of states, ties to the larger margin, as one class
+//! after the other would give it). A new state whose every incoming move has a lower bound
+//! (the distance of one orientation, nearest a breakpoint) above the beam's last exact cost
+//! cannot be kept; it stays in the graph as a dead end without moves: it is never expanded,
+//! so no plan passes through it.
 
 use rustc_hash::FxHashMap;
 use std::ops::Add;
@@ -80,6 +88,17 @@ impl Add for Cost {
 #[derive(Debug, Clone, Copy)]
 struct Edge {
     mv: Move,
+}
+
+/// The classes from one state to one image, and the move chosen among them.
+struct Group {
+    u: NodeIndex,
+    v: NodeIndex,
+    /// `(δ, margin, offset of the orientations' steps in the layer's arena)` of each
+    /// class, in sweep order.
+    classes: Vec<(f64, f64, usize)>,
+    /// The cheapest class (ties: the larger margin, then the first), once costed.
+    chosen: Option<Move>,
 }
 
 /// Runs the search; returns the moves and the index of the final normal.
@@ -171,14 +190,20 @@ fn run(
         return Ok(None);
     }
     let mut goal_seen = is_goal(&all);
-    let min_extent = t.min_extents();
     let mut scratch = Scratch::default();
     let mut frontier = vec![n1];
     let mut depth = 1usize;
-    let mut edge_of: FxHashMap<(NodeIndex, NodeIndex), petgraph::graph::EdgeIndex> =
-        FxHashMap::default();
     while !frontier.is_empty() && depth < bound && !(prune.is_none() && goal_seen) {
         let mut next = Vec::new();
+        // Nodes from this index on are new in this layer.
+        let layer_first = g.node_count();
+        // The classes from each frontier state to each image, in sweep order; their
+        // distances are computed afterwards, and only where they can matter.
+        let mut groups: Vec<Group> = Vec::new();
+        let mut group_of: FxHashMap<(NodeIndex, NodeIndex), usize> = FxHashMap::default();
+        // The classes' orientation steps, one after the other (a class of a state with
+        // `n` orientations holds `n` entries from its offset).
+        let mut arena: Vec<usize> = Vec::new();
         for &u in &frontier {
             let s = g[u].clone();
             if is_goal(&s) {
@@ -200,16 +225,11 @@ fn run(
             };
             // (passes the bound, the state if known, its remaining length) of the last image.
             let mut seen: (bool, Option<NodeIndex>, usize) = (false, None, 0);
-            t.sweep_classes(&s, &mut scratch, |c| {
+            t.sweep_classes(&s, limit, &mut scratch, |c| {
                 if c.changed {
                     // A known state's estimate is this same bound, so the bound is checked
-                    // first and only an image that passes is looked up.
-                    // A single normal always fits; else no state of this size may be
-                    // narrow enough (with room for round-off between the two extents),
-                    // or else the exact test.
-                    let pass = limit.is_none_or(|l| {
-                        c.size <= 1 || (min_extent[c.size] <= l + 1e-12 * t.p && t.fits(c.image, l))
-                    });
+                    // first (by the sweep) and only an image that passes is looked up.
+                    let pass = c.fits;
                     let (known, hv) = if pass {
                         let known = ids.get(c.image).copied();
                         let hv = known.map_or_else(|| h_bits(c.image), |v| heur[v.index()]);
@@ -224,15 +244,6 @@ fn run(
                 if !pass || known == Some(u) {
                     return Ok(());
                 }
-                let delta = 0.5 * (c.lo + c.hi);
-                let margin = 0.5 * (c.hi - c.lo);
-                // A class costlier than the edge already found between the same states
-                // can change nothing (neither the edge nor the best cost of its end).
-                let old = known.and_then(|v| edge_of.get(&(u, v)).map(|&e| g[e].mv));
-                let limit = old.map_or(f64::INFINITY, |o| o.cost);
-                let Some(cost) = t.cost_in_class(&s, c.steps, delta, limit, distance)? else {
-                    return Ok(());
-                };
                 let v = match known {
                     Some(v) => v,
                     None => {
@@ -256,32 +267,137 @@ fn run(
                         v
                     }
                 };
-                let through = best[u.index()] + Cost::of(0, cost);
-                if through.cmp_total(&best[v.index()]).is_lt() {
-                    best[v.index()] = through;
-                }
+                let gi = *group_of.entry((u, v)).or_insert_with(|| {
+                    groups.push(Group {
+                        u,
+                        v,
+                        classes: Vec::new(),
+                        chosen: None,
+                    });
+                    groups.len() - 1
+                });
+                groups[gi]
+                    .classes
+                    .push((0.5 * (c.lo + c.hi), 0.5 * (c.hi - c.lo), arena.len()));
+                arena.extend_from_slice(c.steps);
+                Ok(())
+            })?;
+        }
+        // Distances. Every move into a state that may be kept for the next layer (or is
+        // a goal, or is older than this layer) is costed exactly, as one class after the
+        // other would be; a new state that cannot be among the beam's cheapest, because a
+        // lower bound on every move into it (the distance of one orientation) exceeds the
+        // beam's last exact cost, stays a dead end without moves: it is never expanded, so
+        // no plan passes through it.
+        // The groups into each new state, in creation order: `into_order[into_at[k]..
+        // into_at[k + 1]]` for new state `k` (a counting sort, no list per state).
+        let news = g.node_count() - layer_first;
+        let mut into_at = vec![0usize; news + 1];
+        for gr in &groups {
+            if gr.v.index() >= layer_first {
+                into_at[gr.v.index() - layer_first + 1] += 1;
+            }
+        }
+        for k in 0..news {
+            into_at[k + 1] += into_at[k];
+        }
+        let mut into_order = vec![0usize; into_at[news]];
+        let mut fill = into_at.clone();
+        for (gi, gr) in groups.iter().enumerate() {
+            if gr.v.index() >= layer_first {
+                let k = gr.v.index() - layer_first;
+                into_order[fill[k]] = gi;
+                fill[k] += 1;
+            }
+        }
+        let into = |k: usize| &into_order[into_at[k]..into_at[k + 1]];
+        let resolve = |gr: &mut Group, best: &mut Vec<Cost>| -> Result<(), PlanError> {
+            let s = &g[gr.u];
+            for &(delta, margin, at) in &gr.classes {
+                let steps = &arena[at..at + s.len()];
+                // A class costlier than the move already found between the same states
+                // can change nothing (neither the move nor the best cost of its end).
+                let limit = gr.chosen.map_or(f64::INFINITY, |o: Move| o.cost);
+                let Some(cost) = t.cost_in_class(s, steps, delta, limit, distance)? else {
+                    continue;
+                };
                 let mv = Move {
                     delta,
                     margin: Some(margin),
                     cost,
                 };
-                match old {
-                    Some(old) => {
+                gr.chosen = Some(match gr.chosen {
+                    None => mv,
+                    Some(old)
                         if cost < old.cost
                             || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
-                            || (old.cost.is_infinite() && cost.is_finite())
-                        {
-                            let e = edge_of[&(u, v)];
-                            g[e].mv = mv;
+                            || (old.cost.is_infinite() && cost.is_finite()) =>
+                    {
+                        mv
+                    }
+                    Some(old) => old,
+                });
+            }
+            let cost = gr.chosen.expect("a first class always has a cost").cost;
+            let through = best[gr.u.index()] + Cost::of(0, cost);
+            if through.cmp_total(&best[gr.v.index()]).is_lt() {
+                best[gr.v.index()] = through;
+            }
+            Ok(())
+        };
+        // Older states, goals, and every state when nothing is cut: exactly.
+        let lazy = prune.is_some() && next.len() > opts.beam_width;
+        for gr in groups.iter_mut() {
+            let new = gr.v.index() >= layer_first;
+            if !new || !lazy || is_goal(&g[gr.v]) {
+                resolve(gr, &mut best)?;
+            }
+        }
+        if lazy {
+            // Lower bounds of the other new states, cheapest first (ties: generation order).
+            let mut order: Vec<(Cost, usize)> = Vec::new();
+            for k in 0..news {
+                let gis = into(k);
+                let v = NodeIndex::new(layer_first + k);
+                if is_goal(&g[v]) {
+                    continue;
+                }
+                let mut lb: Option<Cost> = None;
+                for &gi in gis {
+                    let gr = &groups[gi];
+                    let s = &g[gr.u];
+                    for &(delta, _, at) in &gr.classes {
+                        let steps = &arena[at..at + s.len()];
+                        let d = t.cost_lower_bound(s, steps, delta, distance)?;
+                        let c = best[gr.u.index()] + Cost::of(0, d);
+                        if lb.is_none_or(|l| c.cmp_total(&l).is_lt()) {
+                            lb = Some(c);
                         }
                     }
-                    None => {
-                        let e = g.add_edge(u, v, Edge { mv });
-                        edge_of.insert((u, v), e);
-                    }
                 }
-                Ok(())
-            })?;
+                order.push((lb.expect("a new state has a move into it"), k));
+            }
+            order.sort_by(|a, b| a.0.cmp_total(&b.0));
+            let mut exact: Vec<Cost> = Vec::new();
+            for (lb, k) in order {
+                if exact.len() >= opts.beam_width
+                    && lb.cmp_total(&exact[opts.beam_width - 1]).is_gt()
+                {
+                    break;
+                }
+                for &gi in into(k) {
+                    resolve(&mut groups[gi], &mut best)?;
+                }
+                let c = best[layer_first + k];
+                let at = exact.partition_point(|e| e.cmp_total(&c).is_le());
+                exact.insert(at, c);
+            }
+        }
+        // The moves, in the order the classes first reached each state.
+        for gr in &groups {
+            if let Some(mv) = gr.chosen {
+                g.add_edge(gr.u, gr.v, Edge { mv });
+            }
         }
         if prune.is_some() && next.len() > opts.beam_width {
             // Keep the cheapest states (stable: ties keep generation order).
