@@ -564,7 +564,8 @@ impl Table {
 
     /// The steps in bitset `bits`, increasing.
     pub fn members(&self, bits: &[u64]) -> Vec<usize> {
-        let mut out = Vec::new();
+        let n = bits.iter().map(|w| w.count_ones() as usize).sum();
+        let mut out = Vec::with_capacity(n);
         for (k, &word) in bits.iter().enumerate() {
             let mut word = word;
             while word != 0 {

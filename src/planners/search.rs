@@ -271,7 +271,7 @@ fn run(
                     groups.push(Group {
                         u,
                         v,
-                        classes: Vec::new(),
+                        classes: Vec::with_capacity(2),
                         chosen: None,
                     });
                     groups.len() - 1
