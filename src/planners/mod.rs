@@ -511,6 +511,13 @@ impl Table {
         };
         pair_good.clear();
         pair_good.extend((0..n).map(|k| good(step, k)));
+        // Plain slices from here on, so the loop keeps their addresses in registers.
+        let (step, count, bits, pair_good) = (
+            &mut step[..],
+            &mut count[..],
+            &mut bits[..],
+            &mut pair_good[..],
+        );
         let mut n_good = pair_good.iter().filter(|&&g| g).count();
         for w in 0..crit.len() {
             let (lo, pos, j) = crit[w];
