@@ -787,6 +787,7 @@ fn bucket_sort(
     let bucket = |x: f64| ((x * scale) as usize).min(n - 1);
     start.clear();
     start.resize(n + 1, 0);
+    let start = &mut start[..];
     for e in v {
         start[bucket(e.0) + 1] += 1;
     }
@@ -796,6 +797,7 @@ fn bucket_sort(
     fill.clear();
     fill.extend_from_slice(start);
     out.resize(n, (0.0, 0, 0));
+    let (fill, out) = (&mut fill[..], &mut out[..]);
     for &e in v {
         let b = bucket(e.0);
         out[fill[b] as usize] = e;
