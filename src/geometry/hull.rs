@@ -41,6 +41,13 @@ pub fn orientation(a: Vec2, b: Vec2, c: Vec2, eps_area: f64) -> Orientation {
     }
 }
 
+/// Outward normal of hull edge `i` (from `hull[i]` to `hull[i + 1]`, counter-clockwise
+/// hull), in `[0, 2π)`.
+pub fn edge_normal(hull: &[Vec2], i: usize) -> f64 {
+    let d = hull[(i + 1) % hull.len()] - hull[i];
+    crate::angle::normalize(d.y.atan2(d.x) - std::f64::consts::FRAC_PI_2)
+}
+
 /// The diagonal of the bounding box of `points` (0 for an empty list): the length scale of
 /// validation and of the hull tolerance.
 pub fn bbox_diagonal(points: &[Vec2]) -> f64 {

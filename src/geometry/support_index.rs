@@ -8,9 +8,10 @@
 //! At a cone boundary (two vertices equally high, to round-off) either vertex may be
 //! returned.
 
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::TAU;
 
-use crate::{angle, Vec2};
+use crate::geometry::hull::edge_normal;
+use crate::Vec2;
 
 /// The normal cones of a counter-clockwise hull, for support-vertex lookups (module docs).
 ///
@@ -37,11 +38,9 @@ impl SupportIndex {
     /// The index of a counter-clockwise hull (at least one vertex).
     pub fn new(hull: &[Vec2]) -> Self {
         let m = hull.len();
-        let normal = |e: usize| {
-            let d = hull[(e + 1) % m] - hull[e];
-            angle::normalize(d.y.atan2(d.x) - FRAC_PI_2)
-        };
-        let mut starts: Vec<(f64, usize)> = (0..m).map(|v| (normal((v + m - 1) % m), v)).collect();
+        let mut starts: Vec<(f64, usize)> = (0..m)
+            .map(|v| (edge_normal(hull, (v + m - 1) % m), v))
+            .collect();
         starts.sort_by(|x, y| x.0.total_cmp(&y.0));
         let k = (2 * m).max(8);
         let below = (0..k)
@@ -102,7 +101,7 @@ mod tests {
         let mut checked = 0;
         for i in 0..100_000 {
             let psi = TAU * (i as f64 + 0.5) / 100_000.0;
-            let u = angle::unit(psi);
+            let u = crate::angle::unit(psi);
             let best = (0..h.len())
                 .max_by(|&p, &q| h[p].dot(&u).total_cmp(&h[q].dot(&u)))
                 .unwrap();

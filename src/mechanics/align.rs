@@ -235,11 +235,7 @@ fn unstable_start(psi: f64) -> MechanicsError {
     }
 }
 
-/// Outward normal of hull edge `i` (from `h[i]` to `h[i+1]`, counter-clockwise hull).
-fn edge_normal(h: &[Vec2], i: usize) -> f64 {
-    let d = h[(i + 1) % h.len()] - h[i];
-    angle::normalize(d.y.atan2(d.x) - FRAC_PI_2)
-}
+use crate::geometry::hull::edge_normal;
 
 /// `ρ'` of vertex `v` at `ψ`: `v·u⊥(ψ)`.
 fn slope(v: Vec2, psi: f64) -> f64 {

@@ -329,52 +329,37 @@ impl Table {
     /// The reference the tests hold [`ClassView::fits`] to.
     #[cfg(test)]
     pub fn fits(&self, bits: &[u64], limit: f64) -> bool {
-        let mut first: Option<usize> = None;
-        let mut prev = 0usize;
-        for (k, &word) in bits.iter().enumerate() {
-            let mut word = word;
-            while word != 0 {
-                let i = k * 64 + word.trailing_zeros() as usize;
-                word &= word - 1;
-                if first.is_some() && self.p - (self.r[i] - self.r[prev]) < limit {
-                    return true;
-                }
-                first.get_or_insert(i);
-                prev = i;
+        let mut steps = set_bits(bits);
+        let Some(first) = steps.next() else {
+            return true;
+        };
+        let mut prev = first;
+        for i in steps {
+            if self.p - (self.r[i] - self.r[prev]) < limit {
+                return true;
             }
+            prev = i;
         }
-        match first {
-            Some(f) if f != prev => self.p - (self.r[f] + self.p - self.r[prev]) < limit,
-            _ => true,
-        }
+        first == prev || self.p - (self.r[first] + self.p - self.r[prev]) < limit
     }
 
     /// [`Table::extent`]`(members(bits)).0`, without building the list.
     pub fn extent_of_bits(&self, bits: &[u64]) -> f64 {
-        let mut first: Option<usize> = None;
-        let mut prev = 0usize;
-        let mut widest = f64::NEG_INFINITY;
-        let mut n = 0usize;
-        for (k, &word) in bits.iter().enumerate() {
-            let mut word = word;
-            while word != 0 {
-                let i = k * 64 + word.trailing_zeros() as usize;
-                word &= word - 1;
-                n += 1;
-                if first.is_none() {
-                    first = Some(i);
-                } else {
-                    widest = widest.max(self.r[i] - self.r[prev]);
-                }
-                prev = i;
-            }
+        let mut steps = set_bits(bits);
+        let Some(first) = steps.next() else {
+            return 0.0;
+        };
+        let (mut prev, mut widest, mut n) = (first, f64::NEG_INFINITY, 1usize);
+        for i in steps {
+            widest = widest.max(self.r[i] - self.r[prev]);
+            prev = i;
+            n += 1;
         }
-        match first {
-            Some(f) if n > 1 => {
-                let gap = self.r[f] + self.p - self.r[prev];
-                self.p - widest.max(gap)
-            }
-            _ => 0.0,
+        if n > 1 {
+            let gap = self.r[first] + self.p - self.r[prev];
+            self.p - widest.max(gap)
+        } else {
+            0.0
         }
     }
 
@@ -571,15 +556,8 @@ impl Table {
 
     /// The steps in bitset `bits`, increasing.
     pub fn members(&self, bits: &[u64]) -> Vec<usize> {
-        let n = bits.iter().map(|w| w.count_ones() as usize).sum();
-        let mut out = Vec::with_capacity(n);
-        for (k, &word) in bits.iter().enumerate() {
-            let mut word = word;
-            while word != 0 {
-                out.push(k * 64 + word.trailing_zeros() as usize);
-                word &= word - 1;
-            }
-        }
+        let mut out = Vec::with_capacity(bits.iter().map(|w| w.count_ones() as usize).sum());
+        out.extend(set_bits(bits));
         out
     }
 
@@ -750,6 +728,37 @@ impl Table {
             period: self.p,
             start_margin: opts.start_margin,
         }
+    }
+}
+
+/// The indices of the set bits of `bits`, increasing.
+fn set_bits(bits: &[u64]) -> SetBits<'_> {
+    SetBits {
+        words: bits,
+        k: 0,
+        word: bits.first().copied().unwrap_or(0),
+    }
+}
+
+/// The iterator of [`set_bits`].
+struct SetBits<'a> {
+    words: &'a [u64],
+    k: usize,
+    word: u64,
+}
+
+impl Iterator for SetBits<'_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        while self.word == 0 {
+            self.k += 1;
+            self.word = *self.words.get(self.k)?;
+        }
+        let i = self.k * 64 + self.word.trailing_zeros() as usize;
+        self.word &= self.word - 1;
+        Some(i)
     }
 }
 

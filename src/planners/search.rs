@@ -140,12 +140,6 @@ fn run(
     prune: Option<(&[Interval], usize)>,
 ) -> Result<Option<(Vec<Move>, usize)>, PlanError> {
     let is_goal = |s: &[usize]| s.len() == 1 && target.is_none_or(|g| s[0] == g);
-    let h = |s: &[usize]| -> usize {
-        match prune {
-            Some((ws, _)) => remaining(ws, t.tol, s.len(), t.extent(s).0),
-            None => 0,
-        }
-    };
     let h_bits = |bits: &[u64]| -> usize {
         match prune {
             Some((ws, _)) => {
@@ -162,15 +156,16 @@ fn run(
     // Best cost so far of each node (the graph is layered under exact pruning).
     let mut best: Vec<Cost> = Vec::new();
     let start = g.add_node(Vec::new());
-    heur.push(h(&(0..t.m).collect::<Vec<_>>()) + 1);
-    best.push(Cost::default());
     let all: Vec<usize> = (0..t.m).collect();
-    let n1 = g.add_node(all.clone());
-    heur.push(h(&all));
     let mut all_bits = vec![0u64; t.m.div_ceil(64)];
     for &i in &all {
         all_bits[i / 64] |= 1 << (i % 64);
     }
+    let h_all = h_bits(&all_bits);
+    heur.push(h_all + 1);
+    best.push(Cost::default());
+    let n1 = g.add_node(all.clone());
+    heur.push(h_all);
     ids.insert(all_bits, n1);
     let first = t.first_cost(distance, opts.start_margin)?;
     best.push(Cost::of(0, first));
