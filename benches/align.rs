@@ -58,7 +58,7 @@ fn bench(c: &mut Criterion) {
 /// The planners' step distances: 1,000 starts spread over the circle per iteration, looked
 /// up in the precomputed tables and, for comparison, by walking the hull.
 fn bench_step_distances(c: &mut Criterion) {
-    use pushplan::planners::distance::{
+    use pushplan::action::distance::{
         push_step_distance, squeeze_step_distance, PushStepDistances, SqueezeStepDistances,
     };
     let tol = Tolerances::default();

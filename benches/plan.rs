@@ -11,9 +11,10 @@ use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use pushplan::action::FunctionModel;
 use pushplan::mechanics::{Step, StepFunction};
 use pushplan::plan::PlanKind;
-use pushplan::planners::{plan, plan_goldberg, PlanOptions};
+use pushplan::planners::{self, PlanOptions};
 use rand::{Rng, SeedableRng};
 
 /// `n` vertices at random angles on an ellipse with axes 2 and 1: a convex `n`-gon.
@@ -71,7 +72,8 @@ fn bench(c: &mut Criterion) {
         ));
     }
     for (name, kind, f) in &cases {
-        let p = plan(*kind, f, d, &opts).expect("plan");
+        let model = FunctionModel::new(*kind, f.clone(), d);
+        let p = planners::plan(&model, &opts).expect("plan");
         eprintln!(
             "{name}: {} steps per turn, period {:.1}°, plan of {} actions",
             f.steps.len(),
@@ -79,10 +81,10 @@ fn bench(c: &mut Criterion) {
             p.steps.len()
         );
         c.bench_function(&format!("search/{name}"), |b| {
-            b.iter(|| plan(*kind, black_box(f), d, &opts).expect("plan"))
+            b.iter(|| planners::plan(black_box(&model), &opts).expect("plan"))
         });
         c.bench_function(&format!("goldberg/{name}"), |b| {
-            b.iter(|| plan_goldberg(*kind, black_box(f), d, &opts).expect("plan"))
+            b.iter(|| planners::plan_goldberg(black_box(&model), &opts).expect("plan"))
         });
     }
 }

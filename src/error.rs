@@ -70,6 +70,14 @@ pub enum PlanError {
         /// The value returned.
         value: f64,
     },
+    /// A kind's step distance failed.
+    #[error("guaranteed distance for psi = {psi} rad: {source}")]
+    Distance {
+        /// The start direction at which it was evaluated.
+        psi: f64,
+        /// Why it failed.
+        source: MechanicsError,
+    },
     /// The search met more states than allowed.
     #[error("search stopped after {states} states (limit {limit})")]
     SearchLimit {
@@ -77,6 +85,16 @@ pub enum PlanError {
         states: usize,
         /// The limit.
         limit: usize,
+    },
+    /// A strategy file was made for another geometry than the part's.
+    #[error(
+        "geometry hash differs: the plan was made for geometry {planned}, the part has {found}"
+    )]
+    GeometryMismatch {
+        /// The hash the file states.
+        planned: String,
+        /// The part's hash.
+        found: String,
     },
     /// A plan or strategy file is malformed.
     #[error("invalid plan: field `{field}`: {reason}")]

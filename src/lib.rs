@@ -17,6 +17,7 @@
 //! | errors | [`error`] |
 //! | part geometry: polygon, hull, radius and diameter functions, stable edges | [`geometry`] |
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
+//! | the action model: what a plan kind's actions do and cost, the list of kinds | [`action`] |
 //! | plan and strategy-file types | [`plan`] |
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
@@ -27,6 +28,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod action;
 pub mod analysis;
 pub mod angle;
 pub mod error;

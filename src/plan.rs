@@ -16,25 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::PlanError;
 
-/// Pushes with a fence, or squeezes with frictionless parallel jaws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PlanKind {
-    /// Fence pushes (push function, Mani & Wilson).
-    Push,
-    /// Parallel-jaw squeezes (squeeze function, Goldberg 1993).
-    Squeeze,
-}
-
-impl PlanKind {
-    /// The key of a step's angle in files: `push_angle_deg` or `squeeze_angle_deg`.
-    pub fn angle_key(self) -> &'static str {
-        match self {
-            PlanKind::Push => "push_angle_deg",
-            PlanKind::Squeeze => "squeeze_angle_deg",
-        }
-    }
-}
+pub use crate::action::PlanKind;
 
 /// One action of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -109,26 +91,105 @@ pub struct VerificationEvidence {
     pub final_orientations_deg: Vec<f64>,
 }
 
-/// One step of a strategy file. Exactly one of the two angle keys is present, the one of
-/// the file's kind.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One step of a strategy file. Its angle is written under the key of its kind
+/// (`push_angle_deg`, `squeeze_angle_deg`: [`PlanKind::angle_key`]), which must be the
+/// file's kind.
+#[derive(Debug, Clone, PartialEq)]
 pub struct StrategyStep {
-    /// World push angle in degrees (push plans).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
-    pub push_angle_deg: Option<f64>,
-    /// World squeeze angle in degrees (squeeze plans).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
-    pub squeeze_angle_deg: Option<f64>,
+    /// The kind whose angle key the step carries.
+    pub kind: PlanKind,
+    /// World action angle in degrees.
+    pub angle_deg: f64,
     /// Margin to the nearest breakpoint in degrees; absent for the first step.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
     pub margin_deg: Option<f64>,
     /// Guaranteed distance of the step, in the part's units; `inf` in RON (`null` in JSON)
-    /// when no finite distance is guaranteed (see [`crate::planners::distance`]).
+    /// when no finite distance is guaranteed (see [`crate::action::distance`]).
     pub guaranteed_distance: f64,
+}
+
+impl Serialize for StrategyStep {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let n = 2 + usize::from(self.margin_deg.is_some());
+        let mut st = s.serialize_struct("StrategyStep", n)?;
+        st.serialize_field(self.kind.angle_key(), &self.angle_deg)?;
+        if let Some(m) = self.margin_deg {
+            st.serialize_field("margin_deg", &m)?;
+        }
+        st.serialize_field("guaranteed_distance", &self.guaranteed_distance)?;
+        st.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for StrategyStep {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct StepVisitor;
+        impl<'de> serde::de::Visitor<'de> for StepVisitor {
+            type Value = StrategyStep;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a strategy step (an angle key, margin_deg, guaranteed_distance)")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<StrategyStep, A::Error> {
+                use serde::de::Error;
+                let mut angle: Option<(PlanKind, f64)> = None;
+                let mut margin: Option<f64> = None;
+                let mut distance: Option<f64> = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    if let Some(kind) = PlanKind::from_angle_key(&key) {
+                        if let Some((other, _)) = angle {
+                            return Err(A::Error::custom(format!(
+                                "two angle keys: `{}` and `{key}`",
+                                other.angle_key()
+                            )));
+                        }
+                        angle = Some((kind, map.next_value()?));
+                    } else if key == "margin_deg" {
+                        if margin.is_some() {
+                            return Err(A::Error::duplicate_field("margin_deg"));
+                        }
+                        margin = Some(map.next_value()?);
+                    } else if key == "guaranteed_distance" {
+                        if distance.is_some() {
+                            return Err(A::Error::duplicate_field("guaranteed_distance"));
+                        }
+                        distance = Some(map.next_value()?);
+                    } else {
+                        return Err(A::Error::custom(format!(
+                            "unknown field `{key}`, expected an angle key ({}) or one of {}",
+                            angle_keys(),
+                            STEP_FIELDS.join(", ")
+                        )));
+                    }
+                }
+                let Some((kind, angle_deg)) = angle else {
+                    return Err(A::Error::custom(format!(
+                        "missing the angle key (one of {})",
+                        angle_keys()
+                    )));
+                };
+                let guaranteed_distance =
+                    distance.ok_or_else(|| A::Error::missing_field("guaranteed_distance"))?;
+                Ok(StrategyStep {
+                    kind,
+                    angle_deg,
+                    margin_deg: margin,
+                    guaranteed_distance,
+                })
+            }
+        }
+        d.deserialize_struct("StrategyStep", STEP_FIELDS, StepVisitor)
+    }
+}
+
+/// The keys of a strategy step besides its kind's angle key.
+const STEP_FIELDS: &[&str] = &["margin_deg", "guaranteed_distance"];
+
+/// Every kind's angle key, for messages.
+fn angle_keys() -> String {
+    PlanKind::ALL.map(PlanKind::angle_key).join(", ")
 }
 
 /// A strategy file (RON under `strategies/`, or JSON with `--json`).
@@ -171,22 +232,11 @@ impl StrategyFile {
         let steps = plan
             .steps
             .iter()
-            .map(|s| {
-                let deg = Some(s.angle.to_degrees());
-                StrategyStep {
-                    push_angle_deg: if plan.kind == PlanKind::Push {
-                        deg
-                    } else {
-                        None
-                    },
-                    squeeze_angle_deg: if plan.kind == PlanKind::Squeeze {
-                        deg
-                    } else {
-                        None
-                    },
-                    margin_deg: s.margin.map(f64::to_degrees),
-                    guaranteed_distance: s.guaranteed_distance,
-                }
+            .map(|s| StrategyStep {
+                kind: plan.kind,
+                angle_deg: s.angle.to_degrees(),
+                margin_deg: s.margin.map(f64::to_degrees),
+                guaranteed_distance: s.guaranteed_distance,
             })
             .collect();
         StrategyFile {
@@ -228,18 +278,18 @@ impl StrategyFile {
         }
         let mut steps = Vec::with_capacity(self.steps.len());
         for (i, s) in self.steps.iter().enumerate() {
-            let (mine, other) = match self.kind {
-                PlanKind::Push => (s.push_angle_deg, s.squeeze_angle_deg),
-                PlanKind::Squeeze => (s.squeeze_angle_deg, s.push_angle_deg),
-            };
             let key = self.kind.angle_key();
             let field = |name: &str| format!("steps[{i}].{name}");
-            if other.is_some() {
-                return Err(bad(field(key), "angle key of the other plan kind"));
+            if s.kind != self.kind {
+                return Err(bad(
+                    field(key),
+                    &format!(
+                        "missing: the step has `{}`, the angle key of another plan kind",
+                        s.kind.angle_key()
+                    ),
+                ));
             }
-            let Some(angle) = mine else {
-                return Err(bad(field(key), "missing"));
-            };
+            let angle = s.angle_deg;
             if !angle.is_finite() {
                 return Err(bad(field(key), "must be finite"));
             }
@@ -355,8 +405,7 @@ mod tests {
     #[test]
     fn to_plan_names_the_bad_field() {
         let mut f = sample();
-        f.steps[1].squeeze_angle_deg = None;
-        f.steps[1].push_angle_deg = Some(3.0);
+        f.steps[1].kind = PlanKind::Push;
         let e = f.to_plan().unwrap_err();
         assert!(e.to_string().contains("steps[1].squeeze_angle_deg"), "{e}");
         let mut f = sample();

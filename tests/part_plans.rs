@@ -1,6 +1,6 @@
 //! Property tests of the planners on random convex and star-shaped parts built with the
 //! real part model (`Part::new`, `push_function`, `squeeze_function`, the distances of
-//! `planners::distance`), through `planners::part::plan_part`.
+//! `action::distance`), through `planners::part::plan_part`.
 //!
 //! - every plan replays exactly to one orientation (`verify_plan`), and an independent
 //!   simulation (downhill walk on the support heights of the vertices, no step function)

@@ -9,21 +9,42 @@ mod common;
 use std::f64::consts::{PI, TAU};
 
 use proptest::prelude::*;
+use pushplan::action::FunctionModel;
 use pushplan::mechanics::StepFunction;
 use pushplan::plan::{Plan, PlanKind};
-use pushplan::planners::{plan, plan_goldberg, PlanOptions};
+use pushplan::planners::{self, PlanOptions};
 use pushplan::verify::verify_plan;
 use pushplan::{PlanError, Tolerances};
 use rand::{Rng, SeedableRng};
 
 use common::{centroid, hull, push_function, rotate, squeeze_function, stand_in_distance};
 
+/// [`planners::plan`] on the function `f` costed by `d`.
+fn plan_fn(
+    kind: PlanKind,
+    f: &StepFunction,
+    d: fn(f64, f64) -> f64,
+    opts: &PlanOptions,
+) -> Result<pushplan::plan::Plan, pushplan::PlanError> {
+    planners::plan(&FunctionModel::new(kind, f.clone(), d), opts)
+}
+
+/// [`planners::plan_goldberg`] on the function `f` costed by `d`.
+fn goldberg_fn(
+    kind: PlanKind,
+    f: &StepFunction,
+    d: fn(f64, f64) -> f64,
+    opts: &PlanOptions,
+) -> Result<pushplan::plan::Plan, pushplan::PlanError> {
+    planners::plan_goldberg(&FunctionModel::new(kind, f.clone(), d), opts)
+}
+
 fn squeeze(verts: &[(f64, f64)]) -> StepFunction {
     squeeze_function(verts).expect("well-separated extremes")
 }
 
 fn plan_of(kind: PlanKind, f: &StepFunction) -> Plan {
-    plan(kind, f, stand_in_distance, &PlanOptions::default()).expect("plan")
+    plan_fn(kind, f, stand_in_distance, &PlanOptions::default()).expect("plan")
 }
 
 /// Replays the plan on random initial orientations with [`StepFunction::eval`] (a check
@@ -62,7 +83,7 @@ fn check_known(verts: &[(f64, f64)], want_len: usize, want_period_deg: f64) {
     );
     let p = plan_of(PlanKind::Squeeze, &f);
     assert_eq!(p.steps.len(), want_len, "{p:?}");
-    let g = plan_goldberg(
+    let g = goldberg_fn(
         PlanKind::Squeeze,
         &f,
         stand_in_distance,
@@ -116,7 +137,7 @@ fn rectangle_cannot_be_unique_modulo_360_by_squeezing() {
         unique_modulo_full_turn: true,
         ..Default::default()
     };
-    let e = plan(PlanKind::Squeeze, &f, stand_in_distance, &opts).unwrap_err();
+    let e = plan_fn(PlanKind::Squeeze, &f, stand_in_distance, &opts).unwrap_err();
     assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
 }
 
@@ -130,7 +151,7 @@ fn requested_final_normal_and_orientation_are_met() {
             final_orientation: Some(0.3),
             ..Default::default()
         };
-        let p = plan(PlanKind::Squeeze, &f, stand_in_distance, &opts).unwrap();
+        let p = plan_fn(PlanKind::Squeeze, &f, stand_in_distance, &opts).unwrap();
         assert!(same_mod(p.final_normal, normal, PI), "{p:?}");
         let r = verify_plan(&f, &p.angles(), &Tolerances::default()).unwrap();
         assert!(r.is_verified());
@@ -198,17 +219,17 @@ proptest! {
             if let Some(m) = p.min_margin() {
                 prop_assert!(r.min_margin.unwrap() >= m - 1e-9);
             }
-            let g = plan_goldberg(kind, &f, stand_in_distance, &PlanOptions::default()).unwrap();
+            let g = goldberg_fn(kind, &f, stand_in_distance, &PlanOptions::default()).unwrap();
             prop_assert_eq!(g.steps.len(), p.steps.len());
             let rg = verify_plan(&f, &g.angles(), &Tolerances::default()).unwrap();
             prop_assert!(rg.is_verified(), "Goldberg {kind:?} {verts:?}: {rg:?}");
             // Goldberg's plan is one of the candidates the exact search compares.
             let exact = PlanOptions { beam_width: usize::MAX, ..Default::default() };
-            let p = plan(kind, &f, stand_in_distance, &exact).unwrap();
+            let p = plan_fn(kind, &f, stand_in_distance, &exact).unwrap();
             prop_assert!(p.total_distance() <= g.total_distance() + 1e-9);
             // Breadth-first search without Goldberg's bound finds the same length.
             let plain = PlanOptions { interval_pruning: false, max_states: 20_000, ..Default::default() };
-            match plan(kind, &f, stand_in_distance, &plain) {
+            match plan_fn(kind, &f, stand_in_distance, &plain) {
                 Ok(b) => {
                     prop_assert_eq!(b.steps.len(), p.steps.len());
                     prop_assert!((b.total_distance() - p.total_distance()).abs() < 1e-9);

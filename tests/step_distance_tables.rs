@@ -5,16 +5,16 @@
 //! - the contact walks of `AdvanceTable` against the walk itself (`align::exact_advance`),
 //!   for three fence angles: the same bound, the same end, the same starts refused;
 //! - the widths of `SqueezeStepDistances` against the pass over the hull
-//!   (`planners::distance::width`): equal bit for bit.
+//!   (`action::distance::width`): equal bit for bit.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
 
 use proptest::prelude::*;
+use pushplan::action::distance::{width, SqueezeStepDistances};
 use pushplan::geometry::Part;
 use pushplan::io::load_part;
 use pushplan::mechanics::align::{exact_advance, AdvanceTable};
-use pushplan::planners::distance::{width, SqueezeStepDistances};
 use pushplan::{Tolerances, Vec2};
 use rand::{Rng, SeedableRng};
 

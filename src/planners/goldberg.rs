@@ -29,10 +29,11 @@
 //! least `W_j`, so its image has extent at least `W_{j−1}`. The search uses this bound
 //! for pruning.
 
-use super::{Move, PlanOptions, Table};
+use super::{Move, PlanOptions, StepCosts, StepTable};
+use crate::action::{Action, ActionFrame, ActionModel};
 use crate::error::PlanError;
 use crate::mechanics::StepFunction;
-use crate::plan::{Plan, PlanKind};
+use crate::plan::Plan;
 
 /// One of Goldberg's intervals: the union of steps `first..=last` (unwrapped indices).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,11 +54,11 @@ pub struct Interval {
 /// [`PlanError::InvalidFunction`] for a malformed function, [`PlanError::Unorientable`]
 /// when the widths stop growing before covering a period.
 pub fn intervals(f: &StepFunction, opts: &PlanOptions) -> Result<Vec<Interval>, PlanError> {
-    widths(&Table::new(f, &opts.tolerances)?)
+    widths(&StepTable::new(f, &opts.tolerances)?)
 }
 
-pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
-    let m = t.m;
+pub(crate) fn widths(t: &StepTable) -> Result<Vec<Interval>, PlanError> {
+    let m = t.per_period;
     let mut out: Vec<Interval> = Vec::new();
     let mut first = Interval {
         first: 0,
@@ -65,7 +66,11 @@ pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
         width: f64::NEG_INFINITY,
     };
     for i in 0..m {
-        let w = if m == 1 { t.p } else { t.bu(i + 1) - t.bu(i) };
+        let w = if m == 1 {
+            t.period
+        } else {
+            t.breakpoint(i + 1) - t.breakpoint(i)
+        };
         if w > first.width {
             first = Interval {
                 first: i,
@@ -77,7 +82,7 @@ pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
     out.push(first);
     while out.last().expect("non-empty").last - out.last().expect("non-empty").first + 1 < m {
         let prev = out.last().expect("non-empty").width;
-        let limit = prev - 2.0 * t.tol;
+        let limit = prev - 2.0 * t.angle_tol;
         let mut best = Interval {
             first: 0,
             last: 0,
@@ -88,7 +93,7 @@ pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
             let (mut lo, mut hi) = (i, i + m - 1);
             while lo < hi {
                 let mid = (lo + hi).div_ceil(2);
-                if t.ru(mid) - t.ru(i) < limit {
+                if t.result(mid) - t.result(i) < limit {
                     lo = mid;
                 } else {
                     hi = mid - 1;
@@ -96,9 +101,9 @@ pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
             }
             let l = lo;
             let w = if l == i + m - 1 {
-                t.p
+                t.period
             } else {
-                t.bu(l + 1) - t.bu(i)
+                t.breakpoint(l + 1) - t.breakpoint(i)
             };
             if w > best.width {
                 best = Interval {
@@ -108,7 +113,7 @@ pub(crate) fn widths(t: &Table) -> Result<Vec<Interval>, PlanError> {
                 };
             }
         }
-        if best.width <= prev + t.tol {
+        if best.width <= prev + t.angle_tol {
             return Err(PlanError::Unorientable {
                 reason: format!(
                     "the widest interval whose image is shorter than {:.6}° is no wider: the \
@@ -141,31 +146,44 @@ pub(crate) fn remaining(ws: &[Interval], tol: f64, len: usize, e: f64) -> usize 
 /// # Errors
 ///
 /// As [`super::plan`].
-pub fn plan_goldberg(
-    kind: PlanKind,
-    f: &StepFunction,
-    distance: impl Fn(f64, f64) -> f64,
+pub fn plan_goldberg(model: &dyn ActionModel, opts: &PlanOptions) -> Result<Plan, PlanError> {
+    plan_goldberg_with(model, &StepCosts::new(model), opts)
+}
+
+/// [`plan_goldberg`] with the model's costs given.
+pub(crate) fn plan_goldberg_with(
+    model: &dyn ActionModel,
+    costs: &StepCosts,
     opts: &PlanOptions,
 ) -> Result<Plan, PlanError> {
-    let t = Table::new(f, &opts.tolerances)?;
+    if let ActionFrame::Limited(_) = model.frame() {
+        return Err(PlanError::Unorientable {
+            reason: format!(
+                "Goldberg's interval algorithm needs free action angles; the {} actions are \
+                 limited to windows of world angles",
+                model.kind().name()
+            ),
+        });
+    }
+    let t = StepTable::new(model.function(), &opts.tolerances)?;
     super::check_symmetry(&t, opts)?;
     let ws = widths(&t)?;
     let mut moves = vec![Move {
         delta: 0.0,
         margin: None,
-        cost: t.first_cost(&distance, opts.start_margin)?,
+        cost: t.first_cost(&StepTable::FIRST, costs, opts.start_margin)?,
     }];
-    let mut state: Vec<usize> = (0..t.m).collect();
+    let mut state: Vec<usize> = (0..t.per_period).collect();
     for theta in ws[..ws.len() - 1].iter().rev() {
         let (e, start) = t.extent(&state);
-        let a = t.r[state[start]];
-        let lo = t.bu(theta.first) - a;
-        let hi = t.bu(theta.last + 1) - (a + e);
+        let a = t.results[state[start]];
+        let lo = t.breakpoint(theta.first) - a;
+        let hi = t.breakpoint(theta.last + 1) - (a + e);
         // Critical values of the state inside the window (lo, hi).
         let mut c = vec![lo, hi];
         for &s in &state {
-            for &bj in &t.b {
-                let x = lo + (bj - t.r[s] - lo).rem_euclid(t.p);
+            for &bj in &t.breakpoints {
+                let x = lo + (bj - t.results[s] - lo).rem_euclid(t.period);
                 if x > lo && x < hi {
                     c.push(x);
                 }
@@ -177,17 +195,25 @@ pub fn plan_goldberg(
             .map(|w| (w[0], w[1]))
             .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)))
             .expect("at least two values");
-        if gh - gl <= 2.0 * t.tol {
+        if gh - gl <= 2.0 * t.angle_tol {
             return Err(PlanError::Unorientable {
                 reason: "no room to place the state inside Goldberg's interval".into(),
             });
         }
         let delta = 0.5 * (gl + gh);
-        let (img, cost) =
-            t.apply(&state, delta, &distance)?
-                .ok_or_else(|| PlanError::Unorientable {
-                    reason: "an orientation met a breakpoint inside Goldberg's interval".into(),
-                })?;
+        let (img, cost) = t
+            .apply(
+                &state,
+                &Action {
+                    index: moves.len(),
+                    angle: delta,
+                    window: None,
+                },
+                costs,
+            )?
+            .ok_or_else(|| PlanError::Unorientable {
+                reason: "an orientation met a breakpoint inside Goldberg's interval".into(),
+            })?;
         moves.push(Move {
             delta,
             margin: Some(0.5 * (gh - gl)),
@@ -201,5 +227,5 @@ pub fn plan_goldberg(
             reason: format!("Goldberg's plan left {} orientations", state.len()),
         });
     }
-    Ok(t.assemble(kind, &moves, state[0], opts))
+    Ok(t.assemble(model.kind(), &moves, state[0], opts))
 }

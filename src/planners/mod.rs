@@ -1,9 +1,10 @@
-//! Push and squeeze planners on step functions.
+//! Planners on the step function of a kind's action model ([`crate::action`]).
 //!
 //! # Model
 //!
 //! A plan is a sequence of actions at world angles `φ₁, φ₂, …` (see [`crate::plan`] for the
-//! conventions). Only the differences `δ = φ_{k+1} − φ_k` matter: if the part rests with
+//! conventions). For a kind with free angles ([`crate::action::ActionFrame::Free`]: push,
+//! squeeze) only the differences `δ = φ_{k+1} − φ_k` matter: if the part rests with
 //! part-frame normal `r` facing the last action, the next action meets it at
 //! `ψ = r + δ` and leaves it at `f(ψ)`, where `f` is the push or squeeze function.
 //!
@@ -23,8 +24,9 @@
 //!
 //! - [`plan`]: graph search ([`search`]) over states with petgraph's A*: fewest actions
 //!   first, then least total guaranteed distance. Each step's distance is the worst over
-//!   the orientations entering it, `max_{s∈S} d(s + δ, f(s + δ))`, from a caller's callback
-//!   `d(ψ_start, result)` (for the first step, the worst over every start at least
+//!   the orientations entering it, `max_{s∈S} d(s + δ, f(s + δ))`, from the model's
+//!   [`crate::action::ActionModel::step_distance`] `d(ψ_start, result)`, kept by its
+//!   arguments so that no step is costed twice (for the first step, the worst over every start at least
 //!   [`PlanOptions::start_margin`] from a breakpoint, at the covered ends of each step;
 //!   `+∞` counts as an unbounded step, which the search avoids first). By default the search is
 //!   pruned with the exact remaining-length bound of Goldberg's interval widths
@@ -32,8 +34,13 @@
 //!   layers instead (independent of Goldberg, for tests).
 //! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
 //!   a plan of the same (optimal) length.
-//! - [`part::plan_part`]: a real part end to end (its function, the guaranteed distances
-//!   of [`distance`], search cross-checked with Goldberg, exact replay).
+//! - For a kind whose angles are limited to windows
+//!   ([`crate::action::ActionFrame::Limited`]: fences on a belt's rails), [`plan`] runs a
+//!   layered search that also tracks where the last action may be (module `limited`:
+//!   fewest actions, every angle inside its window, alternation kept); Goldberg's
+//!   algorithm does not apply.
+//! - [`part::plan_part`]: a real part end to end (its kind's model, search cross-checked
+//!   with Goldberg, exact replay).
 //!
 //! # Properties
 //!
@@ -44,16 +51,20 @@
 
 use std::f64::consts::{PI, TAU};
 
+use crate::action::{Action, ActionFrame, ActionModel};
 use crate::angle;
 use crate::error::PlanError;
 use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, PlanStep};
 use crate::tol::Tolerances;
 
-pub mod distance;
+mod costs;
 pub mod goldberg;
+mod limited;
 pub mod part;
 pub mod search;
+
+pub(crate) use costs::StepCosts;
 
 pub use goldberg::plan_goldberg;
 
@@ -116,11 +127,8 @@ impl Default for PlanOptions {
 }
 
 /// Finds a shortest plan (fewest actions, then least total guaranteed distance) that
-/// orients the part whose push or squeeze function is `f`.
-///
-/// `distance(ψ_start, result)` is the guaranteed distance for a part that meets the fence
-/// (or jaw) with part-frame normal `ψ_start ∈ [0, 2π)` and rotates to the stable normal
-/// `result` (`result − ψ_start` is the signed rotation).
+/// orients a part whose kind is `model`: its step function, allowed actions and step
+/// distances (see [`crate::action`]).
 ///
 /// # Errors
 ///
@@ -128,7 +136,8 @@ impl Default for PlanOptions {
 ///   modulo a full turn for a function with a smaller period, a final normal that is not
 ///   stable, or a function whose intervals stop shrinking;
 /// - [`PlanError::InvalidFunction`] for a malformed or non-periodic function;
-/// - [`PlanError::InvalidDistance`] when the callback returns a negative value or NaN;
+/// - [`PlanError::Distance`] when the model's step distance fails, and
+///   [`PlanError::InvalidDistance`] when it returns a negative value or NaN;
 /// - [`PlanError::SearchLimit`] when more than `opts.max_states` states are met.
 ///
 /// # Examples
@@ -136,8 +145,8 @@ impl Default for PlanOptions {
 /// A rectangle-like squeeze function (period π, a wide and a narrow step) needs 2 squeezes:
 ///
 /// ```
+/// use pushplan::action::{FunctionModel, PlanKind};
 /// use pushplan::mechanics::{Step, StepFunction};
-/// use pushplan::plan::PlanKind;
 /// use pushplan::planners::{plan, PlanOptions};
 /// use std::f64::consts::PI;
 ///
@@ -149,17 +158,22 @@ impl Default for PlanOptions {
 ///     steps.push(Step { from: o + PI + w, to: o + 2.0 * PI - w, result: o + 1.5 * PI });
 /// }
 /// let f = StepFunction { steps, period: PI };
-/// let p = plan(PlanKind::Squeeze, &f, |a: f64, b: f64| (b - a).abs(), &PlanOptions::default())
-///     .unwrap();
+/// let m = FunctionModel::new(PlanKind::Squeeze, f, |a: f64, b: f64| (b - a).abs());
+/// let p = plan(&m, &PlanOptions::default()).unwrap();
 /// assert_eq!(p.steps.len(), 2);
 /// ```
-pub fn plan(
-    kind: PlanKind,
-    f: &StepFunction,
-    distance: impl Fn(f64, f64) -> f64,
+pub fn plan(model: &dyn ActionModel, opts: &PlanOptions) -> Result<Plan, PlanError> {
+    plan_with(model, &StepCosts::new(model), opts)
+}
+
+/// [`plan`] with the model's costs given (so that a caller can share them with
+/// [`goldberg::plan_goldberg`]).
+pub(crate) fn plan_with(
+    model: &dyn ActionModel,
+    costs: &StepCosts,
     opts: &PlanOptions,
 ) -> Result<Plan, PlanError> {
-    let t = Table::new(f, &opts.tolerances)?;
+    let t = StepTable::new(model.function(), &opts.tolerances)?;
     check_symmetry(&t, opts)?;
     let target = match opts.final_normal {
         None => None,
@@ -167,41 +181,41 @@ pub fn plan(
             reason: format!(
                 "normal {:.6}° is not a stable normal of the {} function (stable normals modulo {:.6}°: {})",
                 n.to_degrees(),
-                kind_name(kind),
-                t.p.to_degrees(),
-                t.r.iter()
-                    .map(|r| format!("{:.3}°", r.rem_euclid(t.p).to_degrees()))
+                model.kind().name(),
+                t.period.to_degrees(),
+                t.results.iter()
+                    .map(|r| format!("{:.3}°", r.rem_euclid(t.period).to_degrees()))
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
         })?),
     };
-    let (moves, last) = search::search(&t, &distance, opts, target)?;
-    Ok(t.assemble(kind, &moves, last, opts))
-}
-
-fn kind_name(kind: PlanKind) -> &'static str {
-    match kind {
-        PlanKind::Push => "push",
-        PlanKind::Squeeze => "squeeze",
+    match model.frame() {
+        ActionFrame::Free => {
+            let (moves, last) = search::search(&t, costs, opts, target)?;
+            Ok(t.assemble(model.kind(), &moves, last, opts))
+        }
+        ActionFrame::Limited(limits) => {
+            limited::plan(&t, model.kind(), &limits, costs, opts, target)
+        }
     }
 }
 
-pub(crate) fn check_symmetry(t: &Table, opts: &PlanOptions) -> Result<(), PlanError> {
-    if opts.unique_modulo_full_turn && t.k > 1 {
+pub(crate) fn check_symmetry(t: &StepTable, opts: &PlanOptions) -> Result<(), PlanError> {
+    if opts.unique_modulo_full_turn && t.periods > 1 {
         return Err(PlanError::Unorientable {
             reason: format!(
                 "the function has period {:.6}° ({}-fold symmetry): orientations can only be \
                  told apart modulo the period, not modulo 360°",
-                t.p.to_degrees(),
-                t.k
+                t.period.to_degrees(),
+                t.periods
             ),
         });
     }
     Ok(())
 }
 
-/// One action class met by [`Table::sweep_classes`].
+/// One action class met by [`StepTable::sweep_classes`].
 #[derive(Debug)]
 pub(crate) struct ClassView<'a> {
     /// The class is the open interval `(lo, hi)` of relative angles.
@@ -229,25 +243,25 @@ pub(crate) struct Move {
     pub cost: f64,
 }
 
-/// A step function reduced to one period: breakpoints `b[i]` and results `r[i]`,
-/// `i < m`, with `b[0] ∈ [0, 2π)` and everything unwrapped above it.
+/// A step function reduced to one period: breakpoints `b_i` and results `r_i`,
+/// `i < m` (`m` steps per period), with `b_0 ∈ [0, 2π)` and everything unwrapped above it.
 #[derive(Debug, Clone)]
-pub(crate) struct Table {
-    /// Steps per period.
-    pub m: usize,
-    /// Period.
-    pub p: f64,
-    /// Periods per turn.
-    pub k: usize,
-    /// Breakpoints (step starts) of one period, increasing.
-    pub b: Vec<f64>,
-    /// Results of one period, `r[i] ∈ [b[i], b[i+1]]`.
-    pub r: Vec<f64>,
+pub(crate) struct StepTable {
+    /// Steps per period, `m`.
+    pub per_period: usize,
+    /// The period `p`.
+    pub period: f64,
+    /// Periods per turn, `k = 2π / p`.
+    pub periods: usize,
+    /// Breakpoints `b_i` (step starts) of one period, increasing.
+    pub breakpoints: Vec<f64>,
+    /// Results `r_i` of one period, `r_i ∈ [b_i, b_{i+1}]`.
+    pub results: Vec<f64>,
     /// Smallest admissible margin to a breakpoint.
-    pub tol: f64,
+    pub angle_tol: f64,
 }
 
-impl Table {
+impl StepTable {
     pub fn new(f: &StepFunction, tol: &Tolerances) -> Result<Self, PlanError> {
         let invalid = |reason: String| PlanError::InvalidFunction { reason };
         f.check_invariants(tol.angle).map_err(invalid)?;
@@ -280,50 +294,50 @@ impl Table {
             }
         }
         Ok(Self {
-            m,
-            p,
-            k,
-            b: f.steps[..m].iter().map(|s| s.from).collect(),
-            r: f.steps[..m].iter().map(|s| s.result).collect(),
-            tol: tol.angle,
+            per_period: m,
+            period: p,
+            periods: k,
+            breakpoints: f.steps[..m].iter().map(|s| s.from).collect(),
+            results: f.steps[..m].iter().map(|s| s.result).collect(),
+            angle_tol: tol.angle,
         })
     }
 
     /// Unwrapped breakpoint `l` (any `l`, periodic continuation).
-    pub fn bu(&self, l: usize) -> f64 {
-        self.b[l % self.m] + (l / self.m) as f64 * self.p
+    pub fn breakpoint(&self, l: usize) -> f64 {
+        self.breakpoints[l % self.per_period] + (l / self.per_period) as f64 * self.period
     }
 
     /// Unwrapped result `l`.
-    pub fn ru(&self, l: usize) -> f64 {
-        self.r[l % self.m] + (l / self.m) as f64 * self.p
+    pub fn result(&self, l: usize) -> f64 {
+        self.results[l % self.per_period] + (l / self.per_period) as f64 * self.period
     }
 
     /// The step index (`< m`) containing `psi`, the rotation `result − psi`, and the margin
     /// to the nearest breakpoint; `None` within `tol` of a breakpoint.
     pub fn locate(&self, psi: f64) -> Option<(usize, f64, f64)> {
-        let b0 = self.b[0];
-        let x = b0 + (psi - b0).rem_euclid(self.p);
-        let i = self.b.partition_point(|&b| b <= x).max(1) - 1;
-        let upper = self.bu(i + 1);
-        let margin = (x - self.b[i]).min(upper - x);
-        if margin <= self.tol {
+        let b0 = self.breakpoints[0];
+        let x = b0 + (psi - b0).rem_euclid(self.period);
+        let i = self.breakpoints.partition_point(|&b| b <= x).max(1) - 1;
+        let upper = self.breakpoint(i + 1);
+        let margin = (x - self.breakpoints[i]).min(upper - x);
+        if margin <= self.angle_tol {
             None
         } else {
-            Some((i, self.r[i] - x, margin))
+            Some((i, self.results[i] - x, margin))
         }
     }
 
     /// The index of the stable normal `n` (modulo the period), if any.
     pub fn normal_index(&self, n: f64) -> Option<usize> {
-        (0..self.m).find(|&i| {
-            let d = (self.r[i] - n).rem_euclid(self.p);
-            d.min(self.p - d) <= self.tol
+        (0..self.per_period).find(|&i| {
+            let d = (self.results[i] - n).rem_euclid(self.period);
+            d.min(self.period - d) <= self.angle_tol
         })
     }
 
     /// Whether the state `bits` has at most one normal or an extent below `limit`:
-    /// [`Table::extent_of_bits`]`(bits) < limit` for two or more normals (the same
+    /// [`StepTable::extent_of_bits`]`(bits) < limit` for two or more normals (the same
     /// comparison, rounding included: `p − gap < limit` for some gap between consecutive
     /// normals), stopping at the first such gap.
     /// The reference the tests hold [`ClassView::fits`] to.
@@ -335,15 +349,16 @@ impl Table {
         };
         let mut prev = first;
         for i in steps {
-            if self.p - (self.r[i] - self.r[prev]) < limit {
+            if self.period - (self.results[i] - self.results[prev]) < limit {
                 return true;
             }
             prev = i;
         }
-        first == prev || self.p - (self.r[first] + self.p - self.r[prev]) < limit
+        first == prev
+            || self.period - (self.results[first] + self.period - self.results[prev]) < limit
     }
 
-    /// [`Table::extent`]`(members(bits)).0`, without building the list.
+    /// [`StepTable::extent`]`(members(bits)).0`, without building the list.
     pub fn extent_of_bits(&self, bits: &[u64]) -> f64 {
         let mut steps = set_bits(bits);
         let Some(first) = steps.next() else {
@@ -351,13 +366,13 @@ impl Table {
         };
         let (mut prev, mut widest, mut n) = (first, f64::NEG_INFINITY, 1usize);
         for i in steps {
-            widest = widest.max(self.r[i] - self.r[prev]);
+            widest = widest.max(self.results[i] - self.results[prev]);
             prev = i;
             n += 1;
         }
         if n > 1 {
-            let gap = self.r[first] + self.p - self.r[prev];
-            self.p - widest.max(gap)
+            let gap = self.results[first] + self.period - self.results[prev];
+            self.period - widest.max(gap)
         } else {
             0.0
         }
@@ -372,27 +387,27 @@ impl Table {
         let mut best = (f64::NEG_INFINITY, 0);
         for t in 0..s.len() {
             let next = if t + 1 < s.len() {
-                self.r[s[t + 1]]
+                self.results[s[t + 1]]
             } else {
-                self.r[s[0]] + self.p
+                self.results[s[0]] + self.period
             };
-            let gap = next - self.r[s[t]];
+            let gap = next - self.results[s[t]];
             if gap > best.0 {
                 best = (gap, (t + 1) % s.len());
             }
         }
-        (self.p - best.0, best.1)
+        (self.period - best.0, best.1)
     }
 
     /// The action classes of state `s`: open intervals `(lo, hi)` of `δ` (in `[0, 2p)`,
     /// `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i` modulo `p`. The
-    /// reference that the tests hold [`Table::class_images`] to.
+    /// reference that the tests hold [`StepTable::class_images`] to.
     #[cfg(test)]
     pub fn classes(&self, s: &[usize]) -> Vec<(f64, f64)> {
-        let mut c: Vec<f64> = Vec::with_capacity(s.len() * self.m);
+        let mut c: Vec<f64> = Vec::with_capacity(s.len() * self.per_period);
         for &si in s {
-            for &bj in &self.b {
-                c.push((bj - self.r[si]).rem_euclid(self.p));
+            for &bj in &self.breakpoints {
+                c.push((bj - self.results[si]).rem_euclid(self.period));
             }
         }
         c.sort_by(f64::total_cmp);
@@ -402,9 +417,9 @@ impl Table {
             let hi = if w + 1 < c.len() {
                 c[w + 1]
             } else {
-                c[0] + self.p
+                c[0] + self.period
             };
-            if hi - lo > 2.0 * self.tol {
+            if hi - lo > 2.0 * self.angle_tol {
                 out.push((lo, hi));
             }
         }
@@ -413,7 +428,7 @@ impl Table {
 
     /// Every action class of state `s` with its image: the open intervals `(lo, hi)` of `δ`
     /// (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive critical values `b_j − s_i`
-    /// modulo `p`, in increasing order, each with the image [`Table::image`] gives at its
+    /// modulo `p`, in increasing order, each with the image [`StepTable::image`] gives at its
     /// middle.
     #[cfg(test)]
     pub fn class_images(&self, s: &[usize]) -> Vec<(f64, f64, Vec<usize>)> {
@@ -429,7 +444,7 @@ impl Table {
     /// Calls `visit` for every action class of state `s`, in increasing order of `δ`: the
     /// open intervals `(lo, hi)` (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive
     /// critical values `b_j − s_i` modulo `p`, each with its image as a bitset of steps and
-    /// the step of every orientation of `s` (what [`Table::locate`] gives at the class's
+    /// the step of every orientation of `s` (what [`StepTable::locate`] gives at the class's
     /// middle). Stops at the first error of `visit`.
     ///
     /// One sweep over the sorted critical values instead of locating every orientation in
@@ -458,19 +473,23 @@ impl Table {
         } = scratch;
         entries.clear();
         for (pos, &si) in s.iter().enumerate() {
-            for (j, &bj) in self.b.iter().enumerate() {
-                entries.push((rem_period(bj - self.r[si], self.p), pos as u32, j as u32));
+            for (j, &bj) in self.breakpoints.iter().enumerate() {
+                entries.push((
+                    rem_period(bj - self.results[si], self.period),
+                    pos as u32,
+                    j as u32,
+                ));
             }
         }
-        bucket_sort(entries, self.p, sorted, starts, fill);
+        bucket_sort(entries, self.period, sorted, starts, fill);
         let crit = &sorted[..];
         // Just above δ = 0 every orientation is still in its own step.
         step.clear();
         step.extend_from_slice(s);
         count.clear();
-        count.resize(self.m, 0);
+        count.resize(self.per_period, 0);
         bits.clear();
-        bits.resize(self.m.div_ceil(64), 0);
+        bits.resize(self.per_period.div_ceil(64), 0);
         for &si in s {
             count[si] += 1;
             bits[si / 64] |= 1 << (si % 64);
@@ -485,11 +504,11 @@ impl Table {
         let good = |step: &[usize], k: usize| -> bool {
             let Some(limit) = limit else { return false };
             let (a, b) = (step[k], step[if k + 1 == n { 0 } else { k + 1 }]);
-            // The same comparisons, rounding included, as `Table::fits`.
+            // The same comparisons, rounding included, as `StepTable::fits`.
             if b > a {
-                self.p - (self.r[b] - self.r[a]) < limit
+                self.period - (self.results[b] - self.results[a]) < limit
             } else if b < a {
-                self.p - (self.r[b] + self.p - self.r[a]) < limit
+                self.period - (self.results[b] + self.period - self.results[a]) < limit
             } else {
                 false
             }
@@ -537,9 +556,9 @@ impl Table {
             let hi = if w + 1 < crit.len() {
                 crit[w + 1].0
             } else {
-                crit[0].0 + self.p
+                crit[0].0 + self.period
             };
-            if hi - lo > 2.0 * self.tol {
+            if hi - lo > 2.0 * self.angle_tol {
                 visit(&ClassView {
                     lo,
                     hi,
@@ -566,7 +585,7 @@ impl Table {
     pub fn image(&self, s: &[usize], delta: f64) -> Option<Vec<usize>> {
         let mut img = Vec::with_capacity(s.len());
         for &si in s {
-            let (j, _, _) = self.locate(self.r[si] + delta)?;
+            let (j, _, _) = self.locate(self.results[si] + delta)?;
             img.push(j);
         }
         img.sort_unstable();
@@ -574,45 +593,53 @@ impl Table {
         Some(img)
     }
 
-    /// The guaranteed distance of relative action `delta` on state `s`: the worst over the
-    /// orientations of `s` (each must lie strictly inside a step, as [`Table::image`]
-    /// checks).
-    pub fn cost(
+    /// The guaranteed distance of relative action `action.angle` on state `s`: the worst
+    /// over the orientations of `s` (each must lie strictly inside a step, as
+    /// [`StepTable::image`] checks).
+    pub fn cost(&self, s: &[usize], action: &Action, costs: &StepCosts) -> Result<f64, PlanError> {
+        self.cost_at(s, action.angle, action, costs)
+    }
+
+    /// [`StepTable::cost`] at relative angle `delta`, with the distances seeing `action`
+    /// (whose angle is absolute for a limited kind).
+    pub fn cost_at(
         &self,
         s: &[usize],
         delta: f64,
-        distance: &dyn Fn(f64, f64) -> f64,
+        action: &Action,
+        costs: &StepCosts,
     ) -> Result<f64, PlanError> {
         let mut cost = 0.0f64;
         for &si in s {
-            let Some((_, rot, _)) = self.locate(self.r[si] + delta) else {
+            let Some((_, rot, _)) = self.locate(self.results[si] + delta) else {
                 continue;
             };
-            let psi = angle::normalize(self.r[si] + delta);
-            cost = cost.max(checked(distance, psi, psi + rot)?);
+            let psi = angle::normalize(self.results[si] + delta);
+            cost = cost.max(costs.get(action, psi, psi + rot)?);
         }
         Ok(cost)
     }
 
-    /// [`Table::cost`] with the step of every orientation known (`steps[k]` for `s[k]`, as
-    /// [`Table::sweep_classes`] gives them): the same value without locating the
+    /// [`StepTable::cost`] with the step of every orientation known (`steps[k]` for `s[k]`, as
+    /// [`StepTable::sweep_classes`] gives them): the same value without locating the
     /// orientations. Stops early, with `None`, as soon as the worst exceeds `limit`.
     pub fn cost_in_class(
         &self,
         s: &[usize],
         steps: &[usize],
-        delta: f64,
+        action: &Action,
         limit: f64,
-        distance: &dyn Fn(f64, f64) -> f64,
+        costs: &StepCosts,
     ) -> Result<Option<f64>, PlanError> {
-        let b0 = self.b[0];
+        let delta = action.angle;
+        let b0 = self.breakpoints[0];
         let mut cost = 0.0f64;
         for (&si, &j) in s.iter().zip(steps) {
-            let psi = self.r[si] + delta;
-            let x = b0 + rem_period(psi - b0, self.p);
-            let rot = self.r[j] - x;
+            let psi = self.results[si] + delta;
+            let x = b0 + rem_period(psi - b0, self.period);
+            let rot = self.results[j] - x;
             let psi = angle::normalize(psi);
-            cost = cost.max(checked(distance, psi, psi + rot)?);
+            cost = cost.max(costs.get(action, psi, psi + rot)?);
             if cost > limit {
                 return Ok(None);
             }
@@ -620,33 +647,34 @@ impl Table {
         Ok(Some(cost))
     }
 
-    /// A lower bound on [`Table::cost_in_class`] (without limit): the distance of the one
+    /// A lower bound on [`StepTable::cost_in_class`] (without limit): the distance of the one
     /// orientation nearest a breakpoint of its step (where the distance grows without
     /// limit, so often the worst).
     pub fn cost_lower_bound(
         &self,
         s: &[usize],
         steps: &[usize],
-        delta: f64,
-        distance: &dyn Fn(f64, f64) -> f64,
+        action: &Action,
+        costs: &StepCosts,
     ) -> Result<f64, PlanError> {
-        let b0 = self.b[0];
+        let delta = action.angle;
+        let b0 = self.breakpoints[0];
         let mut pick = (f64::INFINITY, 0.0, 0.0);
         for (&si, &j) in s.iter().zip(steps) {
-            let psi = self.r[si] + delta;
-            let x = b0 + rem_period(psi - b0, self.p);
-            let upper = if j + 1 < self.m {
-                self.b[j + 1]
+            let psi = self.results[si] + delta;
+            let x = b0 + rem_period(psi - b0, self.period);
+            let upper = if j + 1 < self.per_period {
+                self.breakpoints[j + 1]
             } else {
-                self.b[0] + self.p
+                self.breakpoints[0] + self.period
             };
-            let margin = (x - self.b[j]).min(upper - x);
+            let margin = (x - self.breakpoints[j]).min(upper - x);
             if margin < pick.0 {
-                pick = (margin, psi, self.r[j] - x);
+                pick = (margin, psi, self.results[j] - x);
             }
         }
         let psi = angle::normalize(pick.1);
-        checked(distance, psi, psi + pick.2)
+        costs.get(action, psi, psi + pick.2)
     }
 
     /// The image of state `s` under relative action `delta` and the guaranteed distance
@@ -654,34 +682,42 @@ impl Table {
     pub fn apply(
         &self,
         s: &[usize],
-        delta: f64,
-        distance: &dyn Fn(f64, f64) -> f64,
+        action: &Action,
+        costs: &StepCosts,
     ) -> Result<Option<(Vec<usize>, f64)>, PlanError> {
-        let Some(img) = self.image(s, delta) else {
+        let Some(img) = self.image(s, action.angle) else {
             return Ok(None);
         };
-        Ok(Some((img, self.cost(s, delta, distance)?)))
+        Ok(Some((img, self.cost(s, action, costs)?)))
     }
+
+    /// The first action of a free kind (relative angle 0).
+    pub const FIRST: Action = Action {
+        index: 0,
+        angle: 0.0,
+        window: None,
+    };
 
     /// The guaranteed distance of the first action: the worst over every start at least
     /// `start_margin` from a breakpoint (the distance grows from each step's result towards
     /// both of its breakpoints, so the worst is at one of the two covered ends).
     pub fn first_cost(
         &self,
-        distance: &dyn Fn(f64, f64) -> f64,
+        first: &Action,
+        costs: &StepCosts,
         start_margin: f64,
     ) -> Result<f64, PlanError> {
         let mut cost = 0.0f64;
-        for i in 0..self.m {
-            let (from, to, r) = (self.bu(i), self.bu(i + 1), self.r[i]);
+        for i in 0..self.per_period {
+            let (from, to, r) = (self.breakpoint(i), self.breakpoint(i + 1), self.results[i]);
             // The distance grows from the result towards either breakpoint, so the worst
             // covered start on each side is the one `start_margin` inside the breakpoint.
             for end in [from + start_margin, to - start_margin] {
-                if end <= from || end >= to || (end - r).abs() <= self.tol {
+                if end <= from || end >= to || (end - r).abs() <= self.angle_tol {
                     continue;
                 }
                 let psi = angle::normalize(end);
-                cost = cost.max(checked(distance, psi, psi + (r - end))?);
+                cost = cost.max(costs.get(first, psi, psi + (r - end))?);
             }
         }
         Ok(cost)
@@ -703,7 +739,7 @@ impl Table {
             }
             angles.push(phi);
         }
-        let theta = phi + PI - self.r[last];
+        let theta = phi + PI - self.results[last];
         let shift = match opts.final_orientation {
             Some(want) => want - theta,
             None => 0.0,
@@ -718,14 +754,16 @@ impl Table {
                 guaranteed_distance: mv.cost,
             })
             .collect();
-        let base = theta.rem_euclid(self.p);
-        let finals: Vec<f64> = (0..self.k).map(|j| base + j as f64 * self.p).collect();
+        let base = theta.rem_euclid(self.period);
+        let finals: Vec<f64> = (0..self.periods)
+            .map(|j| base + j as f64 * self.period)
+            .collect();
         Plan {
             kind,
             steps,
             final_orientations: finals,
-            final_normal: self.r[last].rem_euclid(self.p),
-            period: self.p,
+            final_normal: self.results[last].rem_euclid(self.period),
+            period: self.period,
             start_margin: opts.start_margin,
         }
     }
@@ -762,7 +800,7 @@ impl Iterator for SetBits<'_> {
     }
 }
 
-/// Buffers that [`Table::sweep_classes`] reuses from one call to the next.
+/// Buffers that [`StepTable::sweep_classes`] reuses from one call to the next.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
     entries: Vec<(f64, u32, u32)>,
@@ -838,21 +876,21 @@ fn rem_period(x: f64, p: f64) -> f64 {
     }
 }
 
-fn checked(distance: &dyn Fn(f64, f64) -> f64, psi: f64, result: f64) -> Result<f64, PlanError> {
-    let d = distance(psi, result);
-    // +∞ is a legitimate answer: no finite distance is guaranteed (a start whose walk meets
-    // a zero-torque contact, where the part may translate without turning).
-    if d >= 0.0 {
-        Ok(d)
-    } else {
-        Err(PlanError::InvalidDistance { psi, value: d })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::action::FunctionModel;
     use crate::mechanics::Step;
+
+    /// `plan` on the function `f` costed by `d`.
+    fn plan_fn(
+        kind: PlanKind,
+        f: &StepFunction,
+        d: impl Fn(f64, f64) -> f64 + Sync,
+        opts: &PlanOptions,
+    ) -> Result<Plan, PlanError> {
+        plan(&FunctionModel::new(kind, f.clone(), d), opts)
+    }
 
     /// A square-like function: period π/2, one step per period.
     fn square() -> StepFunction {
@@ -874,7 +912,7 @@ mod tests {
 
     #[test]
     fn one_step_per_period_needs_one_action() {
-        let p = plan(
+        let p = plan_fn(
             PlanKind::Push,
             &square(),
             |_, _| 1.0,
@@ -893,7 +931,7 @@ mod tests {
             unique_modulo_full_turn: true,
             ..Default::default()
         };
-        let e = plan(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
+        let e = plan_fn(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
         assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
         assert!(e.to_string().contains("4-fold"), "{e}");
     }
@@ -904,13 +942,13 @@ mod tests {
             final_normal: Some(0.25 * PI),
             ..Default::default()
         };
-        let e = plan(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
+        let e = plan_fn(PlanKind::Push, &square(), |_, _| 1.0, &opts).unwrap_err();
         assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
     }
 
     #[test]
     fn bad_distance_is_an_error_not_a_panic() {
-        let e = plan(
+        let e = plan_fn(
             PlanKind::Push,
             &square(),
             |_, _| f64::NAN,
@@ -969,7 +1007,7 @@ mod tests {
 
     #[test]
     fn classes_split_at_critical_values() {
-        let t = Table::new(&square(), &Tolerances::default()).unwrap();
+        let t = StepTable::new(&square(), &Tolerances::default()).unwrap();
         // One normal, one breakpoint per period: one class of width p.
         let c = t.classes(&[0]);
         assert_eq!(c.len(), 1);
@@ -1007,12 +1045,12 @@ mod tests {
     #[test]
     fn class_images_agree_with_locating_every_orientation() {
         for (n, k) in [(7, 1), (12, 2), (70, 1), (5, 3)] {
-            let t = Table::new(&uneven(n, k), &Tolerances::default()).unwrap();
+            let t = StepTable::new(&uneven(n, k), &Tolerances::default()).unwrap();
             let states: Vec<Vec<usize>> = vec![
-                (0..t.m).collect(),
+                (0..t.per_period).collect(),
                 vec![0],
-                (0..t.m).step_by(2).collect(),
-                (0..t.m).filter(|i| i % 3 != 1).collect(),
+                (0..t.per_period).step_by(2).collect(),
+                (0..t.per_period).filter(|i| i % 3 != 1).collect(),
             ];
             for s in states {
                 let swept = t.class_images(&s);
@@ -1027,7 +1065,14 @@ mod tests {
                 }
                 // Each orientation's step, the cost from it, and the image's extent.
                 let d = |psi: f64, result: f64| 1.0 + psi.sin() + (result - psi).abs();
-                for limit in [None, Some(0.3 * t.p), Some(0.7 * t.p)] {
+                let model = FunctionModel::new(PlanKind::Push, uneven(n, k), d);
+                let costs = StepCosts::new(&model);
+                let at = |delta: f64| Action {
+                    index: 1,
+                    angle: delta,
+                    window: None,
+                };
+                for limit in [None, Some(0.3 * t.period), Some(0.7 * t.period)] {
                     t.sweep_classes(&s, limit, &mut Scratch::default(), |c| {
                         if let Some(l) = limit {
                             assert_eq!(c.fits, t.fits(c.image, l), "limit {l}, state {s:?}");
@@ -1041,12 +1086,12 @@ mod tests {
                 t.sweep_classes(&s, None, &mut Scratch::default(), |c| {
                     let mid = 0.5 * (c.lo + c.hi);
                     for (&si, &j) in s.iter().zip(c.steps) {
-                        assert_eq!(t.locate(t.r[si] + mid).map(|l| l.0), Some(j));
+                        assert_eq!(t.locate(t.results[si] + mid).map(|l| l.0), Some(j));
                     }
-                    let full = t.cost(&s, mid, &d).unwrap();
-                    let fast = t.cost_in_class(&s, c.steps, mid, f64::INFINITY, &d);
+                    let full = t.cost(&s, &at(mid), &costs).unwrap();
+                    let fast = t.cost_in_class(&s, c.steps, &at(mid), f64::INFINITY, &costs);
                     assert_eq!(fast.unwrap(), Some(full));
-                    let cut = t.cost_in_class(&s, c.steps, mid, 0.5 * full, &d);
+                    let cut = t.cost_in_class(&s, c.steps, &at(mid), 0.5 * full, &costs);
                     assert_eq!(cut.unwrap(), None);
                     let members = t.members(c.image);
                     let e = t.extent(&members).0;

@@ -1,6 +1,6 @@
-//! Planning a real [`Part`]: its push or squeeze function, the guaranteed distances of
-//! [`super::distance`], the search cross-checked with Goldberg's algorithm, and an exact
-//! replay with [`crate::verify::verify_plan`].
+//! Planning a real [`Part`]: its kind's action model ([`crate::action`]: the step function
+//! and the guaranteed step distances), the search cross-checked with Goldberg's algorithm,
+//! and an exact replay with [`crate::verify::verify_plan`].
 //!
 //! [`plan_part`] runs the graph search ([`super::plan`]) and Goldberg's interval algorithm
 //! ([`super::plan_goldberg`]) on the same function and reports both lengths (they must be
@@ -8,30 +8,14 @@
 //! used instead. The plan is then replayed; callers must check
 //! [`PartPlan::report`]`.is_verified()` before writing it anywhere.
 
-use std::cell::RefCell;
-
-use rustc_hash::FxHashMap;
-
+use crate::action::{ActionModel, PlanKind};
 use crate::error::PlanError;
 use crate::geometry::Part;
-use crate::mechanics::push::push_function;
-use crate::mechanics::squeeze::squeeze_function;
 use crate::mechanics::StepFunction;
-use crate::plan::{Plan, PlanKind, StrategyFile};
-use crate::planners::distance::{
-    push_step_distance, squeeze_step_distance, PushStepDistances, SqueezeStepDistances,
-};
-use crate::planners::{plan, plan_goldberg, PlanOptions};
+use crate::plan::{Plan, StrategyFile};
+use crate::planners::goldberg::plan_goldberg_with;
+use crate::planners::{plan_with, PlanOptions, StepCosts};
 use crate::verify::{verify_plan, VerifyReport};
-use crate::Tolerances;
-
-/// The push or squeeze function of `part`.
-pub fn step_function(part: &Part, kind: PlanKind, tol: &Tolerances) -> StepFunction {
-    match kind {
-        PlanKind::Push => push_function(part, tol),
-        PlanKind::Squeeze => squeeze_function(part, tol),
-    }
-}
 
 /// Which planner produced [`PartPlan::plan`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,32 +57,13 @@ impl PartPlan {
     }
 }
 
-/// The guaranteed distance of a step of kind `kind` for `part` (see
-/// [`super::distance`]): [`push_step_distance`] or [`squeeze_step_distance`].
-///
-/// # Errors
-///
-/// Those of [`push_step_distance`].
-pub fn step_distance(
-    part: &Part,
-    kind: PlanKind,
-    psi_start: f64,
-    result: f64,
-    tol: &Tolerances,
-) -> Result<f64, crate::Error> {
-    match kind {
-        PlanKind::Push => push_step_distance(part, psi_start, result, tol),
-        PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi_start, result)),
-    }
-}
-
 /// Plans `part` for `kind` (see the module docs) and replays the plan.
 ///
 /// # Errors
 ///
 /// - [`PlanError::Unorientable`] (as [`crate::Error::Plan`]) with the reason when no plan
 ///   meets the request (e.g. a unique orientation modulo 360° for a symmetric part);
-/// - the errors of [`push_step_distance`];
+/// - [`PlanError::Distance`] when a step distance of the kind fails;
 /// - the other [`PlanError`]s of the planners and of [`verify_plan`].
 ///
 /// # Examples
@@ -118,50 +83,25 @@ pub fn plan_part(
     kind: PlanKind,
     opts: &PlanOptions,
 ) -> Result<PartPlan, crate::Error> {
-    let tol = opts.tolerances;
-    let function = step_function(part, kind, &tol);
-    let failure: RefCell<Option<crate::Error>> = RefCell::new(None);
-    // `step_distance`, with the push bound looked up in the part's precomputed walks.
-    let pushes = PushStepDistances::new(part, &tol);
-    let squeezes = SqueezeStepDistances::new(part);
-    let step = |psi: f64, result: f64| match kind {
-        PlanKind::Push => pushes.get(psi, result),
-        PlanKind::Squeeze => Ok(squeezes.get(psi, result)),
-    };
-    // The planners ask for the same start many times (the states of a layer share
-    // orientations and class boundaries, and Goldberg's algorithm repeats the search's
-    // steps), so the answers are kept, keyed by the exact arguments.
-    let known: RefCell<FxHashMap<(u64, u64), f64>> = RefCell::new(
-        FxHashMap::with_capacity_and_hasher(4096, Default::default()),
-    );
-    let distance = |psi: f64, result: f64| {
-        let key = (psi.to_bits(), result.to_bits());
-        if let Some(&d) = known.borrow().get(&key) {
-            return d;
-        }
-        match step(psi, result) {
-            Ok(d) => {
-                known.borrow_mut().insert(key, d);
-                d
-            }
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e.into());
-                f64::NAN
-            }
-        }
-    };
-    let take_failure = |e: PlanError| -> crate::Error {
-        match failure.borrow_mut().take() {
-            Some(f) => f,
-            None => e.into(),
-        }
-    };
-    let searched = match plan(kind, &function, distance, opts) {
+    plan_model(kind.model(part, &opts.tolerances).as_ref(), opts)
+}
+
+/// Plans the kind `model` (see the module docs) and replays the plan: [`plan_part`] for a
+/// model built by the caller.
+///
+/// # Errors
+///
+/// As [`plan_part`].
+pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPlan, crate::Error> {
+    // One set of kept step distances for both planners (Goldberg's algorithm repeats many
+    // of the search's steps).
+    let costs = StepCosts::new(model);
+    let searched = match plan_with(model, &costs, opts) {
         Ok(p) => Some(p),
         Err(PlanError::SearchLimit { .. }) => None,
-        Err(e) => return Err(take_failure(e)),
+        Err(e) => return Err(e.into()),
     };
-    let goldberg = plan_goldberg(kind, &function, distance, opts);
+    let goldberg = plan_goldberg_with(model, &costs, opts);
     let (plan, planner, goldberg_steps) = match (searched, goldberg) {
         (Some(p), g) => {
             let g = g.ok().map(|g| g.steps.len());
@@ -171,9 +111,10 @@ pub fn plan_part(
             let n = g.steps.len();
             (g, PlannerUsed::Goldberg, Some(n))
         }
-        (None, Err(e)) => return Err(take_failure(e)),
+        (None, Err(e)) => return Err(e.into()),
     };
-    let report = verify_plan(&function, &plan.angles(), &tol)?;
+    let function = model.function().clone();
+    let report = verify_plan(&function, &plan.angles(), &opts.tolerances)?;
     Ok(PartPlan {
         search_steps: (planner == PlannerUsed::Search).then_some(plan.steps.len()),
         plan,

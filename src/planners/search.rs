@@ -32,7 +32,8 @@ use std::ops::Add;
 use petgraph::graph::{DiGraph, NodeIndex};
 
 use super::goldberg::{remaining, widths, Interval};
-use super::{Move, PlanOptions, Scratch, Table};
+use super::{Move, PlanOptions, Scratch, StepCosts, StepTable};
+use crate::action::Action;
 use crate::error::PlanError;
 
 /// Lexicographic cost of a path: fewest actions first, then fewest steps without a finite
@@ -103,8 +104,8 @@ struct Group {
 
 /// Runs the search; returns the moves and the index of the final normal.
 pub(crate) fn search(
-    t: &Table,
-    distance: &dyn Fn(f64, f64) -> f64,
+    t: &StepTable,
+    costs: &StepCosts,
     opts: &PlanOptions,
     target: Option<usize>,
 ) -> Result<(Vec<Move>, usize), PlanError> {
@@ -112,7 +113,7 @@ pub(crate) fn search(
         let ws = widths(t)?;
         let base = ws.len();
         for bound in [base, base + 1] {
-            if let Some(found) = run(t, distance, opts, target, Some((&ws, bound)))? {
+            if let Some(found) = run(t, costs, opts, target, Some((&ws, bound)))? {
                 return Ok(found);
             }
             if target.is_none() {
@@ -126,15 +127,15 @@ pub(crate) fn search(
             ),
         })
     } else {
-        run(t, distance, opts, target, None)?.ok_or_else(|| PlanError::Unorientable {
+        run(t, costs, opts, target, None)?.ok_or_else(|| PlanError::Unorientable {
             reason: "the search exhausted every state without orienting the part".into(),
         })
     }
 }
 
 fn run(
-    t: &Table,
-    distance: &dyn Fn(f64, f64) -> f64,
+    t: &StepTable,
+    costs: &StepCosts,
     opts: &PlanOptions,
     target: Option<usize>,
     prune: Option<(&[Interval], usize)>,
@@ -144,7 +145,7 @@ fn run(
         match prune {
             Some((ws, _)) => {
                 let n = bits.iter().map(|w| w.count_ones() as usize).sum();
-                remaining(ws, t.tol, n, t.extent_of_bits(bits))
+                remaining(ws, t.angle_tol, n, t.extent_of_bits(bits))
             }
             None => 0,
         }
@@ -156,8 +157,8 @@ fn run(
     // Best cost so far of each node (the graph is layered under exact pruning).
     let mut best: Vec<Cost> = Vec::new();
     let start = g.add_node(Vec::new());
-    let all: Vec<usize> = (0..t.m).collect();
-    let mut all_bits = vec![0u64; t.m.div_ceil(64)];
+    let all: Vec<usize> = (0..t.per_period).collect();
+    let mut all_bits = vec![0u64; t.per_period.div_ceil(64)];
     for &i in &all {
         all_bits[i / 64] |= 1 << (i % 64);
     }
@@ -167,7 +168,7 @@ fn run(
     let n1 = g.add_node(all.clone());
     heur.push(h_all);
     ids.insert(all_bits, n1);
-    let first = t.first_cost(distance, opts.start_margin)?;
+    let first = t.first_cost(&StepTable::FIRST, costs, opts.start_margin)?;
     best.push(Cost::of(0, first));
     g.add_edge(
         start,
@@ -190,6 +191,13 @@ fn run(
     let mut depth = 1usize;
     while !frontier.is_empty() && depth < bound && !(prune.is_none() && goal_seen) {
         let mut next = Vec::new();
+        // The action of this layer at relative angle `delta` (a free frame: the distances
+        // depend on the orientations only).
+        let action = |delta: f64| Action {
+            index: depth,
+            angle: delta,
+            window: None,
+        };
         // Nodes from this index on are new in this layer.
         let layer_first = g.node_count();
         // The classes from each frontier state to each image, in sweep order; their
@@ -214,7 +222,7 @@ fn run(
             let limit = match prune {
                 Some((ws, _)) if budget < ws.len() => Some(match budget {
                     0 => f64::NEG_INFINITY,
-                    b => ws[b - 1].width - 2.0 * t.tol,
+                    b => ws[b - 1].width - 2.0 * t.angle_tol,
                 }),
                 _ => None,
             };
@@ -313,7 +321,7 @@ fn run(
                 // A class costlier than the move already found between the same states
                 // can change nothing (neither the move nor the best cost of its end).
                 let limit = gr.chosen.map_or(f64::INFINITY, |o: Move| o.cost);
-                let Some(cost) = t.cost_in_class(s, steps, delta, limit, distance)? else {
+                let Some(cost) = t.cost_in_class(s, steps, &action(delta), limit, costs)? else {
                     continue;
                 };
                 let mv = Move {
@@ -363,7 +371,7 @@ fn run(
                     let s = &g[gr.u];
                     for &(delta, _, at) in &gr.classes {
                         let steps = &arena[at..at + s.len()];
-                        let d = t.cost_lower_bound(s, steps, delta, distance)?;
+                        let d = t.cost_lower_bound(s, steps, &action(delta), costs)?;
                         let c = best[gr.u.index()] + Cost::of(0, d);
                         if lb.is_none_or(|l| c.cmp_total(&l).is_lt()) {
                             lb = Some(c);

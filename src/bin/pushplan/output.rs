@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use pushplan::plan::StrategyFile;
+use pushplan::plan::{PlanKind, StrategyFile};
 
 /// Writes `bytes` to a temporary file next to `path`, then renames it into place, so that
 /// `path` is never left half-written.
@@ -34,22 +34,17 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     result
 }
 
-/// Push or squeeze, as a command-line value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum KindArg {
-    /// Fence pushes.
-    Push,
-    /// Frictionless parallel-jaw squeezes.
-    Squeeze,
-}
-
-impl From<KindArg> for pushplan::plan::PlanKind {
-    fn from(k: KindArg) -> Self {
-        match k {
-            KindArg::Push => pushplan::plan::PlanKind::Push,
-            KindArg::Squeeze => pushplan::plan::PlanKind::Squeeze,
-        }
-    }
+/// The parser of a plan kind on the command line: the names of [`PlanKind::ALL`], each
+/// with its summary as help.
+pub fn kind_parser() -> impl clap::builder::TypedValueParser<Value = PlanKind> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(PlanKind::ALL.map(|k| PossibleValue::new(k.name()).help(k.summary())))
+        .map(|name| {
+            PlanKind::ALL
+                .into_iter()
+                .find(|k| k.name() == name)
+                .expect("the parser accepts only the kinds' names")
+        })
 }
 
 /// Decimal places kept in strategy files (degrees and lengths): far below any error that
@@ -70,8 +65,7 @@ fn round(x: f64) -> f64 {
 /// `file` with every number rounded to [`FILE_DECIMALS`] places.
 pub fn rounded(mut file: StrategyFile) -> StrategyFile {
     for s in &mut file.steps {
-        s.push_angle_deg = s.push_angle_deg.map(round);
-        s.squeeze_angle_deg = s.squeeze_angle_deg.map(round);
+        s.angle_deg = round(s.angle_deg);
         s.margin_deg = s.margin_deg.map(round);
         s.guaranteed_distance = round(s.guaranteed_distance);
     }

@@ -12,7 +12,7 @@ use pushplan::planners::part::{plan_part, PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
 use pushplan::Tolerances;
 
-use crate::output::{opt_deg, rounded, strategy_ron, write_atomically, KindArg};
+use crate::output::{kind_parser, opt_deg, rounded, strategy_ron, write_atomically};
 
 /// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
 /// orientation; replay the plan exactly before writing it.
@@ -22,8 +22,8 @@ use crate::output::{opt_deg, rounded, strategy_ron, write_atomically, KindArg};
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
     /// Push (fence) or squeeze (parallel jaws).
-    #[arg(value_enum)]
-    pub kind: KindArg,
+    #[arg(value_parser = kind_parser())]
+    pub kind: PlanKind,
     /// The part file (RON).
     pub part: PathBuf,
     /// Write the strategy file (RON) to FILE, atomically.
@@ -62,7 +62,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         args.start_margin
     );
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
-    let kind = PlanKind::from(args.kind);
+    let kind = args.kind;
     let opts = PlanOptions {
         tolerances: tol,
         final_orientation: args.final_orientation.map(f64::to_radians),
@@ -108,10 +108,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
 
 /// `push` or `squeeze`.
 pub fn kind_word(kind: PlanKind) -> &'static str {
-    match kind {
-        PlanKind::Push => "push",
-        PlanKind::Squeeze => "squeeze",
-    }
+    kind.name()
 }
 
 /// The cross-check of the search against Goldberg's algorithm, in words.
@@ -155,7 +152,7 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
         "step", key, "margin_deg", "guaranteed_distance"
     )?;
     for (i, s) in file.steps.iter().enumerate() {
-        let a = s.push_angle_deg.or(s.squeeze_angle_deg).unwrap_or(f64::NAN);
+        let a = s.angle_deg;
         writeln!(
             out,
             "  {:>4}  {:>18.3}  {:>10}  {:>19}",
@@ -185,10 +182,7 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
         out,
         "  distances are in {}: {}; step 1 covers starts at least {}° from an unstable equilibrium",
         units,
-        match file.kind {
-            PlanKind::Push => "fence advance, exact COR-locus bound for any support distribution",
-            PlanKind::Squeeze => "jaw closure once both jaws touch (exact for frictionless jaws)",
-        },
+        file.kind.distance_meaning(),
         crate::output::deg3(file.start_margin_deg)
     )?;
     let v = &file.verification;

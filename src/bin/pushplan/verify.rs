@@ -5,9 +5,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use pushplan::error::PlanError;
 use pushplan::plan::StrategyFile;
-use pushplan::planners::part::step_function;
-use pushplan::verify::{verify_plan, VerifyReport};
+use pushplan::verify::{default_part_path, verify_strategy, VerifyReport};
 use pushplan::Tolerances;
 use serde_json::json;
 
@@ -32,64 +32,33 @@ pub struct VerifyArgs {
     pub json: bool,
 }
 
-/// The default part file of a strategy file: `<parent of its folder>/parts/<name>.ron`.
-pub fn default_part_path(plan: &Path, name: &str) -> PathBuf {
-    let abs = if plan.is_absolute() {
-        plan.to_path_buf()
-    } else {
-        std::env::current_dir()
-            .map(|d| d.join(plan))
-            .unwrap_or_else(|_| plan.to_path_buf())
-    };
-    let root = abs
-        .parent()
-        .and_then(Path::parent)
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    root.join("parts").join(format!("{name}.ron"))
-}
-
-/// Distance of `a` to `b` modulo `p`.
-fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
-    let d = (a - b).rem_euclid(p);
-    d.min(p - d)
-}
-
-/// Angle tolerance (degrees) for comparing a file's stated final orientation and period
-/// with the replay's: the files keep 9 decimals.
-const STATED_TOLERANCE_DEG: f64 = 1e-6;
-
 /// Runs the command.
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     let tol = Tolerances::default();
     let file = read_strategy(&args.plan)?;
-    let plan = file
-        .to_plan()
+    file.to_plan()
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
     let part_path = match &args.part {
         Some(p) => p.clone(),
         None => default_part_path(&args.plan, &file.part),
     };
     let part = pushplan::io::load_part_with(&part_path, &tol)?;
-    let hash = part.geometry_hash();
-    anyhow::ensure!(
-        hash == file.geometry_hash,
-        "{}: geometry hash differs: the plan was made for geometry {} but {} has {}; \
-         refusing to verify a plan for another part (re-plan with `pushplan plan`)",
-        args.plan.display(),
-        file.geometry_hash,
-        part_path.display(),
-        hash
-    );
-    let f = step_function(&part, file.kind, &tol);
-    let report = verify_plan(&f, &plan.angles(), &tol)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
-    let mismatches = stated_mismatches(&file, &report);
-    let ok = report.is_verified() && mismatches.is_empty();
+    let check = match verify_strategy(&file, &part, &tol) {
+        Ok(c) => c,
+        Err(PlanError::GeometryMismatch { planned, found }) => anyhow::bail!(
+            "{}: geometry hash differs: the plan was made for geometry {planned} but {} has \
+             {found}; refusing to verify a plan for another part (re-plan with `pushplan plan`)",
+            args.plan.display(),
+            part_path.display(),
+        ),
+        Err(e) => anyhow::bail!("{}: {e}", args.plan.display()),
+    };
+    let ok = check.is_verified();
+    let (report, mismatches) = (&check.report, &check.mismatches);
     let printed = if args.json {
-        print_json(args, &part_path, &file, &report, &mismatches, ok)
+        print_json(args, &part_path, &file, report, mismatches, ok)
     } else {
-        print_table(args, &part_path, &file, &report, &mismatches, ok)
+        print_table(args, &part_path, &file, report, mismatches, ok)
     };
     match printed {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
@@ -101,34 +70,6 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
-}
-
-/// Where the file's stated period or final orientation disagrees with the replay.
-fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> {
-    let mut m = Vec::new();
-    let p = report.period.to_degrees();
-    if (file.period_deg - p).abs() > STATED_TOLERANCE_DEG {
-        m.push(format!(
-            "period_deg: the file states {:.6}°, the part's function has {p:.6}°",
-            file.period_deg
-        ));
-    }
-    if report.is_verified() {
-        let got = report.final_orientations[0].to_degrees();
-        if file.final_orientations_deg.is_empty()
-            || file
-                .final_orientations_deg
-                .iter()
-                .any(|&t| dist_mod(t, got, p) > STATED_TOLERANCE_DEG)
-        {
-            m.push(format!(
-                "final_orientations_deg: the file states {:?}, the replay ends at {got:.6}° \
-                 modulo {p:.3}°",
-                file.final_orientations_deg
-            ));
-        }
-    }
-    m
 }
 
 fn print_json(

@@ -1,11 +1,10 @@
-//! Guaranteed distances of push and squeeze steps, for the planners' cost callback.
+//! Guaranteed distances of push and squeeze steps: what [`super::PushModel`] and
+//! [`super::SqueezeModel`] give as [`super::ActionModel::step_distance`].
 //!
-//! The planners ([`super::plan`], [`super::plan_goldberg`]) take a callback
-//! `d(ψ_start, result)`: the distance the fence (or the jaws) must travel so that a part
-//! meeting it with part-frame normal `ψ_start` has certainly turned to the stable normal
-//! `result` (`result − ψ_start` is the signed rotation, unwrapped). They take the worst over
-//! the orientations entering each step. This module holds the two callbacks of the real
-//! part model.
+//! A step distance `d(ψ_start, result)` is the distance the fence (or the jaws) must
+//! travel so that a part meeting it with part-frame normal `ψ_start` has certainly turned
+//! to the stable normal `result` (`result − ψ_start` is the signed rotation, unwrapped).
+//! The planners take the worst over the orientations entering each step.
 //!
 //! # Squeeze (exact under the model)
 //!
@@ -38,7 +37,7 @@
 //! contact vertex, so it holds for every support distribution; the quasi-static simulator
 //! checks it (`tests/align_sim.rs`). The bound grows without limit as the start approaches an
 //! unstable equilibrium (a vertex pointing straight at the fence), which is why the first
-//! action of a plan is costed over starts at least [`super::PlanOptions::start_margin`] from
+//! action of a plan is costed over starts at least [`crate::planners::PlanOptions::start_margin`] from
 //! every breakpoint.
 //!
 //! The drop of the radius function, `ρ(ψ_start) − ρ(result)`, is a lower bound on the same
@@ -59,7 +58,7 @@ use crate::Tolerances;
 /// # Examples
 ///
 /// ```
-/// use pushplan::{geometry::Part, planners::distance::support_height, Tolerances, Vec2};
+/// use pushplan::{geometry::Part, action::distance::support_height, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
 /// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
@@ -95,7 +94,7 @@ pub fn width(part: &Part, psi: f64) -> f64 {
 /// A 40 × 20 rectangle squeezed from its diagonal direction down onto its short width:
 ///
 /// ```
-/// use pushplan::{geometry::Part, planners::distance::squeeze_step_distance, Tolerances, Vec2};
+/// use pushplan::{geometry::Part, action::distance::squeeze_step_distance, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
 /// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
@@ -113,7 +112,7 @@ pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
 /// # Examples
 ///
 /// ```
-/// use pushplan::planners::distance::{squeeze_step_distance, SqueezeStepDistances};
+/// use pushplan::action::distance::{squeeze_step_distance, SqueezeStepDistances};
 /// use pushplan::{geometry::Part, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
@@ -209,7 +208,7 @@ fn reaching((exact, psi_final): (f64, f64), result: f64, tol: &Tolerances) -> f6
 /// # Examples
 ///
 /// ```
-/// use pushplan::planners::distance::{push_step_distance, PushStepDistances};
+/// use pushplan::action::distance::{push_step_distance, PushStepDistances};
 /// use pushplan::{geometry::Part, Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];

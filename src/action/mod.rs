@@ -1,0 +1,320 @@
+//! The action model: what one action of a plan does to a part, what it costs, and which
+//! actions a kind allows. Every plan kind implements [`ActionModel`]; the planners
+//! ([`crate::planners`]), verification ([`crate::verify`]) and strategy files
+//! ([`crate::plan::StrategyFile`]) are written once against it.
+//!
+//! # The model
+//!
+//! An action at world angle `φ` meets a part at orientation `θ` with the part-frame normal
+//! `ψ = φ + π − θ` facing it (see [`crate::plan`] for the conventions). The kind's
+//! [`StepFunction`] maps `ψ` to the stable normal `r` the part settles on, and the part then
+//! rests at `θ' = φ + π − r`. An [`ActionModel`] gives:
+//!
+//! - [`ActionModel::function`]: that step function (push function, squeeze function, …);
+//! - [`ActionModel::frame`]: which world angles an action may take. [`ActionFrame::Free`]:
+//!   any, and only the differences between consecutive actions matter (a fence or a
+//!   gripper that can be set at any angle: the plan is rotated at the end to put the part
+//!   where the caller wants it). [`ActionFrame::Limited`]: absolute windows of world angles,
+//!   optionally alternating between groups (the fences of a conveyor, fixed to the left or
+//!   the right rail, each within an angle range);
+//! - [`ActionModel::step_distance`]: the guaranteed travel of one action, for a part that
+//!   meets it with normal `ψ` and turns to `r`; it sees the action (its index and world
+//!   angle), so a slanted fence or a closing gripper can cost its own geometry, and it may
+//!   fail with a [`MechanicsError`] (the planners report it as
+//!   [`crate::PlanError::Distance`]).
+//!
+//! [`PlanKind`] is the one list of kinds: its variant is the tag in strategy files, and
+//! [`PlanKind::model`] builds the model of a part. Every `match` on it lives in this file.
+//!
+//! # Why a trait, and an enum beside it
+//!
+//! The kinds carry different data (a belt's width and rails, a gripper's opening and
+//! closure rate, precomputed distance tables), and the planners must not know them: a trait
+//! object keeps the search, Goldberg's algorithm and the replay closed to new kinds. The
+//! files, though, need a closed set of tags that deserializes without knowing any part, so
+//! the tag is an exhaustive enum, matched in one place ([`PlanKind::model`],
+//! [`PlanKind::name`], [`PlanKind::angle_key`]): a new variant that is not wired fails to
+//! compile there instead of silently doing the wrong thing somewhere else.
+//!
+//! # Adding a kind
+//!
+//! 1. Write `src/action/<kind>.rs` with a type implementing [`ActionModel`]: build its step
+//!    function from the part (a monotone step function with a period; see
+//!    [`StepFunction`]), say its [`ActionFrame`], and give its fallible
+//!    [`ActionModel::step_distance`] with a `# Guarantee` section saying why the distance
+//!    holds for every support distribution, and which simulation checks it.
+//! 2. Add the variant to [`PlanKind`] and its arms to the `match`es of this file: the
+//!    name, the angle key of its steps in strategy files (`<name>_angle_deg`), the words
+//!    that say what its distances measure, and the constructor in [`PlanKind::model`].
+//! 3. Nothing else: [`crate::planners::part::plan_part`] plans it, [`crate::verify`]
+//!    replays it, [`crate::plan::StrategyFile`] writes and reads it, and `pushplan
+//!    strategies` and the command line list it through [`PlanKind::ALL`]. Add its
+//!    strategies to `strategies/` (`pushplan strategies`) and tests that simulate its
+//!    guarantees.
+//!
+//! [`FunctionModel`] is a model made of a step function and a distance closure, for
+//! functions that do not come from a part (tests, benches, other programs).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::MechanicsError;
+use crate::geometry::Part;
+use crate::mechanics::StepFunction;
+use crate::Tolerances;
+
+pub mod distance;
+mod push;
+mod squeeze;
+
+pub use push::PushModel;
+pub use squeeze::SqueezeModel;
+
+/// One action of a plan, as the distance of a step sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Action {
+    /// The action's position in the plan (0 for the first).
+    pub index: usize,
+    /// Its world angle `φ` in radians. For a kind with [`ActionFrame::Free`] the plan is
+    /// rotated after the search, so this is relative to the first action, and such a kind's
+    /// distance must not depend on it.
+    pub angle: f64,
+    /// For [`ActionFrame::Limited`], the index of the window the angle lies in.
+    pub window: Option<usize>,
+}
+
+/// A window of allowed world angles for an action of a [`ActionFrame::Limited`] kind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActionWindow {
+    /// Smallest world angle (radians).
+    pub from: f64,
+    /// Largest world angle (radians), `from < to ≤ from + 2π`.
+    pub to: f64,
+    /// The group of the window (a rail of a belt): with [`ActionLimits::alternate`],
+    /// consecutive actions lie in windows of different groups.
+    pub group: usize,
+}
+
+/// The actions a [`ActionFrame::Limited`] kind allows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActionLimits {
+    /// The windows: every action's world angle lies in one of them.
+    pub windows: Vec<ActionWindow>,
+    /// Consecutive actions lie in windows of different groups.
+    pub alternate: bool,
+}
+
+/// Which world angles the actions of a kind may take.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ActionFrame {
+    /// Any world angle; only the differences between consecutive actions matter, and the
+    /// distances do not depend on the angle.
+    Free,
+    /// Absolute windows of world angles (see [`ActionLimits`]).
+    Limited(ActionLimits),
+}
+
+/// A plan kind: its step function, its actions and their guaranteed distances (see the
+/// module docs).
+pub trait ActionModel: Sync {
+    /// The kind's tag.
+    fn kind(&self) -> PlanKind;
+
+    /// The step function: part-frame normal facing the action → stable normal reached.
+    fn function(&self) -> &StepFunction;
+
+    /// Which world angles the actions may take.
+    fn frame(&self) -> ActionFrame {
+        ActionFrame::Free
+    }
+
+    /// The guaranteed travel of `action` for a part that meets it with part-frame normal
+    /// `psi_start` (radians, in `[0, 2π)`) and turns to the stable normal `result`
+    /// (unwrapped: `result − psi_start` is the signed rotation). `+∞` when no finite travel
+    /// is guaranteed.
+    ///
+    /// # Errors
+    ///
+    /// A [`MechanicsError`] when the distance cannot be computed (a start at an unstable
+    /// equilibrium, a solver that did not converge).
+    fn step_distance(
+        &self,
+        action: &Action,
+        psi_start: f64,
+        result: f64,
+    ) -> Result<f64, MechanicsError>;
+}
+
+/// The kinds of plans: the tag of a strategy file, and the one list of kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlanKind {
+    /// Fence pushes (push function, Mani & Wilson).
+    Push,
+    /// Parallel-jaw squeezes (squeeze function, Goldberg 1993).
+    Squeeze,
+}
+
+impl PlanKind {
+    /// Every kind, in the order of strategy files and listings.
+    pub const ALL: [PlanKind; 2] = [PlanKind::Push, PlanKind::Squeeze];
+
+    /// The kind's name in files, file names and messages: `push`, `squeeze`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanKind::Push => "push",
+            PlanKind::Squeeze => "squeeze",
+        }
+    }
+
+    /// The key of a step's angle in strategy files: `push_angle_deg`, `squeeze_angle_deg`.
+    pub fn angle_key(self) -> &'static str {
+        match self {
+            PlanKind::Push => "push_angle_deg",
+            PlanKind::Squeeze => "squeeze_angle_deg",
+        }
+    }
+
+    /// What the kind's actions are, in a few words (command-line help).
+    pub fn summary(self) -> &'static str {
+        match self {
+            PlanKind::Push => "Fence pushes",
+            PlanKind::Squeeze => "Frictionless parallel-jaw squeezes",
+        }
+    }
+
+    /// What the kind's guaranteed distances measure, in words.
+    pub fn distance_meaning(self) -> &'static str {
+        match self {
+            PlanKind::Push => "fence advance, exact COR-locus bound for any support distribution",
+            PlanKind::Squeeze => "jaw closure once both jaws touch (exact for frictionless jaws)",
+        }
+    }
+
+    /// The kind whose angle key is `key`, if any.
+    pub fn from_angle_key(key: &str) -> Option<PlanKind> {
+        PlanKind::ALL.into_iter().find(|k| k.angle_key() == key)
+    }
+
+    /// The action model of `part` for this kind.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pushplan::action::PlanKind;
+    /// use pushplan::{geometry::Part, Tolerances, Vec2};
+    /// let tol = Tolerances::default();
+    /// let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+    /// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+    /// let m = PlanKind::Squeeze.model(&p, &tol);
+    /// // A rectangle's squeeze function has two steps per half turn.
+    /// assert_eq!(m.function().steps.len(), 4);
+    /// ```
+    pub fn model<'p>(self, part: &'p Part, tol: &Tolerances) -> Box<dyn ActionModel + 'p> {
+        match self {
+            PlanKind::Push => Box::new(PushModel::new(part, tol)),
+            PlanKind::Squeeze => Box::new(SqueezeModel::new(part, tol)),
+        }
+    }
+
+    /// The step function of `part` for this kind, without the rest of the model (what
+    /// verification needs).
+    pub fn function(self, part: &Part, tol: &Tolerances) -> StepFunction {
+        match self {
+            PlanKind::Push => crate::mechanics::push::push_function(part, tol),
+            PlanKind::Squeeze => crate::mechanics::squeeze::squeeze_function(part, tol),
+        }
+    }
+}
+
+impl std::fmt::Display for PlanKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A model made of a step function and a distance closure `d(ψ_start, result)`, with
+/// free action angles: for step functions that do not come from a part.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::action::{FunctionModel, PlanKind};
+/// use pushplan::mechanics::{Step, StepFunction};
+/// use pushplan::planners::{plan, PlanOptions};
+/// use std::f64::consts::PI;
+/// // A square-like function: one step per quarter turn, so one action orients it.
+/// let steps = (0..4)
+///     .map(|j| {
+///         let o = 0.25 * PI + j as f64 * 0.5 * PI;
+///         Step { from: o, to: o + 0.5 * PI, result: o + 0.25 * PI }
+///     })
+///     .collect();
+/// let f = StepFunction { steps, period: 0.5 * PI };
+/// let m = FunctionModel::new(PlanKind::Push, f, |a: f64, b: f64| (b - a).abs());
+/// assert_eq!(plan(&m, &PlanOptions::default()).unwrap().steps.len(), 1);
+/// ```
+pub struct FunctionModel<F> {
+    kind: PlanKind,
+    function: StepFunction,
+    distance: F,
+    frame: ActionFrame,
+}
+
+impl<F: Fn(f64, f64) -> f64 + Sync> FunctionModel<F> {
+    /// The model of `function` under the name of `kind`, costed by `distance`.
+    pub fn new(kind: PlanKind, function: StepFunction, distance: F) -> Self {
+        Self {
+            kind,
+            function,
+            distance,
+            frame: ActionFrame::Free,
+        }
+    }
+
+    /// The same model with its actions limited to `limits`.
+    pub fn with_limits(self, limits: ActionLimits) -> Self {
+        Self {
+            frame: ActionFrame::Limited(limits),
+            ..self
+        }
+    }
+}
+
+impl<F: Fn(f64, f64) -> f64 + Sync> ActionModel for FunctionModel<F> {
+    fn kind(&self) -> PlanKind {
+        self.kind
+    }
+
+    fn function(&self) -> &StepFunction {
+        &self.function
+    }
+
+    fn frame(&self) -> ActionFrame {
+        self.frame.clone()
+    }
+
+    fn step_distance(
+        &self,
+        _action: &Action,
+        psi_start: f64,
+        result: f64,
+    ) -> Result<f64, MechanicsError> {
+        Ok((self.distance)(psi_start, result))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angle_keys_name_their_kind_and_round_trip() {
+        for k in PlanKind::ALL {
+            assert_eq!(k.angle_key(), format!("{}_angle_deg", k.name()));
+            assert_eq!(PlanKind::from_angle_key(k.angle_key()), Some(k));
+            let json = serde_json::to_value(k).unwrap();
+            assert_eq!(json, k.name());
+        }
+        assert_eq!(PlanKind::from_angle_key("fence_angle"), None);
+    }
+}
