@@ -133,6 +133,41 @@ pub(crate) fn search(
     }
 }
 
+/// The graph being generated, with what the layers need of every node.
+struct Search<'a> {
+    t: &'a StepTable,
+    costs: &'a StepCosts<'a>,
+    opts: &'a PlanOptions,
+    target: Option<usize>,
+    prune: Option<(&'a [Interval], usize)>,
+    /// The bound on the plan's length (`usize::MAX` without pruning).
+    bound: usize,
+    g: DiGraph<Vec<usize>, Edge>,
+    /// States by their bitset of steps.
+    ids: FxHashMap<Vec<u64>, NodeIndex>,
+    /// The remaining length of each node (the A* estimate).
+    heur: Vec<usize>,
+    /// Best cost so far of each node (the graph is layered under exact pruning).
+    best: Vec<Cost>,
+    /// Whether a goal state has been generated.
+    goal_seen: bool,
+    scratch: Scratch,
+}
+
+/// The moves generated from one layer, before their distances.
+struct Layer {
+    /// Nodes from this index on are new in this layer.
+    first: usize,
+    /// The new states, in generation order.
+    next: Vec<NodeIndex>,
+    /// The classes from each frontier state to each image, in sweep order; their distances
+    /// are computed afterwards, and only where they can matter.
+    groups: Vec<Group>,
+    /// The classes' orientation steps, one after the other (a class of a state with `n`
+    /// orientations holds `n` entries from its offset).
+    arena: Vec<usize>,
+}
+
 fn run(
     t: &StepTable,
     costs: &StepCosts,
@@ -140,76 +175,107 @@ fn run(
     target: Option<usize>,
     prune: Option<(&[Interval], usize)>,
 ) -> Result<Option<(Vec<Move>, usize)>, PlanError> {
-    let is_goal = |s: &[usize]| s.len() == 1 && target.is_none_or(|g| s[0] == g);
-    let h_bits = |bits: &[u64]| -> usize {
-        match prune {
+    let Some((mut search, n1)) = Search::start(t, costs, opts, target, prune)? else {
+        return Ok(None);
+    };
+    let mut frontier = vec![n1];
+    let mut depth = 1usize;
+    while !frontier.is_empty() && depth < search.bound && !(prune.is_none() && search.goal_seen) {
+        let mut layer = search.generate(&frontier, depth)?;
+        search.cost_layer(&mut layer, depth)?;
+        frontier = search.keep(layer);
+        depth += 1;
+    }
+    Ok(search.path())
+}
+
+impl<'a> Search<'a> {
+    fn is_goal(&self, s: &[usize]) -> bool {
+        s.len() == 1 && self.target.is_none_or(|g| s[0] == g)
+    }
+
+    /// The remaining length of a state given as a bitset.
+    fn h_bits(&self, bits: &[u64]) -> usize {
+        match self.prune {
             Some((ws, _)) => {
                 let n = bits.iter().map(|w| w.count_ones() as usize).sum();
-                remaining(ws, t.angle_tol, n, t.extent_of_bits(bits))
+                remaining(ws, self.t.angle_tol, n, self.t.extent_of_bits(bits))
             }
             None => 0,
         }
-    };
-    let mut g: DiGraph<Vec<usize>, Edge> = DiGraph::new();
-    // States by their bitset of steps.
-    let mut ids: FxHashMap<Vec<u64>, NodeIndex> = FxHashMap::default();
-    let mut heur: Vec<usize> = Vec::new();
-    // Best cost so far of each node (the graph is layered under exact pruning).
-    let mut best: Vec<Cost> = Vec::new();
-    let start = g.add_node(Vec::new());
-    let all: Vec<usize> = (0..t.per_period).collect();
-    let mut all_bits = vec![0u64; t.per_period.div_ceil(64)];
-    for &i in &all {
-        all_bits[i / 64] |= 1 << (i % 64);
     }
-    let h_all = h_bits(&all_bits);
-    heur.push(h_all + 1);
-    best.push(Cost::default());
-    let n1 = g.add_node(all.clone());
-    heur.push(h_all);
-    ids.insert(all_bits, n1);
-    let first = t.first_cost(&StepTable::FIRST, costs, opts.start_margin)?;
-    best.push(Cost::of(0, first));
-    g.add_edge(
-        start,
-        n1,
-        Edge {
-            mv: Move {
-                delta: 0.0,
-                margin: None,
-                cost: first,
-            },
-        },
-    );
-    let bound = prune.map_or(usize::MAX, |(_, b)| b);
-    if 1 + heur[n1.index()] > bound {
-        return Ok(None);
-    }
-    let mut goal_seen = is_goal(&all);
-    let mut scratch = Scratch::default();
-    let mut frontier = vec![n1];
-    let mut depth = 1usize;
-    while !frontier.is_empty() && depth < bound && !(prune.is_none() && goal_seen) {
-        let mut next = Vec::new();
-        // The action of this layer at relative angle `delta` (a free frame: the distances
-        // depend on the orientations only).
-        let action = |delta: f64| Action {
-            index: depth,
-            angle: delta,
-            window: None,
+
+    /// The graph of the first action (the whole circle onto every stable normal), and the
+    /// node it reaches; `None` when the bound excludes every plan.
+    fn start(
+        t: &'a StepTable,
+        costs: &'a StepCosts<'a>,
+        opts: &'a PlanOptions,
+        target: Option<usize>,
+        prune: Option<(&'a [Interval], usize)>,
+    ) -> Result<Option<(Self, NodeIndex)>, PlanError> {
+        let mut search = Search {
+            t,
+            costs,
+            opts,
+            target,
+            prune,
+            bound: prune.map_or(usize::MAX, |(_, b)| b),
+            g: DiGraph::new(),
+            ids: FxHashMap::default(),
+            heur: Vec::new(),
+            best: Vec::new(),
+            goal_seen: false,
+            scratch: Scratch::default(),
         };
-        // Nodes from this index on are new in this layer.
-        let layer_first = g.node_count();
-        // The classes from each frontier state to each image, in sweep order; their
-        // distances are computed afterwards, and only where they can matter.
-        let mut groups: Vec<Group> = Vec::new();
+        let start = search.g.add_node(Vec::new());
+        let all: Vec<usize> = (0..t.per_period).collect();
+        let mut all_bits = vec![0u64; t.per_period.div_ceil(64)];
+        for &i in &all {
+            all_bits[i / 64] |= 1 << (i % 64);
+        }
+        let h_all = search.h_bits(&all_bits);
+        search.heur.push(h_all + 1);
+        search.best.push(Cost::default());
+        search.goal_seen = search.is_goal(&all);
+        let n1 = search.g.add_node(all);
+        search.heur.push(h_all);
+        search.ids.insert(all_bits, n1);
+        let first = t.first_cost(&StepTable::FIRST, costs, opts.start_margin)?;
+        search.best.push(Cost::of(0, first));
+        search.g.add_edge(
+            start,
+            n1,
+            Edge {
+                mv: Move {
+                    delta: 0.0,
+                    margin: None,
+                    cost: first,
+                },
+            },
+        );
+        if 1 + search.heur[n1.index()] > search.bound {
+            return Ok(None);
+        }
+        Ok(Some((search, n1)))
+    }
+
+    /// The classes from every state of `frontier` (at `depth`) and the states they reach,
+    /// new ones added to the graph, without distances.
+    fn generate(&mut self, frontier: &[NodeIndex], depth: usize) -> Result<Layer, PlanError> {
+        let t = self.t;
+        let bound = self.bound;
+        let mut layer = Layer {
+            first: self.g.node_count(),
+            next: Vec::new(),
+            groups: Vec::new(),
+            arena: Vec::new(),
+        };
         let mut group_of: FxHashMap<(NodeIndex, NodeIndex), usize> = FxHashMap::default();
-        // The classes' orientation steps, one after the other (a class of a state with
-        // `n` orientations holds `n` entries from its offset).
-        let mut arena: Vec<usize> = Vec::new();
-        for &u in &frontier {
-            let s = g[u].clone();
-            if is_goal(&s) {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        for &u in frontier {
+            let s = self.g[u].clone();
+            if self.is_goal(&s) {
                 continue;
             }
             // The image and its bound first (one sweep; consecutive classes often share an
@@ -219,7 +285,7 @@ fn run(
             // (Goldberg's widths increase) is an extent below one width: `limit`, or no
             // test at all when the budget covers every remaining length.
             let budget = bound - depth - 1;
-            let limit = match prune {
+            let limit = match self.prune {
                 Some((ws, _)) if budget < ws.len() => Some(match budget {
                     0 => f64::NEG_INFINITY,
                     b => ws[b - 1].width - 2.0 * t.angle_tol,
@@ -234,8 +300,9 @@ fn run(
                     // first (by the sweep) and only an image that passes is looked up.
                     let pass = c.fits;
                     let (known, hv) = if pass {
-                        let known = ids.get(c.image).copied();
-                        let hv = known.map_or_else(|| h_bits(c.image), |v| heur[v.index()]);
+                        let known = self.ids.get(c.image).copied();
+                        let hv =
+                            known.map_or_else(|| self.h_bits(c.image), |v| self.heur[v.index()]);
                         debug_assert!(depth + 1 + hv <= bound, "{depth} + 1 + {hv} > {bound}");
                         (known, hv)
                     } else {
@@ -250,42 +317,101 @@ fn run(
                 let v = match known {
                     Some(v) => v,
                     None => {
-                        if g.node_count() >= opts.max_states {
-                            return Err(PlanError::SearchLimit {
-                                states: g.node_count(),
-                                limit: opts.max_states,
-                            });
-                        }
-                        let img = t.members(c.image);
-                        goal_seen |= is_goal(&img);
-                        let v = g.add_node(img);
-                        heur.push(hv);
-                        best.push(Cost {
-                            steps: u32::MAX,
-                            ..Cost::default()
-                        });
-                        ids.insert(c.image.to_vec(), v);
-                        next.push(v);
+                        let v = self.add_state(c.image, hv)?;
+                        layer.next.push(v);
                         seen = (true, Some(v), hv);
                         v
                     }
                 };
                 let gi = *group_of.entry((u, v)).or_insert_with(|| {
-                    groups.push(Group {
+                    layer.groups.push(Group {
                         u,
                         v,
                         classes: Vec::with_capacity(2),
                         chosen: None,
                     });
-                    groups.len() - 1
+                    layer.groups.len() - 1
                 });
-                groups[gi]
-                    .classes
-                    .push((0.5 * (c.lo + c.hi), 0.5 * (c.hi - c.lo), arena.len()));
-                arena.extend_from_slice(c.steps);
+                layer.groups[gi].classes.push((
+                    0.5 * (c.lo + c.hi),
+                    0.5 * (c.hi - c.lo),
+                    layer.arena.len(),
+                ));
+                layer.arena.extend_from_slice(c.steps);
                 Ok(())
             })?;
         }
+        self.scratch = scratch;
+        Ok(layer)
+    }
+
+    /// Adds the state of bitset `bits` with remaining length `hv`.
+    fn add_state(&mut self, bits: &[u64], hv: usize) -> Result<NodeIndex, PlanError> {
+        if self.g.node_count() >= self.opts.max_states {
+            return Err(PlanError::SearchLimit {
+                states: self.g.node_count(),
+                limit: self.opts.max_states,
+            });
+        }
+        let img = self.t.members(bits);
+        self.goal_seen |= self.is_goal(&img);
+        let v = self.g.add_node(img);
+        self.heur.push(hv);
+        self.best.push(Cost {
+            steps: u32::MAX,
+            ..Cost::default()
+        });
+        self.ids.insert(bits.to_vec(), v);
+        Ok(v)
+    }
+
+    /// The cheapest class of group `gr` (ties: the larger margin, then the first), and the
+    /// best cost of its end state through it.
+    fn resolve(&mut self, gr: &mut Group, arena: &[usize], depth: usize) -> Result<(), PlanError> {
+        let s = &self.g[gr.u];
+        for &(delta, margin, at) in &gr.classes {
+            let steps = &arena[at..at + s.len()];
+            // A class costlier than the move already found between the same states can
+            // change nothing (neither the move nor the best cost of its end).
+            let limit = gr.chosen.map_or(f64::INFINITY, |o: Move| o.cost);
+            let Some(cost) =
+                self.t
+                    .cost_in_class(s, steps, &layer_action(depth, delta), limit, self.costs)?
+            else {
+                continue;
+            };
+            let mv = Move {
+                delta,
+                margin: Some(margin),
+                cost,
+            };
+            gr.chosen = Some(match gr.chosen {
+                None => mv,
+                Some(old)
+                    if cost < old.cost
+                        || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
+                        || (old.cost.is_infinite() && cost.is_finite()) =>
+                {
+                    mv
+                }
+                Some(old) => old,
+            });
+        }
+        let cost = gr.chosen.expect("a first class always has a cost").cost;
+        let through = self.best[gr.u.index()] + Cost::of(0, cost);
+        if through.cmp_total(&self.best[gr.v.index()]).is_lt() {
+            self.best[gr.v.index()] = through;
+        }
+        Ok(())
+    }
+
+    /// The distances of the layer's moves. Every move into a state that may be kept for
+    /// the next layer (or is a goal, or is older than this layer) is costed exactly, as one
+    /// class after the other would be; a new state that cannot be among the beam's
+    /// cheapest, because a lower bound on every move into it (the distance of one
+    /// orientation) exceeds the beam's last exact cost, stays a dead end without moves: it
+    /// is never expanded, so no plan passes through it.
+    fn cost_layer(&mut self, layer: &mut Layer, depth: usize) -> Result<(), PlanError> {
         // Distances. Every move into a state that may be kept for the next layer (or is
         // a goal, or is older than this layer) is costed exactly, as one class after the
         // other would be; a new state that cannot be among the beam's cheapest, because a
@@ -294,11 +420,11 @@ fn run(
         // no plan passes through it.
         // The groups into each new state, in creation order: `into_order[into_at[k]..
         // into_at[k + 1]]` for new state `k` (a counting sort, no list per state).
-        let news = g.node_count() - layer_first;
+        let news = self.g.node_count() - layer.first;
         let mut into_at = vec![0usize; news + 1];
-        for gr in &groups {
-            if gr.v.index() >= layer_first {
-                into_at[gr.v.index() - layer_first + 1] += 1;
+        for gr in &layer.groups {
+            if gr.v.index() >= layer.first {
+                into_at[gr.v.index() - layer.first + 1] += 1;
             }
         }
         for k in 0..news {
@@ -306,54 +432,21 @@ fn run(
         }
         let mut into_order = vec![0usize; into_at[news]];
         let mut fill = into_at.clone();
-        for (gi, gr) in groups.iter().enumerate() {
-            if gr.v.index() >= layer_first {
-                let k = gr.v.index() - layer_first;
+        for (gi, gr) in layer.groups.iter().enumerate() {
+            if gr.v.index() >= layer.first {
+                let k = gr.v.index() - layer.first;
                 into_order[fill[k]] = gi;
                 fill[k] += 1;
             }
         }
         let into = |k: usize| &into_order[into_at[k]..into_at[k + 1]];
-        let resolve = |gr: &mut Group, best: &mut Vec<Cost>| -> Result<(), PlanError> {
-            let s = &g[gr.u];
-            for &(delta, margin, at) in &gr.classes {
-                let steps = &arena[at..at + s.len()];
-                // A class costlier than the move already found between the same states
-                // can change nothing (neither the move nor the best cost of its end).
-                let limit = gr.chosen.map_or(f64::INFINITY, |o: Move| o.cost);
-                let Some(cost) = t.cost_in_class(s, steps, &action(delta), limit, costs)? else {
-                    continue;
-                };
-                let mv = Move {
-                    delta,
-                    margin: Some(margin),
-                    cost,
-                };
-                gr.chosen = Some(match gr.chosen {
-                    None => mv,
-                    Some(old)
-                        if cost < old.cost
-                            || (cost == old.cost && margin > old.margin.unwrap_or(0.0))
-                            || (old.cost.is_infinite() && cost.is_finite()) =>
-                    {
-                        mv
-                    }
-                    Some(old) => old,
-                });
-            }
-            let cost = gr.chosen.expect("a first class always has a cost").cost;
-            let through = best[gr.u.index()] + Cost::of(0, cost);
-            if through.cmp_total(&best[gr.v.index()]).is_lt() {
-                best[gr.v.index()] = through;
-            }
-            Ok(())
-        };
         // Older states, goals, and every state when nothing is cut: exactly.
-        let lazy = prune.is_some() && next.len() > opts.beam_width;
+        let lazy = self.prune.is_some() && layer.next.len() > self.opts.beam_width;
+        let mut groups = std::mem::take(&mut layer.groups);
         for gr in groups.iter_mut() {
-            let new = gr.v.index() >= layer_first;
-            if !new || !lazy || is_goal(&g[gr.v]) {
-                resolve(gr, &mut best)?;
+            let new = gr.v.index() >= layer.first;
+            if !new || !lazy || self.is_goal(&self.g[gr.v]) {
+                self.resolve(gr, &layer.arena, depth)?;
             }
         }
         if lazy {
@@ -361,18 +454,23 @@ fn run(
             let mut order: Vec<(Cost, usize)> = Vec::new();
             for k in 0..news {
                 let gis = into(k);
-                let v = NodeIndex::new(layer_first + k);
-                if is_goal(&g[v]) {
+                let v = NodeIndex::new(layer.first + k);
+                if self.is_goal(&self.g[v]) {
                     continue;
                 }
                 let mut lb: Option<Cost> = None;
                 for &gi in gis {
                     let gr = &groups[gi];
-                    let s = &g[gr.u];
+                    let s = &self.g[gr.u];
                     for &(delta, _, at) in &gr.classes {
-                        let steps = &arena[at..at + s.len()];
-                        let d = t.cost_lower_bound(s, steps, &action(delta), costs)?;
-                        let c = best[gr.u.index()] + Cost::of(0, d);
+                        let steps = &layer.arena[at..at + s.len()];
+                        let d = self.t.cost_lower_bound(
+                            s,
+                            steps,
+                            &layer_action(depth, delta),
+                            self.costs,
+                        )?;
+                        let c = self.best[gr.u.index()] + Cost::of(0, d);
                         if lb.is_none_or(|l| c.cmp_total(&l).is_lt()) {
                             lb = Some(c);
                         }
@@ -383,53 +481,74 @@ fn run(
             order.sort_by(|a, b| a.0.cmp_total(&b.0));
             let mut exact: Vec<Cost> = Vec::new();
             for (lb, k) in order {
-                if exact.len() >= opts.beam_width
-                    && lb.cmp_total(&exact[opts.beam_width - 1]).is_gt()
+                if exact.len() >= self.opts.beam_width
+                    && lb.cmp_total(&exact[self.opts.beam_width - 1]).is_gt()
                 {
                     break;
                 }
                 for &gi in into(k) {
-                    resolve(&mut groups[gi], &mut best)?;
+                    self.resolve(&mut groups[gi], &layer.arena, depth)?;
                 }
-                let c = best[layer_first + k];
+                let c = self.best[layer.first + k];
                 let at = exact.partition_point(|e| e.cmp_total(&c).is_le());
                 exact.insert(at, c);
             }
         }
+        layer.groups = groups;
+        Ok(())
+    }
+
+    /// Adds the layer's chosen moves to the graph and returns the next frontier: the new
+    /// states, only the beam's cheapest when pruning cuts (stable: ties keep generation
+    /// order).
+    fn keep(&mut self, layer: Layer) -> Vec<NodeIndex> {
+        let mut next = layer.next;
         // The moves, in the order the classes first reached each state.
-        for gr in &groups {
+        for gr in &layer.groups {
             if let Some(mv) = gr.chosen {
-                g.add_edge(gr.u, gr.v, Edge { mv });
+                self.g.add_edge(gr.u, gr.v, Edge { mv });
             }
         }
-        if prune.is_some() && next.len() > opts.beam_width {
+        if self.prune.is_some() && next.len() > self.opts.beam_width {
             // Keep the cheapest states (stable: ties keep generation order).
-            next.sort_by(|a, b| best[a.index()].cmp_total(&best[b.index()]));
-            next.truncate(opts.beam_width);
+            next.sort_by(|a, b| self.best[a.index()].cmp_total(&self.best[b.index()]));
+            next.truncate(self.opts.beam_width);
         }
-        frontier = next;
-        depth += 1;
+        next
     }
-    let found = petgraph::algo::astar(
-        &g,
-        start,
-        |n| is_goal(&g[n]),
-        |e| Cost::of(1, e.weight().mv.cost),
-        |n| Cost {
-            steps: heur[n.index()] as u32,
-            ..Cost::default()
-        },
-    );
-    let Some((_, path)) = found else {
-        return Ok(None);
-    };
-    let moves = path
-        .windows(2)
-        .map(|w| {
-            let e = g.find_edge(w[0], w[1]).expect("path edges exist");
-            g[e].mv
-        })
-        .collect();
-    let last = *path.last().expect("non-empty path");
-    Ok(Some((moves, g[last][0])))
+
+    /// The path of least cost in the graph to a goal (A*), as moves and the final normal.
+    fn path(&self) -> Option<(Vec<Move>, usize)> {
+        let g = &self.g;
+        let found = petgraph::algo::astar(
+            g,
+            NodeIndex::new(0),
+            |n| self.is_goal(&g[n]),
+            |e| Cost::of(1, e.weight().mv.cost),
+            |n| Cost {
+                steps: self.heur[n.index()] as u32,
+                ..Cost::default()
+            },
+        );
+        let (_, path) = found?;
+        let moves = path
+            .windows(2)
+            .map(|w| {
+                let e = g.find_edge(w[0], w[1]).expect("path edges exist");
+                g[e].mv
+            })
+            .collect();
+        let last = *path.last().expect("non-empty path");
+        Some((moves, g[last][0]))
+    }
+}
+
+/// The action of layer `depth` at relative angle `delta` (a free frame: the distances
+/// depend on the orientations only).
+fn layer_action(depth: usize, delta: f64) -> Action {
+    Action {
+        index: depth,
+        angle: delta,
+        window: None,
+    }
 }
