@@ -1,10 +1,12 @@
 //! Planner speed: a 20-vertex part's functions (target < 1 ms), a 1,000-vertex part's
 //! functions (target < 50 ms), and synthetic step functions with many steps.
 //!
-//! Functions come from the test-only sampling helper in `tests/common` (not timed);
+//! Functions come from the test-only sampling helper in `tests/it/common` (not timed);
 //! `part/*` runs `planners::part::plan_part` end to end on real parts.
 
-#[path = "../tests/common/mod.rs"]
+// Shared with the integration tests, which use all of it; the benches use a part.
+#[allow(dead_code)]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 use std::f64::consts::TAU;

@@ -21,7 +21,7 @@ fn geometry(a: f64, k_over_a: f64, offset: f64, alpha: f64) -> PushGeometry {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, .. ProptestConfig::default() })]
+    #![proptest_config(crate::proptest_config(32))]
     #[test]
     fn random_supports_never_leave_the_boundary(
         a in 0.1f64..10.0,

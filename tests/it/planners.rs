@@ -1,10 +1,8 @@
 //! Planner and verifier tests on step functions of polygons built by the sampling helper
-//! in `tests/common` (independent of the crate's part model).
+//! in `tests/it/common` (independent of the crate's part model).
 //!
-//! Distances are the test stand-in [`common::stand_in_distance`] (the rotation), not the
+//! Distances are the test stand-in [`crate::common::stand_in_distance`] (the rotation), not the
 //! mechanics' bound.
-
-mod common;
 
 use std::f64::consts::{PI, TAU};
 
@@ -16,7 +14,7 @@ use pushplan::verify::verify_plan;
 use pushplan::{PlanError, Tolerances};
 use rand::{Rng, SeedableRng};
 
-use common::{centroid, hull, push_function, rotate, squeeze_function, stand_in_distance};
+use crate::common::{centroid, hull, push_function, rotate, squeeze_function, stand_in_distance};
 
 fn squeeze(verts: &[(f64, f64)]) -> StepFunction {
     squeeze_function(verts).expect("well-separated extremes")
@@ -178,7 +176,7 @@ fn functions(verts: &[(f64, f64)]) -> Vec<(PlanKind, Option<StepFunction>)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(crate::proptest_config(48))]
 
     #[test]
     fn plans_verify_are_short_and_agree_with_goldberg(verts in polygon()) {

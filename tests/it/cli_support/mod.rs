@@ -1,6 +1,5 @@
 //! The CLI tests' shared harness: run the real `pushplan` binary, find example parts, read
-//! its output. Each test binary uses only part of it.
-#![allow(dead_code)]
+//! its output.
 
 use std::path::Path;
 use std::process::{Command, Output};

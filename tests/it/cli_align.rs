@@ -1,7 +1,6 @@
 //! Runs the real `pushplan align` binary: both forms, JSON keys, SVG, bad input.
 
-mod cli_support;
-use cli_support::{part_file, run, text};
+use crate::cli_support::{part_file, run, text};
 
 #[test]
 fn part_mode_prints_every_json_key_and_writes_the_svg() {

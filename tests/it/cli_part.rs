@@ -1,7 +1,6 @@
 //! Runs the real `pushplan part` binary on good and bad part files.
 
-mod cli_support;
-use cli_support::{part_file, text};
+use crate::cli_support::{part_file, text};
 
 use std::path::PathBuf;
 use std::process::{Command, Output};

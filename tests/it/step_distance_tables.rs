@@ -141,7 +141,7 @@ fn star() -> impl Strategy<Value = Vec<Vec2>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(crate::proptest_config(64))]
 
     #[test]
     fn table_agrees_with_the_walk_on_random_parts(v in star(), seed in 0u64..1000) {

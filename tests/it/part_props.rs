@@ -169,7 +169,7 @@ fn has(problems: &[pushplan::io::PartProblem], pred: impl Fn(&GeometryError) -> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(crate::proptest_config(96))]
 
     #[test]
     fn radius_and_width_pieces_match_brute_force(v in polygon(), psis in prop::collection::vec(-10.0f64..10.0, 20)) {

@@ -205,7 +205,7 @@ fn invariance(v: Vec<Vec2>, beta: f64, shift: usize) -> Result<(), TestCaseError
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(crate::proptest_config(64))]
 
     #[test]
     fn convex_part_plans_verify_simulate_and_are_short(v in convex()) {

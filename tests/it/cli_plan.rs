@@ -1,7 +1,6 @@
 //! Runs the real `pushplan plan` and `pushplan verify` binaries on the parts in `parts/`.
 
-mod cli_support;
-use cli_support::{part_file, root, run, text};
+use crate::cli_support::{part_file, root, run, text};
 
 use std::path::PathBuf;
 use std::process::Output;

@@ -9,7 +9,8 @@
 //!
 //! Extremes closer together than [`MIN_SEPARATION`] grid spacings are treated as
 //! unreliable: the builders return `None` and property tests discard such polygons.
-#![allow(dead_code)]
+//!
+//! `benches/plan.rs` includes this file by path and uses only part of it.
 
 use std::f64::consts::{PI, TAU};
 

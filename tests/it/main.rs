@@ -1,0 +1,41 @@
+//! The integration tests: one binary (`cargo test --test it`), one module per concern, so
+//! the crate links once. Run one module with `cargo test --test it <module>::`.
+//!
+//! Helpers: [`common`] (test-only push and squeeze functions by sampling, also used by
+//! `benches/plan.rs`) and [`cli_support`] (runs the real `pushplan` binary).
+
+use proptest::test_runner::{Config as ProptestConfig, FileFailurePersistence};
+
+mod cli_support;
+mod common;
+
+mod align_sim;
+mod cli_align;
+mod cli_locus;
+mod cli_part;
+mod cli_plan;
+mod locus_closed_forms;
+mod locus_sampling;
+mod part_plans;
+mod part_props;
+mod parts_library;
+mod plan_distances;
+mod planners;
+mod step_distance_tables;
+mod strategies;
+
+/// Proptest settings with `cases` cases whose failures are kept beside the test's source
+/// file, in `tests/it/<module>.proptest-regressions`, and rerun first.
+///
+/// Proptest's default, `SourceParallel`, would look for them under
+/// `tests/proptest-regressions/<module>.txt` now that the tests sit beside a `main.rs`;
+/// `WithSource` keeps the committed files where they were (beside their test) and in use.
+fn proptest_config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
+            "proptest-regressions",
+        ))),
+        ..ProptestConfig::default()
+    }
+}
