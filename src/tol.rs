@@ -88,3 +88,22 @@ pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;
 /// the contact walk's tolerance-based decisions (a flush edge, an unstable equilibrium)
 /// apply, go to the walk itself.
 pub const ADVANCE_TABLE_GUARD: f64 = 8.0;
+
+// Rendering, I/O and command-line tolerances.
+
+/// Floor of a plot's axis extent (absolute, in the plotted quantity's units: lengths or
+/// radians): the largest value of a series is at least this before it scales an axis, so an
+/// all-zero series draws flat instead of dividing by zero. `1e-12`, far below any extent worth
+/// drawing.
+pub const PLOT_EXTENT_FLOOR: f64 = 1e-12;
+
+/// Relative tolerance (times the tick spacing) within which an axis tick sits at zero and is
+/// left out, the axis itself standing there. `1e-12`: accumulated tick positions drift from
+/// multiples of the spacing by round-off only, far less than this.
+pub const TICK_AT_ZERO: f64 = 1e-12;
+
+/// Absolute angle tolerance in degrees for comparing a strategy file's stated final
+/// orientation and period with the replay's: the files keep 9 decimals (5·10⁻¹⁰ °
+/// rounding), and `1e-6` ° leaves room for the replay's own round-off while still
+/// catching any edit of the stated angles in their first six decimals.
+pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;

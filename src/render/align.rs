@@ -5,6 +5,7 @@
 
 use std::fmt::Write as _;
 
+use crate::tol::PLOT_EXTENT_FLOOR;
 use crate::Vec2;
 
 /// At most this many simulated curves are drawn.
@@ -61,7 +62,7 @@ pub fn align_svg(p: &AlignPicture) -> String {
         .iter()
         .chain(&p.end_outline)
         .map(|v| v.norm())
-        .fold(1e-12, f64::max);
+        .fold(PLOT_EXTENT_FLOOR, f64::max);
     let half = 2.2 * a;
     let (cx, cy, size) = (300.0, 330.0, 540.0);
     let s = size / (2.0 * half);
@@ -140,13 +141,13 @@ pub fn align_svg(p: &AlignPicture) -> String {
         .iter()
         .chain(p.simulated.iter().flatten())
         .map(|q| q.0)
-        .fold(1e-12, f64::max);
+        .fold(PLOT_EXTENT_FLOOR, f64::max);
     let amax = p
         .bound
         .iter()
         .chain(p.simulated.iter().flatten())
         .map(|q| q.1)
-        .fold(1e-12, f64::max);
+        .fold(PLOT_EXTENT_FLOOR, f64::max);
     let q = |(r, x): (f64, f64)| (x0 + r / rmax * pw, y0 + ph - x / amax * ph);
     let _ = writeln!(
         o,

@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::mechanics::locus::{LocusBoundary, PushGeometry};
+use crate::tol::TICK_AT_ZERO;
 use crate::{angle, Tolerances, Vec2};
 
 /// At most this many sampled CORs are drawn (the rest would only grow the file).
@@ -95,7 +96,7 @@ pub fn locus_svg(
     let step = nice_step((hi.x - lo.x).max(hi.y - lo.y) / 8.0);
     let mut t = (lo.x / step).ceil() * step;
     while t <= hi.x {
-        if t.abs() > 1e-12 * step {
+        if t.abs() > TICK_AT_ZERO * step {
             let (x, y) = px(Vec2::new(t, 0.0));
             let _ = writeln!(
                 o,
@@ -110,7 +111,7 @@ pub fn locus_svg(
     }
     let mut t = (lo.y / step).ceil() * step;
     while t <= hi.y {
-        if t.abs() > 1e-12 * step {
+        if t.abs() > TICK_AT_ZERO * step {
             let (x, y) = px(Vec2::new(0.0, t));
             let _ = writeln!(
                 o,

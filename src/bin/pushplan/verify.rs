@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use pushplan::plan::StrategyFile;
 use pushplan::planners::part::step_function;
+use pushplan::tol::STATED_ANGLE_TOLERANCE_DEG;
 use pushplan::verify::{verify_plan, VerifyReport};
 use pushplan::Tolerances;
 use serde_json::json;
@@ -54,10 +55,6 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     let d = (a - b).rem_euclid(p);
     d.min(p - d)
 }
-
-/// Angle tolerance (degrees) for comparing a file's stated final orientation and period
-/// with the replay's: the files keep 9 decimals.
-const STATED_TOLERANCE_DEG: f64 = 1e-6;
 
 /// Runs the command.
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
@@ -107,7 +104,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
 fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> {
     let mut m = Vec::new();
     let p = report.period.to_degrees();
-    if (file.period_deg - p).abs() > STATED_TOLERANCE_DEG {
+    if (file.period_deg - p).abs() > STATED_ANGLE_TOLERANCE_DEG {
         m.push(format!(
             "period_deg: the file states {:.6}°, the part's function has {p:.6}°",
             file.period_deg
@@ -119,7 +116,7 @@ fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> 
             || file
                 .final_orientations_deg
                 .iter()
-                .any(|&t| dist_mod(t, got, p) > STATED_TOLERANCE_DEG)
+                .any(|&t| dist_mod(t, got, p) > STATED_ANGLE_TOLERANCE_DEG)
         {
             m.push(format!(
                 "final_orientations_deg: the file states {:?}, the replay ends at {got:.6}° \
