@@ -32,4 +32,4 @@ mod replay;
 mod strategy;
 
 pub use replay::{verify_plan, ClassFailure, VerifyReport};
-pub use strategy::{default_part_path, verify_strategy, StrategyCheck, STATED_TOLERANCE_DEG};
+pub use strategy::{default_part_path, verify_strategy, StrategyCheck};

@@ -7,12 +7,7 @@ use super::replay::{verify_plan, VerifyReport};
 use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::plan::StrategyFile;
-use crate::tol::Tolerances;
-
-/// Angle tolerance (degrees) for comparing a file's stated final orientation and period
-/// with the replay's: strategy files keep 9 decimals, so a stated angle is within `5e-10°`
-/// of the planned one, and `1e-6°` leaves room for the round-off of the replay itself.
-pub const STATED_TOLERANCE_DEG: f64 = 1e-6;
+use crate::tol::{Tolerances, STATED_ANGLE_TOLERANCE_DEG};
 
 /// The outcome of [`verify_strategy`].
 #[derive(Debug, Clone, PartialEq)]
@@ -101,7 +96,7 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
 fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> {
     let mut m = Vec::new();
     let p = report.period.to_degrees();
-    if (file.period_deg - p).abs() > STATED_TOLERANCE_DEG {
+    if (file.period_deg - p).abs() > STATED_ANGLE_TOLERANCE_DEG {
         m.push(format!(
             "period_deg: the file states {:.6}°, the part's function has {p:.6}°",
             file.period_deg
@@ -113,7 +108,7 @@ fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> 
             || file
                 .final_orientations_deg
                 .iter()
-                .any(|&t| dist_mod(t, got, p) > STATED_TOLERANCE_DEG)
+                .any(|&t| dist_mod(t, got, p) > STATED_ANGLE_TOLERANCE_DEG)
         {
             m.push(format!(
                 "final_orientations_deg: the file states {:?}, the replay ends at {got:.6}° \
