@@ -58,6 +58,28 @@ pub const COR_STATIONARITY: f64 = 1e-7;
 /// point's steepest-descent direction. Default `1e-9`.
 pub const COR_KINK_RADIUS: f64 = 1e-9;
 
+/// Relative floor (times the sum of the eigenvalues' magnitudes) under the absolute
+/// eigenvalues of the saddle-free Newton Hessian of the energy-minimizing COR, default
+/// `1e-12`: keeps the step finite where one curvature vanishes (every support point
+/// collinear with the iterate) while leaving any resolvable curvature untouched, about
+/// 10⁴ ulp.
+pub const COR_EIGENVALUE_FLOOR: f64 = 1e-12;
+
+/// Sufficient-decrease constant of the Armijo line search of the energy-minimizing COR
+/// (dimensionless, times the directional derivative), default `1e-4`, the customary value:
+/// any real decrease is accepted, only a rise (or a stall) backtracks.
+pub const ARMIJO_DECREASE: f64 = 1e-4;
+
+/// Halvings of a backtracking line search or of a kink-escape ray before it gives up
+/// (dimensionless): 60 halvings shrink a step by 2⁻⁶⁰ ≈ 10⁻¹⁸, below f64 resolution.
+pub const HALVING_STEPS: usize = 60;
+
+/// Relative distance (times the support's scale) beyond which Newton iterates of the
+/// energy-minimizing COR have run off to infinity; a further `scale² / (k · tol.length)`
+/// is added, the COR distance of the smallest lever a rotation can have. Default `1e6`:
+/// a valid support's locus is bounded, so only a degenerate support gets there.
+pub const COR_RUNAWAY_RATIO: f64 = 1e6;
+
 /// Largest turning angle (radians) between consecutive chords of the preliminary COR-locus
 /// polyline before its intervals are bisected, default `0.05` (a chord's sagitta is then
 /// below 1/160 of its length; the final polyline is re-spaced by turning and arc length

@@ -1,6 +1,7 @@
 //! Mechanics of pushing: the COR locus of a disk (Peshkin & Sanderson 1985), support
 //! distributions and their energy-minimizing COR, push and squeeze functions.
 
+pub mod cor;
 pub mod locus;
 pub mod sample;
 pub mod simulate;
