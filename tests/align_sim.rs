@@ -40,7 +40,7 @@ fn papers_example_simulated_advance_stays_under_the_exact_bound_and_exceeds_eq45
     let g = DiskFence::new(1.0, 0.8125, 70f64.to_radians()).unwrap();
     let (b0, b1) = (40f64.to_radians(), 60f64.to_radians());
     let b = disk_exact_bound(&g, b0, b1).unwrap();
-    // The paper's printed value of eq. 45.
+    // The paper's printed value of equation 45.
     assert!((b.paper_eq45.unwrap() - 1.054).abs() < 5e-4);
     let sampler = SupportSampler::disk(1.0).unwrap();
     let mut supports: Vec<Support> = Vec::new();
@@ -67,7 +67,7 @@ fn papers_example_simulated_advance_stays_under_the_exact_bound_and_exceeds_eq45
     );
     let slack = STEP_TOLERANCE * b.exact;
     assert!(hi <= b.exact + slack, "simulated {hi} > bound {}", b.exact);
-    // The paper's closed forms are exceeded: eq. 45 is not an upper bound for α = 70°.
+    // The paper's closed forms are exceeded: equation 45 is not an upper bound for α = 70°.
     assert!(hi > b.paper_eq45_48.unwrap(), "{hi} vs eq45+48");
     // The worst dipods come close to the bound.
     assert!(hi_d > 0.99 * b.exact, "worst dipod {hi_d} vs {}", b.exact);

@@ -696,7 +696,7 @@ mod tests {
 
     #[test]
     fn contact_in_the_paper_frame_is_c_minus_cos_beta_sin_beta() {
-        // The β mapping used for eq. 45, against the paper-frame contact R(Θ) h.
+        // The β mapping used for equation 45, against the paper-frame contact R(Θ) h.
         let tol = Tolerances::default();
         let p = rect();
         for (psi_deg, alpha_deg) in [(262.0, 90.0), (262.0, 70.0), (278.0, 70.0), (275.0, 120.0)] {

@@ -12,7 +12,7 @@ use crate::{angle, tol, Tolerances, Vec2};
 
 impl PushGeometry {
     /// The boundary of the quotient locus `{q_r}` for the COR `r`, as `n` vectors `q` based
-    /// at the COR: the eq. 20 circle for `|r| < a`, the eq. 21 diametral-dipod curve for
+    /// at the COR: the equation 20 circle for `|r| < a`, the equation 21 diametral-dipod curve for
     /// `|r| ≥ a`.
     ///
     /// # Errors

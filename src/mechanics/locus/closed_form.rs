@@ -65,7 +65,7 @@ impl PushGeometry {
         )
     }
 
-    /// `φ` of the eq. 32 disk crossing, in `(0, π/2)`: `cos φ = (√(k² + 4a²) − k)/(2a)`.
+    /// `φ` of the equation 32 disk crossing, in `(0, π/2)`: `cos φ = (√(k² + 4a²) − k)/(2a)`.
     pub fn disk_crossing_phi(&self, tol: &Tolerances) -> Option<f64> {
         let k = self.lever(tol)?;
         let a = self.a;
@@ -76,7 +76,7 @@ impl PushGeometry {
         )
     }
 
-    /// The two polar angles (in `[0, 2π)`) at which the eq. 30 branch crosses the disk
+    /// The two polar angles (in `[0, 2π)`) at which the equation 30 branch crosses the disk
     /// (equation 32). `None` for translation.
     pub fn disk_crossing_angles(&self, tol: &Tolerances) -> Option<[f64; 2]> {
         let phi = self.disk_crossing_phi(tol)?;

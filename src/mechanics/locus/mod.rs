@@ -35,20 +35,20 @@
 //!
 //! * `r_min = a k / (2a + k)` at `φ = π` (equation 31);
 //! * `r_tip = a² / k` at `φ = 0`, polar angle `π + α` (CW) (section 5.2.1);
-//! * radius of curvature at `r_min`: `a k (k + 2a)² / (k³ + 4a k² + 8a² k + 4a³)` (eq. 34);
-//! * radius of curvature at the tip: the paper's eq. 42 reads `r_tip / (1/2 + r_tip⁴/a⁴)`
+//! * radius of curvature at `r_min`: `a k (k + 2a)² / (k³ + 4a k² + 8a² k + 4a³)` (equation 34);
+//! * radius of curvature at the tip: the paper's equation 42 reads `r_tip / (1/2 + r_tip⁴/a⁴)`
 //!   (the OCR drops the exponent, restored from `d²r/dε² = r_tip(1/2 − r_tip⁴/a⁴)` and the
 //!   polar curvature formula `s = r / (1 − r''/r)` at an extremum). **This fails our test**:
 //!   the computed boundary and, independently, the Newton CORs of diametral dipods near the
 //!   tip have `s = a⁴ / (2 r_tip³) = (α·c)³ / (2a²)` to 1e-5 relative, i.e.
-//!   `d²r/dε² = r_tip(1 − 2 r_tip⁴/a⁴)`, twice the printed value. Eq. 42 is too large by
+//!   `d²r/dε² = r_tip(1 − 2 r_tip⁴/a⁴)`, twice the printed value. Equation 42 is too large by
 //!   a factor tending to 2 for `r_tip ≫ a` (k = 0.2a: 0.00799 vs
 //!   0.00400; k = 0.8a: 0.425 vs 0.256). The paper's approximation `s ≈ a⁴/r_tip³`
-//!   (eq. 47) is therefore twice the truth too, which errs on the safe (long) side for the
-//!   push distance of eq. 46 as the paper intends. [`PushGeometry::tip_radius_of_curvature`]
+//!   (equation 47) is therefore twice the truth too, which errs on the safe (long) side for the
+//!   push distance of equation 46 as the paper intends. [`PushGeometry::tip_radius_of_curvature`]
 //!   returns the verified value, [`PushGeometry::tip_radius_of_curvature_eq42`] the printed
 //!   one;
-//! * the boundary crosses the disk at `cos φ = (√(k² + 4a²) − k) / (2a)` (eq. 32).
+//! * the boundary crosses the disk at `cos φ = (√(k² + 4a²) − k) / (2a)` (equation 32).
 //!
 //! # Quotient locus (section 4)
 //!
@@ -60,7 +60,7 @@
 //!
 //! # COR-locus boundary
 //!
-//! Inside the disk, equation 30 (derived again from eq. 29; the OCR is damaged):
+//! Inside the disk, equation 30 (derived again from equation 29; the OCR is damaged):
 //! `cos φ = (ρ √(k² + (ρ + a)²) − a k) / (ρ (ρ + a))`, for `r_min ≤ ρ ≤ a`. Outside, for each
 //! diametral dipod angle `ω`, `φ` is the direction of `v_r` (equation 35) and `ρ` solves
 //! equation 36, `ρ² = |q_r| (k + ρ cos φ)`, by a bracketed root search.
@@ -69,9 +69,9 @@
 //!
 //! Evaluating equation 36 at `ρ = a` gives, in closed form, `f = k/√2 − a(sin(ω/2) +
 //! cos(ω/2))/2`, so the outer branch reaches the disk at `ω → 0` only when `k < a/√2`, and
-//! there it meets the inner branch continuously at the eq. 32 angle (tested). For
+//! there it meets the inner branch continuously at the equation 32 angle (tested). For
 //! `a/√2 ≤ k < a` the outer branch ends on the disk at `cos φ_o = k/a`, at a smaller `|φ|`
-//! than the eq. 32 crossing: between the two the boundary runs **along the rim** `ρ = a`
+//! than the equation 32 crossing: between the two the boundary runs **along the rim** `ρ = a`
 //! (CORs at a support point on the rim; for `|r|` just above `a` no support point can sit at
 //! the COR and the quotient locus shrinks discontinuously to a half disk). For `k ≥ a` the
 //! outer branch is empty, `a²/k ≤ a` is not a boundary point, and the locus lies inside the
@@ -85,9 +85,9 @@
 //! supports in a non-convex polygon, never fall outside the boundary (beyond twice the
 //! polyline's sagitta plus `1e-7 a`); the Newton CORs of diametral dipods lie on the outer
 //! branch; rim-corner tripods reach the outer branch and the rim arc to 0.99 of its radius
-//! in every direction bin; and the eq. 30 branch is exactly where the figure 4-5 dipod (one
+//! in every direction bin; and the equation 30 branch is exactly where the figure 4-5 dipod (one
 //! leg at the COR, one at `−a r̂`) stops pinning the COR at its inner leg. So the claim holds
-//! wherever we looked. Interior random tripods fill the locus but approach the eq. 30 branch
+//! wherever we looked. Interior random tripods fill the locus but approach the equation 30 branch
 //! slowly (about 0.95 of it near the disk crossing, 0.93–0.97 of `r_min`, in 10⁵ samples).
 //!
 //! ## Is the tip the slowest rotation?
@@ -148,11 +148,11 @@ impl Rotation {
 /// Which pieces make up the COR-locus boundary (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LocusShape {
-    /// `k < a/√2`: tip branch outside the disk, meeting the eq. 30 branch on the rim.
+    /// `k < a/√2`: tip branch outside the disk, meeting the equation 30 branch on the rim.
     TipBranch,
-    /// `a/√2 ≤ k < a`: tip branch, then an arc of the rim, then the eq. 30 branch.
+    /// `a/√2 ≤ k < a`: tip branch, then an arc of the rim, then the equation 30 branch.
     TipBranchAndRim,
-    /// `k ≥ a`: an arc of the rim, then the eq. 30 branch; the locus is inside the disk.
+    /// `k ≥ a`: an arc of the rim, then the equation 30 branch; the locus is inside the disk.
     RimOnly,
 }
 
