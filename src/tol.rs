@@ -110,3 +110,44 @@ pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;
 /// the contact walk's tolerance-based decisions (a flush edge, an unstable equilibrium)
 /// apply, go to the walk itself.
 pub const ADVANCE_TABLE_GUARD: f64 = 8.0;
+
+/// Relative bound on the round-off of the exact fence-advance bound's closed form, as a
+/// multiple of the sum of the magnitudes of its terms (dimensionless, times that sum):
+/// `32 ε`, with `ε` the f64 machine epsilon, covers the few operations per term (a `tan`,
+/// a `ln`, products and a quotient, each within an ulp or two) with room to spare.
+pub const ADVANCE_ROUND_OFF: f64 = 32.0 * f64::EPSILON;
+
+/// Absolute convergence threshold of the Newton iteration for Gauss–Legendre nodes on
+/// `[−1, 1]`, default `1e-16`: below half an ulp of the nodes' magnitude, so Newton stops
+/// only when it no longer moves (the iteration cap ends it otherwise).
+pub const GAUSS_LEGENDRE_NODE: f64 = 1e-16;
+
+/// Relative margin (times the larger of `a` and `r_tip`, and at least times `a`) of the first
+/// upper bracket of the equation 36 root search beyond the disk, default `1e-3`: the root
+/// is at most `max(a, r_tip)` from the CM, so the first bracket usually holds, and the
+/// bracket doubles otherwise.
+pub const LOCUS_BRACKET_MARGIN: f64 = 1e-3;
+
+/// Relative half-width (times the hinted radius) of the bracket tried first when an
+/// equation 36 root is sought at the midpoint of two neighbouring boundary points while
+/// the preliminary COR-locus polyline is refined, default `1e-2`: the chords are short, so
+/// the midpoint radius is within a percent; a bracket that fails falls back to the full
+/// search, so the value only affects speed.
+pub const LOCUS_HINT_MIDPOINT: f64 = 1e-2;
+
+/// Relative half-width (times the hinted radius) of the first bracket when the final
+/// COR-locus polyline is resampled from the preliminary one, default `1e-4`: the hint is
+/// interpolated along a refined polyline, so it is much closer than at refinement; a
+/// bracket that fails falls back to the full search, so the value only affects speed.
+pub const LOCUS_HINT_RESAMPLE: f64 = 1e-4;
+
+/// Relative shortfall (times the requested total rotation) below which a simulation that
+/// ran out of steps counts as not having turned far enough, default `1e-12`: the steps
+/// sum to the total up to round-off of the summation, far below this.
+pub const SIMULATION_ROTATION_SHORTFALL: f64 = 1e-12;
+
+/// Relative change of the simulated advance (times the advance) allowed when the
+/// simulation step is halved from 1/200 of the rotation, default `1e-4`: the step error is
+/// second order, and 10⁻⁴ is far below the distances' physical uncertainty (also
+/// `mechanics::simulate::STEP_TOLERANCE`).
+pub const SIMULATION_STEP: f64 = 1e-4;

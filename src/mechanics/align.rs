@@ -108,7 +108,7 @@ use crate::error::MechanicsError;
 use crate::geometry::Part;
 use crate::mechanics::distance::{paper_eq45, paper_eq48, DiskFence};
 use crate::mechanics::locus::{PushGeometry, Rotation};
-use crate::{angle, Tolerances, Vec2};
+use crate::{angle, tol, Tolerances, Vec2};
 
 /// `ψ = α + π/2 − (θ − φ)`, normalized: the part-frame outward normal facing the fence for a
 /// part at world orientation `theta`, fence moving along world direction `phi`, face at
@@ -377,7 +377,7 @@ fn exact_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> (f64, f64) {
         total += x;
         mag += m;
     }
-    (total / sa, 32.0 * f64::EPSILON * mag / sa)
+    (total / sa, tol::ADVANCE_ROUND_OFF * mag / sa)
 }
 
 fn bound_of(h: &[Vec2], a: f64, alpha: f64, w: &Walk) -> Result<AdvanceBound, MechanicsError> {
@@ -560,7 +560,7 @@ pub fn disk_exact_bound(
     let sa = g.alpha.sin();
     Ok(AdvanceBound {
         exact: x / sa,
-        error: 32.0 * f64::EPSILON * m / sa,
+        error: tol::ADVANCE_ROUND_OFF * m / sa,
         paper_eq45: Some(e45),
         paper_eq45_48: Some(e45 + e48),
     })
@@ -584,7 +584,7 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
             dp = n as f64 * (x * pn - pm) / (x * x - 1.0);
             let dx = pn / dp;
             x -= dx;
-            if dx.abs() < 1e-16 {
+            if dx.abs() < tol::GAUSS_LEGENDRE_NODE {
                 break;
             }
         }

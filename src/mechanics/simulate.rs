@@ -59,12 +59,12 @@
 use crate::error::MechanicsError;
 use crate::mechanics::distance::DiskFence;
 use crate::mechanics::support::{cor_from, Support};
-use crate::{angle, Tolerances, Vec2};
+use crate::{angle, tol, Tolerances, Vec2};
 use std::f64::consts::FRAC_PI_2;
 
 /// Relative change of the advance allowed when the step is halved (from 1/200 of the
-/// rotation), checked by the tests.
-pub const STEP_TOLERANCE: f64 = 1e-4;
+/// rotation), checked by the tests ([`tol::SIMULATION_STEP`]).
+pub const STEP_TOLERANCE: f64 = tol::SIMULATION_STEP;
 
 /// Simulation options.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -339,7 +339,7 @@ pub fn simulate(
         }
         left_flush -= dth;
     }
-    if stop == Stop::StableEdge || turned < total * (1.0 - 1e-12) {
+    if stop == Stop::StableEdge || turned < total * (1.0 - tol::SIMULATION_ROTATION_SHORTFALL) {
         return Err(MechanicsError::NoConvergence {
             solver: "alignment simulator",
             reason: format!("no stable edge after {} steps", out.steps),

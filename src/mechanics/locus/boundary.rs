@@ -134,7 +134,8 @@ fn solve_outer(
             phi: eq35_phi(a, 0.0, w),
         });
     }
-    let mut hi = ((a * a / k).max(a) * (1.0 + 1e-3) - a).max(a * 1e-3);
+    let mut hi = ((a * a / k).max(a) * (1.0 + tol::LOCUS_BRACKET_MARGIN) - a)
+        .max(a * tol::LOCUS_BRACKET_MARGIN);
     let mut fhi = eq36(a, k, hi, w);
     let mut guard = 0;
     while fhi <= 0.0 {
@@ -143,7 +144,7 @@ fn solve_outer(
         hi *= 2.0;
         fhi = eq36(a, k, hi, w);
         guard += 1;
-        if guard > 200 {
+        if guard > tol::MAX_ROOT_ITERATIONS {
             return Err(MechanicsError::NoConvergence {
                 solver: "equation 36 bracket",
                 reason: format!("no sign change for sin ω = {}", w.s),

@@ -77,7 +77,10 @@ impl PushGeometry {
                 next_dirty.push(split[i] || (i > 0 && split[i - 1]));
                 if split[i] {
                     let s = 0.5 * (pre[i].0 + pre[i + 1].0);
-                    let hint = (0.5 * (pre[i].1.norm() + pre[i + 1].1.norm()), 1e-2);
+                    let hint = (
+                        0.5 * (pre[i].1.norm() + pre[i + 1].1.norm()),
+                        tol::LOCUS_HINT_MIDPOINT,
+                    );
                     next.push((s, world(param.eval(s, Some(hint), tol)?)));
                     next_dirty.push(true);
                 }
@@ -125,7 +128,10 @@ impl PushGeometry {
             } else {
                 let (s0, s1) = (pre[j - 1].0, pre[j].0);
                 let f = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
-                Some((pre[j - 1].1.norm() * (1.0 - f) + pre[j].1.norm() * f, 1e-4))
+                Some((
+                    pre[j - 1].1.norm() * (1.0 - f) + pre[j].1.norm() * f,
+                    tol::LOCUS_HINT_RESAMPLE,
+                ))
             };
             polar.push(param.eval(s, hint, tol)?);
         }
