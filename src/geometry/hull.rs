@@ -1,11 +1,50 @@
 //! Convex hull by Andrew's monotone chain.
 //!
-//! Own implementation rather than parry2d's `convex_hull`: the part model needs the hull as
-//! *indices* into the given vertex list (to name vertices in messages and to map stable
-//! edges back to the file), it needs collinear points dropped under the crate's own
-//! relative [`Tolerances::collinear_area`] (parry keeps or drops them by its own epsilon),
-//! and a deterministic start (the lexicographically smallest vertex), so that the hull, and
-//! everything derived from it, does not depend on the order or winding of the input.
+//! Own implementation rather than parry2d's: the part model needs the hull as *indices* into
+//! the given vertex list (to name vertices in messages and to map stable edges back to the
+//! file), it needs collinear points dropped under the crate's own relative
+//! [`Tolerances::collinear_area`], and a deterministic start (the lexicographically smallest
+//! vertex), so that the hull, and everything derived from it, does not depend on the order or
+//! winding of the input.
+//!
+//! # Why not `parry2d_f64::transformation::convex_hull_idx`
+//!
+//! parry 0.25's `convex_hull_idx` (quickhull, the same function as `convex_hull2_idx`) was
+//! compared with [`convex_hull`] on every part in `parts/` and on 2,000 each of random convex
+//! polygons, random star-shaped non-convex ones, rectangles with extra points on their edges,
+//! polygons with near-duplicate vertices (offset by `1e-12`) and integer grids (exact
+//! duplicates and exactly collinear points). It does not give the same hull vertices in the
+//! same order, for four reasons (the test `parry_hull_differs_in_start_and_collinear_points`
+//! shows each):
+//!
+//! * **Start vertex.** parry starts at the first surviving facet of its quickhull, often
+//!   its initial support point along `+x` (the first vertex of largest `x`), not at the
+//!   lexicographically smallest vertex: the unit square listed from
+//!   `(1, 1)` gives `[0, 1, 2, 3]` from parry and `[2, 3, 0, 1]` here. On `parts/`, 4 of the
+//!   12 hulls (`five-sided`, `t-part`, `gear-24`, `blob-1000`) start elsewhere; on the
+//!   random convex polygons, 89 %. The orientation (counter-clockwise) is the same.
+//! * **Exactly collinear points.** parry keeps some of them: in `[(0, 1), (0, 0), (2, 0),
+//!   (0, 2)]` the point `(0, 1)` lies on the edge from `(0, 2)` to `(0, 0)`, and parry returns
+//!   `[2, 3, 0, 1]` where this hull returns `[1, 2, 3]`. Which collinear points parry keeps
+//!   depends on the order in which quickhull meets them (on the integer grids, 45 % of the
+//!   hulls have a different vertex set).
+//! * **Tolerance.** parry drops a point only within an *absolute* distance `100 ε ≈ 2.2e-14`
+//!   of an edge, whatever the part's size; this hull uses the relative area tolerance
+//!   `collinear_area · scale²`. `(5, −1e-12)` below the edge from `(0, 0)` to `(10, 0)` is a
+//!   hull vertex for parry and collinear here; near-duplicate vertices likewise become
+//!   extra hull vertices (56 % of those polygons differ in their vertex set), and one of the
+//!   2,000 random convex polygons differs too (three nearly collinear vertices within 0.01
+//!   of each other on a circle of radius 10: the middle one is within the relative
+//!   tolerance here, outside parry's absolute one).
+//! * **Degenerate input.** parry panics ("Failed to build the 2d convex hull of this point
+//!   cloud") when there are fewer than two distinct points; this hull returns them, and
+//!   validation reports the problem (no panics on user input).
+//!
+//! Exact agreement held on 8 of the 12 parts only. Rotating parry's result to the
+//! lexicographically smallest start would fix the first point, not the others: the
+//! collinear-point and tolerance differences change the hull's vertex set, hence the stable
+//! edges and plans of parts with such vertices, so parry's hull cannot be a drop-in
+//! replacement with bit-identical results. The current hull stays.
 //!
 //! `O(n log n)`; the orientation test is the exact-sign cross product compared against
 //! `collinear_area · scale²`.
@@ -147,5 +186,36 @@ mod tests {
             .collect();
         let h = convex_hull(&pts, &Tolerances::default());
         assert_eq!(h, vec![0, 4, 2, 1]);
+    }
+
+    /// parry2d's convex hull differs from [`convex_hull`] (module docs): start vertex,
+    /// exactly collinear points, absolute tolerance. If this test fails, parry changed and
+    /// the comparison in the module docs is worth redoing.
+    #[test]
+    fn parry_hull_differs_in_start_and_collinear_points() {
+        use parry2d_f64::na::Point2;
+        use parry2d_f64::transformation::convex_hull_idx;
+        let both = |pts: &[(f64, f64)]| {
+            let ours: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let theirs: Vec<Point2<f64>> = pts.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+            (
+                convex_hull(&ours, &Tolerances::default()),
+                convex_hull_idx(&theirs),
+            )
+        };
+        // Start vertex: the lexicographically smallest here, parry's first surviving facet.
+        let square = [(1.0, 1.0), (0.0, 1.0), (0.0, 0.0), (1.0, 0.0)];
+        assert_eq!(both(&square), (vec![2, 3, 0, 1], vec![0, 1, 2, 3]));
+        // An exactly collinear point, (0, 1) on the edge (0, 2)–(0, 0), kept by parry.
+        let collinear = [(0.0, 1.0), (0.0, 0.0), (2.0, 0.0), (0.0, 2.0)];
+        assert_eq!(both(&collinear), (vec![1, 2, 3], vec![2, 3, 0, 1]));
+        // 1e-12 off an edge: collinear under the relative area tolerance, a vertex for parry.
+        let near = [(0.0, 0.0), (5.0, -1e-12), (10.0, 0.0), (5.0, 5.0)];
+        assert_eq!(both(&near), (vec![0, 2, 3], vec![2, 3, 0, 1]));
+        // Fewer than two distinct points: returned here, a panic in parry.
+        let same = [Vec2::new(1.0, 1.0), Vec2::new(1.0, 1.0)];
+        assert_eq!(convex_hull(&same, &Tolerances::default()), vec![0]);
+        let same_p = [Point2::new(1.0, 1.0), Point2::new(1.0, 1.0)];
+        assert!(std::panic::catch_unwind(|| convex_hull_idx(&same_p)).is_err());
     }
 }
