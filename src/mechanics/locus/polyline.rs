@@ -36,9 +36,10 @@ impl PushGeometry {
             value: self.alpha_dot_c(),
         })?;
         let half = n.div_ceil(2) + 1; // points on φ ∈ [0, π]
-                                      // Preliminary pass: uniform in the parameter, then bisected where a vertex turns by
-                                      // more than `tol::LOCUS_TURN` (the tip can be very sharp: its radius of curvature is
-                                      // about a⁴/r_tip³), to measure turning + arc length.
+
+        // Preliminary pass: uniform in the parameter, then bisected where a vertex turns by
+        // more than `tol::LOCUS_TURN` (the tip can be very sharp: its radius of curvature is
+        // about a⁴/r_tip³), to measure turning + arc length.
         let total = param.total();
         let e = self.axis();
         let ep = Vec2::new(-e.y, e.x); // tangent at the tip, φ increasing
