@@ -33,8 +33,12 @@
 //! `E ≈ 1 − k/ρ` is concave radially) the step still descends with the right length; a
 //! backtracking (Armijo) line search keeps `L > 0` and decreases `E`, and a trust region caps
 //! the step at `4(|r| + scale)`. Iterates drawn into a support point's kink (which the
-//! subgradient test rejected) leave along that point's steepest-descent direction. It stops when the step is below
-//! `tol.solver · scale` (scale: the support's radius, at least `|c|`).
+//! subgradient test rejected) leave along that point's steepest-descent direction. It stops
+//! when the step is below `tol.solver · scale` (scale: the support's radius, at least `|c|`).
+//!
+//! [`cor_from`] runs these phases in turn: the subgradient test at every support point, the
+//! choice of a start, then Newton iterations, each a saddle-free step, a line search, the
+//! convergence test and, when the iterate stalls at a kink, the escape from it.
 
 use crate::error::MechanicsError;
 use crate::mechanics::locus::{rotation_of, Rotation};
