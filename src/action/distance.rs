@@ -35,7 +35,7 @@
 //! perpendicular to its motion. It integrates the slowest rotation over the COR locus of the
 //! part's circumscribed disk (Peshkin & Sanderson 1985, equation 3), contact vertex by
 //! contact vertex, so it holds for every support distribution; the quasi-static simulator
-//! checks it (`tests/align_sim.rs`). The bound grows without limit as the start approaches an
+//! checks it (`tests/it/align_sim.rs`). The bound grows without limit as the start approaches an
 //! unstable equilibrium (a vertex pointing straight at the fence), which is why the first
 //! action of a plan is costed over starts at least [`crate::planners::PlanOptions::start_margin`] from
 //! every breakpoint.

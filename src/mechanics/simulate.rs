@@ -31,7 +31,7 @@
 //! advance by less than `1e-4` relative ([`STEP_TOLERANCE`]), and the default step
 //! ([`SimOptions::default`], 1/400 of a radian at most) is well inside it.
 //!
-//! # Outcome for the paper's example (tests/align_sim.rs)
+//! # Outcome for the paper's example (tests/it/align_sim.rs)
 //!
 //! `α = 70°`, `c = 0.8125a`, `β` from 40° to 60°: equation 45 gives `1.0543a` (the paper's
 //! 1.054a), 45 + 48 `1.0559a`, equation 3 with the tip of the disk's locus (pushplan's

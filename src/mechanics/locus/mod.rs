@@ -76,11 +76,11 @@
 //! the COR and the quotient locus shrinks discontinuously to a half disk). For `k ≥ a` the
 //! outer branch is empty, `a²/k ≤ a` is not a boundary point, and the locus lies inside the
 //! disk: its farthest points are on the rim. [`LocusShape`] names the three cases; random
-//! tripods confirm them (tests/locus_sampling.rs).
+//! tripods confirm them (tests/it/locus_sampling.rs).
 //!
 //! ## Do dipods generate the boundary? (paper, section 4, an empirical claim)
 //!
-//! Checked, not trusted (tests/locus_sampling.rs): the CORs of 131,072 random tripods,
+//! Checked, not trusted (tests/it/locus_sampling.rs): the CORs of 131,072 random tripods,
 //! k-point supports and rim-corner tripods over 32 random geometries (proptest), and of
 //! supports in a non-convex polygon, never fall outside the boundary (beyond twice the
 //! polyline's sagitta plus `1e-7 a`); the Newton CORs of diametral dipods lie on the outer
@@ -94,7 +94,7 @@
 //!
 //! The slowest rotation `sin α / (α⃗·(c − r))` comes from the COR maximizing `α⃗·(c − r)`,
 //! i.e. from the support function of the locus in direction `−e`
-//! ([`LocusBoundary::support`]). Numerically (tests/locus_closed_forms.rs) the maximizer is
+//! ([`LocusBoundary::support`]). Numerically (tests/it/locus_closed_forms.rs) the maximizer is
 //! the tip for every `k < a` we tried, within the solver tolerance, so the paper's claim
 //! holds there; for `k ≥ a` the maximizer is the rim point `−a e` and the maximum is `k + a`.
 //!
