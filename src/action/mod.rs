@@ -42,10 +42,14 @@
 //!    function from the part (a monotone step function with a period; see
 //!    [`StepFunction`]), say its [`ActionFrame`], and give its fallible
 //!    [`ActionModel::step_distance`] with a `# Guarantee` section saying why the distance
-//!    holds for every support distribution, and which simulation checks it.
-//! 2. Add the variant to [`PlanKind`] and its arms to the `match`es of this file: the
-//!    name, the angle key of its steps in strategy files (`<name>_angle_deg`), the words
-//!    that say what its distances measure, and the constructor in [`PlanKind::model`].
+//!    holds for every support distribution, and which simulation checks it. A kind with
+//!    free angles whose distance depends only on `(ψ_start, result)` needs only a
+//!    [`StepDistances`] table and a [`FunctionModel`] (as `push.rs` and `squeeze.rs`).
+//! 2. Add the variant to [`PlanKind`], to [`PlanKind::ALL`], and its arms to the `match`es
+//!    of this file: the name, the angle key of its steps in strategy files
+//!    (`<name>_angle_deg`), the one-line summary (command-line help), the words that say
+//!    what its distances measure, and the constructors in [`PlanKind::model`] and
+//!    [`PlanKind::function`]. The compiler lists every arm that is missing.
 //! 3. Nothing else: [`crate::planners::part::plan_part`] plans it, [`crate::verify`]
 //!    replays it, [`crate::plan::StrategyFile`] writes and reads it, and `pushplan
 //!    strategies` and the command line list it through [`PlanKind::ALL`]. Add its
@@ -66,8 +70,8 @@ pub mod distance;
 mod push;
 mod squeeze;
 
-pub use push::PushModel;
-pub use squeeze::SqueezeModel;
+pub use push::{push_model, PushModel};
+pub use squeeze::{squeeze_model, SqueezeModel};
 
 /// One action of a plan, as the distance of a step sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -211,8 +215,8 @@ impl PlanKind {
     /// ```
     pub fn model<'p>(self, part: &'p Part, tol: &Tolerances) -> Box<dyn ActionModel + 'p> {
         match self {
-            PlanKind::Push => Box::new(PushModel::new(part, tol)),
-            PlanKind::Squeeze => Box::new(SqueezeModel::new(part, tol)),
+            PlanKind::Push => Box::new(push_model(part, tol)),
+            PlanKind::Squeeze => Box::new(squeeze_model(part, tol)),
         }
     }
 
@@ -232,8 +236,30 @@ impl std::fmt::Display for PlanKind {
     }
 }
 
-/// A model made of a step function and a distance closure `d(ψ_start, result)`, with
-/// free action angles: for step functions that do not come from a part.
+/// The guaranteed distance of one step, for a kind whose distance depends only on where
+/// the part meets the action and where it ends: `d(ψ_start, result)` (see
+/// [`ActionModel::step_distance`]). Implemented by the push and squeeze distance tables
+/// and by every closure `Fn(f64, f64) -> f64`.
+pub trait StepDistances: Sync {
+    /// The guaranteed travel from `psi_start` to `result`.
+    ///
+    /// # Errors
+    ///
+    /// As [`ActionModel::step_distance`].
+    fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError>;
+}
+
+impl<F: Fn(f64, f64) -> f64 + Sync> StepDistances for F {
+    fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
+        Ok(self(psi_start, result))
+    }
+}
+
+/// A model made of a step function and its step distances ([`StepDistances`], a closure
+/// `d(ψ_start, result)` or a distance table), with free action angles unless limited by
+/// [`FunctionModel::with_limits`]: the push and squeeze models of a part
+/// ([`push_model`], [`squeeze_model`]), and step functions that do not come from a part
+/// (tests, benches, other programs).
 ///
 /// # Examples
 ///
@@ -253,20 +279,21 @@ impl std::fmt::Display for PlanKind {
 /// let m = FunctionModel::new(PlanKind::Push, f, |a: f64, b: f64| (b - a).abs());
 /// assert_eq!(plan(&m, &PlanOptions::default()).unwrap().steps.len(), 1);
 /// ```
-pub struct FunctionModel<F> {
+#[derive(Debug, Clone)]
+pub struct FunctionModel<D> {
     kind: PlanKind,
     function: StepFunction,
-    distance: F,
+    distances: D,
     frame: ActionFrame,
 }
 
-impl<F: Fn(f64, f64) -> f64 + Sync> FunctionModel<F> {
-    /// The model of `function` under the name of `kind`, costed by `distance`.
-    pub fn new(kind: PlanKind, function: StepFunction, distance: F) -> Self {
+impl<D: StepDistances> FunctionModel<D> {
+    /// The model of `function` under the name of `kind`, costed by `distances`.
+    pub fn new(kind: PlanKind, function: StepFunction, distances: D) -> Self {
         Self {
             kind,
             function,
-            distance,
+            distances,
             frame: ActionFrame::Free,
         }
     }
@@ -280,7 +307,7 @@ impl<F: Fn(f64, f64) -> f64 + Sync> FunctionModel<F> {
     }
 }
 
-impl<F: Fn(f64, f64) -> f64 + Sync> ActionModel for FunctionModel<F> {
+impl<D: StepDistances> ActionModel for FunctionModel<D> {
     fn kind(&self) -> PlanKind {
         self.kind
     }
@@ -299,7 +326,7 @@ impl<F: Fn(f64, f64) -> f64 + Sync> ActionModel for FunctionModel<F> {
         psi_start: f64,
         result: f64,
     ) -> Result<f64, MechanicsError> {
-        Ok((self.distance)(psi_start, result))
+        self.distances.step_distance(psi_start, result)
     }
 }
 
