@@ -107,7 +107,7 @@ pub fn squeeze_step_distance(part: &Part, psi_start: f64, result: f64) -> f64 {
 }
 
 /// [`squeeze_step_distance`] for many steps of one part: the same widths, from the two
-/// support vertices of a [`SupportIndex`] lookup instead of a pass over the hull.
+/// support vertices of an indexed lookup instead of a pass over the hull.
 ///
 /// # Examples
 ///

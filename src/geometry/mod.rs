@@ -22,7 +22,7 @@ pub mod hull;
 pub mod polygon;
 pub mod radius;
 pub mod stable;
-pub mod support_index;
+pub(crate) mod support_index;
 pub mod symmetry;
 pub mod validate;
 

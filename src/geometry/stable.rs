@@ -62,7 +62,7 @@ pub struct SqueezeStable {
 /// The minima of `f` with their capture ranges `(min, from, to)`, unwrapped so that
 /// `from < min.angle < to`, the min's angle normalized to `[0, 2π)` and the range shifted
 /// alike.
-pub fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f64)> {
+pub(crate) fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint, f64, f64)> {
     let n = crit.len();
     let mut out = Vec::new();
     for (k, c) in crit.iter().enumerate() {
@@ -109,7 +109,7 @@ pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
 
 /// [`push_stable_edges`] from an already computed radius function `rho` of `part` and its
 /// critical points `crit` (as [`PiecewiseSinusoid::critical_points`] returns them).
-pub fn push_stable_edges_from(
+pub(crate) fn push_stable_edges_from(
     part: &Part,
     rho: &PiecewiseSinusoid,
     crit: &[CriticalPoint],
@@ -146,7 +146,7 @@ pub fn squeeze_stable_orientations(part: &Part, tol: &Tolerances) -> Vec<Squeeze
 }
 
 /// [`squeeze_stable_orientations`] from the width function's critical points.
-pub fn squeeze_stable_from(crit: &[CriticalPoint]) -> Vec<SqueezeStable> {
+pub(crate) fn squeeze_stable_from(crit: &[CriticalPoint]) -> Vec<SqueezeStable> {
     minima_with_capture(crit)
         .into_iter()
         .map(|(c, from, to)| SqueezeStable {

@@ -9,7 +9,7 @@
 //! So the breakpoints of the push function are the local maxima of `ρ` (a vertex pointing
 //! straight at the fence: unstable), and each step's `result` is the local minimum it
 //! descends to: the part-frame outward normal of a push-stable edge
-//! ([`crate::geometry::stable`]). Steps are built by [`steps_from_critical`] from
+//! ([`crate::geometry::stable`]). Steps are built by `steps_from_critical` from
 //! [`crate::geometry::PiecewiseSinusoid::critical_points`], so no sampling is involved.
 //!
 //! In the world, a part at orientation `θ` (counter-clockwise rotation of the part frame)
@@ -77,7 +77,7 @@ pub fn world_result(f: &StepFunction, theta: f64, phi: f64, tol: &Tolerances) ->
 /// are the minima (`crit` alternating, in angle order, as
 /// [`crate::geometry::PiecewiseSinusoid::critical_points`] returns), with the period from
 /// [`detect_period`].
-pub fn steps_from_critical(crit: &[CriticalPoint], tol: &Tolerances) -> StepFunction {
+pub(crate) fn steps_from_critical(crit: &[CriticalPoint], tol: &Tolerances) -> StepFunction {
     let n = crit.len();
     let maxima: Vec<usize> = (0..n).filter(|&i| crit[i].kind == Extremum::Max).collect();
     if maxima.is_empty() || n < 2 {

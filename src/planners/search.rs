@@ -2,7 +2,7 @@
 //!
 //! Nodes are states (sorted step indices; the empty list stands for the whole circle
 //! before the first action), edges are action classes, weighted by
-//! [`Cost`]` { steps: 1, distance }`. The graph is generated breadth-first from the
+//! `Cost`` { steps: 1, distance }`. The graph is generated breadth-first from the
 //! whole circle; between two states only the cheapest class is kept (ties: the larger
 //! margin, then the first in angle order). [`petgraph::algo::astar()`] then finds the path
 //! of least cost in lexicographic order: fewest actions, then least total guaranteed
@@ -39,7 +39,7 @@ use crate::error::PlanError;
 /// Lexicographic cost of a path: fewest actions first, then fewest steps without a finite
 /// guaranteed distance, then least total finite distance.
 #[derive(Debug, Clone, Copy, Default, PartialEq, PartialOrd)]
-pub struct Cost {
+pub(crate) struct Cost {
     /// Number of actions.
     pub steps: u32,
     /// Number of actions whose guaranteed distance is unbounded (+∞).

@@ -9,7 +9,7 @@ use crate::tol::PLOT_EXTENT_FLOOR;
 use crate::Vec2;
 
 /// At most this many simulated curves are drawn.
-pub const MAX_CURVES: usize = 2000;
+pub(crate) const MAX_CURVES: usize = 2000;
 
 /// What the picture shows (paper frame, lengths in the part's units, CM of the start pose at
 /// the origin).
