@@ -17,6 +17,9 @@ pub enum Error {
     /// Planning or verification failed, or no plan exists.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A strategy file could not be read, parsed, serialized or written.
+    #[error(transparent)]
+    StrategyFile(#[from] crate::strategy::StrategyFileError),
 }
 
 /// Result alias of the crate.

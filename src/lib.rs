@@ -19,6 +19,7 @@
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
 //! | the action model: what a plan kind's actions do and cost, the list of kinds | [`action`] |
 //! | plan and strategy-file types | [`plan`] |
+//! | strategy files on disk: rounding, RON text, read, atomic write | [`strategy`], [`fsutil`] |
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
@@ -32,12 +33,14 @@ pub mod action;
 pub mod analysis;
 pub mod angle;
 pub mod error;
+pub mod fsutil;
 pub mod geometry;
 pub mod io;
 pub mod mechanics;
 pub mod plan;
 pub mod planners;
 pub mod render;
+pub mod strategy;
 pub mod tol;
 pub mod verify;
 
