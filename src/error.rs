@@ -20,6 +20,9 @@ pub enum Error {
     /// A strategy file could not be read, parsed, serialized or written.
     #[error(transparent)]
     StrategyFile(#[from] crate::strategy::StrategyFileError),
+    /// A catalog's folders could not be read or written.
+    #[error(transparent)]
+    Catalog(#[from] crate::catalog::CatalogError),
 }
 
 /// Result alias of the crate.

@@ -24,6 +24,7 @@
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
 //! | SVG pictures | [`render`] |
+//! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
 #![warn(missing_docs)]
@@ -32,6 +33,7 @@
 pub mod action;
 pub mod analysis;
 pub mod angle;
+pub mod catalog;
 pub mod error;
 pub mod fsutil;
 pub mod geometry;
