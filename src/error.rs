@@ -8,6 +8,9 @@ pub enum Error {
     /// Invalid geometry or arguments of the mechanics.
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),
+    /// Simulating a fence alignment failed.
+    #[error(transparent)]
+    AlignSim(#[from] crate::mechanics::align_stats::AlignSimError),
     /// Invalid part geometry.
     #[error(transparent)]
     Geometry(#[from] crate::geometry::GeometryError),

@@ -39,6 +39,7 @@ pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};
 pub mod align;
+pub mod align_stats;
 pub mod distance;
 pub mod push;
 pub mod squeeze;

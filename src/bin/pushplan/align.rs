@@ -1,7 +1,7 @@
 //! `pushplan align`: the orientation a part reaches against a fence, and the guaranteed fence
 //! advance (paper's closed forms, exact bound) checked by simulation with random supports.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,15 +12,14 @@ use pushplan::mechanics::align::{
     align, disk_bound_trace, disk_exact_bound, orientation_after, psi_facing_fence, AdvanceBound,
     Alignment,
 };
+use pushplan::mechanics::align_stats::{
+    simulate_disk_advances, simulate_part_advances, AdvanceStats, SimRequest,
+};
 use pushplan::mechanics::distance::DiskFence;
 use pushplan::mechanics::locus::PushGeometry;
 use pushplan::mechanics::push::push_function;
-use pushplan::mechanics::sample::chunk_rng;
-use pushplan::mechanics::simulate::{simulate_disk, simulate_part, SimOptions, Simulation};
-use pushplan::mechanics::support::{corner_tripods, diametral_dipod, Support, SupportSampler};
 use pushplan::render::align::{align_svg, AlignPicture};
 use pushplan::{angle, Tolerances, Vec2};
-use rayon::prelude::*;
 use serde_json::{json, Value};
 
 /// The stable orientation a part reaches against a straight frictionless fence and the
@@ -103,49 +102,22 @@ struct SimStats {
     max: Option<f64>,
 }
 
-fn stats(sims: Vec<Result<Simulation, String>>, bound: f64, step: f64, seed: u64) -> SimStats {
-    let mut ok = Vec::new();
-    let mut failed = 0;
-    let mut first_error = None;
-    for s in sims {
-        match s {
-            Ok(s) => ok.push(s),
-            Err(e) => {
-                failed += 1;
-                first_error.get_or_insert(e);
-            }
-        }
-    }
-    let adv: Vec<f64> = ok.iter().map(|s| s.advance).collect();
-    let max = adv
-        .iter()
-        .copied()
-        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
-    let min = adv
-        .iter()
-        .copied()
-        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))));
-    let mean = if adv.is_empty() {
-        None
-    } else {
-        Some(adv.iter().sum::<f64>() / adv.len() as f64)
-    };
-    let exceed = adv.iter().filter(|&&x| x > bound).count();
+fn stats(s: AdvanceStats) -> SimStats {
     SimStats {
         json: json!({
-            "count": ok.len(),
-            "failed": failed,
-            "first_error": first_error,
-            "max": num(max),
-            "min": num(min),
-            "mean": num(mean),
-            "max_over_bound": num(max.map(|m| if bound > 0.0 { m / bound } else { f64::NAN })),
-            "exceeding_bound": exceed,
-            "seed": seed,
-            "step_deg": step.to_degrees(),
+            "count": s.count,
+            "failed": s.failed,
+            "first_error": s.first_error,
+            "max": num(s.max),
+            "min": num(s.min),
+            "mean": num(s.mean),
+            "max_over_bound": num(s.max_over_bound),
+            "exceeding_bound": s.exceeding_bound,
+            "seed": s.seed,
+            "step_deg": s.step.to_degrees(),
         }),
-        curves: ok.into_iter().map(|s| s.trace).collect(),
-        max,
+        curves: s.curves,
+        max: s.max,
     }
 }
 
@@ -205,37 +177,12 @@ fn fence_angle(deg: f64, flag: &str) -> anyhow::Result<f64> {
     Ok(deg.to_radians())
 }
 
-/// `n` supports: every corner tripod (polygon vertices whose triangle holds the CM, at most
-/// `n/4`), then alternately random tripods and random corner 4-point supports (on the rim for
-/// the disk), falling back to a random tripod where no corner support exists.
-fn supports(
-    sampler: &SupportSampler,
-    corners: &[Vec2],
-    n: usize,
-    seed: u64,
-) -> anyhow::Result<Vec<Support>> {
-    let mut out = if corners.is_empty() {
-        Vec::new()
-    } else {
-        corner_tripods(corners, n / 4)
-    };
-    let start = out.len();
-    let rest: Vec<Support> = (start..n)
-        .into_par_iter()
-        .map(|i| {
-            let mut rng = chunk_rng(seed, i);
-            if i % 2 == 0 {
-                sampler.tripod(&mut rng)
-            } else {
-                sampler
-                    .corner_k_point(&mut rng, 4)
-                    .or_else(|_| sampler.tripod(&mut rng))
-            }
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .context("drawing random supports")?;
-    out.extend(rest);
-    Ok(out)
+fn sim_request(args: &AlignArgs) -> SimRequest {
+    SimRequest {
+        samples: args.samples,
+        seed: args.seed,
+        record: args.svg.is_some(),
+    }
 }
 
 type Output = (Value, String, AlignPicture);
@@ -267,27 +214,16 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
     })?;
     let final_theta = orientation_after(angle::normalize(al.psi_final), phi, alpha);
     let push_result = push_function(&part, &tol).eval(psi, tol.angle);
-    let rot = al.rotation.abs();
-    let step = if rot > 0.0 {
-        (rot / 400.0).min(1.0 / 400.0)
-    } else {
-        1.0 / 400.0
-    };
     let hull = part.hull();
-    let sims: Vec<Result<Simulation, String>> = if args.samples > 0 {
-        let sampler = SupportSampler::polygon(hull, &tol)?;
-        let sup = supports(&sampler, hull, args.samples, args.seed)?;
-        let opts = SimOptions {
-            max_step: step,
-            record: args.svg.is_some(),
-        };
-        sup.par_iter()
-            .map(|s| simulate_part(hull, s, psi, alpha, &opts, &tol).map_err(|e| e.to_string()))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let st = stats(sims, al.bound.exact, step, args.seed);
+    let st = stats(simulate_part_advances(
+        hull,
+        psi,
+        alpha,
+        al.rotation.abs(),
+        al.bound.exact,
+        &sim_request(args),
+        &tol,
+    )?);
     let b = &al.bound;
     let contacts: Vec<Value> = al
         .contacts
@@ -458,27 +394,14 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
         .context("invalid --radius, --contact-distance or --edge-angle")?;
     let b = disk_exact_bound(&g, b0, b1).context("invalid --from/--to for this geometry")?;
     let rot = b1 - b0;
-    let step = if rot > 0.0 {
-        (rot / 400.0).min(1.0 / 400.0)
-    } else {
-        1.0 / 400.0
-    };
-    let sims: Vec<Result<Simulation, String>> = if args.samples > 0 {
-        let sampler = SupportSampler::disk(a)?;
-        let n_dipods = args.samples / 4;
-        let mut sup = supports(&sampler, &[], args.samples - n_dipods, args.seed)?;
-        sup.extend((0..n_dipods).map(|i| diametral_dipod(a, PI * i as f64 / n_dipods as f64)));
-        let opts = SimOptions {
-            max_step: step,
-            record: args.svg.is_some(),
-        };
-        sup.par_iter()
-            .map(|s| simulate_disk(&g, b0, b1, s, &opts, &tol).map_err(|e| e.to_string()))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let st = stats(sims, b.exact, step, args.seed);
+    let st = stats(simulate_disk_advances(
+        &g,
+        b0,
+        b1,
+        b.exact,
+        &sim_request(args),
+        &tol,
+    )?);
     let out = json!({
         "mode": "disk",
         "radius": a,
