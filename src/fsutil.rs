@@ -44,11 +44,23 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         use std::os::unix::fs::PermissionsExt;
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    let mut tmp = builder.tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
+    let mut tmp = builder.tempfile_in(dir).map_err(without_temporary_path)?;
+    // Through the `File`: `NamedTempFile`'s own `Write` names the temporary file in errors.
+    tmp.as_file_mut().write_all(bytes)?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// `e` without the " at path ..." that `tempfile` appends to an error of creating the
+/// temporary file: its random name means nothing to the caller, who names `path` instead
+/// (as for an error of [`std::fs::File::create`]).
+fn without_temporary_path(e: std::io::Error) -> std::io::Error {
+    let text = e.to_string();
+    match (e.get_ref(), text.rsplit_once(" at path ")) {
+        (Some(_), Some((message, _))) => std::io::Error::new(e.kind(), message.to_string()),
+        _ => e,
+    }
 }
 
 #[cfg(test)]
@@ -77,10 +89,12 @@ mod tests {
     }
 
     #[test]
-    fn a_missing_folder_is_an_error() {
+    fn an_error_names_no_temporary_file() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("no/such/folder/a.ron");
-        assert!(write_atomically(&path, b"x").is_err());
+        let e = write_atomically(&dir.path().join("missing/a.ron"), b"x").unwrap_err();
+        let plain = std::fs::File::create(dir.path().join("missing/b.ron")).unwrap_err();
+        assert_eq!(e.kind(), plain.kind());
+        assert_eq!(e.to_string(), plain.to_string());
     }
 
     #[cfg(unix)]
