@@ -204,6 +204,23 @@ impl AdvanceStats {
     }
 }
 
+/// Runs `simulate` on every support in parallel with step `step`, in support order.
+fn simulate_each(
+    supports: &[Support],
+    step: f64,
+    record: bool,
+    simulate: impl Fn(&Support, &SimOptions) -> Result<Simulation, MechanicsError> + Sync,
+) -> Vec<Result<Simulation, String>> {
+    let opts = SimOptions {
+        max_step: step,
+        record,
+    };
+    supports
+        .par_iter()
+        .map(|s| simulate(s, &opts).map_err(|e| e.to_string()))
+        .collect()
+}
+
 /// Simulates `req.samples` supports of a part (hull `hull`, CM at the origin) pushed from
 /// facing normal `psi` by a fence with face angle `alpha` through a rotation of `rotation`
 /// radians (which sets the step, [`simulation_step`]), and compares the advances with
@@ -243,13 +260,9 @@ pub fn simulate_part_advances(
         let sampler = SupportSampler::polygon(hull, tol).map_err(AlignSimError::Sampler)?;
         let sup =
             fence_supports(&sampler, hull, req.samples, req.seed).map_err(AlignSimError::Draw)?;
-        let opts = SimOptions {
-            max_step: step,
-            record: req.record,
-        };
-        sup.par_iter()
-            .map(|s| simulate_part(hull, s, psi, alpha, &opts, tol).map_err(|e| e.to_string()))
-            .collect()
+        simulate_each(&sup, step, req.record, |s, opts| {
+            simulate_part(hull, s, psi, alpha, opts, tol)
+        })
     } else {
         Vec::new()
     };
@@ -299,13 +312,9 @@ pub fn simulate_disk_advances(
         let mut sup = fence_supports(&sampler, &[], req.samples - n_dipods, req.seed)
             .map_err(AlignSimError::Draw)?;
         sup.extend((0..n_dipods).map(|i| diametral_dipod(g.a, PI * i as f64 / n_dipods as f64)));
-        let opts = SimOptions {
-            max_step: step,
-            record: req.record,
-        };
-        sup.par_iter()
-            .map(|s| simulate_disk(g, beta_from, beta_to, s, &opts, tol).map_err(|e| e.to_string()))
-            .collect()
+        simulate_each(&sup, step, req.record, |s, opts| {
+            simulate_disk(g, beta_from, beta_to, s, opts, tol)
+        })
     } else {
         Vec::new()
     };
