@@ -23,6 +23,7 @@
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
+//! | simulated fence advances against the guaranteed bound: supports, statistics | [`mechanics::align_stats`] |
 //! | SVG pictures | [`render`] |
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |

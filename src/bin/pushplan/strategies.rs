@@ -47,7 +47,7 @@ fn progress_bar(parts: usize) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(parts as u64);
     if let Ok(style) =
-        indicatif::ProgressStyle::with_template("planning {bar:40} {pos}/{len} parts {msg}")
+        indicatif::ProgressStyle::with_template("planning {pos}/{len} parts {wide_bar} {msg}")
     {
         bar.set_style(style);
     }
@@ -62,7 +62,8 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         &parts,
         &CatalogOptions::new(HEADER),
         &|p: CatalogProgress| {
-            bar.set_message(p.part_file.display().to_string());
+            let name = p.part_file.file_name().unwrap_or(p.part_file.as_os_str());
+            bar.set_message(name.to_string_lossy().into_owned());
             bar.inc(1);
         },
     );
