@@ -237,15 +237,17 @@ pub fn part_files(dir: impl AsRef<Path>) -> Result<Vec<PathBuf>, CatalogError> {
 ///
 /// # Examples
 ///
-/// ```no_run
+/// ```
 /// use pushplan::catalog::{plan_catalog, CatalogOptions};
 ///
-/// let entries = plan_catalog("parts", &CatalogOptions::new("generated"), &|p| {
+/// let parts = tempfile::tempdir().unwrap();
+/// std::fs::copy("parts/square.ron", parts.path().join("square.ron")).unwrap();
+/// let entries = plan_catalog(parts.path(), &CatalogOptions::new("generated"), &|p| {
 ///     eprintln!("{}/{} {}", p.done, p.total, p.part_file.display())
 /// })?;
-/// for e in &entries {
-///     println!("{}: {}", e.file_name, if e.outcome.is_ok() { "ok" } else { "failed" });
-/// }
+/// let names: Vec<_> = entries.iter().map(|e| e.file_name.as_str()).collect();
+/// assert_eq!(names, ["square.push.ron", "square.squeeze.ron"]);
+/// assert!(entries.iter().all(|e| e.outcome.is_ok()));
 /// # Ok::<(), pushplan::catalog::CatalogError>(())
 /// ```
 pub fn plan_catalog(
