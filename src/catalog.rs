@@ -25,14 +25,6 @@ use crate::planners::part::{plan_part, PartPlan};
 use crate::planners::PlanOptions;
 use crate::strategy::{round_for_file, to_ron};
 
-// TODO(merge): PlanKind::name
-fn kind_word(kind: PlanKind) -> &'static str {
-    match kind {
-        PlanKind::Push => "push",
-        PlanKind::Squeeze => "squeeze",
-    }
-}
-
 /// What to plan for each part of a catalog, and the header of the files.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CatalogOptions {
@@ -45,7 +37,8 @@ pub struct CatalogOptions {
 }
 
 impl CatalogOptions {
-    /// Push and squeeze plans with the default planner options, files headed by `header`.
+    /// Every plan kind ([`PlanKind::ALL`]) with the default planner options, files headed
+    /// by `header`.
     ///
     /// # Examples
     ///
@@ -58,7 +51,7 @@ impl CatalogOptions {
     /// ```
     pub fn new(header: impl Into<String>) -> Self {
         Self {
-            kinds: vec![PlanKind::Push, PlanKind::Squeeze],
+            kinds: PlanKind::ALL.to_vec(),
             plan: PlanOptions::default(),
             header: header.into(),
         }
@@ -97,7 +90,7 @@ pub enum CatalogFailure {
         stem: String,
     },
     /// The planner found no plan (`unorientable`: no plan exists) or failed.
-    #[error("{path}: {kind} plan: {message}", path = path.display(), kind = kind_word(*kind))]
+    #[error("{path}: {kind} plan: {message}", path = path.display(), kind = kind.name())]
     Plan {
         /// The part file.
         path: PathBuf,
@@ -109,7 +102,7 @@ pub enum CatalogFailure {
         unorientable: bool,
     },
     /// The plan did not replay exactly (a bug).
-    #[error("{path}: internal error: the {kind} plan did not verify", path = path.display(), kind = kind_word(*kind))]
+    #[error("{path}: internal error: the {kind} plan did not verify", path = path.display(), kind = kind.name())]
     NotVerified {
         /// The part file.
         path: PathBuf,
@@ -307,7 +300,7 @@ fn plan_one(path: &Path, opts: &CatalogOptions) -> Vec<CatalogEntry> {
     let entry = |kind: PlanKind, outcome| CatalogEntry {
         part_file: path.to_path_buf(),
         kind,
-        file_name: format!("{stem}.{}.ron", kind_word(kind)),
+        file_name: format!("{stem}.{}.ron", kind.name()),
         outcome,
     };
     let part = match crate::io::load_part_with(path, &opts.plan.tolerances) {
@@ -461,7 +454,7 @@ pub fn sync_catalog(
     let mut suffixes = BTreeSet::new();
     for e in entries {
         expected.insert(e.file_name.as_str());
-        suffixes.insert(format!(".{}.ron", kind_word(e.kind)));
+        suffixes.insert(format!(".{}.ron", e.kind.name()));
         let Ok(planned) = &e.outcome else {
             report.failed += 1;
             continue;

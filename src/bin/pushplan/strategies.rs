@@ -19,7 +19,7 @@ use pushplan::catalog::{
     part_files, plan_parts, sync_catalog, CatalogOptions, CatalogProgress, SyncMode,
 };
 
-use crate::plan::{cross_check, kind_word};
+use crate::plan::cross_check;
 
 /// Plan every part of a folder (push and squeeze) and write the strategy files; with
 /// --check, list stale or missing files instead of writing.
@@ -74,7 +74,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
                 eprintln!(
                     "warning: {}: {}: {}",
                     e.part_file.display(),
-                    kind_word(e.kind),
+                    e.kind.name(),
                     cross_check(&planned.plan)
                 );
             }
