@@ -8,6 +8,9 @@ pub enum Error {
     /// Invalid geometry or arguments of the mechanics.
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),
+    /// Simulating a fence alignment failed.
+    #[error(transparent)]
+    AlignSim(#[from] crate::mechanics::align_stats::AlignSimError),
     /// Invalid part geometry.
     #[error(transparent)]
     Geometry(#[from] crate::geometry::GeometryError),
@@ -17,6 +20,12 @@ pub enum Error {
     /// Planning or verification failed, or no plan exists.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A strategy file could not be read, parsed, serialized or written.
+    #[error(transparent)]
+    StrategyFile(#[from] crate::strategy::StrategyFileError),
+    /// A catalog's folders could not be read or written.
+    #[error(transparent)]
+    Catalog(#[from] crate::catalog::CatalogError),
 }
 
 /// Result alias of the crate.

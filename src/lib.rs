@@ -19,10 +19,13 @@
 //! | mechanics: COR locus of a disk, support distributions, push and squeeze functions | [`mechanics`] |
 //! | the action model: what a plan kind's actions do and cost, the list of kinds | [`action`] |
 //! | plan and strategy-file types | [`plan`] |
+//! | strategy files on disk: rounding, RON text, read, atomic write | [`strategy`], [`fsutil`] |
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
+//! | simulated fence advances against the guaranteed bound: supports, statistics | [`mechanics::align_stats`] |
 //! | SVG pictures | [`render`] |
+//! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
 #![warn(missing_docs)]
@@ -31,13 +34,16 @@
 pub mod action;
 pub mod analysis;
 pub mod angle;
+pub mod catalog;
 pub mod error;
+pub mod fsutil;
 pub mod geometry;
 pub mod io;
 pub mod mechanics;
 pub mod plan;
 pub mod planners;
 pub mod render;
+pub mod strategy;
 pub mod tol;
 pub mod verify;
 
