@@ -51,6 +51,9 @@ pub struct Plan {
     /// far (radians) from an unstable equilibrium (see
     /// [`crate::planners::PlanOptions::start_margin`]).
     pub start_margin: f64,
+    /// Every action after the first keeps every orientation entering it farther than this
+    /// (radians) from a breakpoint (see [`crate::planners::PlanOptions::angle_tolerance`]).
+    pub angle_tolerance: f64,
 }
 
 impl Plan {
@@ -217,6 +220,9 @@ pub struct StrategyFile {
     /// many degrees from an unstable equilibrium (a part balanced there may take arbitrarily
     /// long to leave it).
     pub start_margin_deg: f64,
+    /// Every step after the first keeps every orientation entering it farther than this many
+    /// degrees from a breakpoint: the fence or jaw angle may err by this much.
+    pub angle_tolerance_deg: f64,
     /// Verification evidence.
     pub verification: VerificationEvidence,
 }
@@ -253,6 +259,7 @@ impl StrategyFile {
             period_deg: plan.period.to_degrees(),
             total_guaranteed_distance: plan.total_distance(),
             start_margin_deg: plan.start_margin.to_degrees(),
+            angle_tolerance_deg: plan.angle_tolerance.to_degrees(),
             verification,
         }
     }
@@ -314,6 +321,12 @@ impl StrategyFile {
         if !self.final_normal_deg.is_finite() {
             return Err(bad("final_normal_deg".into(), "must be finite"));
         }
+        if !(self.angle_tolerance_deg.is_finite() && self.angle_tolerance_deg >= 0.0) {
+            return Err(bad(
+                "angle_tolerance_deg".into(),
+                "must be finite and not negative",
+            ));
+        }
         if !(self.start_margin_deg.is_finite() && self.start_margin_deg >= 0.0) {
             return Err(bad(
                 "start_margin_deg".into(),
@@ -331,6 +344,7 @@ impl StrategyFile {
             final_normal: self.final_normal_deg.to_radians(),
             period: self.period_deg.to_radians(),
             start_margin: self.start_margin_deg.to_radians(),
+            angle_tolerance: self.angle_tolerance_deg.to_radians(),
         })
     }
 }
@@ -370,6 +384,7 @@ mod tests {
             final_normal: 0.25,
             period: PI,
             start_margin: 0.0,
+            angle_tolerance: 0.01,
         };
         let ev = VerificationEvidence {
             verified: true,

@@ -88,6 +88,7 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     file.period_deg = round(file.period_deg);
     file.total_guaranteed_distance = round(file.total_guaranteed_distance);
     file.start_margin_deg = round(file.start_margin_deg);
+    file.angle_tolerance_deg = round(file.angle_tolerance_deg);
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -221,6 +222,7 @@ mod tests {
             period_deg: 360.0,
             total_guaranteed_distance: 2.000_000_000_6,
             start_margin_deg: 1.0,
+            angle_tolerance_deg: 0.5,
             verification: VerificationEvidence {
                 verified: true,
                 classes_checked: 2,

@@ -14,18 +14,6 @@ use crate::geometry::hull::edge_normal;
 use crate::Vec2;
 
 /// The normal cones of a counter-clockwise hull, for support-vertex lookups (module docs).
-///
-/// # Examples
-///
-/// ```
-/// use pushplan::geometry::support_index::SupportIndex;
-/// use pushplan::Vec2;
-/// // A square about its centre, counter-clockwise from the lower left corner.
-/// let h = [Vec2::new(-1.0, -1.0), Vec2::new(1.0, -1.0), Vec2::new(1.0, 1.0), Vec2::new(-1.0, 1.0)];
-/// let idx = SupportIndex::new(&h);
-/// assert_eq!(idx.vertex(0.25 * std::f64::consts::PI), 2); // up and right: (1, 1)
-/// assert_eq!(idx.vertex(1.25 * std::f64::consts::PI), 0);
-/// ```
 #[derive(Debug, Clone)]
 pub struct SupportIndex {
     /// `(start of the cone of v, v)`, sorted by angle in `[0, 2π)`.
@@ -79,6 +67,20 @@ impl SupportIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_square_is_supported_by_its_corners() {
+        // A square about its centre, counter-clockwise from the lower left corner.
+        let h = [
+            Vec2::new(-1.0, -1.0),
+            Vec2::new(1.0, -1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(-1.0, 1.0),
+        ];
+        let idx = SupportIndex::new(&h);
+        assert_eq!(idx.vertex(0.25 * std::f64::consts::PI), 2); // up and right: (1, 1)
+        assert_eq!(idx.vertex(1.25 * std::f64::consts::PI), 0);
+    }
 
     /// Against the largest height over all vertices, on an irregular hull with one very
     /// wide and several narrow cones (edge directions 2.9°, 26.6°, 56.3°, 64.1°, 166°, 207°,

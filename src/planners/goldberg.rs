@@ -54,7 +54,7 @@ pub struct Interval {
 /// [`PlanError::InvalidFunction`] for a malformed function, [`PlanError::Unorientable`]
 /// when the widths stop growing before covering a period.
 pub fn intervals(f: &StepFunction, opts: &PlanOptions) -> Result<Vec<Interval>, PlanError> {
-    widths(&StepTable::new(f, &opts.tolerances)?)
+    widths(&StepTable::new(f, &opts.tolerances)?.with_margin(opts.angle_tolerance))
 }
 
 pub(crate) fn widths(t: &StepTable) -> Result<Vec<Interval>, PlanError> {
@@ -82,7 +82,7 @@ pub(crate) fn widths(t: &StepTable) -> Result<Vec<Interval>, PlanError> {
     out.push(first);
     while out.last().expect("non-empty").last - out.last().expect("non-empty").first + 1 < m {
         let prev = out.last().expect("non-empty").width;
-        let limit = prev - 2.0 * t.angle_tol;
+        let limit = prev - 2.0 * t.min_margin;
         let mut best = Interval {
             first: 0,
             last: 0,
@@ -165,7 +165,7 @@ pub(crate) fn plan_goldberg_with(
             ),
         });
     }
-    let t = StepTable::new(model.function(), &opts.tolerances)?;
+    let t = StepTable::new(model.function(), &opts.tolerances)?.with_margin(opts.angle_tolerance);
     super::check_symmetry(&t, opts)?;
     let ws = widths(&t)?;
     let mut moves = vec![Move {
@@ -195,7 +195,7 @@ pub(crate) fn plan_goldberg_with(
             .map(|w| (w[0], w[1]))
             .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)))
             .expect("at least two values");
-        if gh - gl <= 2.0 * t.angle_tol {
+        if gh - gl <= 2.0 * t.min_margin {
             return Err(PlanError::Unorientable {
                 reason: "no room to place the state inside Goldberg's interval".into(),
             });

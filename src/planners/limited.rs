@@ -15,7 +15,7 @@
 //! I' = (I + [lo + τ, hi − τ] + j·p) ∩ W'      for a whole j,
 //! ```
 //!
-//! `τ` twice the angle tolerance (a Minkowski sum of intervals, so every angle of `I'` has a
+//! `τ` the smallest margin plus the angle tolerance (a Minkowski sum of intervals, so every angle of `I'` has a
 //! predecessor in `I` whose difference keeps the margin above `τ`). The first action may
 //! take any angle of any window. Layers are generated breadth-first; a node whose
 //! interval lies inside one already met with the same state and window is dropped. The
@@ -174,11 +174,11 @@ pub(crate) fn plan(
     }
 }
 
-/// How far inside its class every chosen relative angle stays: twice the angle
-/// tolerance, so that the margin the replay measures (which must exceed the tolerance)
-/// survives the round-off of adding and subtracting world angles.
+/// How far inside its class every chosen relative angle stays: the smallest margin plus
+/// the angle tolerance, so that the margin the replay measures (which must exceed the
+/// smallest margin) survives the round-off of adding and subtracting world angles.
 fn edge(t: &StepTable) -> f64 {
-    2.0 * t.angle_tol
+    t.min_margin + t.angle_tol
 }
 
 /// Refuses windows that are empty, wider than a turn or not finite.
@@ -328,6 +328,7 @@ fn assemble(
         final_normal: r.rem_euclid(t.period),
         period: t.period,
         start_margin: opts.start_margin,
+        angle_tolerance: t.min_margin,
     })
 }
 

@@ -105,7 +105,18 @@ pub struct PlanOptions {
     /// over the starts at least this far from every breakpoint. Default
     /// [`DEFAULT_START_MARGIN`].
     pub start_margin: f64,
+    /// The error (radians) of a fence or jaw angle as set on the machine: every action after
+    /// the first keeps every orientation that enters it farther than this from a
+    /// breakpoint of the function, so an action set up to this far off acts the same.
+    /// Default [`DEFAULT_ANGLE_TOLERANCE`]; `0` asks only for the numerical angle
+    /// tolerance ([`Tolerances::angle`]).
+    pub angle_tolerance: f64,
 }
+
+/// Default [`PlanOptions::angle_tolerance`]: 0.5°, a fence or jaw set with an ordinary
+/// protractor or indexing plate (a fixture is set to a fraction of a degree, never to a
+/// thousandth).
+pub const DEFAULT_ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 /// Default [`PlanOptions::start_margin`]: 1° (0.01745 rad), well inside any real part's
 /// orientation uncertainty, and where the bound for a push is still finite and moderate.
@@ -122,6 +133,7 @@ impl Default for PlanOptions {
             max_states: DEFAULT_MAX_STATES,
             beam_width: DEFAULT_BEAM_WIDTH,
             start_margin: DEFAULT_START_MARGIN,
+            angle_tolerance: DEFAULT_ANGLE_TOLERANCE,
         }
     }
 }
@@ -173,7 +185,7 @@ pub(crate) fn plan_with(
     costs: &StepCosts,
     opts: &PlanOptions,
 ) -> Result<Plan, PlanError> {
-    let t = StepTable::new(model.function(), &opts.tolerances)?;
+    let t = StepTable::new(model.function(), &opts.tolerances)?.with_margin(opts.angle_tolerance);
     check_symmetry(&t, opts)?;
     let target = match opts.final_normal {
         None => None,
@@ -257,8 +269,11 @@ pub(crate) struct StepTable {
     pub breakpoints: Vec<f64>,
     /// Results `r_i` of one period, `r_i ∈ [b_i, b_{i+1}]`.
     pub results: Vec<f64>,
-    /// Smallest admissible margin to a breakpoint.
+    /// Two angles closer than this are the same angle ([`Tolerances::angle`]).
     pub angle_tol: f64,
+    /// Every orientation entering an action after the first stays farther than this from
+    /// every breakpoint ([`PlanOptions::angle_tolerance`], at least `angle_tol`).
+    pub min_margin: f64,
 }
 
 impl StepTable {
@@ -300,7 +315,17 @@ impl StepTable {
             breakpoints: f.steps[..m].iter().map(|s| s.from).collect(),
             results: f.steps[..m].iter().map(|s| s.result).collect(),
             angle_tol: tol.angle,
+            min_margin: tol.angle,
         })
+    }
+
+    /// The same table with every action's margin above `margin` (radians; at least the
+    /// angle tolerance).
+    pub fn with_margin(self, margin: f64) -> Self {
+        Self {
+            min_margin: margin.max(self.angle_tol),
+            ..self
+        }
     }
 
     /// Unwrapped breakpoint `l` (any `l`, periodic continuation).
@@ -419,7 +444,7 @@ impl StepTable {
             } else {
                 c[0] + self.period
             };
-            if hi - lo > 2.0 * self.angle_tol {
+            if hi - lo > 2.0 * self.min_margin {
                 out.push((lo, hi));
             }
         }
@@ -558,7 +583,7 @@ impl StepTable {
             } else {
                 crit[0].0 + self.period
             };
-            if hi - lo > 2.0 * self.angle_tol {
+            if hi - lo > 2.0 * self.min_margin {
                 visit(&ClassView {
                     lo,
                     hi,
@@ -765,6 +790,7 @@ impl StepTable {
             final_normal: self.results[last].rem_euclid(self.period),
             period: self.period,
             start_margin: opts.start_margin,
+            angle_tolerance: self.min_margin,
         }
     }
 }

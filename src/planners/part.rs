@@ -99,6 +99,9 @@ pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPla
     let searched = match plan_with(model, &costs, opts) {
         Ok(p) => Some(p),
         Err(PlanError::SearchLimit { .. }) => None,
+        Err(PlanError::Unorientable { reason }) => {
+            return Err(tolerance_reason(model, &costs, opts, reason).into())
+        }
         Err(e) => return Err(e.into()),
     };
     let goldberg = plan_goldberg_with(model, &costs, opts);
@@ -123,4 +126,51 @@ pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPla
         goldberg_steps,
         planner,
     })
+}
+
+/// Bisection steps of [`tolerance_reason`]: the largest workable angle tolerance is found
+/// to `2⁻²⁰` of the requested one (under a millionth of a degree for 0.5°).
+const TOLERANCE_BISECTIONS: usize = 20;
+
+/// The reason a plan does not exist, saying when the angle tolerance is what prevents it,
+/// and the largest tolerance for which a plan exists (found by bisection: a plan for a
+/// tolerance is a plan for every smaller one).
+fn tolerance_reason(
+    model: &dyn ActionModel,
+    costs: &StepCosts,
+    opts: &PlanOptions,
+    reason: String,
+) -> PlanError {
+    let exists = |tolerance: f64| {
+        let o = PlanOptions {
+            angle_tolerance: tolerance,
+            ..opts.clone()
+        };
+        !matches!(
+            plan_with(model, costs, &o),
+            Err(PlanError::Unorientable { .. })
+        )
+    };
+    if opts.angle_tolerance <= opts.tolerances.angle || !exists(0.0) {
+        return PlanError::Unorientable { reason };
+    }
+    let (mut lo, mut hi) = (0.0, opts.angle_tolerance);
+    for _ in 0..TOLERANCE_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if exists(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    PlanError::Unorientable {
+        reason: format!(
+            "no {} plan keeps every step farther than the angle tolerance {:.3}° from a \
+             breakpoint; the largest angle tolerance any plan keeps is {:.4}° (plans exist \
+             below it: set the fences or jaws that precisely, or accept a smaller tolerance)",
+            model.kind().name(),
+            opts.angle_tolerance.to_degrees(),
+            lo.to_degrees()
+        ),
+    }
 }

@@ -199,7 +199,7 @@ impl<'a> Search<'a> {
         match self.prune {
             Some((ws, _)) => {
                 let n = bits.iter().map(|w| w.count_ones() as usize).sum();
-                remaining(ws, self.t.angle_tol, n, self.t.extent_of_bits(bits))
+                remaining(ws, self.t.min_margin, n, self.t.extent_of_bits(bits))
             }
             None => 0,
         }
@@ -288,7 +288,7 @@ impl<'a> Search<'a> {
             let limit = match self.prune {
                 Some((ws, _)) if budget < ws.len() => Some(match budget {
                     0 => f64::NEG_INFINITY,
-                    b => ws[b - 1].width - 2.0 * t.angle_tol,
+                    b => ws[b - 1].width - 2.0 * t.min_margin,
                 }),
                 _ => None,
             };

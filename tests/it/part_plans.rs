@@ -127,6 +127,16 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     d.min(p - d)
 }
 
+/// Planning without an angle tolerance beyond the numerical one: the properties here (every
+/// orientable part has a plan, at most `2n − 1` steps, invariance) are those of exact
+/// planning; `tests/it/tolerances.rs` checks plans under a tolerance.
+fn combinatorial() -> PlanOptions {
+    PlanOptions {
+        angle_tolerance: 0.0,
+        ..PlanOptions::default()
+    }
+}
+
 fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
     let Some(p) = part(v) else {
         return Err(TestCaseError::reject("invalid part"));
@@ -139,7 +149,7 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
     let n = p.hull().len();
     let depth = pushplan::tol::MIN_WELL_DEPTH_RATIO * p.radius();
     for kind in [PlanKind::Push, PlanKind::Squeeze] {
-        let pp = plan_part(&p, kind, &PlanOptions::default()).expect("plan");
+        let pp = plan_part(&p, kind, &combinatorial()).expect("plan");
         prop_assert!(pp.report.is_verified(), "{kind:?} plan does not verify");
         prop_assert!(
             pp.plan.steps.len() < 2 * n,
@@ -179,7 +189,7 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
 
 fn lengths(v: Vec<Vec2>) -> Option<[usize; 2]> {
     let p = part(v)?;
-    let opts = PlanOptions::default();
+    let opts = combinatorial();
     Some(
         [PlanKind::Push, PlanKind::Squeeze]
             .map(|k| plan_part(&p, k, &opts).unwrap().plan.steps.len()),

@@ -17,6 +17,16 @@ use rand::{Rng, SeedableRng};
 
 use crate::common::{centroid, hull, push_function, rotate, squeeze_function, stand_in_distance};
 
+/// Options for the combinatorial properties of the planners (shortest plans, Goldberg's
+/// length, invariance): no angle tolerance beyond the numerical one, so that every
+/// orientable function has a plan (`tests/it/tolerances.rs` checks the tolerance).
+fn combinatorial() -> PlanOptions {
+    PlanOptions {
+        angle_tolerance: 0.0,
+        ..PlanOptions::default()
+    }
+}
+
 /// [`planners::plan`] on the function `f` costed by `d`.
 fn plan_fn(
     kind: PlanKind,
@@ -42,7 +52,7 @@ fn squeeze(verts: &[(f64, f64)]) -> StepFunction {
 }
 
 fn plan_of(kind: PlanKind, f: &StepFunction) -> Plan {
-    plan_fn(kind, f, stand_in_distance, &PlanOptions::default()).expect("plan")
+    plan_fn(kind, f, stand_in_distance, &combinatorial()).expect("plan")
 }
 
 /// Replays the plan on random initial orientations with [`StepFunction::eval`] (a check
@@ -81,13 +91,7 @@ fn check_known(verts: &[(f64, f64)], want_len: usize, want_period_deg: f64) {
     );
     let p = plan_of(PlanKind::Squeeze, &f);
     assert_eq!(p.steps.len(), want_len, "{p:?}");
-    let g = goldberg_fn(
-        PlanKind::Squeeze,
-        &f,
-        stand_in_distance,
-        &PlanOptions::default(),
-    )
-    .unwrap();
+    let g = goldberg_fn(PlanKind::Squeeze, &f, stand_in_distance, &combinatorial()).unwrap();
     assert_eq!(g.steps.len(), want_len);
     let r = verify_plan(&f, &p.angles(), &Tolerances::default()).unwrap();
     assert!(r.is_verified(), "{r:?}");
@@ -217,16 +221,16 @@ proptest! {
             if let Some(m) = p.min_margin() {
                 prop_assert!(r.min_margin.unwrap() >= m - 1e-9);
             }
-            let g = goldberg_fn(kind, &f, stand_in_distance, &PlanOptions::default()).unwrap();
+            let g = goldberg_fn(kind, &f, stand_in_distance, &combinatorial()).unwrap();
             prop_assert_eq!(g.steps.len(), p.steps.len());
             let rg = verify_plan(&f, &g.angles(), &Tolerances::default()).unwrap();
             prop_assert!(rg.is_verified(), "Goldberg {kind:?} {verts:?}: {rg:?}");
             // Goldberg's plan is one of the candidates the exact search compares.
-            let exact = PlanOptions { beam_width: usize::MAX, ..Default::default() };
+            let exact = PlanOptions { beam_width: usize::MAX, ..combinatorial() };
             let p = plan_fn(kind, &f, stand_in_distance, &exact).unwrap();
             prop_assert!(p.total_distance() <= g.total_distance() + 1e-9);
             // Breadth-first search without Goldberg's bound finds the same length.
-            let plain = PlanOptions { interval_pruning: false, max_states: 20_000, ..Default::default() };
+            let plain = PlanOptions { interval_pruning: false, max_states: 20_000, ..combinatorial() };
             match plan_fn(kind, &f, stand_in_distance, &plain) {
                 Ok(b) => {
                     prop_assert_eq!(b.steps.len(), p.steps.len());

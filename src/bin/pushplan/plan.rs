@@ -45,6 +45,17 @@ pub struct PlanArgs {
     /// arbitrarily long to leave it, so no finite distance covers those).
     #[arg(long, value_name = "DEG", default_value_t = 1.0)]
     pub start_margin: f64,
+    /// The error of a fence or jaw angle as set on the machine, in degrees: every step
+    /// after the first keeps every orientation entering it farther than DEG from a
+    /// breakpoint, so a fence set up to DEG off acts the same. When no plan keeps it, exit 1
+    /// with the largest tolerance a plan keeps.
+    #[arg(
+        long = "angle-tol",
+        value_name = "DEG",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
+    pub angle_tol: f64,
 }
 
 /// Header of written strategy files.
@@ -61,6 +72,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         "--start-margin must be between 0 and 90 degrees (exclusive), got {}",
         args.start_margin
     );
+    anyhow::ensure!(
+        args.angle_tol.is_finite() && (0.0..45.0).contains(&args.angle_tol),
+        "--angle-tol must be at least 0 and below 45 degrees, got {}",
+        args.angle_tol
+    );
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
     let kind = args.kind;
     let opts = PlanOptions {
@@ -68,6 +84,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         final_orientation: args.final_orientation.map(f64::to_radians),
         unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
         start_margin: args.start_margin.to_radians(),
+        angle_tolerance: args.angle_tol.to_radians(),
         ..PlanOptions::default()
     };
     let pp = match plan_part(&part, kind, &opts) {

@@ -1,0 +1,174 @@
+//! Plans under an angle tolerance: every step after the first keeps every orientation
+//! farther than the tolerance from a breakpoint, as the independent replay
+//! (`verify::verify_plan`) measures it; parts that need finer angles are refused with the
+//! largest tolerance that works, and that figure is checked by planning on both sides of it.
+
+use proptest::prelude::*;
+use pushplan::action::PlanKind;
+use pushplan::geometry::Part;
+use pushplan::planners::part::plan_part;
+use pushplan::planners::PlanOptions;
+use pushplan::verify::verify_plan;
+use pushplan::{Error, PlanError, Tolerances, Vec2};
+
+use crate::cli_support::{run, text};
+
+fn part(name: &str, v: &[(f64, f64)]) -> Part {
+    let v = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+    Part::new(name, "mm", v, None, &Tolerances::default()).expect("valid part")
+}
+
+fn with_tolerance(deg: f64) -> PlanOptions {
+    PlanOptions {
+        angle_tolerance: deg.to_radians(),
+        ..PlanOptions::default()
+    }
+}
+
+/// The replay's smallest margin of a plan for `p`, or the planner's refusal.
+fn replayed_margin(p: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Option<f64>, Error> {
+    let pp = plan_part(p, kind, opts)?;
+    let f = kind.function(p, &Tolerances::default());
+    let r = verify_plan(&f, &pp.plan.angles(), &Tolerances::default()).expect("replay");
+    assert!(r.is_verified(), "{}: {r:?}", p.name());
+    Ok(r.min_margin)
+}
+
+/// The largest angle tolerance (degrees) a refusal states.
+fn stated_largest(e: &Error) -> f64 {
+    let msg = e.to_string();
+    let at = msg
+        .find("the largest angle tolerance any plan keeps is ")
+        .unwrap_or_else(|| panic!("no largest tolerance in: {msg}"));
+    let rest = &msg[at + "the largest angle tolerance any plan keeps is ".len()..];
+    rest[..rest.find('°').expect("degrees")]
+        .parse()
+        .expect("a number")
+}
+
+#[test]
+fn every_example_plan_keeps_its_margin_above_the_default_tolerance() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("parts");
+    let opts = PlanOptions::default();
+    let tol = opts.angle_tolerance;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let path = e.unwrap().path();
+        let p = pushplan::io::load_part(&path).unwrap();
+        for kind in PlanKind::ALL {
+            match replayed_margin(&p, kind, &opts) {
+                Ok(Some(m)) => assert!(m > tol, "{} {kind}: margin {m} <= {tol}", p.name()),
+                Ok(None) => {}
+                Err(Error::Plan(PlanError::Unorientable { .. })) => {}
+                Err(e) => panic!("{} {kind}: {e}", p.name()),
+            }
+        }
+    }
+}
+
+/// Issue 9, case 4: one vertex of the 60 × 25 mm rectangle moved by 1 µm makes the part
+/// lose its symmetry, and the plan that tells the two halves apart needs a 0.001° step.
+#[test]
+fn issue_9_a_rectangle_moved_by_a_micron_is_refused_with_the_largest_workable_tolerance() {
+    let p = part(
+        "rect-1um",
+        &[(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)],
+    );
+    let e = plan_part(&p, PlanKind::Push, &PlanOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, Error::Plan(PlanError::Unorientable { .. })),
+        "{e}"
+    );
+    let largest = stated_largest(&e);
+    assert!(largest > 0.0 && largest < 0.5, "{largest}");
+    // Below the stated figure a plan exists, and its replayed margins keep it.
+    let below = 0.9 * largest;
+    let m = replayed_margin(&p, PlanKind::Push, &with_tolerance(below))
+        .expect("a plan below the stated tolerance")
+        .expect("a plan of several steps");
+    assert!(m.to_degrees() > below, "{} <= {below}", m.to_degrees());
+    // Above it none does.
+    let above = 1.1 * largest;
+    assert!(matches!(
+        plan_part(&p, PlanKind::Push, &with_tolerance(above)),
+        Err(Error::Plan(PlanError::Unorientable { .. }))
+    ));
+}
+
+#[test]
+fn the_cli_exits_1_naming_the_angle_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("rect-1um.ron");
+    std::fs::write(
+        &f,
+        r#"Part(name: "rect-1um", units: "mm", vertices: [(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)], center_of_mass: None)"#,
+    )
+    .unwrap();
+    let f = f.display().to_string();
+    let out = run(dir.path(), &["plan", "push", &f]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("angle tolerance 0.500°"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = run(dir.path(), &["plan", "push", &f, "--angle-tol", "0.0005"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = run(dir.path(), &["plan", "push", &f, "--angle-tol", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--angle-tol"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+/// Random convex polygons: `n` vertices at sorted random angles and random radii.
+fn convex() -> impl Strategy<Value = Vec<(f64, f64)>> {
+    (5usize..12)
+        .prop_flat_map(|n| {
+            (
+                prop::collection::vec(0.0f64..1.0, n),
+                prop::collection::vec(20.0f64..40.0, n),
+            )
+        })
+        .prop_map(|(mut a, r)| {
+            a.sort_by(f64::total_cmp);
+            a.iter()
+                .zip(&r)
+                .map(|(t, r)| {
+                    let t = t * std::f64::consts::TAU;
+                    (r * t.cos(), r * t.sin())
+                })
+                .collect()
+        })
+}
+
+proptest! {
+    #![proptest_config(crate::proptest_config(48))]
+
+    /// Whatever the tolerance, a plan keeps it in the replay, and a refusal states a
+    /// largest tolerance at which a plan exists.
+    #[test]
+    fn plans_keep_the_requested_angle_tolerance(v in convex(), deg in 0.05f64..3.0) {
+        let Ok(p) = Part::new("random", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &Tolerances::default()) else {
+            return Ok(());
+        };
+        for kind in PlanKind::ALL {
+            match replayed_margin(&p, kind, &with_tolerance(deg)) {
+                Ok(Some(m)) => prop_assert!(m.to_degrees() > deg, "{kind}: {} <= {deg}", m.to_degrees()),
+                Ok(None) => {}
+                Err(e @ Error::Plan(PlanError::Unorientable { .. })) => {
+                    if e.to_string().contains("largest angle tolerance") {
+                        let largest = stated_largest(&e);
+                        prop_assert!(largest < deg);
+                        if largest > 1e-3 {
+                            let m = replayed_margin(&p, kind, &with_tolerance(0.9 * largest));
+                            prop_assert!(m.is_ok(), "{kind}: no plan at 0.9 × {largest}: {m:?}");
+                        }
+                    }
+                }
+                Err(e) => prop_assert!(false, "{kind}: {e}"),
+            }
+        }
+    }
+}
