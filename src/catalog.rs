@@ -373,6 +373,9 @@ pub enum FileState {
     Stale,
     /// The file's text was the planned text.
     UpToDate,
+    /// The file claims a plan for a part and kind that has none now ("no plan exists"):
+    /// removed with [`SyncMode::Write`], so that no file states a plan that is not true.
+    Retracted,
 }
 
 impl FileState {
@@ -382,6 +385,7 @@ impl FileState {
             FileState::Missing => "missing",
             FileState::Stale => "stale",
             FileState::UpToDate => "up to date",
+            FileState::Retracted => "stale: no plan exists now",
         }
     }
 }
@@ -403,8 +407,11 @@ pub struct SyncReport {
     pub changed: Vec<FileSync>,
     /// The number of files already up to date.
     pub up_to_date: usize,
-    /// The number of entries without a file (failed).
+    /// The number of entries without a file (failed), not counting `no_plan`.
     pub failed: usize,
+    /// The entries for which no plan exists (a normal outcome: the part cannot be oriented
+    /// under the request), in entry order.
+    pub no_plan: Vec<usize>,
     /// Files of the output folder named like a strategy file of one of the entries' kinds
     /// (`*.<kind>.ron`) that no entry has, sorted.
     pub orphans: Vec<PathBuf>,
@@ -412,8 +419,9 @@ pub struct SyncReport {
 
 /// Brings `out_dir` in line with `entries`: each planned file that is missing or differs
 /// is written atomically ([`SyncMode::Write`]; `on_write` is called after each write) or
-/// only listed ([`SyncMode::Check`]). Failed entries are counted and leave their file
-/// alone; orphans are listed, never removed.
+/// only listed ([`SyncMode::Check`]). An entry for which no plan exists removes the file
+/// that claimed one ([`FileState::Retracted`]); other failed entries are counted and leave
+/// their file alone; orphans are listed, never removed.
 ///
 /// # Errors
 ///
@@ -452,12 +460,36 @@ pub fn sync_catalog(
     let mut report = SyncReport::default();
     let mut expected = BTreeSet::new();
     let mut suffixes = BTreeSet::new();
-    for e in entries {
+    for (i, e) in entries.iter().enumerate() {
         expected.insert(e.file_name.as_str());
         suffixes.insert(format!(".{}.ron", e.kind.name()));
-        let Ok(planned) = &e.outcome else {
-            report.failed += 1;
-            continue;
+        let planned = match &e.outcome {
+            Ok(planned) => planned,
+            Err(CatalogFailure::Plan {
+                unorientable: true, ..
+            }) => {
+                report.no_plan.push(i);
+                let path = out_dir.join(&e.file_name);
+                if path.is_file() {
+                    let sync = FileSync {
+                        path,
+                        state: FileState::Retracted,
+                    };
+                    if mode == SyncMode::Write {
+                        std::fs::remove_file(&sync.path).map_err(|source| CatalogError::Write {
+                            path: sync.path.clone(),
+                            source,
+                        })?;
+                        on_write(&sync);
+                    }
+                    report.changed.push(sync);
+                }
+                continue;
+            }
+            Err(_) => {
+                report.failed += 1;
+                continue;
+            }
         };
         let path = out_dir.join(&e.file_name);
         let state = match std::fs::read_to_string(&path) {

@@ -54,6 +54,9 @@ pub struct Plan {
     /// Every action after the first keeps every orientation entering it farther than this
     /// (radians) from a breakpoint (see [`crate::planners::PlanOptions::angle_tolerance`]).
     pub angle_tolerance: f64,
+    /// The part tolerances the plan holds for (set by
+    /// [`crate::planners::part::plan_part`]; `None` for a bare step function).
+    pub part_tolerances: Option<crate::action::robust::PartTolerances>,
 }
 
 impl Plan {
@@ -223,6 +226,15 @@ pub struct StrategyFile {
     /// Every step after the first keeps every orientation entering it farther than this many
     /// degrees from a breakpoint: the fence or jaw angle may err by this much.
     pub angle_tolerance_deg: f64,
+    /// The plan holds for every part whose CM lies within this distance of the file's (in
+    /// the part's units); absent for a plan of a bare step function.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub cm_tolerance: Option<f64>,
+    /// The plan holds for every part whose vertices lie within this distance of the file's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub vertex_tolerance: Option<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
 }
@@ -260,6 +272,8 @@ impl StrategyFile {
             total_guaranteed_distance: plan.total_distance(),
             start_margin_deg: plan.start_margin.to_degrees(),
             angle_tolerance_deg: plan.angle_tolerance.to_degrees(),
+            cm_tolerance: plan.part_tolerances.map(|t| t.cm),
+            vertex_tolerance: plan.part_tolerances.map(|t| t.vertex),
             verification,
         }
     }
@@ -345,6 +359,12 @@ impl StrategyFile {
             period: self.period_deg.to_radians(),
             start_margin: self.start_margin_deg.to_radians(),
             angle_tolerance: self.angle_tolerance_deg.to_radians(),
+            part_tolerances: match (self.cm_tolerance, self.vertex_tolerance) {
+                (Some(cm), Some(vertex)) => {
+                    Some(crate::action::robust::PartTolerances { cm, vertex })
+                }
+                _ => None,
+            },
         })
     }
 }
@@ -385,6 +405,7 @@ mod tests {
             period: PI,
             start_margin: 0.0,
             angle_tolerance: 0.01,
+            part_tolerances: None,
         };
         let ev = VerificationEvidence {
             verified: true,

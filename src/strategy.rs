@@ -89,6 +89,8 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     file.total_guaranteed_distance = round(file.total_guaranteed_distance);
     file.start_margin_deg = round(file.start_margin_deg);
     file.angle_tolerance_deg = round(file.angle_tolerance_deg);
+    file.cm_tolerance = file.cm_tolerance.map(round);
+    file.vertex_tolerance = file.vertex_tolerance.map(round);
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -223,6 +225,8 @@ mod tests {
             total_guaranteed_distance: 2.000_000_000_6,
             start_margin_deg: 1.0,
             angle_tolerance_deg: 0.5,
+            cm_tolerance: None,
+            vertex_tolerance: None,
             verification: VerificationEvidence {
                 verified: true,
                 classes_checked: 2,

@@ -68,6 +68,7 @@ use crate::Tolerances;
 
 pub mod distance;
 mod push;
+pub mod robust;
 mod squeeze;
 
 pub use push::{push_model, PushModel};

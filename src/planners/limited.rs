@@ -329,6 +329,7 @@ fn assemble(
         period: t.period,
         start_margin: opts.start_margin,
         angle_tolerance: t.min_margin,
+        part_tolerances: None,
     })
 }
 

@@ -111,6 +111,11 @@ pub struct PlanOptions {
     /// Default [`DEFAULT_ANGLE_TOLERANCE`]; `0` asks only for the numerical angle
     /// tolerance ([`Tolerances::angle`]).
     pub angle_tolerance: f64,
+    /// How far the part as made may differ from its file (CM and vertices), for
+    /// [`part::plan_part`]: the plan must hold for every part within these, or the part is
+    /// refused (see [`crate::action::robust`]). `None`: the default for the part,
+    /// [`crate::action::robust::PartTolerances::default_for`].
+    pub part_tolerances: Option<crate::action::robust::PartTolerances>,
 }
 
 /// Default [`PlanOptions::angle_tolerance`]: 0.5°, a fence or jaw set with an ordinary
@@ -134,6 +139,7 @@ impl Default for PlanOptions {
             beam_width: DEFAULT_BEAM_WIDTH,
             start_margin: DEFAULT_START_MARGIN,
             angle_tolerance: DEFAULT_ANGLE_TOLERANCE,
+            part_tolerances: None,
         }
     }
 }
@@ -791,6 +797,7 @@ impl StepTable {
             period: self.period,
             start_margin: opts.start_margin,
             angle_tolerance: self.min_margin,
+            part_tolerances: None,
         }
     }
 }

@@ -8,6 +8,7 @@
 //! used instead. The plan is then replayed; callers must check
 //! [`PartPlan::report`]`.is_verified()` before writing it anywhere.
 
+use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
 use crate::action::{ActionModel, PlanKind};
 use crate::error::PlanError;
 use crate::geometry::Part;
@@ -83,7 +84,93 @@ pub fn plan_part(
     kind: PlanKind,
     opts: &PlanOptions,
 ) -> Result<PartPlan, crate::Error> {
-    plan_model(kind.model(part, &opts.tolerances).as_ref(), opts)
+    let tols = opts
+        .part_tolerances
+        .unwrap_or_else(|| PartTolerances::default_for(part));
+    let knives = knife_edges(part, kind, &tols);
+    if !knives.is_empty() {
+        return Err(PlanError::Unorientable {
+            reason: knife_reason(part, kind, &tols, &knives),
+        }
+        .into());
+    }
+    // Every breakpoint and stable normal may move by the allowance on a part within the
+    // tolerances: the steps keep it on top of the fence or jaw angle tolerance.
+    let allowance = angle_allowance(part, kind, &tols);
+    let mut pp = plan_with_allowance(kind.model(part, &opts.tolerances).as_ref(), opts, allowance)?;
+    pp.plan.part_tolerances = Some(tols);
+    Ok(pp)
+}
+
+/// Why a part with knife edges is refused, in words (see [`crate::action::robust`]).
+fn knife_reason(
+    part: &Part,
+    kind: PlanKind,
+    tols: &PartTolerances,
+    knives: &[KnifeEdge],
+) -> String {
+    let u = part.units();
+    let n = part.hull().len();
+    let exact = part.length_tolerance(&crate::Tolerances::default());
+    let describe = |k: &KnifeEdge| {
+        let (what, tolerance, room) = match kind {
+            PlanKind::Push => ("the CM's foot", "CM", k.room),
+            PlanKind::Squeeze => ("the other jaw's contact", "vertex", 0.5 * k.room),
+        };
+        let at = if k.offset.abs() <= exact {
+            format!(
+                "{what} lies exactly at its end (a neutral equilibrium: the part may balance \
+                 there or go on)"
+            )
+        } else if k.room == 0.0 {
+            format!(
+                "{what} lies {:.2e} {u} inside its end, a well too shallow to count",
+                k.offset
+            )
+        } else {
+            format!(
+                "{what} lies {:.4} {u} {} its end; a {tolerance} tolerance below {room:.4} \
+                 {u} would settle it",
+                k.offset.abs(),
+                if k.offset > 0.0 { "inside" } else { "outside" }
+            )
+        };
+        format!(
+            "hull edge {} (normal {:.3}°): {at}",
+            k.hull_edge,
+            k.normal.to_degrees()
+        )
+    };
+    let head = format!(
+        "the part may stop on an edge or go on past it, within the CM tolerance {:.4} {u} and \
+         the vertex tolerance {:.4} {u}, and no plan holds for both",
+        tols.cm, tols.vertex
+    );
+    if knives.len() > 3 && 2 * knives.len() > n {
+        // Most edges: a nearly round part (a fine tessellation of a circle).
+        let flattest = knives
+            .iter()
+            .map(|k| {
+                let h =
+                    part.hull()[k.hull_edge].dot(&crate::Vec2::new(k.normal.cos(), k.normal.sin()));
+                (h.hypot(k.offset.max(0.0)) - h).max(0.0)
+            })
+            .fold(0.0f64, f64::max);
+        format!(
+            "the part is nearly round for a {}: {} of its {n} hull edges are knife edges \
+             (its deepest well is {:.2e} {u}, {:.1e} of its radius); {head}; first: {}",
+            kind.name(),
+            knives.len(),
+            flattest,
+            flattest / part.radius(),
+            describe(&knives[0])
+        )
+    } else {
+        format!(
+            "{head}: {}",
+            knives.iter().map(describe).collect::<Vec<_>>().join("; ")
+        )
+    }
 }
 
 /// Plans the kind `model` (see the module docs) and replays the plan: [`plan_part`] for a
@@ -93,14 +180,30 @@ pub fn plan_part(
 ///
 /// As [`plan_part`].
 pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPlan, crate::Error> {
+    plan_with_allowance(model, opts, 0.0)
+}
+
+/// [`plan_model`] with every step's margin kept above the angle tolerance plus
+/// `allowance` (radians: how far the breakpoints may move on a part within its
+/// tolerances); the plan states the angle tolerance alone.
+fn plan_with_allowance(
+    model: &dyn ActionModel,
+    opts: &PlanOptions,
+    allowance: f64,
+) -> Result<PartPlan, crate::Error> {
     // One set of kept step distances for both planners (Goldberg's algorithm repeats many
     // of the search's steps).
     let costs = StepCosts::new(model);
+    let robust = PlanOptions {
+        angle_tolerance: opts.angle_tolerance + allowance,
+        ..opts.clone()
+    };
+    let opts = &robust;
     let searched = match plan_with(model, &costs, opts) {
         Ok(p) => Some(p),
         Err(PlanError::SearchLimit { .. }) => None,
         Err(PlanError::Unorientable { reason }) => {
-            return Err(tolerance_reason(model, &costs, opts, reason).into())
+            return Err(tolerance_reason(model, &costs, opts, allowance, reason).into())
         }
         Err(e) => return Err(e.into()),
     };
@@ -118,6 +221,8 @@ pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPla
     };
     let function = model.function().clone();
     let report = verify_plan(&function, &plan.angles(), &opts.tolerances)?;
+    let mut plan = plan;
+    plan.angle_tolerance = (plan.angle_tolerance - allowance).max(0.0);
     Ok(PartPlan {
         search_steps: (planner == PlannerUsed::Search).then_some(plan.steps.len()),
         plan,
@@ -139,11 +244,14 @@ fn tolerance_reason(
     model: &dyn ActionModel,
     costs: &StepCosts,
     opts: &PlanOptions,
+    allowance: f64,
     reason: String,
 ) -> PlanError {
+    // `opts.angle_tolerance` includes the allowance; the figures stated are the fence or
+    // jaw tolerance alone.
     let exists = |tolerance: f64| {
         let o = PlanOptions {
-            angle_tolerance: tolerance,
+            angle_tolerance: tolerance + allowance,
             ..opts.clone()
         };
         !matches!(
@@ -151,25 +259,47 @@ fn tolerance_reason(
             Err(PlanError::Unorientable { .. })
         )
     };
-    if opts.angle_tolerance <= opts.tolerances.angle || !exists(0.0) {
-        return PlanError::Unorientable { reason };
-    }
-    let (mut lo, mut hi) = (0.0, opts.angle_tolerance);
-    for _ in 0..TOLERANCE_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if exists(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
+    let requested = opts.angle_tolerance - allowance;
+    let largest = |from: f64, to: f64| {
+        let (mut lo, mut hi) = (from, to);
+        for _ in 0..TOLERANCE_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if exists(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
+        lo
+    };
+    if requested <= opts.tolerances.angle || !exists(0.0) {
+        if allowance <= 0.0 || !exists(-allowance) {
+            return PlanError::Unorientable { reason };
+        }
+        // The part tolerances alone leave no room: the largest margin any plan keeps is
+        // less than what they move the breakpoints by.
+        let margin = allowance + largest(-allowance, 0.0);
+        return PlanError::Unorientable {
+            reason: format!(
+                "no {} plan holds on every part within the CM and vertex tolerances: they \
+                 move the breakpoints by up to {:.4}°, and the largest margin any plan keeps \
+                 is {:.4}° (part tolerances about {:.1} times smaller would leave room for \
+                 exact fence angles)",
+                model.kind().name(),
+                allowance.to_degrees(),
+                margin.to_degrees(),
+                allowance / margin.max(f64::MIN_POSITIVE)
+            ),
+        };
     }
+    let lo = largest(0.0, requested);
     PlanError::Unorientable {
         reason: format!(
             "no {} plan keeps every step farther than the angle tolerance {:.3}° from a \
              breakpoint; the largest angle tolerance any plan keeps is {:.4}° (plans exist \
              below it: set the fences or jaws that precisely, or accept a smaller tolerance)",
             model.kind().name(),
-            opts.angle_tolerance.to_degrees(),
+            requested.to_degrees(),
             lo.to_degrees()
         ),
     }

@@ -26,9 +26,20 @@ fn known_plans_from_the_issue() {
             assert_eq!(steps(&plan_json(kind, part)), 1, "{kind} {part}");
         }
     }
-    let tri = plan_json("squeeze", "right-triangle-345.ron");
-    assert_eq!(steps(&tri), 1);
-    assert!((tri["period_deg"].as_f64().unwrap() - 180.0).abs() < 1e-9);
+    // Squeezed along a leg, the 3-4-5 triangle's right-angle corner lies exactly over the
+    // end of the other leg: a neutral equilibrium, so no squeeze plan is claimed (issue 9).
+    let out = run(
+        root(),
+        &["plan", "squeeze", &part_file("right-triangle-345.ron")],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("neutral equilibrium"),
+        "{}",
+        text(&out.stderr)
+    );
+    let tri = plan_json("push", "right-triangle-345.ron");
+    assert!((tri["period_deg"].as_f64().unwrap() - 360.0).abs() < 1e-9);
 }
 
 #[test]
@@ -53,7 +64,7 @@ fn json_has_the_issue_keys_and_the_squeeze_distance_is_the_width_drop() {
     assert_eq!(v["final_orientations_deg"].as_array().unwrap().len(), 2);
     assert!((v["period_deg"].as_f64().unwrap() - 180.0).abs() < 1e-9);
     assert_eq!(v["verification"]["verified"], true);
-    let p = plan_json("push", "l-bracket.ron");
+    let p = plan_json("push", "t-part.ron");
     assert_eq!(p["kind"], "push");
     assert!(p["steps"][0]["push_angle_deg"].is_number());
     assert!((p["period_deg"].as_f64().unwrap() - 360.0).abs() < 1e-9);
@@ -244,7 +255,7 @@ fn final_orientation_request_is_met_or_refused_with_a_reason() {
             &[
                 "plan",
                 "push",
-                &part_file("l-bracket.ron"),
+                &part_file("t-part.ron"),
                 "--final-orientation",
                 "30",
                 "--json",

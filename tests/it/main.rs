@@ -14,6 +14,7 @@ mod cli_align;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;
 mod part_plans;

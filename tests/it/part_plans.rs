@@ -133,8 +133,23 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
 fn combinatorial() -> PlanOptions {
     PlanOptions {
         angle_tolerance: 0.0,
+        part_tolerances: Some(pushplan::action::robust::PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        }),
         ..PlanOptions::default()
     }
+}
+
+/// Whether planning `p` for `kind` refuses it for a knife edge (a well too shallow to
+/// count, or a neutral equilibrium): a case for `tests/it/knife_edges.rs`, not for these
+/// properties.
+fn knife_edged(p: &pushplan::geometry::Part, kind: PlanKind) -> bool {
+    let none = pushplan::action::robust::PartTolerances {
+        cm: 0.0,
+        vertex: 0.0,
+    };
+    !pushplan::action::robust::knife_edges(p, kind, &none).is_empty()
 }
 
 fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
@@ -149,6 +164,9 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
     let n = p.hull().len();
     let depth = pushplan::tol::MIN_WELL_DEPTH_RATIO * p.radius();
     for kind in [PlanKind::Push, PlanKind::Squeeze] {
+        if knife_edged(&p, kind) {
+            continue;
+        }
         let pp = plan_part(&p, kind, &combinatorial()).expect("plan");
         prop_assert!(pp.report.is_verified(), "{kind:?} plan does not verify");
         prop_assert!(
@@ -190,6 +208,9 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
 fn lengths(v: Vec<Vec2>) -> Option<[usize; 2]> {
     let p = part(v)?;
     let opts = combinatorial();
+    if PlanKind::ALL.iter().any(|&k| knife_edged(&p, k)) {
+        return None;
+    }
     Some(
         [PlanKind::Push, PlanKind::Squeeze]
             .map(|k| plan_part(&p, k, &opts).unwrap().plan.steps.len()),

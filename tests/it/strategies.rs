@@ -47,6 +47,24 @@ fn committed_strategies_are_up_to_date_and_verify() {
             .into_owned();
         for kind in ["push", "squeeze"] {
             let f = out_dir.join(format!("{stem}.{kind}.ron"));
+            if !f.exists() {
+                // No file: the planner must refuse the part, with its reason.
+                let part = parts.join(format!("{stem}.ron"));
+                let p = run(&["plan", kind, part.to_str().unwrap()]);
+                assert_eq!(
+                    p.status.code(),
+                    Some(1),
+                    "{}: {}",
+                    f.display(),
+                    text(&p.stderr)
+                );
+                assert!(
+                    text(&p.stderr).contains("plan exists"),
+                    "{}",
+                    text(&p.stderr)
+                );
+                continue;
+            }
             let v = run(&["verify", f.to_str().unwrap()]);
             assert_eq!(
                 v.status.code(),

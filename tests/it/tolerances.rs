@@ -4,6 +4,7 @@
 //! largest tolerance that works, and that figure is checked by planning on both sides of it.
 
 use proptest::prelude::*;
+use pushplan::action::robust::PartTolerances;
 use pushplan::action::PlanKind;
 use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
@@ -18,9 +19,14 @@ fn part(name: &str, v: &[(f64, f64)]) -> Part {
     Part::new(name, "mm", v, None, &Tolerances::default()).expect("valid part")
 }
 
+/// The fence or jaw tolerance `deg` alone, on an exact part.
 fn with_tolerance(deg: f64) -> PlanOptions {
     PlanOptions {
         angle_tolerance: deg.to_radians(),
+        part_tolerances: Some(PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        }),
         ..PlanOptions::default()
     }
 }
@@ -73,11 +79,16 @@ fn issue_9_a_rectangle_moved_by_a_micron_is_refused_with_the_largest_workable_to
         "rect-1um",
         &[(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)],
     );
+    // With the default CM tolerance the breakpoints alone may move by more than any plan's
+    // margin.
     let e = plan_part(&p, PlanKind::Push, &PlanOptions::default()).unwrap_err();
     assert!(
         matches!(e, Error::Plan(PlanError::Unorientable { .. })),
         "{e}"
     );
+    assert!(e.to_string().contains("CM and vertex tolerances"), "{e}");
+    // On an exact part, the fence angle alone.
+    let e = plan_part(&p, PlanKind::Push, &with_tolerance(0.5)).unwrap_err();
     let largest = stated_largest(&e);
     assert!(largest > 0.0 && largest < 0.5, "{largest}");
     // Below the stated figure a plan exists, and its replayed margins keep it.
@@ -104,22 +115,45 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
     )
     .unwrap();
     let f = f.display().to_string();
-    let out = run(dir.path(), &["plan", "push", &f]);
+    let exact = ["--cm-tol", "0"];
+    let out = run(dir.path(), &["plan", "push", &f, exact[0], exact[1]]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(
         text(&out.stderr).contains("angle tolerance 0.500°"),
         "{}",
         text(&out.stderr)
     );
-    let out = run(dir.path(), &["plan", "push", &f, "--angle-tol", "0.0005"]);
+    let out = run(
+        dir.path(),
+        &[
+            "plan",
+            "push",
+            &f,
+            exact[0],
+            exact[1],
+            "--angle-tol",
+            "0.0005",
+        ],
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    let out = run(dir.path(), &["plan", "push", &f, "--angle-tol", "-1"]);
-    assert_eq!(out.status.code(), Some(2));
+    // The default CM tolerance alone moves the breakpoints more than any plan allows.
+    let out = run(dir.path(), &["plan", "push", &f]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(
-        text(&out.stderr).contains("--angle-tol"),
+        text(&out.stderr).contains("CM and vertex tolerances"),
         "{}",
         text(&out.stderr)
     );
+    for bad in ["--angle-tol=-1", "--cm-tol=-1", "--vertex-tol=nan"] {
+        let out = run(dir.path(), &["plan", "push", &f, bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let flag = &bad[..bad.find('=').unwrap()];
+        assert!(
+            text(&out.stderr).contains(flag),
+            "{bad}: {}",
+            text(&out.stderr)
+        );
+    }
 }
 
 /// Random convex polygons: `n` vertices at sorted random angles and random radii.

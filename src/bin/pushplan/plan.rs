@@ -56,6 +56,19 @@ pub struct PlanArgs {
         allow_hyphen_values = true
     )]
     pub angle_tol: f64,
+    /// How far the part's real CM may be from the file's, in the part's units. Default:
+    /// 0.001 times the part's circumscribed radius (0.03 mm on a 30 mm part). The plan holds
+    /// for every CM within it; a part whose edge stability flips within it is refused.
+    #[arg(long = "cm-tol", value_name = "LEN", allow_hyphen_values = true)]
+    pub cm_tol: Option<f64>,
+    /// How far each real vertex may be from the file's, in the part's units. Default 0.
+    #[arg(
+        long = "vertex-tol",
+        value_name = "LEN",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub vertex_tol: f64,
 }
 
 /// Header of written strategy files.
@@ -77,7 +90,33 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         "--angle-tol must be at least 0 and below 45 degrees, got {}",
         args.angle_tol
     );
+    for (flag, v) in [
+        ("--cm-tol", args.cm_tol.unwrap_or(0.0)),
+        ("--vertex-tol", args.vertex_tol),
+    ] {
+        anyhow::ensure!(
+            v.is_finite() && v >= 0.0,
+            "{flag} must be a length of at least 0, got {v}"
+        );
+    }
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let mut part_tolerances = pushplan::action::robust::PartTolerances::default_for(&part);
+    if let Some(cm) = args.cm_tol {
+        part_tolerances.cm = cm;
+    }
+    part_tolerances.vertex = args.vertex_tol;
+    for (flag, v) in [
+        ("--cm-tol", part_tolerances.cm),
+        ("--vertex-tol", args.vertex_tol),
+    ] {
+        anyhow::ensure!(
+            v < part.radius(),
+            "{flag} {v} {} is not below the part's circumscribed radius {:.4} {}",
+            part.units(),
+            part.radius(),
+            part.units()
+        );
+    }
     let kind = args.kind;
     let opts = PlanOptions {
         tolerances: tol,
@@ -85,6 +124,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
         start_margin: args.start_margin.to_radians(),
         angle_tolerance: args.angle_tol.to_radians(),
+        part_tolerances: Some(part_tolerances),
         ..PlanOptions::default()
     };
     let pp = match plan_part(&part, kind, &opts) {

@@ -16,7 +16,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use pushplan::catalog::{
-    part_files, plan_parts, sync_catalog, CatalogOptions, CatalogProgress, SyncMode,
+    part_files, plan_parts, sync_catalog, CatalogFailure, CatalogOptions, CatalogProgress,
+    FileState, SyncMode,
 };
 
 use crate::plan::cross_check;
@@ -81,8 +82,14 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     for e in &entries {
-        if let Err(failure) = &e.outcome {
-            eprintln!("error: {}: {failure}", e.file_name);
+        match &e.outcome {
+            Err(
+                failure @ CatalogFailure::Plan {
+                    unorientable: true, ..
+                },
+            ) => eprintln!("note: {}: {failure}", e.file_name),
+            Err(failure) => eprintln!("error: {}: {failure}", e.file_name),
+            Ok(_) => {}
         }
     }
     let mode = if args.check {
@@ -91,7 +98,11 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         SyncMode::Write
     };
     let report = sync_catalog(&entries, &args.out, mode, &mut |f| {
-        println!("wrote {} (was {})", f.path.display(), f.state.as_str());
+        if f.state == FileState::Retracted {
+            println!("removed {} (no plan exists now)", f.path.display());
+        } else {
+            println!("wrote {} (was {})", f.path.display(), f.state.as_str());
+        }
     })?;
     let mut stale: Vec<String> = Vec::new();
     if args.check {
@@ -120,9 +131,13 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
         if stale.is_empty() && report.failed == 0 {
             println!(
-                "{} strategy files in {} are up to date",
-                entries.len(),
-                args.out.display()
+                "{} strategy files in {} are up to date{}",
+                entries.len() - report.no_plan.len(),
+                args.out.display(),
+                match report.no_plan.len() {
+                    0 => String::new(),
+                    n => format!(" ({n} part and kind pairs have no plan: see the notes)"),
+                }
             );
         }
     }

@@ -1,0 +1,263 @@
+//! A part as made, not as drawn: its CM and vertices are known to tolerances, and a plan
+//! must hold for every part within them.
+//!
+//! # What the tolerances move
+//!
+//! With the CM anywhere within `δ_cm` of its nominal place and every vertex within `δ_v`
+//! of its own:
+//!
+//! - **Breakpoints** of the push function (directions of hull vertices from the CM) turn by
+//!   at most `asin((δ_cm + δ_v)/|v − c|)`; those of the squeeze function (directions
+//!   between an antipodal vertex pair `v, w`) by at most `asin(2δ_v/|v − w|)`.
+//! - **Stable normals** (edge normals) turn by at most `asin(2δ_v/|e|)` for an edge of
+//!   length `|e|`; the CM does not move them.
+//!
+//! [`angle_allowance`] is the largest of these over the part, added to the fence or jaw
+//! angle tolerance: a plan whose every step keeps that margin to every breakpoint acts the
+//! same on every part within the tolerances, provided no edge changes its stability.
+//!
+//! - **Stability** flips where the CM's foot on a hull edge lies within `δ_cm + 2δ_v` of
+//!   the edge's end (push), or where the two jaws' contacts overlap by less than `2δ_v`
+//!   (squeeze): the part may stop on that edge or go on. Such an edge is a *knife edge*
+//!   ([`knife_edges`]); so is a stable edge whose well is shallower than
+//!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
+//!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
+//!   of such wells). A plan through a knife edge would hold for one side only, so
+//!   [`crate::planners::part::plan_part`] refuses the part, naming the edge, the offset and
+//!   how small the tolerance would have to be.
+
+use std::f64::consts::PI;
+
+use super::PlanKind;
+use crate::angle;
+use crate::geometry::Part;
+use crate::tol::MIN_WELL_DEPTH_RATIO;
+use crate::Vec2;
+
+/// Default CM tolerance, relative to the part's circumscribed radius `a`: `10⁻³ · a`
+/// (0.03 mm on a 30 mm part), the CM shift of a uniform part whose outline is cut within
+/// a few hundredths of a millimetre, or of a density gradient of about 0.5 % across it.
+pub const DEFAULT_CM_TOLERANCE_RATIO: f64 = 1e-3;
+
+/// How far, on a part as made, the CM and the vertices may be from where the part file
+/// says (lengths in the part's units).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PartTolerances {
+    /// The CM lies within this distance of its nominal place.
+    pub cm: f64,
+    /// Every vertex lies within this distance of its nominal place.
+    pub vertex: f64,
+}
+
+impl PartTolerances {
+    /// The default for `part`: a CM tolerance of [`DEFAULT_CM_TOLERANCE_RATIO`]` · a` and
+    /// exact vertices.
+    pub fn default_for(part: &Part) -> Self {
+        Self {
+            cm: DEFAULT_CM_TOLERANCE_RATIO * part.radius(),
+            vertex: 0.0,
+        }
+    }
+}
+
+/// A hull edge whose stability can flip within the tolerances (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnifeEdge {
+    /// Hull edge index `k` (from `hull()[k]` to `hull()[k + 1]`).
+    pub hull_edge: usize,
+    /// Its outward normal, in `[0, 2π)`.
+    pub normal: f64,
+    /// Push: the signed distance from the CM's foot on the edge to the nearer end
+    /// (positive inside). Squeeze: the signed overlap of the two jaws' contacts.
+    pub offset: f64,
+    /// The largest the flipping tolerance may be for the edge to keep its stability:
+    /// `|offset|` less the other tolerances (zero when no tolerance is small enough, as
+    /// for a well too shallow to count).
+    pub room: f64,
+}
+
+/// The hull about the CM, with its edges' unit directions and lengths.
+fn edges(part: &Part) -> Vec<(Vec2, Vec2, Vec2, f64)> {
+    let h = part.hull();
+    let m = h.len();
+    (0..m)
+        .map(|k| {
+            let (a, b) = (h[k], h[(k + 1) % m]);
+            let len = (b - a).norm();
+            (a, b, (b - a) / len, len)
+        })
+        .collect()
+}
+
+/// The outward normal of a counter-clockwise edge with unit direction `e`.
+fn normal_of(e: Vec2) -> f64 {
+    angle::normalize(e.y.atan2(e.x) - 0.5 * PI)
+}
+
+/// The hull edges of `part` whose stability for `kind` can flip within `tols`, or whose
+/// well is too shallow to count (see the module docs).
+pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<KnifeEdge> {
+    let a = part.radius();
+    let min_depth = MIN_WELL_DEPTH_RATIO * a;
+    let mut out = Vec::new();
+    for (k, &(pa, pb, e, len)) in edges(part).iter().enumerate() {
+        let n = Vec2::new(e.y, -e.x);
+        let (offset, height, slack) = match kind {
+            // The CM (the origin) has its foot at −pa·e from A and pb·e from B.
+            PlanKind::Push => {
+                let offset = (-pa.dot(&e)).min(pb.dot(&e));
+                (offset, pa.dot(&n), tols.cm + 2.0 * tols.vertex)
+            }
+            // The other jaw touches the hull's lowest points along −n; their projections
+            // onto the edge must overlap the edge.
+            PlanKind::Squeeze => {
+                let low = part
+                    .hull()
+                    .iter()
+                    .map(|v| v.dot(&n))
+                    .fold(f64::INFINITY, f64::min);
+                let near = part.length_tolerance(&crate::Tolerances::default());
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for v in part.hull() {
+                    if v.dot(&n) <= low + near {
+                        let t = (v - pa).dot(&e);
+                        lo = lo.min(t);
+                        hi = hi.max(t);
+                    }
+                }
+                let offset = if hi - lo <= near {
+                    (lo).min(len - lo)
+                } else {
+                    hi.min(len) - lo.max(0.0)
+                };
+                (offset, pa.dot(&n) - low, 2.0 * tols.vertex)
+            }
+        };
+        // A stable edge's well: the rise from the edge to its nearer end vertex.
+        let shallow = offset > 0.0 && (height.hypot(offset) - height) < min_depth;
+        if offset.abs() <= slack || shallow {
+            let others = match kind {
+                PlanKind::Push => 2.0 * tols.vertex,
+                PlanKind::Squeeze => 0.0,
+            };
+            let room = if shallow {
+                0.0
+            } else {
+                (offset.abs() - others).max(0.0)
+            };
+            out.push(KnifeEdge {
+                hull_edge: k,
+                normal: normal_of(e),
+                offset,
+                room,
+            });
+        }
+    }
+    out
+}
+
+/// The largest angle (radians) by which a breakpoint or a stable normal of `kind`'s
+/// function of `part` can move within `tols` (see the module docs).
+pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f64 {
+    let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
+    let mut worst = 0.0f64;
+    let es = edges(part);
+    if tols.vertex > 0.0 {
+        for &(_, _, _, len) in &es {
+            worst = worst.max(turn(2.0 * tols.vertex, len));
+        }
+    }
+    let h = part.hull();
+    match kind {
+        PlanKind::Push => {
+            for v in h {
+                worst = worst.max(turn(tols.cm + tols.vertex, v.norm()));
+            }
+        }
+        PlanKind::Squeeze => {
+            if tols.vertex > 0.0 {
+                for (i, v) in h.iter().enumerate() {
+                    for w in &h[i + 1..] {
+                        worst = worst.max(turn(2.0 * tols.vertex, (v - w).norm()));
+                    }
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Tolerances;
+
+    fn part(v: &[(f64, f64)], cm: Option<(f64, f64)>) -> Part {
+        let v = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+        Part::new(
+            "p",
+            "mm",
+            v,
+            cm.map(|(x, y)| Vec2::new(x, y)),
+            &Tolerances::default(),
+        )
+        .unwrap()
+    }
+
+    const RECT: [(f64, f64); 4] = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+
+    #[test]
+    fn a_rectangle_has_no_knife_edge() {
+        let p = part(&RECT, None);
+        let t = PartTolerances::default_for(&p);
+        for kind in PlanKind::ALL {
+            assert!(knife_edges(&p, kind, &t).is_empty(), "{kind}");
+        }
+    }
+
+    #[test]
+    fn a_cm_a_micron_inside_an_edge_end_is_a_knife_edge() {
+        // The CM 0.001 mm inside the end x = 60 of the bottom edge.
+        let p = part(&RECT, Some((59.999, 12.5)));
+        let t = PartTolerances::default_for(&p);
+        let k = knife_edges(&p, PlanKind::Push, &t);
+        assert!(
+            k.iter()
+                .any(|e| e.hull_edge == 0 && (e.offset - 0.001).abs() < 1e-9),
+            "{k:?}"
+        );
+        // The squeeze function does not depend on the CM.
+        assert!(knife_edges(&p, PlanKind::Squeeze, &t).is_empty());
+    }
+
+    #[test]
+    fn an_edge_is_a_knife_edge_only_within_the_cm_tolerance() {
+        // The CM 1 mm inside the end of the bottom edge and the top edge.
+        let p = part(&RECT, Some((59.0, 12.5)));
+        let near = PartTolerances {
+            cm: 1.5,
+            vertex: 0.0,
+        };
+        let far = PartTolerances {
+            cm: 0.5,
+            vertex: 0.0,
+        };
+        let k = knife_edges(&p, PlanKind::Push, &near);
+        assert_eq!(k.len(), 2, "{k:?}");
+        assert!(k.iter().all(|e| (e.room - 1.0).abs() < 1e-9));
+        assert!(knife_edges(&p, PlanKind::Push, &far).is_empty());
+    }
+
+    #[test]
+    fn the_allowance_is_the_cm_tolerance_seen_from_the_nearest_vertex() {
+        let p = part(&RECT, None);
+        let t = PartTolerances {
+            cm: 0.1,
+            vertex: 0.0,
+        };
+        let nearest = 30f64.hypot(12.5);
+        let want = (0.1 / nearest).asin();
+        assert!((angle_allowance(&p, PlanKind::Push, &t) - want).abs() < 1e-15);
+        assert_eq!(angle_allowance(&p, PlanKind::Squeeze, &t), 0.0);
+    }
+}
