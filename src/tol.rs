@@ -170,3 +170,20 @@ pub const TICK_AT_ZERO: f64 = 1e-12;
 /// rounding), and `1e-6` ° leaves room for the replay's own round-off while still
 /// catching any edit of the stated angles in their first six decimals.
 pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;
+
+// Verification.
+
+/// Relative tolerance (times the larger magnitude) for comparing a strategy file's stated
+/// guaranteed distances with the ones `pushplan verify` recomputes, default `1e-6`. The
+/// planners cost steps from lookup tables and verification from the direct distances (the
+/// push contact walk, the squeeze width over the hull), which agree to round-off (about
+/// `1e-12` relative); the files keep 9 decimals. `1e-6` leaves room for both and still
+/// catches any edit in a distance's first six significant digits.
+pub const STATED_DISTANCE_RELATIVE: f64 = 1e-6;
+
+/// Relative floor (times the part's circumscribed radius `a`) under the tolerance of
+/// [`STATED_DISTANCE_RELATIVE`], default `1e-8`, for distances near zero (a step that
+/// barely turns the part), where a relative tolerance vanishes: it covers the files'
+/// rounding to 9 decimals (`5·10⁻¹⁰` units) for any part of radius `a ≥ 0.05` units, and
+/// is 0.3 nm on a 30 mm part, far below any edit worth making.
+pub const STATED_DISTANCE_FLOOR: f64 = 1e-8;

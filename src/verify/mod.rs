@@ -8,7 +8,8 @@
 //!
 //! - [`verify_plan`]: replays world action angles on a step function;
 //! - [`verify_strategy`]: checks a strategy file against its part (the geometry hash, then
-//!   the replay of its steps, then what the file states against what the replay gives);
+//!   the replay of its steps, then every field the file states against what the part
+//!   gives: [`FieldMismatch`] names each one that differs);
 //! - [`default_part_path`]: where a strategy file's part is found by default.
 //!
 //! # Method
@@ -27,9 +28,20 @@
 //! The final orientations are reduced modulo the period and merged within the angle
 //! tolerance. The plan verifies when no class met a breakpoint and one final orientation
 //! remains.
+//!
+//! A strategy file's margins and guaranteed distances are recomputed from the same walk:
+//! each step's margin is the smallest distance of a class's met normal `ψ` to a breakpoint,
+//! and its distance the worst, over the classes, of the kind's *direct* step distance from
+//! `ψ` turning by `r − ψ` (the push contact walk, the squeeze width over the hull; not the
+//! planners' lookup tables). The first step meets every normal, so its distance is the
+//! worst over every start at least the file's `start_margin_deg` from a breakpoint: the
+//! distance grows from a step's result towards both of its breakpoints, so that is the
+//! worse of the two covered ends of each step.
 
+mod recompute;
 mod replay;
 mod strategy;
 
+pub use recompute::{Recomputed, RecomputedStep};
 pub use replay::{verify_plan, ClassFailure, VerifyReport};
-pub use strategy::{default_part_path, verify_strategy, StrategyCheck};
+pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};

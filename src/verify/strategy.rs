@@ -1,40 +1,133 @@
 //! A strategy file checked against its part: the geometry hash, the exact replay of its
-//! steps, and what the file states against what the replay gives.
+//! steps, and every field it states against what the part gives.
 
 use std::path::{Path, PathBuf};
 
+use serde::Serialize;
+
+use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, VerifyReport};
 use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::plan::StrategyFile;
-use crate::tol::{Tolerances, STATED_ANGLE_TOLERANCE_DEG};
+use crate::tol::{
+    Tolerances, STATED_ANGLE_TOLERANCE_DEG, STATED_DISTANCE_FLOOR, STATED_DISTANCE_RELATIVE,
+};
+
+/// A value a strategy file states, or the one verification recomputes for it.
+///
+/// In JSON: a number, a list of numbers, a count, a flag or a string; `null` for an
+/// unbounded distance (`inf`, as in the files' JSON) and for an absent field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum FieldValue {
+    /// A number (a distance, or an angle in degrees); `+∞` for an unbounded distance.
+    Number(f64),
+    /// A list of angles in degrees.
+    Angles(Vec<f64>),
+    /// A count.
+    Count(usize),
+    /// A flag.
+    Flag(bool),
+    /// A name, or why a value could not be recomputed.
+    Text(String),
+    /// The field is absent.
+    Absent,
+}
+
+impl std::fmt::Display for FieldValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FieldValue::Number(x) => write!(f, "{x}"),
+            FieldValue::Angles(v) => {
+                let items: Vec<String> = v.iter().map(f64::to_string).collect();
+                write!(f, "[{}]", items.join(", "))
+            }
+            FieldValue::Count(n) => write!(f, "{n}"),
+            FieldValue::Flag(b) => write!(f, "{b}"),
+            FieldValue::Text(t) => write!(f, "{t:?}"),
+            FieldValue::Absent => f.write_str("absent"),
+        }
+    }
+}
+
+impl From<Option<f64>> for FieldValue {
+    fn from(v: Option<f64>) -> Self {
+        v.map_or(FieldValue::Absent, FieldValue::Number)
+    }
+}
+
+/// One field of a strategy file whose stated value is not what verification recomputes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldMismatch {
+    /// The field's path as written in the file: `part`, `steps[1].guaranteed_distance`,
+    /// `verification.min_margin_deg`, …
+    pub field: String,
+    /// What the file states.
+    pub stated: FieldValue,
+    /// What verification recomputes from the part.
+    pub recomputed: FieldValue,
+}
+
+impl std::fmt::Display for FieldMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: the file states {}, recomputed {}",
+            self.field, self.stated, self.recomputed
+        )
+    }
+}
 
 /// The outcome of [`verify_strategy`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct StrategyCheck {
     /// The exact replay of the file's steps on the part.
     pub report: VerifyReport,
-    /// Where what the file states disagrees with the replay, a sentence each starting with
-    /// the field's name.
-    pub mismatches: Vec<String>,
+    /// The steps' margins and distances recomputed from the part.
+    pub recomputed: Recomputed,
+    /// Every field whose stated value disagrees with the recomputed one, in the file's order.
+    pub mismatches: Vec<FieldMismatch>,
 }
 
 impl StrategyCheck {
-    /// The replay orients the part and the file states what it gives.
+    /// The replay orients the part and every field the file states is what the part gives.
     pub fn is_verified(&self) -> bool {
         self.report.is_verified() && self.mismatches.is_empty()
     }
 }
 
 /// Checks strategy file `file` against `part`: its geometry hash, then the exact replay of
-/// its steps on the part's step function of the file's kind, then the period and final
-/// orientations it states.
+/// its steps on the part's step function of the file's kind, then every field it states,
+/// recomputed from the part without the planners.
+///
+/// # Checks
+///
+/// - `part`: the part's name;
+/// - `steps[i].margin_deg`: absent for the first step; for a later one, the smallest
+///   distance of the normal any class meets it with to a breakpoint;
+/// - `steps[i].guaranteed_distance`: the worst direct distance over the orientations
+///   entering the step (for the first, over every start at least `start_margin_deg` from a
+///   breakpoint), `inf` only when that is unbounded;
+/// - `total_guaranteed_distance`: the sum of the recomputed distances;
+/// - `final_orientations_deg` (one per period in a turn), `final_normal_deg` (modulo the
+///   period) and `period_deg`;
+/// - `verification.*`: the replay's evidence ([`VerifyReport::evidence`]).
+///
+/// # Tolerances
+///
+/// Angles within [`STATED_ANGLE_TOLERANCE_DEG`]; distances within
+/// [`STATED_DISTANCE_RELATIVE`] of the larger one plus [`STATED_DISTANCE_FLOOR`] times the
+/// part's circumscribed radius; counts and flags exactly.
 ///
 /// # Errors
 ///
 /// - [`PlanError::GeometryMismatch`] when the file was made for another geometry;
 /// - [`PlanError::InvalidPlan`] naming the field when the file is malformed;
 /// - [`PlanError::InvalidFunction`] when the part's step function is malformed.
+///
+/// A distance that cannot be recomputed is a mismatch (its reason as the recomputed
+/// value), not an error.
 ///
 /// # Examples
 ///
@@ -45,8 +138,11 @@ impl StrategyCheck {
 /// let tol = Tolerances::default();
 /// let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
 /// let p = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
-/// let file = plan_part(&p, PlanKind::Squeeze, &PlanOptions::default()).unwrap().strategy_file(&p);
+/// let mut file = plan_part(&p, PlanKind::Squeeze, &PlanOptions::default()).unwrap().strategy_file(&p);
 /// assert!(verify_strategy(&file, &p, &tol).unwrap().is_verified());
+/// file.steps[0].guaranteed_distance /= 2.0;
+/// let check = verify_strategy(&file, &p, &tol).unwrap();
+/// assert_eq!(check.mismatches[0].field, "steps[0].guaranteed_distance");
 /// ```
 pub fn verify_strategy(
     file: &StrategyFile,
@@ -62,9 +158,22 @@ pub fn verify_strategy(
     }
     let plan = file.to_plan()?;
     let f = file.kind.function(part, tol);
-    let report = verify_plan(&f, &plan.angles(), tol)?;
-    let mismatches = stated_mismatches(file, &report);
-    Ok(StrategyCheck { report, mismatches })
+    let angles = plan.angles();
+    let report = verify_plan(&f, &angles, tol)?;
+    let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
+    let mismatches = Comparison {
+        file,
+        part,
+        report: &report,
+        recomputed: &recomputed,
+        out: Vec::new(),
+    }
+    .run();
+    Ok(StrategyCheck {
+        report,
+        recomputed,
+        mismatches,
+    })
 }
 
 /// The default part file of a strategy file: `<parent of its folder>/parts/<name>.ron`
@@ -92,32 +201,163 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     d.min(p - d)
 }
 
-/// Where the file's stated period or final orientation disagrees with the replay.
-fn stated_mismatches(file: &StrategyFile, report: &VerifyReport) -> Vec<String> {
-    let mut m = Vec::new();
-    let p = report.period.to_degrees();
-    if (file.period_deg - p).abs() > STATED_ANGLE_TOLERANCE_DEG {
-        m.push(format!(
-            "period_deg: the file states {:.6}°, the part's function has {p:.6}°",
-            file.period_deg
-        ));
+/// Whether two lists of angles (degrees) hold the same angles modulo `p`, in any order.
+fn same_angles(a: &[f64], b: &[f64], p: f64) -> bool {
+    let near = |x: f64, v: &[f64]| {
+        v.iter()
+            .any(|&y| dist_mod(x, y, p) <= STATED_ANGLE_TOLERANCE_DEG)
+    };
+    a.len() == b.len() && a.iter().all(|&x| near(x, b)) && b.iter().all(|&y| near(y, a))
+}
+
+/// A file's stated fields against the replay and the recomputed steps.
+struct Comparison<'a> {
+    file: &'a StrategyFile,
+    part: &'a Part,
+    report: &'a VerifyReport,
+    recomputed: &'a Recomputed,
+    out: Vec<FieldMismatch>,
+}
+
+impl Comparison<'_> {
+    fn push(&mut self, field: impl Into<String>, stated: FieldValue, recomputed: FieldValue) {
+        self.out.push(FieldMismatch {
+            field: field.into(),
+            stated,
+            recomputed,
+        });
     }
-    if report.is_verified() {
-        let got = report.final_orientations[0].to_degrees();
-        if file.final_orientations_deg.is_empty()
-            || file
-                .final_orientations_deg
-                .iter()
-                .any(|&t| dist_mod(t, got, p) > STATED_ANGLE_TOLERANCE_DEG)
-        {
-            m.push(format!(
-                "final_orientations_deg: the file states {:?}, the replay ends at {got:.6}° \
-                 modulo {p:.3}°",
-                file.final_orientations_deg
-            ));
+
+    /// Compares optional angles in degrees (both absent, or within the angle tolerance,
+    /// modulo `p` when given).
+    fn angle(&mut self, field: String, stated: Option<f64>, got: Option<f64>, p: Option<f64>) {
+        let same = match (stated, got) {
+            (None, None) => true,
+            (Some(a), Some(b)) => match p {
+                Some(p) => dist_mod(a, b, p) <= STATED_ANGLE_TOLERANCE_DEG,
+                None => (a - b).abs() <= STATED_ANGLE_TOLERANCE_DEG,
+            },
+            _ => false,
+        };
+        if !same {
+            self.push(field, stated.into(), got.into());
         }
     }
-    m
+
+    /// Compares a stated distance with a recomputed one (see [`verify_strategy`]'s
+    /// tolerances; `inf` matches only `inf`).
+    fn distance(&mut self, field: String, stated: f64, got: &Result<f64, String>) {
+        let floor = STATED_DISTANCE_FLOOR * self.part.radius();
+        match got {
+            Ok(d) if d.is_infinite() || stated.is_infinite() => {
+                if *d != stated {
+                    self.push(field, FieldValue::Number(stated), FieldValue::Number(*d));
+                }
+            }
+            Ok(d) => {
+                let tol = STATED_DISTANCE_RELATIVE * stated.abs().max(d.abs()) + floor;
+                if (stated - d).abs() > tol {
+                    self.push(field, FieldValue::Number(stated), FieldValue::Number(*d));
+                }
+            }
+            Err(why) => self.push(
+                field,
+                FieldValue::Number(stated),
+                FieldValue::Text(format!("not computable: {why}")),
+            ),
+        }
+    }
+
+    fn count(&mut self, field: &str, stated: usize, got: usize) {
+        if stated != got {
+            self.push(field, FieldValue::Count(stated), FieldValue::Count(got));
+        }
+    }
+
+    fn angles(&mut self, field: &str, stated: &[f64], got: Vec<f64>, p: f64) {
+        if !same_angles(stated, &got, p) {
+            self.push(
+                field,
+                FieldValue::Angles(stated.to_vec()),
+                FieldValue::Angles(got),
+            );
+        }
+    }
+
+    /// Every mismatch, in the order of the file's fields.
+    fn run(mut self) -> Vec<FieldMismatch> {
+        let (file, report, re) = (self.file, self.report, self.recomputed);
+        if file.part != self.part.name() {
+            self.push(
+                "part",
+                FieldValue::Text(file.part.clone()),
+                FieldValue::Text(self.part.name().to_string()),
+            );
+        }
+        for (i, (s, r)) in file.steps.iter().zip(&re.steps).enumerate() {
+            let margin = r.margin.map(f64::to_degrees);
+            self.angle(format!("steps[{i}].margin_deg"), s.margin_deg, margin, None);
+            let field = format!("steps[{i}].guaranteed_distance");
+            self.distance(field, s.guaranteed_distance, &r.guaranteed_distance);
+        }
+        let p = report.period.to_degrees();
+        if report.is_verified() {
+            let base = report.final_orientations[0].to_degrees();
+            let turns = (360.0 / p).round() as usize;
+            let finals = (0..turns).map(|j| base + j as f64 * p).collect();
+            self.angles(
+                "final_orientations_deg",
+                &file.final_orientations_deg,
+                finals,
+                360.0,
+            );
+            let normal = re.final_normal.map(f64::to_degrees);
+            self.angle(
+                "final_normal_deg".into(),
+                Some(file.final_normal_deg),
+                normal,
+                Some(p),
+            );
+        }
+        self.angle("period_deg".into(), Some(file.period_deg), Some(p), None);
+        let total = file.total_guaranteed_distance;
+        self.distance(
+            "total_guaranteed_distance".into(),
+            total,
+            &re.total_distance(),
+        );
+        let (stated, got) = (&file.verification, report.evidence());
+        if stated.verified != got.verified {
+            self.push(
+                "verification.verified",
+                FieldValue::Flag(stated.verified),
+                FieldValue::Flag(got.verified),
+            );
+        }
+        self.count(
+            "verification.classes_checked",
+            stated.classes_checked,
+            got.classes_checked,
+        );
+        self.count(
+            "verification.unstable_equilibria",
+            stated.unstable_equilibria,
+            got.unstable_equilibria,
+        );
+        self.angle(
+            "verification.min_margin_deg".into(),
+            stated.min_margin_deg,
+            got.min_margin_deg,
+            None,
+        );
+        self.angles(
+            "verification.final_orientations_deg",
+            &stated.final_orientations_deg,
+            got.final_orientations_deg,
+            p,
+        );
+        self.out
+    }
 }
 
 #[cfg(test)]
@@ -142,18 +382,50 @@ mod tests {
         bad.final_orientations_deg[0] += 10.0;
         let c = verify_strategy(&bad, &p, &tol).unwrap();
         assert!(c.report.is_verified() && !c.is_verified());
-        assert!(
-            c.mismatches[0].starts_with("final_orientations_deg"),
-            "{c:?}"
-        );
+        assert_eq!(c.mismatches[0].field, "final_orientations_deg", "{c:?}");
         let mut bad = file.clone();
         bad.period_deg = 90.0;
         let c = verify_strategy(&bad, &p, &tol).unwrap();
-        assert!(c.mismatches[0].starts_with("period_deg"), "{c:?}");
+        assert_eq!(c.mismatches[0].field, "period_deg", "{c:?}");
         let mut bad = file;
         bad.geometry_hash = "0".into();
         let e = verify_strategy(&bad, &p, &tol).unwrap_err();
         assert!(matches!(e, PlanError::GeometryMismatch { .. }), "{e}");
+    }
+
+    /// A distance within the stated tolerance of the recomputed one passes, one just beyond
+    /// it does not, and `inf` matches only `inf`.
+    #[test]
+    fn distances_compare_within_the_stated_relative_tolerance() {
+        let tol = Tolerances::default();
+        let p = rect();
+        let file = plan_part(&p, PlanKind::Squeeze, &PlanOptions::default())
+            .unwrap()
+            .strategy_file(&p);
+        let d = file.steps[0].guaranteed_distance;
+        let slack = STATED_DISTANCE_RELATIVE * d;
+        let fields = |scale: f64| {
+            let mut f = file.clone();
+            f.steps[0].guaranteed_distance = d + scale * slack;
+            f.total_guaranteed_distance += scale * slack;
+            let c = verify_strategy(&f, &p, &tol).unwrap();
+            c.mismatches
+                .into_iter()
+                .map(|m| m.field)
+                .collect::<Vec<_>>()
+        };
+        assert!(fields(0.5).is_empty());
+        assert_eq!(
+            fields(3.0),
+            ["steps[0].guaranteed_distance", "total_guaranteed_distance"]
+        );
+        let mut f = file.clone();
+        f.steps[0].guaranteed_distance = f64::INFINITY;
+        let c = verify_strategy(&f, &p, &tol).unwrap();
+        let m = &c.mismatches[0];
+        assert_eq!(m.field, "steps[0].guaranteed_distance");
+        assert_eq!(m.stated, FieldValue::Number(f64::INFINITY));
+        assert_eq!(m.recomputed, FieldValue::Number(d));
     }
 
     #[test]

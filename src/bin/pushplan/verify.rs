@@ -7,18 +7,19 @@ use std::process::ExitCode;
 
 use pushplan::error::PlanError;
 use pushplan::plan::StrategyFile;
-use pushplan::verify::{default_part_path, verify_strategy, VerifyReport};
+use pushplan::verify::{default_part_path, verify_strategy, FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
 use serde_json::json;
 
 use crate::output::{opt_deg, read_strategy};
 
-/// Replay a strategy file exactly over every class of initial orientations and check that
-/// it leaves the part in one orientation modulo the period.
+/// Replay a strategy file exactly over every class of initial orientations, check that it
+/// leaves the part in one orientation modulo the period, and recompute every field it
+/// states (part name, margins, guaranteed distances and their total, final orientations and
+/// normal, period, verification evidence), listing each one that differs.
 ///
-/// Exit status: 0 verified, 1 the plan does not orient the part (or the file's stated
-/// outcome is not what the replay gives), 2 error (bad file, part not found, geometry hash
-/// differs).
+/// Exit status: 0 verified, 1 the plan does not orient the part or a stated field is not
+/// what the part gives, 2 error (bad file, part not found, geometry hash differs).
 #[derive(Debug, clap::Args)]
 pub struct VerifyArgs {
     /// The strategy file (RON).
@@ -77,7 +78,7 @@ fn print_json(
     part_path: &Path,
     file: &StrategyFile,
     report: &VerifyReport,
-    mismatches: &[String],
+    mismatches: &[FieldMismatch],
     ok: bool,
 ) -> std::io::Result<()> {
     let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
@@ -110,7 +111,7 @@ fn print_table(
     part_path: &Path,
     file: &StrategyFile,
     report: &VerifyReport,
-    mismatches: &[String],
+    mismatches: &[FieldMismatch],
     ok: bool,
 ) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
@@ -168,7 +169,10 @@ fn print_table(
         out,
         "  {}",
         if ok {
-            "VERIFIED: every initial orientation ends in one orientation modulo the period"
+            "VERIFIED: every initial orientation ends in one orientation modulo the period, \
+             and every stated field is what the part gives"
+        } else if report.is_verified() {
+            "NOT VERIFIED: the file states fields the part does not give"
         } else {
             "NOT VERIFIED: the plan does not orient the part"
         }

@@ -1,0 +1,202 @@
+//! What a strategy file states about its steps, recomputed from the part alone: each step's
+//! margin and guaranteed distance, and the normal facing the last action at the end.
+//!
+//! The plan is walked class by class as in [`super::verify_plan`] (one open class of initial
+//! orientations per step of the function, over a full turn), recording where every class
+//! meets every action. No planner code is used, and the distances are the kinds' direct
+//! ones (the push contact walk [`push_step_distance`], the squeeze width over the hull
+//! [`squeeze_step_distance`]), not the lookup tables the planners cost their steps with.
+
+use std::f64::consts::PI;
+
+use crate::action::distance::{push_step_distance, squeeze_step_distance};
+use crate::action::PlanKind;
+use crate::angle;
+use crate::geometry::Part;
+use crate::mechanics::{StepFunction, StepOutcome};
+use crate::tol::Tolerances;
+
+/// One step of a plan, recomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecomputedStep {
+    /// Smallest distance (radians) from the normal any class meets this step with to a
+    /// breakpoint of the function. `None` for the first step (which meets every normal),
+    /// and for a later step that no class reaches away from a breakpoint.
+    pub margin: Option<f64>,
+    /// The worst guaranteed distance over the orientations entering the step (`+∞`:
+    /// unbounded), or why one of them could not be computed.
+    pub guaranteed_distance: Result<f64, String>,
+}
+
+/// The recomputed steps of a plan and where it leaves the part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recomputed {
+    /// One entry per step of the plan.
+    pub steps: Vec<RecomputedStep>,
+    /// The part-frame normal facing the last action at the end, in `[0, period)`, of the
+    /// first class that meets no breakpoint (`None` if every class meets one).
+    pub final_normal: Option<f64>,
+}
+
+impl Recomputed {
+    /// The sum of the steps' distances, or the first reason one could not be computed.
+    pub fn total_distance(&self) -> Result<f64, String> {
+        self.steps
+            .iter()
+            .map(|s| s.guaranteed_distance.clone())
+            .sum()
+    }
+}
+
+/// The direct guaranteed distance of a step of `kind` from `psi` to `result`.
+///
+/// The one `match` on [`PlanKind`] outside [`crate::action`]: the planners cost steps through
+/// the kind's model and its tables, and verification must not, so it names each kind's
+/// direct distance here (a new kind fails to compile until it is given one).
+fn direct_distance(
+    kind: PlanKind,
+    part: &Part,
+    psi: f64,
+    result: f64,
+    tol: &Tolerances,
+) -> Result<f64, String> {
+    let d = match kind {
+        PlanKind::Push => push_step_distance(part, psi, result, tol).map_err(|e| e.to_string()),
+        PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
+    };
+    d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
+}
+
+/// The worst of `worst` and the distance from `psi` (any angle) turning by `rotation`.
+fn worsen(
+    worst: &mut Result<f64, String>,
+    distance: impl Fn(f64, f64) -> Result<f64, String>,
+    psi: f64,
+    rotation: f64,
+) {
+    if let Ok(w) = worst {
+        let psi = angle::normalize(psi);
+        *worst = distance(psi, psi + rotation).map(|d| w.max(d));
+    }
+}
+
+/// Recomputes the margins and guaranteed distances of the plan of world action angles
+/// `angles` (radians) on `f`, the step function of `kind` for `part`, with the first step
+/// costed over the starts at least `start_margin` (radians) from a breakpoint.
+///
+/// - The first step meets every normal: inside step `[from, to)` with result `r` the
+///   distance grows from `r` towards both breakpoints, so the worst covered start is at one
+///   of the two ends `from + start_margin` and `to − start_margin` (an end that falls
+///   outside the step, or on `r`, covers nothing).
+/// - A later step is met by each class at one normal `ψ`, strictly inside a step with
+///   result `r`: its distance from `ψ` turning by `r − ψ`, and its margin to the nearer
+///   breakpoint, worst over the classes (a class that meets a breakpoint is left out from
+///   there on; the replay reports it).
+pub(crate) fn recompute_steps(
+    kind: PlanKind,
+    part: &Part,
+    f: &StepFunction,
+    angles: &[f64],
+    start_margin: f64,
+    tol: &Tolerances,
+) -> Recomputed {
+    let distance = |psi: f64, result: f64| direct_distance(kind, part, psi, result, tol);
+    let mut steps: Vec<RecomputedStep> = angles
+        .iter()
+        .map(|_| RecomputedStep {
+            margin: None,
+            guaranteed_distance: Ok(0.0),
+        })
+        .collect();
+    let Some(&phi1) = angles.first() else {
+        return Recomputed {
+            steps,
+            final_normal: None,
+        };
+    };
+    for s in &f.steps {
+        for end in [s.from + start_margin, s.to - start_margin] {
+            if end <= s.from || end >= s.to || (end - s.result).abs() <= tol.angle {
+                continue;
+            }
+            worsen(
+                &mut steps[0].guaranteed_distance,
+                distance,
+                end,
+                s.result - end,
+            );
+        }
+    }
+    let mut final_normal = None;
+    'class: for s in &f.steps {
+        let mut theta = phi1 + PI - s.result;
+        let mut normal = s.result;
+        for (k, &phi) in angles.iter().enumerate().skip(1) {
+            let psi = phi + PI - theta;
+            let StepOutcome::Inside(i) = f.locate(psi, tol.angle) else {
+                continue 'class;
+            };
+            let st = f.steps[i];
+            let x = st.from + angle::normalize(psi - st.from);
+            let margin = (x - st.from).min(st.to - x);
+            let step = &mut steps[k];
+            step.margin = Some(step.margin.map_or(margin, |m| m.min(margin)));
+            worsen(&mut step.guaranteed_distance, distance, psi, st.result - x);
+            normal = st.result;
+            theta = phi + PI - (st.result + (psi - x));
+        }
+        final_normal.get_or_insert(normal.rem_euclid(f.period));
+    }
+    Recomputed {
+        steps,
+        final_normal,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect() -> Part {
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
+    }
+
+    /// A 60 × 25 rectangle squeezed once: the worst covered start lies 1° from a diagonal
+    /// (the breakpoint between the two wide and the two narrow sides), and the jaws close
+    /// from the width there to the nearer side's width, by hand from the corners.
+    #[test]
+    fn first_squeeze_of_a_rectangle_is_costed_one_start_margin_from_a_diagonal() {
+        let tol = Tolerances::default();
+        let p = rect();
+        let f = PlanKind::Squeeze.function(&p, &tol);
+        let m = 1f64.to_radians();
+        let r = recompute_steps(PlanKind::Squeeze, &p, &f, &[0.0], m, &tol);
+        let diag = 25f64.atan2(60.0);
+        // Width along ψ of the rectangle: 60 |cos ψ| + 25 |sin ψ|.
+        let w = |psi: f64| 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
+        // Past the diagonal towards the 25-wide normal (π/2) the width falls to 25; before
+        // it, towards 0, to 60. The first is the larger closure.
+        let want = (w(diag + m) - 25.0).max(w(diag - m) - 60.0);
+        let got = r.steps[0].guaranteed_distance.clone().unwrap();
+        assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+        assert_eq!(r.steps[0].margin, None);
+    }
+
+    /// Two squeezes 45° apart: every class meets the second squeeze 45° from a stable
+    /// normal, and the margin is the distance of that normal to the nearer diagonal.
+    #[test]
+    fn second_squeeze_margin_is_measured_to_the_nearer_breakpoint() {
+        let tol = Tolerances::default();
+        let p = rect();
+        let f = PlanKind::Squeeze.function(&p, &tol);
+        let r = recompute_steps(PlanKind::Squeeze, &p, &f, &[0.0, PI / 4.0], 0.0, &tol);
+        let diag = 25f64.atan2(60.0);
+        // Normals 0 and π/2 turned by 45°: 45° is (45° − 22.6°) from the diagonal at 22.6°,
+        // 135° is (157.4° − 135°) from the next diagonal: the same 22.38°.
+        let want = PI / 4.0 - diag;
+        let got = r.steps[1].margin.unwrap();
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        assert!(r.final_normal.is_some());
+    }
+}
