@@ -23,6 +23,7 @@ mod plan_distances;
 mod planners;
 mod step_distance_tables;
 mod strategies;
+mod verify_fields;
 
 /// Proptest settings with `cases` cases whose failures are kept beside the test's source
 /// file, in `tests/it/<module>.proptest-regressions`, and rerun first.
