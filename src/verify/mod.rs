@@ -45,3 +45,15 @@ mod strategy;
 pub use recompute::{Recomputed, RecomputedStep};
 pub use replay::{verify_plan, ClassFailure, VerifyReport};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};
+
+#[cfg(test)]
+mod test_parts {
+    use crate::geometry::Part;
+    use crate::Tolerances;
+
+    /// The 60 × 25 rectangle of the unit tests.
+    pub(super) fn rect() -> Part {
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
+    }
+}

@@ -156,11 +156,7 @@ pub(crate) fn recompute_steps(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
-    }
+    use crate::verify::test_parts::rect;
 
     /// A 60 × 25 rectangle squeezed once: the worst covered start lies 1° from a diagonal
     /// (the breakpoint between the two wide and the two narrow sides), and the jaws close

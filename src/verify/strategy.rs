@@ -365,11 +365,7 @@ mod tests {
     use super::*;
     use crate::action::PlanKind;
     use crate::planners::{part::plan_part, PlanOptions};
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
-    }
+    use crate::verify::test_parts::rect;
 
     #[test]
     fn a_planned_file_verifies_and_a_tampered_one_does_not() {
