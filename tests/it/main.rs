@@ -25,6 +25,7 @@ mod planners;
 mod step_distance_tables;
 mod strategies;
 mod tolerances;
+mod verify_fields;
 
 /// Proptest settings with `cases` cases whose failures are kept beside the test's source
 /// file, in `tests/it/<module>.proptest-regressions`, and rerun first.
