@@ -170,3 +170,21 @@ pub const TICK_AT_ZERO: f64 = 1e-12;
 /// rounding), and `1e-6` ° leaves room for the replay's own round-off while still
 /// catching any edit of the stated angles in their first six decimals.
 pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;
+
+// Part validation.
+
+/// Smallest accepted size of a part (the diagonal of its vertices' bounding box), absolute,
+/// in the file's own units: `1e-50`. Validation itself is scale-free (it scales the
+/// vertices by a power of two), but the planners work in the file's units and multiply
+/// lengths (squared lengths, areas, products with tolerances), which underflow into the
+/// subnormal range (below `2.2e-308`, where relative precision is lost) for tiny parts: an
+/// L-bracket scaled to `1e-120` gets a `-inf` push distance, a square of `1e-150` the wrong
+/// symmetry order, while both plan correctly at `1e-100`. `1e-50` leaves fifty orders of
+/// magnitude of margin.
+pub const MIN_PART_SIZE: f64 = 1e-50;
+
+/// Largest accepted size of a part (the diagonal of its vertices' bounding box), absolute,
+/// in the file's own units: `1e50`, the mirror of [`MIN_PART_SIZE`]. Squared lengths
+/// overflow for large parts: a square of `1e150` and an L-bracket of `1e120` never finish
+/// planning, while both plan correctly at `1e100`.
+pub const MAX_PART_SIZE: f64 = 1e50;

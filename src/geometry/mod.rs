@@ -100,6 +100,17 @@ pub enum GeometryError {
         /// Second vertex of the hull edge.
         to_vertex: usize,
     },
+    /// The part's size (the diagonal of its vertices' bounding box) lies outside what the
+    /// pipeline can compute with in f64: it squares lengths and multiplies them further.
+    #[error("coordinates span {span:e}, outside the supported part sizes {min:e} to {max:e} (lengths are squared and multiplied in the file's units; rescale the part, e.g. to other units)")]
+    SizeOutOfRange {
+        /// The bounding-box diagonal (`f64::MAX` when it exceeds the largest f64).
+        span: f64,
+        /// The smallest supported size, [`crate::tol::MIN_PART_SIZE`].
+        min: f64,
+        /// The largest supported size, [`crate::tol::MAX_PART_SIZE`].
+        max: f64,
+    },
     /// Several problems at once (what [`Part::new`] returns when validation finds more
     /// than one).
     #[error("{}", join(problems))]
@@ -132,6 +143,7 @@ impl GeometryError {
         match self {
             GeometryError::TooFewVertices { .. }
             | GeometryError::ZeroArea { .. }
+            | GeometryError::SizeOutOfRange { .. }
             | GeometryError::Several { .. } => "vertices".into(),
             GeometryError::NonFiniteVertex { vertex } | GeometryError::Spike { vertex } => {
                 format!("vertices[{vertex}]")

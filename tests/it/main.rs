@@ -16,6 +16,7 @@ mod cli_part;
 mod cli_plan;
 mod locus_closed_forms;
 mod locus_sampling;
+mod part_input;
 mod part_plans;
 mod part_props;
 mod parts_library;
