@@ -84,3 +84,84 @@ fn validation_of_100000_vertices_completes() {
         &problems[..problems.len().min(5)]
     );
 }
+
+/// `tests/parts/<name>`.
+fn fixture(name: &str) -> std::path::PathBuf {
+    crate::cli_support::root().join("tests/parts").join(name)
+}
+
+/// The error of loading a fixture, which must fail, and the same through
+/// `pushplan part`: exit code 2, the message on stderr, no panic.
+fn error_of(name: &str) -> String {
+    let path = fixture(name);
+    let e = pushplan::io::load_part(&path)
+        .expect_err("a bad fixture")
+        .to_string();
+    let out = crate::cli_support::run(
+        crate::cli_support::root(),
+        &["part", path.to_str().expect("a UTF-8 path")],
+    );
+    let stderr = crate::cli_support::text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains(&e), "{stderr}\nlacks\n{e}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    e
+}
+
+#[test]
+fn bad_part_files_name_the_file_and_the_field() {
+    let cases: [(&str, &[&str]); 8] = [
+        (
+            "vertex-not-a-pair.ron",
+            &["vertex-not-a-pair.ron:4:40: vertices[3]: expected a (x, y) pair of numbers"],
+        ),
+        (
+            "cm-without-some.ron",
+            &["cm-without-some.ron:1:95: center_of_mass: expected None or Some((x, y))"],
+        ),
+        (
+            "name-not-a-string.ron",
+            &["name-not-a-string.ron:1:12: name: expected a string"],
+        ),
+        (
+            "no-fields.ron",
+            &["no-fields.ron: missing fields: name, units, vertices"],
+        ),
+        ("bare-tuple.ron", &["bare-tuple.ron:1:1", "expected `Part(...)`"]),
+        (
+            "non-finite-and-unknown.ron",
+            &[
+                "(3 problems)",
+                "vertices[2].x: not finite (NaN)",
+                "vertices[3].y: not finite (inf)",
+                "colour: unknown field",
+            ],
+        ),
+        ("not-utf8.ron", &["not-utf8.ron:1:15: not UTF-8 text (byte 0xff)"]),
+        (
+            "square-1e300.ron",
+            &["square-1e300.ron:1:45: vertices: coordinates span 1.4142135623730952e300 mm: outside"],
+        ),
+    ];
+    for (name, wants) in cases {
+        let e = error_of(name);
+        for want in wants {
+            assert!(e.contains(want), "{name}: {e}\nlacks {want}");
+        }
+    }
+    let tiny = error_of("square-1e-300.ron");
+    assert!(
+        tiny.contains("vertices: coordinates span 1.414213562373095e-300 mm"),
+        "{tiny}"
+    );
+    assert!(
+        !tiny.contains("coincide") && !tiny.contains("area"),
+        "{tiny}"
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted() {
+    let part = pushplan::io::load_part(fixture("bom.ron")).expect("a valid part");
+    assert_eq!(part.area(), 1.0);
+}
