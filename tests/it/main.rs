@@ -17,6 +17,7 @@ mod cli_plan;
 mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;
+mod part_input;
 mod part_plans;
 mod part_props;
 mod parts_library;
