@@ -62,6 +62,34 @@ fn round(x: f64) -> f64 {
     }
 }
 
+/// A length rounded for a file: as [`round`], but a length below [`SMALL_LENGTH`] keeps
+/// [`FILE_DECIMALS`] significant digits.
+fn round_length(x: f64) -> f64 {
+    let r = if x.abs() >= SMALL_LENGTH || !x.is_finite() || x == 0.0 {
+        return round(x);
+    } else {
+        // A length of a tiny part (or a tiny angle): [`FILE_DECIMALS`] significant digits,
+        // so that a nonzero distance is never written as 0.
+        let e = 10f64.powi(FILE_DECIMALS - 1 - x.abs().log10().floor() as i32);
+        if e.is_finite() {
+            (x * e).round() / e
+        } else {
+            x
+        }
+    };
+    if r == 0.0 {
+        0.0 // no "-0.0" in files
+    } else {
+        r
+    }
+}
+
+/// Below this magnitude numbers keep [`FILE_DECIMALS`] significant digits rather than
+/// decimal places: `10⁻³`, so that every number of a part of ordinary size keeps at least
+/// six significant digits with the fixed decimals, and a tiny part's distances do not round
+/// to zero.
+const SMALL_LENGTH: f64 = 1e-3;
+
 /// `file` with every number rounded to [`FILE_DECIMALS`] places, and no `-0.0`.
 ///
 /// # Examples
@@ -79,18 +107,18 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     for s in &mut file.steps {
         s.angle_deg = round(s.angle_deg);
         s.margin_deg = s.margin_deg.map(round);
-        s.guaranteed_distance = round(s.guaranteed_distance);
+        s.guaranteed_distance = round_length(s.guaranteed_distance);
     }
     for t in &mut file.final_orientations_deg {
         *t = round(*t);
     }
     file.final_normal_deg = round(file.final_normal_deg);
     file.period_deg = round(file.period_deg);
-    file.total_guaranteed_distance = round(file.total_guaranteed_distance);
+    file.total_guaranteed_distance = round_length(file.total_guaranteed_distance);
     file.start_margin_deg = round(file.start_margin_deg);
     file.angle_tolerance_deg = round(file.angle_tolerance_deg);
-    file.cm_tolerance = file.cm_tolerance.map(round);
-    file.vertex_tolerance = file.vertex_tolerance.map(round);
+    file.cm_tolerance = file.cm_tolerance.map(round_length);
+    file.vertex_tolerance = file.vertex_tolerance.map(round_length);
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -246,6 +274,18 @@ mod tests {
         assert_eq!(s.guaranteed_distance, 2.000_000_001);
         assert_eq!(r.total_guaranteed_distance, 2.000_000_001);
         assert_eq!(r.verification.final_orientations_deg, vec![90.0]);
+    }
+
+    #[test]
+    fn tiny_numbers_keep_their_significant_digits() {
+        assert_eq!(round_length(1.234_567_890_123e-40), 1.234_567_89e-40);
+        assert_eq!(round_length(-2.5e-12), -2.5e-12);
+        assert_eq!(round_length(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(round_length(-0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(round_length(0.000_999_999_999_9), 0.001);
+        assert_eq!(round_length(1e-3 + 1e-13), 0.001);
+        // Angles keep fixed decimals: a round-off of zero stays zero.
+        assert_eq!(round(-1e-12).to_bits(), 0.0f64.to_bits());
     }
 
     #[test]
