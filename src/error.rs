@@ -105,6 +105,14 @@ pub enum PlanError {
         /// The part's hash.
         found: String,
     },
+    /// A planning option is out of its range.
+    #[error("option `{option}`: {reason}")]
+    InvalidOption {
+        /// The option's name, as in [`crate::planners::PlanOptions`].
+        option: &'static str,
+        /// What it must be.
+        reason: String,
+    },
     /// A plan or strategy file is malformed.
     #[error("invalid plan: field `{field}`: {reason}")]
     InvalidPlan {

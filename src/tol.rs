@@ -204,3 +204,12 @@ pub const MIN_PART_SIZE: f64 = 1e-50;
 /// overflow for large parts: a square of `1e150` and an L-bracket of `1e120` never finish
 /// planning, while both plan correctly at `1e100`.
 pub const MAX_PART_SIZE: f64 = 1e50;
+
+// Planning options.
+
+/// Smallest start margin (radians, absolute) a plan's first step may cover: `10⁻⁶` rad
+/// (5.7·10⁻⁵°). The guaranteed distance of the first step grows without bound as the
+/// margin shrinks, and below about a thousand angle tolerances ([`Tolerances::angle`]) the
+/// starts it covers are no longer told from the breakpoint in f64 (a start `10⁻¹⁵` rad from
+/// a breakpoint is the breakpoint), so no honest finite distance can be stated.
+pub const MIN_START_MARGIN: f64 = 1e-6;

@@ -165,6 +165,7 @@ pub(crate) fn plan_goldberg_with(
             ),
         });
     }
+    super::check_options(opts)?;
     let t = StepTable::new(model.function(), &opts.tolerances)?.with_margin(opts.angle_tolerance);
     super::check_symmetry(&t, opts)?;
     let ws = widths(&t)?;

@@ -191,6 +191,7 @@ pub(crate) fn plan_with(
     costs: &StepCosts,
     opts: &PlanOptions,
 ) -> Result<Plan, PlanError> {
+    check_options(opts)?;
     let t = StepTable::new(model.function(), &opts.tolerances)?.with_margin(opts.angle_tolerance);
     check_symmetry(&t, opts)?;
     let target = match opts.final_normal {
@@ -217,6 +218,33 @@ pub(crate) fn plan_with(
             limited::plan(&t, model.kind(), &limits, costs, opts, target)
         }
     }
+}
+
+/// Refuses options out of their ranges: a start margin below
+/// [`crate::tol::MIN_START_MARGIN`] or from a right angle on, an angle tolerance that is
+/// negative, not finite or from 45° on.
+pub(crate) fn check_options(opts: &PlanOptions) -> Result<(), PlanError> {
+    let m = opts.start_margin;
+    if !(crate::tol::MIN_START_MARGIN..0.5 * PI).contains(&m) {
+        return Err(PlanError::InvalidOption {
+            option: "start_margin",
+            reason: format!(
+                "must be at least {:.1e}° (below it the first step's distance grows without \
+                 bound and f64 cannot tell the covered starts from the breakpoint) and below \
+                 90°, got {}°",
+                crate::tol::MIN_START_MARGIN.to_degrees(),
+                m.to_degrees()
+            ),
+        });
+    }
+    let a = opts.angle_tolerance;
+    if !(0.0..0.25 * PI).contains(&a) {
+        return Err(PlanError::InvalidOption {
+            option: "angle_tolerance",
+            reason: format!("must be at least 0° and below 45°, got {}°", a.to_degrees()),
+        });
+    }
+    Ok(())
 }
 
 pub(crate) fn check_symmetry(t: &StepTable, opts: &PlanOptions) -> Result<(), PlanError> {

@@ -97,6 +97,20 @@ pub fn plan_part(
     // Every breakpoint and stable normal may move by the allowance on a part within the
     // tolerances: the steps keep it on top of the fence or jaw angle tolerance.
     let allowance = angle_allowance(part, kind, &tols);
+    if opts.angle_tolerance + allowance >= 0.25 * std::f64::consts::PI {
+        return Err(PlanError::Unorientable {
+            reason: format!(
+                "within the CM tolerance {:.4} {u} and the vertex tolerance {:.4} {u} the \
+                 {} function's breakpoints may move by {:.3}°: no step can keep a margin to them",
+                tols.cm,
+                tols.vertex,
+                kind.name(),
+                allowance.to_degrees(),
+                u = part.units()
+            ),
+        }
+        .into());
+    }
     let mut pp = plan_with_allowance(kind.model(part, &opts.tolerances).as_ref(), opts, allowance)?;
     pp.plan.part_tolerances = Some(tols);
     Ok(pp)

@@ -156,6 +156,34 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
     }
 }
 
+/// Issue 9, case 3: the first step's distance grows as the start margin shrinks, and a
+/// margin below what f64 can honour is refused rather than costed as 0.
+#[test]
+fn issue_9_the_first_step_bound_is_monotone_in_the_start_margin_and_has_a_floor() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("parts");
+    for name in ["rectangle", "trapezoid", "t-part", "hinge-plate"] {
+        let p = pushplan::io::load_part(dir.join(format!("{name}.ron"))).unwrap();
+        for kind in PlanKind::ALL {
+            let mut last = 0.0f64;
+            for deg in [10.0, 5.0, 2.0, 1.0, 0.5, 0.1, 0.01, 0.001] {
+                let opts = PlanOptions {
+                    start_margin: f64::to_radians(deg),
+                    ..PlanOptions::default()
+                };
+                let d = plan_part(&p, kind, &opts).unwrap().plan.steps[0].guaranteed_distance;
+                assert!(d >= last, "{name} {kind}: {d} at {deg}° < {last}");
+                last = d;
+            }
+        }
+        let tiny = PlanOptions {
+            start_margin: 1e-15,
+            ..PlanOptions::default()
+        };
+        let e = plan_part(&p, PlanKind::Push, &tiny).unwrap_err();
+        assert!(e.to_string().contains("start_margin"), "{e}");
+    }
+}
+
 /// Random convex polygons: `n` vertices at sorted random angles and random radii.
 fn convex() -> impl Strategy<Value = Vec<(f64, f64)>> {
     (5usize..12)
