@@ -5,6 +5,8 @@
 
 use serde::Serialize;
 
+use crate::action::robust::{knife_edges, KnifeEdge, PartTolerances};
+use crate::action::PlanKind;
 use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
 use crate::geometry::{radius, Part, SqueezeStable, StableEdge};
 use crate::mechanics::push::steps_from_critical;
@@ -25,6 +27,13 @@ pub struct PartAnalysis {
     pub push: StepFunction,
     /// The squeeze function.
     pub squeeze: StepFunction,
+    /// The part tolerances the knife edges are found with (the defaults for the part).
+    pub tolerances: PartTolerances,
+    /// Hull edges whose push stability flips within them, or whose well is too shallow
+    /// to count (see [`crate::action::robust`]): no push plan is claimed while any exists.
+    pub push_knife_edges: Vec<KnifeEdge>,
+    /// The same for the squeeze.
+    pub squeeze_knife_edges: Vec<KnifeEdge>,
 }
 
 impl PartAnalysis {
@@ -47,7 +56,11 @@ impl PartAnalysis {
         let depth = MIN_WELL_DEPTH_RATIO * part.radius();
         let crit_rho = rho.critical_points(tol.angle, depth);
         let crit_w = w.critical_points(tol.angle, depth);
+        let tolerances = PartTolerances::default_for(part);
         PartAnalysis {
+            push_knife_edges: knife_edges(part, PlanKind::Push, &tolerances),
+            squeeze_knife_edges: knife_edges(part, PlanKind::Squeeze, &tolerances),
+            tolerances,
             symmetry_order: part.symmetry_order(tol),
             stable_edges: push_stable_edges_from(part, &rho, &crit_rho),
             squeeze_stable: squeeze_stable_from(&crit_w),
@@ -98,8 +111,32 @@ impl PartAnalysis {
                 .collect(),
             push_function: steps_deg(&self.push),
             squeeze_function: steps_deg(&self.squeeze),
+            cm_tolerance: self.tolerances.cm,
+            push_knife_edges: knives(&self.push_knife_edges),
+            squeeze_knife_edges: knives(&self.squeeze_knife_edges),
         }
     }
+}
+
+fn knives(k: &[KnifeEdge]) -> Vec<KnifeEdgeSummary> {
+    k.iter()
+        .map(|k| KnifeEdgeSummary {
+            hull_edge: k.hull_edge,
+            normal_angle_deg: k.normal.to_degrees(),
+            offset: k.offset,
+        })
+        .collect()
+}
+
+/// A knife edge in a [`PartSummary`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KnifeEdgeSummary {
+    /// Hull edge index.
+    pub hull_edge: usize,
+    /// Its outward normal, degrees.
+    pub normal_angle_deg: f64,
+    /// See [`KnifeEdge::offset`].
+    pub offset: f64,
 }
 
 fn steps_deg(f: &StepFunction) -> Vec<StepSummary> {
@@ -151,6 +188,13 @@ pub struct PartSummary {
     pub push_function: Vec<StepSummary>,
     /// Squeeze function steps.
     pub squeeze_function: Vec<StepSummary>,
+    /// The CM tolerance the knife edges are found with (the default for the part).
+    pub cm_tolerance: f64,
+    /// Hull edges whose push stability flips within the default tolerances, or whose well
+    /// is too shallow to count: no push plan is claimed while any exists.
+    pub push_knife_edges: Vec<KnifeEdgeSummary>,
+    /// The same for the squeeze.
+    pub squeeze_knife_edges: Vec<KnifeEdgeSummary>,
 }
 
 /// A stable edge in the JSON summary.

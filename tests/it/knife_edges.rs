@@ -114,3 +114,32 @@ fn an_edge_whose_stability_the_cm_tolerance_cannot_flip_plans() {
     let pp = plan_part(&p, PlanKind::Push, &with(0.5)).expect("plan");
     assert!(pp.report.is_verified());
 }
+
+#[test]
+fn the_part_command_lists_knife_edges() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 5000;
+    let v: Vec<String> = (0..n)
+        .map(|i| {
+            let t = TAU * i as f64 / n as f64;
+            format!("({:.9}, {:.9})", 30.0 * t.cos(), 30.0 * t.sin())
+        })
+        .collect();
+    let f = dir.path().join("circle.ron");
+    std::fs::write(
+        &f,
+        format!(
+            "Part(name: \"circle\", units: \"mm\", vertices: [{}], center_of_mass: None)",
+            v.join(", ")
+        ),
+    )
+    .unwrap();
+    let out = run(dir.path(), &["part", f.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["push_knife_edges"].as_array().unwrap().len(), n);
+    assert_eq!(j["squeeze_knife_edges"].as_array().unwrap().len(), n);
+    let out = run(root(), &["part", &part_file("rectangle.ron"), "--json"]);
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(j["push_knife_edges"].as_array().unwrap().is_empty());
+}

@@ -93,6 +93,24 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
                 q.normal_angle_deg, q.width, q.capture_range_deg[0], q.capture_range_deg[1]
             )?;
         }
+        for (kind, k) in [
+            ("push", &summary.push_knife_edges),
+            ("squeeze", &summary.squeeze_knife_edges),
+        ] {
+            if !k.is_empty() {
+                writeln!(
+                    out,
+                    "  {kind}: {} knife edge(s) within the CM tolerance {:.4} {}: no {kind} plan \
+                     is claimed (`pushplan plan {kind}` says why); first: hull edge {}, normal \
+                     {:.3}°",
+                    k.len(),
+                    summary.cm_tolerance,
+                    summary.units,
+                    k[0].hull_edge,
+                    k[0].normal_angle_deg
+                )?;
+            }
+        }
         writeln!(out, "  geometry hash {}", summary.geometry_hash)?;
     }
     out.flush()
