@@ -147,6 +147,13 @@ pub trait ActionModel: Sync {
         psi_start: f64,
         result: f64,
     ) -> Result<f64, MechanicsError>;
+
+    /// Whether the planners keep the step distances they ask for, keyed by their exact
+    /// arguments (they ask for the same ones many times). Default `true`; a kind whose
+    /// distance is cheaper than a hash lookup says `false`.
+    fn memoize(&self) -> bool {
+        true
+    }
 }
 
 /// The kinds of plans: the tag of a strategy file, and the one list of kinds.
@@ -248,11 +255,21 @@ pub trait StepDistances: Sync {
     ///
     /// As [`ActionModel::step_distance`].
     fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError>;
+
+    /// Whether the planners should keep the answers (see [`ActionModel::memoize`]).
+    fn memoize(&self) -> bool {
+        true
+    }
 }
 
+/// A closure is taken to be cheap: its answers are not kept.
 impl<F: Fn(f64, f64) -> f64 + Sync> StepDistances for F {
     fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         Ok(self(psi_start, result))
+    }
+
+    fn memoize(&self) -> bool {
+        false
     }
 }
 
@@ -328,6 +345,10 @@ impl<D: StepDistances> ActionModel for FunctionModel<D> {
         result: f64,
     ) -> Result<f64, MechanicsError> {
         self.distances.step_distance(psi_start, result)
+    }
+
+    fn memoize(&self) -> bool {
+        self.distances.memoize()
     }
 }
 

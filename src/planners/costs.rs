@@ -18,8 +18,12 @@ use crate::error::PlanError;
 pub(crate) struct StepCosts<'m> {
     model: &'m dyn ActionModel,
     keyed_by_angle: bool,
-    known: RefCell<FxHashMap<(u64, u64, u64), f64>>,
+    /// `None` when the model's distances are not worth keeping ([`ActionModel::memoize`]).
+    known: Option<RefCell<Known>>,
 }
+
+/// Step distances by the bits of `(ψ_start, result, angle)`.
+type Known = FxHashMap<(u64, u64, u64), f64>;
 
 impl<'m> StepCosts<'m> {
     /// The costs of `model`.
@@ -27,10 +31,12 @@ impl<'m> StepCosts<'m> {
         Self {
             model,
             keyed_by_angle: !matches!(model.frame(), ActionFrame::Free),
-            known: RefCell::new(FxHashMap::with_capacity_and_hasher(
-                4096,
-                Default::default(),
-            )),
+            known: model.memoize().then(|| {
+                RefCell::new(FxHashMap::with_capacity_and_hasher(
+                    1024,
+                    Default::default(),
+                ))
+            }),
         }
     }
 
@@ -47,8 +53,10 @@ impl<'m> StepCosts<'m> {
             0
         };
         let key = (psi.to_bits(), result.to_bits(), angle);
-        if let Some(&d) = self.known.borrow().get(&key) {
-            return Ok(d);
+        if let Some(known) = &self.known {
+            if let Some(&d) = known.borrow().get(&key) {
+                return Ok(d);
+            }
         }
         let d = self
             .model
@@ -57,7 +65,9 @@ impl<'m> StepCosts<'m> {
         // +∞ is a legitimate answer: no finite distance is guaranteed (a start whose walk
         // meets a zero-torque contact, where the part may translate without turning).
         if d >= 0.0 {
-            self.known.borrow_mut().insert(key, d);
+            if let Some(known) = &self.known {
+                known.borrow_mut().insert(key, d);
+            }
             Ok(d)
         } else {
             Err(PlanError::InvalidDistance { psi, value: d })

@@ -288,7 +288,12 @@ fn assemble(
                     (phi - shift - (hi - tol)).max(pn.lo),
                     (phi - shift - (lo + tol)).min(pn.hi),
                 );
-                debug_assert!(a <= b, "the interval of a node has a predecessor");
+                // The interval was built as a Minkowski sum, so a predecessor exists; round-off
+                // may cross the two ends by an ulp or so, then the clamp takes `b`.
+                debug_assert!(
+                    a <= b + t.angle_tol,
+                    "the interval of a node has a predecessor: {a} > {b}"
+                );
                 let before = (phi - shift - 0.5 * (lo + hi)).clamp(a.min(b), b);
                 let delta = phi - before - shift;
                 chain.push((n, phi, Some((delta - lo).min(hi - delta))));
