@@ -1,4 +1,5 @@
-//! File-system helpers: atomic writes.
+//! File-system helpers: atomic writes, and writes to an output path that may be a device,
+//! a FIFO or a symlink.
 
 use std::io::Write;
 use std::path::Path;
@@ -50,6 +51,67 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// Writes `bytes` to the output path `path` without ever replacing what is not a regular
+/// file:
+///
+/// - a missing path or a regular file is written atomically ([`write_atomically`]);
+/// - a symlink, a character device (`/dev/null`, `/dev/stdout`), a FIFO or a socket is
+///   opened for writing and written *through*: a symlink stays a symlink and its target
+///   gets the content, a device stays a device;
+/// - a directory (or a symlink to one) is an error.
+///
+/// # Errors
+///
+/// An [`std::io::Error`] of kind [`std::io::ErrorKind::InvalidInput`] if `path` is a
+/// directory or has no file name; otherwise the error of [`write_atomically`], or of
+/// opening and writing the existing path.
+///
+/// # Examples
+///
+/// ```
+/// let dir = tempfile::tempdir()?;
+/// let target = dir.path().join("target.txt");
+/// # #[cfg(unix)]
+/// # {
+/// let link = dir.path().join("link.txt");
+/// std::os::unix::fs::symlink(&target, &link)?;
+/// pushplan::fsutil::write_output(&link, b"through")?;
+/// assert!(std::fs::symlink_metadata(&link)?.file_type().is_symlink());
+/// assert_eq!(std::fs::read_to_string(&target)?, "through");
+/// # }
+/// pushplan::fsutil::write_output(std::path::Path::new("/dev/null"), b"nothing")?;
+/// # Ok::<(), std::io::Error>(())
+/// ```
+pub fn write_output(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return write_atomically(path, bytes),
+        Err(e) => return Err(e),
+        Ok(m) => m,
+    };
+    if meta.is_file() {
+        return write_atomically(path, bytes);
+    }
+    // Follow a symlink to see whether it ends at a folder (a dangling one is created).
+    let is_dir = match std::fs::metadata(path) {
+        Ok(m) => m.is_dir(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => false,
+        Err(e) => return Err(e),
+    };
+    if is_dir {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{} is a directory, not a file", path.display()),
+        ));
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(path)?;
+    file.write_all(bytes)?;
+    file.flush()
 }
 
 /// `e` without the " at path ..." that `tempfile` appends to an error of creating the
@@ -108,5 +170,48 @@ mod tests {
         write_atomically(&written, b"x").unwrap();
         let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode(&written), mode(&created));
+    }
+
+    #[test]
+    fn write_output_replaces_a_regular_file_atomically() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.ron");
+        write_output(&path, b"old").unwrap();
+        write_output(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+    }
+
+    #[test]
+    fn write_output_refuses_a_directory() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = write_output(dir.path(), b"x").unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        assert!(e.to_string().ends_with("is a directory, not a file"), "{e}");
+        assert!(dir.path().is_dir());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn write_output_writes_through_a_symlink() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target");
+        std::fs::write(&target, b"old content that is longer").unwrap();
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_output(&link, b"new").unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn write_output_keeps_a_character_device() {
+        use std::os::unix::fs::FileTypeExt;
+        write_output(Path::new("/dev/null"), b"x").unwrap();
+        let meta = std::fs::symlink_metadata("/dev/null").unwrap();
+        assert!(meta.file_type().is_char_device());
     }
 }

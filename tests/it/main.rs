@@ -11,6 +11,7 @@ mod common;
 
 mod align_sim;
 mod cli_align;
+mod cli_hygiene;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;

@@ -54,7 +54,7 @@ pub struct AlignArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write an SVG picture to FILE.
+    /// Write an SVG picture to FILE; `-` writes it to stdout instead of the table.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
     /// The paper's disk geometry instead of a part.
@@ -132,6 +132,7 @@ fn bound_json(b: &AdvanceBound) -> Value {
 
 /// Runs the command.
 pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
+    crate::output::check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
     let (out, table, picture) = if args.disk {
         if args.part.is_some() || args.orientation.is_some() {
             bail!("--disk takes no part file and no --orientation");
@@ -149,11 +150,13 @@ pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
         part_mode(&args)?
     };
     if let Some(svg) = &args.svg {
-        crate::output::write_atomically(svg, align_svg(&picture).as_bytes())
-            .with_context(|| format!("writing {}", svg.display()))?;
+        crate::output::write_output(svg, align_svg(&picture).as_bytes(), "--svg")?;
+        if crate::output::is_stdout(svg) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
     let result = (|| -> std::io::Result<()> {
-        let mut o = std::io::stdout().lock();
+        let mut o = crate::output::stdout();
         if args.json {
             serde_json::to_writer_pretty(&mut o, &out)?;
             writeln!(o)?;
@@ -162,11 +165,8 @@ pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
         }
         o.flush()
     })();
-    match result {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
-        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => Ok(ExitCode::SUCCESS),
-    }
+    result.map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn fence_angle(deg: f64, flag: &str) -> anyhow::Result<f64> {

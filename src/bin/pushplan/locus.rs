@@ -1,5 +1,6 @@
 //! `pushplan locus`: the COR locus of a pushed disk (Peshkin & Sanderson 1985).
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -204,18 +205,26 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(path) = &args.svg {
         let svg = locus_svg(&g, boundary.as_ref(), &dots, &tol);
-        crate::output::write_atomically(path, svg.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+        crate::output::write_output(path, svg.as_bytes(), "--svg")?;
+        if crate::output::is_stdout(path) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+    let mut o = crate::output::stdout();
+    let printed = if args.json {
+        serde_json::to_writer_pretty(&mut o, &out)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(o))
     } else {
-        print_table(&out);
-    }
+        print_table(&mut o, &out)
+    };
+    printed
+        .and_then(|()| o.flush())
+        .context("writing to stdout")?;
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(v: &Value) {
+fn print_table(o: &mut impl Write, v: &Value) -> std::io::Result<()> {
     let f = |key: &str| match &v[key] {
         Value::Null => "— (at infinity)".to_string(),
         Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
@@ -227,42 +236,53 @@ fn print_table(v: &Value) {
             .join(", "),
         other => other.to_string(),
     };
-    println!("COR locus of a pushed disk (Peshkin & Sanderson 1985)");
-    println!("  {:<34} {}", "rotation", f("rotation"));
-    println!("  {:<34} {}", "α·c", f("alpha_dot_c"));
-    println!("  {:<34} {}", "r_min (eq. 31)", f("r_min"));
-    println!("  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"));
-    println!("  {:<34} {}", "tip polar angle (deg)", f("tip_angle_deg"));
-    println!(
+    writeln!(o, "COR locus of a pushed disk (Peshkin & Sanderson 1985)")?;
+    writeln!(o, "  {:<34} {}", "rotation", f("rotation"))?;
+    writeln!(o, "  {:<34} {}", "α·c", f("alpha_dot_c"))?;
+    writeln!(o, "  {:<34} {}", "r_min (eq. 31)", f("r_min"))?;
+    writeln!(o, "  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"))?;
+    writeln!(
+        o,
+        "  {:<34} {}",
+        "tip polar angle (deg)",
+        f("tip_angle_deg")
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "radius of curvature at tip",
         f("tip_radius_of_curvature")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "radius of curvature at r_min (eq. 34)",
         f("min_radius_of_curvature")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "disk crossing angles (deg, eq. 32)",
         f("disk_crossing_angles_deg")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "farthest boundary point",
         f("boundary_max_distance")
-    );
+    )?;
     if let Value::Object(s) = &v["slowest_rotation"] {
-        println!(
+        writeln!(
+            o,
             "  {:<34} {:.6} rad per unit push (lever arm {:.6})",
             "slowest rotation",
             s["rate_rad_per_unit_push"].as_f64().unwrap_or(f64::NAN),
             s["lever_arm"].as_f64().unwrap_or(f64::NAN)
-        );
+        )?;
     }
     if let Value::Object(s) = &v["samples"] {
-        println!(
+        writeln!(
+            o,
             "  {:<34} {} CORs, {} outside (tolerance {}), farthest {}",
             "random tripods",
             s["count"],
@@ -275,6 +295,7 @@ fn print_table(v: &Value) {
                 Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
                 _ => "— (translation)".into(),
             }
-        );
+        )?;
     }
+    Ok(())
 }

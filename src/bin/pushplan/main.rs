@@ -57,7 +57,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            output::warn_line(format_args!("error: {e:#}"));
             ExitCode::from(2)
         }
     }

@@ -1,13 +1,83 @@
-//! Output helpers shared by the commands: the library's file writers with `anyhow`
-//! context, and number formats.
+//! Output helpers shared by the commands: stdout that ends the program quietly on a
+//! closed pipe, the output-file writer with `anyhow` context, and number formats.
 
+use std::io::Write;
 use std::path::Path;
 
 use pushplan::plan::{PlanKind, StrategyFile};
 
-/// Writes `bytes` to `path` atomically ([`pushplan::fsutil::write_atomically`]).
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    Ok(pushplan::fsutil::write_atomically(path, bytes)?)
+/// Standard output for every command's printing. A write that finds the pipe closed
+/// (`pushplan ... | head -1`) ends the program at once with exit status 0 and no message,
+/// as ripgrep does: the reader has all it wanted. Other write errors are returned.
+pub struct Stdout(std::io::StdoutLock<'static>);
+
+/// The locked standard output ([`Stdout`]).
+pub fn stdout() -> Stdout {
+    Stdout(std::io::stdout().lock())
+}
+
+fn quiet_on_broken_pipe<T>(r: std::io::Result<T>) -> std::io::Result<T> {
+    match r {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        r => r,
+    }
+}
+
+impl Write for Stdout {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        quiet_on_broken_pipe(self.0.write(buf))
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        quiet_on_broken_pipe(self.0.flush())
+    }
+}
+
+/// Writes one line to standard error, ignoring a failure (a closed stderr must not turn a
+/// warning into a panic, as `eprintln!` would).
+pub fn warn_line(line: std::fmt::Arguments<'_>) {
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
+/// Whether an output flag's value is `-`, standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Writes `bytes` to the output path `path` given with `flag` (`-o`, `--svg`): `-` is
+/// standard output; a missing path or regular file is replaced atomically; a symlink,
+/// device or FIFO is written through; a directory is an error
+/// ([`pushplan::fsutil::write_output`]).
+pub fn write_output(path: &Path, bytes: &[u8], flag: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    if is_stdout(path) {
+        let mut out = stdout();
+        return out
+            .write_all(bytes)
+            .and_then(|()| out.flush())
+            .context("writing to stdout");
+    }
+    pushplan::fsutil::write_output(path, bytes)
+        .with_context(|| format!("{flag} {}: writing the file", path.display()))
+}
+
+/// Refuses two outputs meant for standard output: `--json` (or the table) and an output
+/// flag given `-`.
+pub fn check_one_stdout(json: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    let to_stdout: Vec<&str> = outputs
+        .iter()
+        .filter(|(_, p)| p.is_some_and(is_stdout))
+        .map(|(flag, _)| *flag)
+        .collect();
+    if to_stdout.len() > 1 {
+        anyhow::bail!("{} cannot all write to stdout (-)", to_stdout.join(" and "));
+    }
+    if json {
+        if let Some(flag) = to_stdout.first() {
+            anyhow::bail!("--json and {flag} - both write to stdout; give {flag} a file name");
+        }
+    }
+    Ok(())
 }
 
 /// The parser of a plan kind on the command line: the names of [`PlanKind::ALL`], each

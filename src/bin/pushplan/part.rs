@@ -4,11 +4,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use pushplan::analysis::{PartAnalysis, PartSummary};
 use pushplan::Tolerances;
 
-use crate::output::write_atomically;
+use crate::output::{check_one_stdout, is_stdout, write_output};
 
 /// Show a part's hull, CM, circumscribed disk, stable edges, symmetry, and its push and
 /// squeeze functions.
@@ -19,31 +18,32 @@ pub struct PartArgs {
     /// Print the analysis as JSON (angles in degrees, part frame).
     #[arg(long)]
     pub json: bool,
-    /// Also write an SVG picture of the part and its radius and width functions to FILE.
+    /// Also write an SVG picture of the part and its radius and width functions to FILE;
+    /// `-` writes it to stdout instead of the table.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
 }
 
 /// Runs the command.
 pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
+    check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
     let tol = Tolerances::default();
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
     let analysis = PartAnalysis::new(&part, &tol);
     if let Some(svg) = &args.svg {
         let text = pushplan::render::part::part_svg(&part, &analysis, &tol);
-        write_atomically(svg, text.as_bytes())
-            .with_context(|| format!("writing {}", svg.display()))?;
+        write_output(svg, text.as_bytes(), "--svg")?;
+        if is_stdout(svg) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
     let summary = analysis.summary(&part);
-    match print(args, &summary) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
-        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => Ok(ExitCode::SUCCESS),
-    }
+    print(args, &summary).map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &summary)?;
         writeln!(out)?;

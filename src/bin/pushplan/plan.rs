@@ -5,14 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use pushplan::error::PlanError;
 use pushplan::plan::{PlanKind, StrategyFile};
 use pushplan::planners::part::{plan_part, PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
 use pushplan::Tolerances;
 
-use crate::output::{kind_parser, opt_deg, rounded, strategy_ron, write_atomically};
+use crate::output::{
+    check_one_stdout, is_stdout, kind_parser, opt_deg, rounded, strategy_ron, write_output,
+};
 
 /// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
 /// orientation; replay the plan exactly before writing it.
@@ -26,7 +27,9 @@ pub struct PlanArgs {
     pub kind: PlanKind,
     /// The part file (RON).
     pub part: PathBuf,
-    /// Write the strategy file (RON) to FILE, atomically.
+    /// Write the strategy file (RON) to FILE: atomically when FILE is missing or a regular
+    /// file, written through when it is a symlink, device or FIFO; `-` writes the RON to
+    /// stdout instead of the table (and cannot be combined with --json).
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Print the strategy as JSON instead of a table.
@@ -52,6 +55,7 @@ pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan veri
 
 /// Runs the command.
 pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
+    check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
     let tol = Tolerances::default();
     if let Some(d) = args.final_orientation {
         anyhow::ensure!(d.is_finite(), "--final-orientation must be finite, got {d}");
@@ -73,11 +77,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     let pp = match plan_part(&part, kind, &opts) {
         Ok(pp) => pp,
         Err(pushplan::Error::Plan(PlanError::Unorientable { reason })) => {
-            eprintln!(
+            crate::output::warn_line(format_args!(
                 "{}: no {} plan exists: {reason}",
                 args.part.display(),
                 kind_word(kind)
-            );
+            ));
             return Ok(ExitCode::from(1));
         }
         Err(e) => {
@@ -96,14 +100,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     let file = rounded(pp.strategy_file(&part));
     if let Some(out) = &args.output {
         let text = strategy_ron(&file, HEADER)?;
-        write_atomically(out, text.as_bytes())
-            .with_context(|| format!("writing {}", out.display()))?;
+        write_output(out, text.as_bytes(), "-o")?;
+        if is_stdout(out) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
-    match print(args, &pp, &file, part.units()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
-        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => Ok(ExitCode::SUCCESS),
-    }
+    print(args, &pp, &file, part.units())
+        .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `push` or `squeeze`.
@@ -129,7 +133,7 @@ pub fn cross_check(pp: &PartPlan) -> String {
 }
 
 fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     if args.json {
         serde_json::to_writer_pretty(&mut out, file)?;
         writeln!(out)?;

@@ -8,17 +8,26 @@
 //! stop the rest. With `--check` nothing is written: the files that would change, are
 //! missing, or belong to no part are listed, and the exit status is 1 when there are any.
 //!
+//! With `--json` the report is one JSON object on stdout instead: every file with its part
+//! file, kind, state (`missing`, `stale`, `up-to-date`, `written`, `failed`) and failure
+//! reason, and the orphans.
+//!
 //! Exit status: 0 all up to date (or written), 1 stale files with `--check`, 2 a part could
 //! not be planned or a file could not be written.
 
-use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pushplan::catalog::{
-    part_files, plan_parts, sync_catalog, CatalogOptions, CatalogProgress, SyncMode,
+    part_files, plan_parts, sync_catalog, CatalogEntry, CatalogOptions, CatalogProgress, FileState,
+    SyncMode, SyncReport,
 };
+use serde_json::{json, Value};
 
+use anyhow::Context;
+
+use crate::output::warn_line;
 use crate::plan::cross_check;
 
 /// Plan every part of a folder (push and squeeze) and write the strategy files; with
@@ -34,6 +43,11 @@ pub struct StrategiesArgs {
     /// Write nothing; exit 1 listing the files that are stale, missing or orphaned.
     #[arg(long)]
     pub check: bool,
+    /// Print the report as JSON on stdout: every file (part file, kind, file name, state
+    /// `missing`/`stale`/`up-to-date`/`written`/`failed`, failure reason) and the orphans.
+    /// The exit status is the same as without it.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Header of the generated files.
@@ -71,18 +85,18 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     for e in &entries {
         if let Ok(planned) = &e.outcome {
             if planned.planners_disagree() {
-                eprintln!(
+                warn_line(format_args!(
                     "warning: {}: {}: {}",
                     e.part_file.display(),
                     e.kind.name(),
                     cross_check(&planned.plan)
-                );
+                ));
             }
         }
     }
     for e in &entries {
         if let Err(failure) = &e.outcome {
-            eprintln!("error: {}: {failure}", e.file_name);
+            warn_line(format_args!("error: {}: {failure}", e.file_name));
         }
     }
     let mode = if args.check {
@@ -90,9 +104,22 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     } else {
         SyncMode::Write
     };
+    let mut out = crate::output::stdout();
+    let mut printed: std::io::Result<()> = Ok(());
     let report = sync_catalog(&entries, &args.out, mode, &mut |f| {
-        println!("wrote {} (was {})", f.path.display(), f.state.as_str());
+        if !args.json && printed.is_ok() {
+            printed = writeln!(out, "wrote {} (was {})", f.path.display(), f.state.as_str());
+        }
     })?;
+    printed.context("writing to stdout")?;
+    if args.json {
+        let v = json_report(args, &entries, &report);
+        serde_json::to_writer_pretty(&mut out, &v)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(out))
+            .and_then(|()| out.flush())
+            .context("writing to stdout")?;
+    }
     let mut stale: Vec<String> = Vec::new();
     if args.check {
         stale.extend(
@@ -111,23 +138,29 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         if args.check {
             stale.push(msg);
         } else {
-            eprintln!("warning: {msg}");
+            warn_line(format_args!("warning: {msg}"));
         }
     }
-    if args.check {
+    if args.check && !args.json {
         for s in &stale {
-            println!("{s}");
+            writeln!(out, "{s}").context("writing to stdout")?;
         }
         if stale.is_empty() && report.failed == 0 {
-            println!(
+            writeln!(
+                out,
                 "{} strategy files in {} are up to date",
                 entries.len(),
                 args.out.display()
-            );
+            )
+            .context("writing to stdout")?;
         }
     }
+    out.flush().context("writing to stdout")?;
     if report.failed > 0 {
-        eprintln!("{} strategy file(s) could not be made", report.failed);
+        warn_line(format_args!(
+            "{} strategy file(s) could not be made",
+            report.failed
+        ));
         return Ok(ExitCode::from(2));
     }
     Ok(if args.check && !stale.is_empty() {
@@ -135,4 +168,53 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The `--json` report: every entry's file and state, and the orphans.
+fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncReport) -> Value {
+    let files: Vec<Value> = entries
+        .iter()
+        .map(|e| {
+            let path = args.out.join(&e.file_name);
+            let changed = report.changed.iter().find(|f| f.path == path);
+            let (state, reason) = match (&e.outcome, changed) {
+                (Err(failure), _) => ("failed", Some(failure.to_string())),
+                (Ok(_), None) => ("up-to-date", None),
+                (Ok(_), Some(_)) if !args.check => ("written", None),
+                (Ok(_), Some(f)) => (state_name(f.state), None),
+            };
+            json!({
+                "part_file": e.part_file.display().to_string(),
+                "kind": e.kind.name(),
+                "file": e.file_name,
+                "path": path.display().to_string(),
+                "state": state,
+                "was": changed.map(|f| state_name(f.state)),
+                "reason": reason,
+            })
+        })
+        .collect();
+    json!({
+        "parts": args.parts.display().to_string(),
+        "out": args.out.display().to_string(),
+        "check": args.check,
+        "files": files,
+        "orphans": report.orphans.iter().map(|o| path_text(o)).collect::<Vec<_>>(),
+        "up_to_date": report.up_to_date,
+        "changed": report.changed.len(),
+        "failed": report.failed,
+    })
+}
+
+/// A file state as one JSON word.
+fn state_name(state: FileState) -> &'static str {
+    match state {
+        FileState::Missing => "missing",
+        FileState::Stale => "stale",
+        FileState::UpToDate => "up-to-date",
+    }
+}
+
+fn path_text(p: &Path) -> String {
+    p.display().to_string()
 }

@@ -99,7 +99,7 @@ fn print_json(
         })).collect::<Vec<_>>(),
         "mismatches": mismatches,
     });
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     serde_json::to_writer_pretty(&mut out, &v)?;
     writeln!(out)?;
     out.flush()
@@ -113,7 +113,7 @@ fn print_table(
     mismatches: &[String],
     ok: bool,
 ) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     writeln!(
         out,
         "{}: {} plan of {} steps for part {} ({})",

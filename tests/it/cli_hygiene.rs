@@ -1,0 +1,288 @@
+//! The command line's hygiene: output paths that are not regular files, closed pipes,
+//! flags with absurd values, bounded work, and the JSON of every command.
+
+use crate::cli_support::{part_file, root, run, text};
+
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+fn plan_ron() -> String {
+    let out = run(
+        root(),
+        &["plan", "push", &part_file("square.ron"), "-o", "-"],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+#[test]
+fn output_dash_prints_the_ron_and_no_table() {
+    let ron = plan_ron();
+    assert!(ron.starts_with("// Written by `pushplan plan`"), "{ron}");
+    assert!(ron.contains("part: \"square\""), "{ron}");
+    assert!(
+        !ron.contains("geometry hash d"),
+        "the table is suppressed: {ron}"
+    );
+    assert!(!root().join("-").exists(), "no file named - is written");
+}
+
+#[test]
+fn output_dash_with_json_is_an_error() {
+    let out = run(
+        root(),
+        &[
+            "plan",
+            "push",
+            &part_file("square.ron"),
+            "-o",
+            "-",
+            "--json",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        text(&out.stderr),
+        "error: --json and -o - both write to stdout; give -o a file name\n"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_dev_null_leaves_a_character_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let out = run(
+        root(),
+        &["plan", "push", &part_file("square.ron"), "-o", "/dev/null"],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let meta = std::fs::symlink_metadata("/dev/null").unwrap();
+    assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
+}
+
+#[cfg(unix)]
+#[test]
+fn output_through_a_symlink_keeps_the_symlink() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.ron");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.path().join("link.ron");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let out = run(
+        dir.path(),
+        &["plan", "push", &part_file("square.ron"), "-o", "link.ron"],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let meta = std::fs::symlink_metadata(&link).unwrap();
+    assert!(meta.file_type().is_symlink(), "the symlink was replaced");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), plan_ron());
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_a_fifo_writes_into_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo.svg");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = run(
+        dir.path(),
+        &["part", &part_file("square.ron"), "--svg", "fifo.svg"],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let svg = reader.join().unwrap();
+    assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{svg}");
+    assert!(svg.trim_end().ends_with("</svg>"));
+    use std::os::unix::fs::FileTypeExt;
+    let meta = std::fs::symlink_metadata(&fifo).unwrap();
+    assert!(meta.file_type().is_fifo(), "the FIFO was replaced");
+}
+
+#[test]
+fn output_to_a_directory_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("out")).unwrap();
+    let out = run(
+        dir.path(),
+        &["plan", "push", &part_file("square.ron"), "-o", "out"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        text(&out.stderr),
+        "error: -o out: writing the file: out is a directory, not a file\n"
+    );
+    assert!(dir.path().join("out").is_dir());
+}
+
+/// Every command, with and without `--json`, and the `-`/stdout outputs.
+fn every_command() -> Vec<Vec<String>> {
+    let strategy = root().join("strategies/blob-1000.push.ron");
+    let strategy = strategy.display().to_string();
+    let blob = part_file("blob-1000.ron");
+    let locus = "locus --radius 1 --contact 0,-0.5 --edge-angle 60";
+    let base: Vec<String> = vec![
+        format!("part {blob}"),
+        format!("plan push {blob}"),
+        format!("plan squeeze {blob}"),
+        format!("verify {strategy}"),
+        format!("{locus} --samples 100"),
+        format!("align {blob} --orientation 10 --samples 20"),
+        "align --disk --radius 1 --contact-distance 0.5 --edge-angle 90 --from 10 --to 80 \
+         --samples 20"
+            .to_string(),
+        "strategies --check".to_string(),
+    ];
+    let mut all: Vec<Vec<String>> = Vec::new();
+    for b in &base {
+        let words: Vec<String> = b.split_whitespace().map(String::from).collect();
+        let mut json = words.clone();
+        json.push("--json".into());
+        all.push(words);
+        all.push(json);
+    }
+    for extra in [
+        format!("plan push {blob} -o -"),
+        format!("part {blob} --svg -"),
+        format!("{locus} --svg -"),
+        format!("{locus} --points 20000 --json"),
+    ] {
+        all.push(extra.split_whitespace().map(String::from).collect());
+    }
+    all
+}
+
+/// Runs `args` with stdout a pipe that is closed after `read` bytes (0: at once).
+fn closed_pipe(args: &[String], read: usize) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pushplan"))
+        .current_dir(root())
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run pushplan");
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    if read > 0 {
+        let mut buf = vec![0u8; read];
+        stdout.read_exact(&mut buf).expect("the first bytes");
+    }
+    drop(stdout);
+    child.wait_with_output().expect("wait for pushplan")
+}
+
+#[test]
+fn a_closed_pipe_ends_every_command_quietly_with_exit_0() {
+    for args in every_command() {
+        for read in [0, 1] {
+            let out = closed_pipe(&args, read);
+            let stderr = text(&out.stderr);
+            assert!(
+                !stderr.contains("panicked"),
+                "{args:?} (pipe closed after {read} bytes) panicked: {stderr}"
+            );
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{args:?} (pipe closed after {read} bytes): {stderr}"
+            );
+            assert_eq!(stderr, "", "{args:?} (pipe closed after {read} bytes)");
+        }
+    }
+}
+
+fn strategies_json(dir: &Path, extra: &[&str]) -> (Output, Value) {
+    let parts = root().join("parts");
+    let mut args = vec!["strategies", "--parts", parts.to_str().unwrap(), "--json"];
+    args.extend_from_slice(extra);
+    let out = run(dir, &args);
+    let v = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", text(&out.stdout)));
+    (out, v)
+}
+
+fn states(v: &Value) -> Vec<(String, String)> {
+    v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            (
+                f["file"].as_str().unwrap().to_string(),
+                f["state"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
+    let (out, v) = strategies_json(root(), &["--check"]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let s = states(&v);
+    assert_eq!(s.len(), 24);
+    assert!(s.iter().all(|(_, st)| st == "up-to-date"), "{s:?}");
+    assert!(s.iter().any(|(f, _)| f == "square.push.ron"));
+    assert_eq!(v["files"][0]["kind"], "push");
+    assert!(v["files"][0]["part_file"]
+        .as_str()
+        .unwrap()
+        .ends_with("blob-1000.ron"));
+
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("square.push.ron"), "stale").unwrap();
+    std::fs::write(dir.path().join("gone.push.ron"), "orphan").unwrap();
+    let (out, v) = strategies_json(dir.path(), &["--out", ".", "--check"]);
+    assert_eq!(out.status.code(), Some(1));
+    let s = states(&v);
+    assert!(
+        s.contains(&("square.push.ron".into(), "stale".into())),
+        "{s:?}"
+    );
+    assert!(s.contains(&("square.squeeze.ron".into(), "missing".into())));
+    assert_eq!(v["orphans"], serde_json::json!(["./gone.push.ron"]));
+
+    let (out, v) = strategies_json(dir.path(), &["--out", "."]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let s = states(&v);
+    assert!(s.iter().all(|(_, st)| st == "written"), "{s:?}");
+    let f = &v["files"].as_array().unwrap()[0];
+    assert_eq!(f["was"], "missing");
+    assert_eq!(f["reason"], Value::Null);
+}
+
+#[test]
+fn strategies_json_names_the_failure_reason() {
+    let parts = tempfile::tempdir().unwrap();
+    let square = std::fs::read_to_string(root().join("parts/square.ron")).unwrap();
+    std::fs::write(parts.path().join("other-name.ron"), square).unwrap();
+    let out_dir = tempfile::tempdir().unwrap();
+    let out = run(
+        out_dir.path(),
+        &[
+            "strategies",
+            "--parts",
+            parts.path().to_str().unwrap(),
+            "--out",
+            ".",
+            "--json",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = states(&v);
+    assert_eq!(
+        s,
+        vec![
+            ("other-name.push.ron".to_string(), "failed".to_string()),
+            ("other-name.squeeze.ron".to_string(), "failed".to_string())
+        ]
+    );
+    let reason = v["files"][0]["reason"].as_str().unwrap();
+    assert!(reason.contains("square"), "{reason}");
+}
