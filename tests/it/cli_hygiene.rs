@@ -286,3 +286,205 @@ fn strategies_json_names_the_failure_reason() {
     let reason = v["files"][0]["reason"].as_str().unwrap();
     assert!(reason.contains("square"), "{reason}");
 }
+
+/// A regular polygon of `n` vertices on a circle of radius 10 mm, as a part file.
+fn circle_part(n: usize) -> String {
+    let vertices: Vec<String> = (0..n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            format!("({:?}, {:?})", 10.0 * t.cos(), 10.0 * t.sin())
+        })
+        .collect();
+    format!(
+        "Part(name: \"circle\", units: \"mm\", vertices: [{}], center_of_mass: None)",
+        vertices.join(", ")
+    )
+}
+
+fn assert_degrees_only(stderr: &str) {
+    assert!(!stderr.contains(" rad"), "an angle in radians: {stderr}");
+    assert!(!stderr.contains("psi ="), "{stderr}");
+    assert!(stderr.contains('°'), "no angle in degrees: {stderr}");
+}
+
+#[test]
+fn a_step_distance_error_quotes_degrees_and_the_flag_once() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("circle.ron"), circle_part(3600)).unwrap();
+    let out = run(dir.path(), &["plan", "push", "circle.ron"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert_degrees_only(&stderr);
+    assert!(
+        stderr.starts_with("error: planning circle.ron with --start-margin 1°: "),
+        "{stderr}"
+    );
+    assert_eq!(
+        stderr.matches("unstable equilibrium").count(),
+        1,
+        "the cause is printed twice: {stderr}"
+    );
+}
+
+#[test]
+fn mechanics_errors_quote_angle_flags_in_degrees() {
+    let cases: Vec<Vec<String>> = vec![
+        vec![
+            "align".into(),
+            part_file("square.ron"),
+            "--orientation".into(),
+            "45".into(),
+        ],
+        "align --disk --radius 1 --contact-distance 0.5 --edge-angle 90 --from 10 --to 200"
+            .split_whitespace()
+            .map(String::from)
+            .collect(),
+        "locus --radius 1 --contact 0,-0.5 --edge-angle 180"
+            .split_whitespace()
+            .map(String::from)
+            .collect(),
+    ];
+    for args in cases {
+        let out = run(root(), &args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let stderr = text(&out.stderr);
+        assert_degrees_only(&stderr);
+        assert!(
+            stderr.trim_end().ends_with(".000000°"),
+            "{args:?}: the value is not in degrees: {stderr}"
+        );
+    }
+}
+
+/// Runs `pushplan args` and returns its exit code and stderr.
+fn refused(args: &[&str]) -> (Option<i32>, String) {
+    let out = run(root(), args);
+    (out.status.code(), text(&out.stderr))
+}
+
+#[test]
+fn absurd_numeric_flags_are_refused_naming_the_flag_and_range() {
+    let square = part_file("square.ron");
+    let sq = square.as_str();
+    let locus = ["locus", "--radius", "1", "--contact", "0,-0.5"];
+    let with = |base: &[&str], extra: &[&'static str]| -> Vec<String> {
+        base.iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+    };
+    let cases: Vec<(Vec<String>, &str, &str)> = vec![
+        (
+            with(&["align", sq], &["--orientation=1e300"]),
+            "--orientation",
+            "between -360000 and 360000 degrees",
+        ),
+        (
+            with(
+                &["align", sq],
+                &["--orientation=10", "--fence-angle=0.0001"],
+            ),
+            "--fence-angle",
+            "between 1 and 179 degrees",
+        ),
+        (
+            with(&["align", sq], &["--orientation=10", "--push-angle=inf"]),
+            "--push-angle",
+            "finite",
+        ),
+        (
+            with(&["align", sq], &["--orientation=10", "--samples=1000001"]),
+            "--samples",
+            "between 0 and 100000",
+        ),
+        (
+            with(&["plan", "push", sq], &["--final-orientation=1e16"]),
+            "--final-orientation",
+            "between -360000 and 360000 degrees",
+        ),
+        (
+            with(&["plan", "push", sq], &["--start-margin=1e-15"]),
+            "--start-margin",
+            "at least 0.000001 degrees",
+        ),
+        (
+            with(&["plan", "push", sq], &["--start-margin=1e-300"]),
+            "--start-margin",
+            "at least 0.000001 degrees",
+        ),
+        (
+            with(&["plan", "push", sq], &["--start-margin=NaN"]),
+            "--start-margin",
+            "finite",
+        ),
+        (
+            with(
+                &["locus", "--radius", "1", "--contact", "5,5"],
+                &["--edge-angle", "90"],
+            ),
+            "--contact 5,5 lies outside the disk of --radius 1",
+            "inside its circumscribed disk",
+        ),
+        (
+            with(
+                &["locus", "--radius", "1e300", "--contact", "0,0"],
+                &["--edge-angle", "90"],
+            ),
+            "--radius",
+            "between 1e-9 and 1e9",
+        ),
+        (
+            with(&locus, &["--edge-angle", "1e300"]),
+            "--edge-angle",
+            "between -360000 and 360000 degrees",
+        ),
+        (
+            with(&locus, &["--edge-angle", "90", "--points", "100000000"]),
+            "--points",
+            "between 8 and 1000000",
+        ),
+        (
+            with(&locus, &["--edge-angle", "90", "--samples", "100000000"]),
+            "--samples",
+            "between 0 and 10000000",
+        ),
+        (
+            with(
+                &["align", "--disk", "--radius", "1"],
+                &[
+                    "--contact-distance=-1",
+                    "--edge-angle=90",
+                    "--from=10",
+                    "--to=20",
+                ],
+            ),
+            "--contact-distance",
+            "between 0 and 1e9",
+        ),
+    ];
+    for (args, flag, range) in cases {
+        let (code, stderr) = refused(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(flag), "{args:?}: no {flag}: {stderr}");
+        assert!(stderr.contains(range), "{args:?}: no {range:?}: {stderr}");
+        assert!(!stderr.contains("internal error"), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn the_start_margin_floor_still_plans() {
+    let out = run(
+        root(),
+        &[
+            "plan",
+            "push",
+            &part_file("rectangle.ron"),
+            "--start-margin=1e-6",
+            "--json",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = v["steps"][0]["guaranteed_distance"].as_f64().unwrap();
+    assert!(d > 100.0, "a 1e-6° margin needs a long first push, got {d}");
+}

@@ -30,23 +30,33 @@ use serde_json::{json, Value};
 pub struct AlignArgs {
     /// The part file (RON); omit with --disk.
     pub part: Option<PathBuf>,
-    /// The part's world orientation, degrees (counter-clockwise rotation of the part frame).
-    #[arg(long, allow_hyphen_values = true)]
+    /// The part's world orientation, degrees (counter-clockwise rotation of the part frame),
+    /// at most 360000 in magnitude.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::angle_deg)]
     pub orientation: Option<f64>,
-    /// The fence's world direction of motion, degrees.
-    #[arg(long = "push-angle", default_value_t = 0.0, allow_hyphen_values = true)]
+    /// The fence's world direction of motion, degrees, at most 360000 in magnitude.
+    #[arg(
+        long = "push-angle",
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        value_parser = crate::flags::angle_deg
+    )]
     pub push_angle: f64,
-    /// The fence face's angle from its line of motion, degrees, in (0, 180); 90 is
-    /// perpendicular (head-on).
+    /// The fence face's angle from its line of motion, degrees, in [1, 179]; 90 is
+    /// perpendicular (head-on). The advance grows like 1/sin α: within 1° of the line of
+    /// motion it is 57 times the head-on one, and a real fence would let the part slide.
     #[arg(
         long = "fence-angle",
         default_value_t = 90.0,
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = crate::flags::fence_angle_deg
     )]
     pub fence_angle: f64,
     /// Number of simulated supports (random tripods, corner tripods; in disk mode also
-    /// diametral dipods). 0 skips the simulation.
-    #[arg(long, default_value_t = 1000)]
+    /// diametral dipods). 0 skips the simulation; at most 100000, which takes 30 s (disk) to
+    /// a minute (a 1000-vertex part) on 2 cores, and about 0.9 GB with --svg (each
+    /// support's curve is recorded, about 9 KB).
+    #[arg(long, default_value_t = 1000, value_parser = crate::flags::align_samples)]
     pub samples: usize,
     /// Seed of the random supports.
     #[arg(long, default_value_t = 1)]
@@ -60,20 +70,31 @@ pub struct AlignArgs {
     /// The paper's disk geometry instead of a part.
     #[arg(long)]
     pub disk: bool,
-    /// Disk mode: radius `a` of the disk about the CM.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Disk mode: radius `a` of the disk about the CM, in [1e-9, 1e9].
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::length)]
     pub radius: Option<f64>,
-    /// Disk mode: distance `c` of the contact corner from the CM (at most the radius).
-    #[arg(long = "contact-distance", allow_hyphen_values = true)]
+    /// Disk mode: distance `c` of the contact corner from the CM (at most the radius), in
+    /// [0, 1e9].
+    #[arg(
+        long = "contact-distance",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::distance
+    )]
     pub contact_distance: Option<f64>,
-    /// Disk mode: the fence face's angle `α` from the line of motion, degrees.
-    #[arg(long = "edge-angle", allow_hyphen_values = true)]
+    /// Disk mode: the fence face's angle `α` from the line of motion, degrees, in [1, 179]
+    /// (as --fence-angle).
+    #[arg(
+        long = "edge-angle",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::fence_angle_deg
+    )]
     pub edge_angle: Option<f64>,
-    /// Disk mode: start angle `β` (degrees) of the CM seen from the contact.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Disk mode: start angle `β` (degrees) of the CM seen from the contact, at most 360000
+    /// in magnitude.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::angle_deg)]
     pub from: Option<f64>,
-    /// Disk mode: end angle `β` (degrees).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Disk mode: end angle `β` (degrees), at most 360000 in magnitude.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::angle_deg)]
     pub to: Option<f64>,
 }
 
@@ -206,10 +227,11 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
     let alpha = fence_angle(args.fence_angle, "--fence-angle")?;
     let part = pushplan::io::load_part_with(path, &tol)?;
     let psi = psi_facing_fence(theta, phi, alpha);
-    let al = align(&part, psi, alpha, &tol).with_context(|| {
-        format!(
-            "--orientation {deg}: the part's outward normal facing the fence is {:.6}° (part frame)",
-            psi.to_degrees()
+    let al = align(&part, psi, alpha, &tol).map_err(|e| {
+        anyhow::anyhow!(
+            "--orientation {deg}: the part's outward normal facing the fence is {:.6}° (part frame): {}",
+            psi.to_degrees(),
+            crate::output::mechanics_message(&e)
         )
     })?;
     let final_theta = orientation_after(angle::normalize(al.psi_final), phi, alpha);
@@ -390,9 +412,18 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
     let b0d = need("--from", args.from)?;
     let b1d = need("--to", args.to)?;
     let (b0, b1) = (b0d.to_radians(), b1d.to_radians());
-    let g = DiskFence::new(a, c, alpha)
-        .context("invalid --radius, --contact-distance or --edge-angle")?;
-    let b = disk_exact_bound(&g, b0, b1).context("invalid --from/--to for this geometry")?;
+    let g = DiskFence::new(a, c, alpha).map_err(|e| {
+        anyhow::anyhow!(
+            "invalid --radius, --contact-distance or --edge-angle: {}",
+            crate::output::mechanics_message(&e)
+        )
+    })?;
+    let b = disk_exact_bound(&g, b0, b1).map_err(|e| {
+        anyhow::anyhow!(
+            "invalid --from {b0d}/--to {b1d} for this geometry: {}",
+            crate::output::mechanics_message(&e)
+        )
+    })?;
     let rot = b1 - b0;
     let st = stats(simulate_disk_advances(
         &g,

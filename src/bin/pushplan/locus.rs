@@ -19,20 +19,28 @@ const CHECK_POINTS: usize = 4096;
 /// Monte-Carlo check with random support tripods.
 #[derive(Debug, clap::Args)]
 pub struct LocusArgs {
-    /// Disk radius `a` about the CM (the part's circumscribed radius), > 0.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Disk radius `a` about the CM (the part's circumscribed radius), in [1e-9, 1e9].
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::length)]
     pub radius: f64,
-    /// Contact point `X,Y` in the CM frame (the pusher moves along +x).
+    /// Contact point `X,Y` in the CM frame (the pusher moves along +x), on the part: inside
+    /// the disk of --radius.
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub contact: Point,
-    /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees.
-    #[arg(long = "edge-angle", allow_hyphen_values = true)]
+    /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees, at
+    /// most 360000 in magnitude and not parallel to the line of pushing.
+    #[arg(
+        long = "edge-angle",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::angle_deg
+    )]
     pub edge_angle: f64,
-    /// Number of boundary points (rounded up to even).
-    #[arg(long, default_value_t = 256)]
+    /// Number of boundary points (rounded up to even), 8 to 1000000; the ceiling takes
+    /// about 2 s and 250 MB (the boundary is held, and printed with --json).
+    #[arg(long, default_value_t = 256, value_parser = crate::flags::locus_points)]
     pub points: usize,
-    /// Number of random support tripods whose CORs are sampled.
-    #[arg(long)]
+    /// Number of random support tripods whose CORs are sampled, at most 10000000: they are
+    /// streamed (constant memory), about 1 s per million on 2 cores.
+    #[arg(long, value_parser = crate::flags::locus_samples)]
     pub samples: Option<usize>,
     /// Seed of the random supports.
     #[arg(long, default_value_t = 1)]
@@ -61,8 +69,11 @@ fn parse_point(s: &str) -> Result<Point, String> {
             .trim()
             .parse()
             .map_err(|_| format!("{which} of X,Y is not a number: {t:?}"))?;
-        if !v.is_finite() {
-            return Err(format!("{which} of X,Y must be finite, got {t:?}"));
+        if !v.is_finite() || v.abs() > crate::flags::LENGTH_RANGE.1 {
+            return Err(format!(
+                "{which} of X,Y must be a finite number of magnitude at most {:e}, got {t:?}",
+                crate::flags::LENGTH_RANGE.1
+            ));
         }
         Ok(v)
     };
@@ -95,9 +106,33 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
         bail!("--points must be at least 8, got {}", args.points);
     }
     let tol = Tolerances::default();
+    let near_parallel = crate::flags::MIN_FENCE_ANGLE_DEG.to_radians().sin();
+    let sin = args.edge_angle.to_radians().sin().abs();
+    if sin > 0.0 && sin < near_parallel {
+        crate::output::warn_line(format_args!(
+            "warning: --edge-angle {}° is within {}° of the line of pushing: the locus reaches \
+             far beyond the disk (its extent grows like 1/sin α)",
+            args.edge_angle,
+            crate::flags::MIN_FENCE_ANGLE_DEG,
+        ));
+    }
     let c = Vec2::new(args.contact.0, args.contact.1);
-    let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians())
-        .context("invalid --radius, --contact or --edge-angle")?;
+    if c.norm() > args.radius * (1.0 + tol.length) {
+        bail!(
+            "--contact {},{} lies outside the disk of --radius {} (its distance from the CM \
+             is {:.6}): the contact point is on the part, inside its circumscribed disk",
+            args.contact.0,
+            args.contact.1,
+            args.radius,
+            c.norm()
+        );
+    }
+    let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians()).map_err(|e| {
+        anyhow::anyhow!(
+            "invalid --radius, --contact or --edge-angle: {}",
+            crate::output::mechanics_message(&e)
+        )
+    })?;
     let rotation = g.rotation(&tol);
     let boundary = match g.lever(&tol) {
         Some(_) => Some(

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod align;
+mod flags;
 mod locus;
 mod output;
 mod part;
@@ -57,8 +58,26 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            output::warn_line(format_args!("error: {e:#}"));
+            output::warn_line(format_args!("error: {}", error_text(&e)));
             ExitCode::from(2)
         }
     }
+}
+
+/// `e` and its causes joined by `: ` (as `{:#}` does), leaving out a cause whose text the
+/// message before it already ends with (a library error that prints its source and also
+/// returns it from `source()`).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.ends_with(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
 }

@@ -4,6 +4,7 @@
 use std::io::Write;
 use std::path::Path;
 
+use pushplan::error::{MechanicsError, PlanError};
 use pushplan::plan::{PlanKind, StrategyFile};
 
 /// Standard output for every command's printing. A write that finds the pipe closed
@@ -134,5 +135,61 @@ pub fn distance_text(d: f64) -> String {
         format!("{d:.4}")
     } else {
         "unbounded".to_string()
+    }
+}
+
+/// The names of [`MechanicsError::InvalidParameter`] whose value is an angle in radians.
+const ANGLE_PARAMETERS: [&str; 6] = [
+    "edge angle",
+    "fence angle",
+    "from/to angles",
+    "orientation",
+    "orientation interval",
+    "to angle",
+];
+
+/// `e`'s message with an angle's value in degrees (the library's are radians).
+pub fn mechanics_message(e: &MechanicsError) -> String {
+    match e {
+        MechanicsError::InvalidParameter {
+            name,
+            requirement,
+            value,
+        } if ANGLE_PARAMETERS.contains(name) => {
+            format!(
+                "{name} must be {requirement}, got {:.6}°",
+                value.to_degrees()
+            )
+        }
+        other => other.to_string(),
+    }
+}
+
+/// `e` as an error whose message quotes angles in degrees, with `context` (the flags or
+/// input that led there) in front. The library's error is formatted, not chained, so its
+/// source is not printed twice.
+pub fn in_degrees(e: &pushplan::Error, context: impl std::fmt::Display) -> anyhow::Error {
+    let message = match e {
+        pushplan::Error::Mechanics(m) => mechanics_message(m),
+        pushplan::Error::Plan(p) => plan_message(p),
+        other => other.to_string(),
+    };
+    anyhow::anyhow!("{context}: {message}")
+}
+
+/// `e`'s message with the start direction `ψ` of a step distance in degrees.
+pub fn plan_message(e: &PlanError) -> String {
+    match e {
+        PlanError::InvalidDistance { psi, value } => format!(
+            "guaranteed distance for a start at ψ = {:.6}° (part frame) must be >= 0 (or \
+             +inf), got {value}",
+            psi.to_degrees()
+        ),
+        PlanError::Distance { psi, source } => format!(
+            "no guaranteed distance for a start at ψ = {:.6}° (part frame): {}",
+            psi.to_degrees(),
+            mechanics_message(source)
+        ),
+        other => other.to_string(),
     }
 }

@@ -37,16 +37,29 @@ pub struct PlanArgs {
     pub json: bool,
     /// Ask for this final world orientation in degrees, unique modulo 360°. A part whose
     /// function has a smaller period (any symmetric part, every squeeze) cannot give that:
-    /// exit 1 with the reason, unless --modulo-period.
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    /// exit 1 with the reason, unless --modulo-period. At most 360000 in magnitude.
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::angle_deg
+    )]
     pub final_orientation: Option<f64>,
     /// With --final-orientation: accept the orientation modulo the function's period.
     #[arg(long, requires = "final_orientation")]
     pub modulo_period: bool,
     /// The first step's guaranteed distance covers every initial orientation at least DEG
     /// degrees from an unstable equilibrium (a part balanced on a vertex may take
-    /// arbitrarily long to leave it, so no finite distance covers those).
-    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    /// arbitrarily long to leave it, so no finite distance covers those). In [1e-6, 90): the
+    /// distance grows without bound as the margin shrinks, and below 1e-6° (1.7e-8 rad,
+    /// twice the guard of the library's 1e-9 rad angle tolerance) the start counts as the
+    /// equilibrium itself, so no distance can be guaranteed.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 1.0,
+        value_parser = crate::flags::start_margin_deg
+    )]
     pub start_margin: f64,
 }
 
@@ -57,14 +70,6 @@ pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan veri
 pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
     let tol = Tolerances::default();
-    if let Some(d) = args.final_orientation {
-        anyhow::ensure!(d.is_finite(), "--final-orientation must be finite, got {d}");
-    }
-    anyhow::ensure!(
-        args.start_margin.is_finite() && args.start_margin > 0.0 && args.start_margin < 90.0,
-        "--start-margin must be between 0 and 90 degrees (exclusive), got {}",
-        args.start_margin
-    );
     let part = pushplan::io::load_part_with(&args.part, &tol)?;
     let kind = args.kind;
     let opts = PlanOptions {
@@ -85,7 +90,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::from(1));
         }
         Err(e) => {
-            return Err(anyhow::Error::new(e).context(format!("planning {}", args.part.display())))
+            return Err(crate::output::in_degrees(
+                &e,
+                format_args!(
+                    "planning {} with --start-margin {}°",
+                    args.part.display(),
+                    args.start_margin
+                ),
+            ))
         }
     };
     anyhow::ensure!(

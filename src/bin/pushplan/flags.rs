@@ -1,0 +1,179 @@
+//! Parsers of numeric flags: each refuses what the computation cannot honour (not a
+//! number, infinite, out of its range, or more work than a machine should be asked for),
+//! so the user gets a message naming the flag and the accepted range instead of an
+//! internal error or a meaningless number.
+
+/// The largest magnitude of an angle flag, in degrees: 1000 turns. An f64 near it still
+/// holds the angle to about 6·10⁻¹¹°, far below the library's angle tolerance of 10⁻⁹ rad;
+/// near 10¹⁶° it could not tell 0° from 360°.
+pub const MAX_ANGLE_DEG: f64 = 360_000.0;
+
+/// The smallest `--start-margin`, in degrees (1.7·10⁻⁸ rad). The guaranteed first-step
+/// distance grows without bound as the margin shrinks, and a start within the library's
+/// angle tolerance (10⁻⁹ rad), or within the 8 tolerances the advance tables guard, of an
+/// unstable equilibrium counts as that equilibrium: below about 5·10⁻⁷° the distance
+/// becomes an error or a wrong 0. 10⁻⁶° keeps twice that guard.
+pub const MIN_START_MARGIN_DEG: f64 = 1e-6;
+
+/// The fence face's angle from its motion must lie in `[MIN_FENCE_ANGLE_DEG, 180° −
+/// MIN_FENCE_ANGLE_DEG]`: the advance grows like `1/sin α`, and a face within 1° of its
+/// own motion asks for an advance 57 times the head-on one (kilometres for a 30 mm part
+/// at 10⁻⁴°), which no real fence gives without the part sliding along it.
+pub const MIN_FENCE_ANGLE_DEG: f64 = 1.0;
+
+/// The smallest and largest length flag (`--radius`, `--contact-distance`, the coordinates
+/// of `--contact`) in the part's units: the locus formulas take fourth powers of lengths,
+/// which must stay far inside f64's range.
+pub const LENGTH_RANGE: (f64, f64) = (1e-9, 1e9);
+
+/// The most `--points` of a locus boundary: 1,000,000 take about 2 s and 250 MB with
+/// `--json` (the boundary is printed), 1.5 s and 250 MB without.
+pub const MAX_LOCUS_POINTS: usize = 1_000_000;
+
+/// The most `locus --samples`: the random tripods are streamed (constant memory), about
+/// 1 s per million on a 2-core machine, so 10,000,000 take about 10 s.
+pub const MAX_LOCUS_SAMPLES: usize = 10_000_000;
+
+/// The most `align --samples`: each support is one simulated push, 0.3 ms (disk) to 0.5 ms
+/// (a 1000-vertex part) on a 2-core machine, so 100,000 take 30 s to a minute; with
+/// `--svg` each records its curve, about 9 KB, 0.9 GB at the ceiling.
+pub const MAX_ALIGN_SAMPLES: usize = 100_000;
+
+fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a number: {s:?}"))?;
+    if !v.is_finite() {
+        return Err(format!("must be a finite number, got {s}"));
+    }
+    Ok(v)
+}
+
+/// An angle in degrees: finite, at most [`MAX_ANGLE_DEG`] in magnitude.
+pub fn angle_deg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v.abs() > MAX_ANGLE_DEG {
+        return Err(format!(
+            "must be an angle between -{MAX_ANGLE_DEG} and {MAX_ANGLE_DEG} degrees (1000 \
+             turns; beyond, f64 rounding swamps the angle), got {s}"
+        ));
+    }
+    Ok(v)
+}
+
+/// A distance from the CM in the part's units, in `[0, LENGTH_RANGE.1]`.
+pub fn distance(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let hi = LENGTH_RANGE.1;
+    if !(0.0..=hi).contains(&v) {
+        return Err(format!("must be a distance between 0 and {hi:e}, got {s}"));
+    }
+    Ok(v)
+}
+
+/// A fence face angle in degrees, in `[1, 179]` ([`MIN_FENCE_ANGLE_DEG`]).
+pub fn fence_angle_deg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let (lo, hi) = (MIN_FENCE_ANGLE_DEG, 180.0 - MIN_FENCE_ANGLE_DEG);
+    if !(lo..=hi).contains(&v) {
+        return Err(format!(
+            "must be between {lo} and {hi} degrees (strictly between 0 and 180, and at least \
+             {lo}° from the line of motion, where the advance grows like 1/sin α), got {s}"
+        ));
+    }
+    Ok(v)
+}
+
+/// A start margin in degrees, in `[MIN_START_MARGIN_DEG, 90)`.
+pub fn start_margin_deg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if !(MIN_START_MARGIN_DEG..90.0).contains(&v) {
+        return Err(format!(
+            "must be at least {MIN_START_MARGIN_DEG} degrees (below, the angle tolerance \
+             swamps the margin and the distance, which grows without bound as the margin \
+             shrinks, cannot be guaranteed) and less than 90, got {s}"
+        ));
+    }
+    Ok(v)
+}
+
+/// A length in the part's units, in [`LENGTH_RANGE`].
+pub fn length(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let (lo, hi) = LENGTH_RANGE;
+    if !(lo..=hi).contains(&v) {
+        return Err(format!(
+            "must be a length between {lo:e} and {hi:e}, got {s}"
+        ));
+    }
+    Ok(v)
+}
+
+fn count(s: &str, lo: usize, hi: usize, cost: &str) -> Result<usize, String> {
+    let v: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a whole number >= 0: {s:?}"))?;
+    if v < lo || v > hi {
+        return Err(format!(
+            "must be between {lo} and {hi} ({cost} at the ceiling), got {s}"
+        ));
+    }
+    Ok(v)
+}
+
+/// `locus --points`: 8 to [`MAX_LOCUS_POINTS`].
+pub fn locus_points(s: &str) -> Result<usize, String> {
+    count(s, 8, MAX_LOCUS_POINTS, "about 2 s and 250 MB")
+}
+
+/// `locus --samples`: 0 to [`MAX_LOCUS_SAMPLES`].
+pub fn locus_samples(s: &str) -> Result<usize, String> {
+    count(s, 0, MAX_LOCUS_SAMPLES, "about 10 s")
+}
+
+/// `align --samples`: 0 to [`MAX_ALIGN_SAMPLES`].
+pub fn align_samples(s: &str) -> Result<usize, String> {
+    count(
+        s,
+        0,
+        MAX_ALIGN_SAMPLES,
+        "30 s to a minute, and 0.9 GB with --svg",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angles_refuse_what_f64_cannot_hold() {
+        assert_eq!(angle_deg("-720"), Ok(-720.0));
+        assert!(angle_deg("1e300")
+            .unwrap_err()
+            .contains("between -360000 and"));
+        assert!(angle_deg("NaN").unwrap_err().contains("finite"));
+        assert!(angle_deg("inf").unwrap_err().contains("finite"));
+    }
+
+    #[test]
+    fn the_start_margin_has_a_floor() {
+        assert_eq!(start_margin_deg("1e-6"), Ok(1e-6));
+        assert!(start_margin_deg("1e-15")
+            .unwrap_err()
+            .contains("at least 0.000001"));
+        assert!(start_margin_deg("90").is_err());
+        assert!(start_margin_deg("0").is_err());
+    }
+
+    #[test]
+    fn counts_have_a_ceiling() {
+        assert_eq!(locus_points("8"), Ok(8));
+        assert!(locus_points("7").is_err());
+        assert!(locus_points("1000001")
+            .unwrap_err()
+            .contains("between 8 and 1000000"));
+        assert!(align_samples("-1").unwrap_err().contains("whole number"));
+    }
+}
