@@ -488,3 +488,46 @@ fn the_start_margin_floor_still_plans() {
     let d = v["steps"][0]["guaranteed_distance"].as_f64().unwrap();
     assert!(d > 100.0, "a 1e-6° margin needs a long first push, got {d}");
 }
+
+/// A strategy folder beside a `parts/` folder, with `square.push.ron` naming `part`.
+fn strategy_naming(dir: &Path, part: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("strategies/square.push.ron")).unwrap();
+    let square = std::fs::read_to_string(root().join("parts/square.ron")).unwrap();
+    std::fs::create_dir_all(dir.join("strategies")).unwrap();
+    std::fs::create_dir_all(dir.join("parts/a")).unwrap();
+    std::fs::write(dir.join("x.ron"), &square).unwrap();
+    std::fs::write(dir.join("parts/a/b.ron"), &square).unwrap();
+    let path = dir.join("strategies/t.ron");
+    let named = text.replace("part: \"square\"", &format!("part: {part:?}"));
+    assert_ne!(named, text);
+    std::fs::write(&path, named).unwrap();
+    path
+}
+
+#[test]
+fn verify_refuses_a_part_name_that_leaves_parts() {
+    for name in ["../x", "a/b", "/etc/passwd", "", ".", ".."] {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = strategy_naming(dir.path(), name);
+        let out = run(dir.path(), &["verify", plan.to_str().unwrap()]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name:?}: {stderr}");
+        assert!(
+            stderr.contains(&format!("field `part`: {name:?} is not a part name")),
+            "{name:?}: {stderr}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let plan = strategy_naming(dir.path(), "../x");
+    let x = dir.path().join("x.ron");
+    let out = run(
+        dir.path(),
+        &[
+            "verify",
+            plan.to_str().unwrap(),
+            "--part",
+            x.to_str().unwrap(),
+        ],
+    );
+    assert_ne!(out.status.code(), Some(2), "--part is still accepted");
+}

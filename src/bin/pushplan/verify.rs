@@ -40,7 +40,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
     let part_path = match &args.part {
         Some(p) => p.clone(),
-        None => default_part_path(&args.plan, &file.part),
+        None => {
+            check_part_name(&args.plan, &file.part)?;
+            default_part_path(&args.plan, &file.part)
+        }
     };
     let part = pushplan::io::load_part_with(&part_path, &tol)?;
     let check = match verify_strategy(&file, &part, &tol) {
@@ -70,6 +73,25 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
+/// `parts/`: empty, `.`, `..`, absolute, or with a path separator.
+fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
+    use std::path::Component;
+    let mut components = Path::new(name).components();
+    let single = matches!(
+        (components.next(), components.next()),
+        (Some(Component::Normal(_)), None)
+    );
+    if !single || name.contains(['/', '\\']) {
+        anyhow::bail!(
+            "{}: field `part`: {name:?} is not a part name (a file stem in parts/, without \
+             a path separator, `.` or `..`); give the part file with --part",
+            plan.display()
+        );
+    }
+    Ok(())
 }
 
 fn print_json(
