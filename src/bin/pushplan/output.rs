@@ -166,15 +166,16 @@ pub fn mechanics_message(e: &MechanicsError) -> String {
 }
 
 /// `e` as an error whose message quotes angles in degrees, with `context` (the flags or
-/// input that led there) in front. The library's error is formatted, not chained, so its
-/// source is not printed twice.
-pub fn in_degrees(e: &pushplan::Error, context: impl std::fmt::Display) -> anyhow::Error {
-    let message = match e {
-        pushplan::Error::Mechanics(m) => mechanics_message(m),
-        pushplan::Error::Plan(p) => plan_message(p),
-        other => other.to_string(),
-    };
-    anyhow::anyhow!("{context}: {message}")
+/// input that led there) in front. An error about an angle is formatted, not chained, so
+/// its cause is not printed twice; any other keeps its chain of causes.
+pub fn in_degrees(e: pushplan::Error, context: impl std::fmt::Display) -> anyhow::Error {
+    match &e {
+        pushplan::Error::Mechanics(m) => anyhow::anyhow!("{context}: {}", mechanics_message(m)),
+        pushplan::Error::Plan(
+            p @ (PlanError::Distance { .. } | PlanError::InvalidDistance { .. }),
+        ) => anyhow::anyhow!("{context}: {}", plan_message(p)),
+        _ => anyhow::Error::new(e).context(context.to_string()),
+    }
 }
 
 /// `e`'s message with the start direction `ψ` of a step distance in degrees.

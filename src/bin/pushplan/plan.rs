@@ -91,7 +91,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         }
         Err(e) => {
             return Err(crate::output::in_degrees(
-                &e,
+                e,
                 format_args!(
                     "planning {} with --start-margin {}°",
                     args.part.display(),
