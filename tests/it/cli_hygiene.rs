@@ -419,14 +419,6 @@ fn absurd_numeric_flags_are_refused_naming_the_flag_and_range() {
         ),
         (
             with(
-                &["locus", "--radius", "1", "--contact", "5,5"],
-                &["--edge-angle", "90"],
-            ),
-            "--contact 5,5 lies outside the disk of --radius 1",
-            "inside its circumscribed disk",
-        ),
-        (
-            with(
                 &["locus", "--radius", "1e300", "--contact", "0,0"],
                 &["--edge-angle", "90"],
             ),
@@ -469,6 +461,29 @@ fn absurd_numeric_flags_are_refused_naming_the_flag_and_range() {
         assert!(stderr.contains(range), "{args:?}: no {range:?}: {stderr}");
         assert!(!stderr.contains("internal error"), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn a_locus_contact_outside_the_disk_is_warned_about() {
+    let out = run(
+        root(),
+        &[
+            "locus",
+            "--radius",
+            "1",
+            "--contact",
+            "5,5",
+            "--edge-angle",
+            "90",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
+    assert_eq!(
+        text(&out.stderr),
+        "warning: --contact 5,5 lies outside the disk of --radius 1 (7.071068 from the CM): no \
+         part of that circumscribed radius touches the pusher there; the locus is computed for \
+         the geometry as given\n"
+    );
 }
 
 #[test]

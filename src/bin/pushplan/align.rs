@@ -420,7 +420,7 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
     })?;
     let b = disk_exact_bound(&g, b0, b1).map_err(|e| {
         anyhow::anyhow!(
-            "invalid --from {b0d}/--to {b1d} for this geometry: {}",
+            "invalid --from/--to (--from {b0d}, --to {b1d}) for this geometry: {}",
             crate::output::mechanics_message(&e)
         )
     })?;

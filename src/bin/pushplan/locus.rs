@@ -22,8 +22,9 @@ pub struct LocusArgs {
     /// Disk radius `a` about the CM (the part's circumscribed radius), in [1e-9, 1e9].
     #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::length)]
     pub radius: f64,
-    /// Contact point `X,Y` in the CM frame (the pusher moves along +x), on the part: inside
-    /// the disk of --radius.
+    /// Contact point `X,Y` in the CM frame (the pusher moves along +x), coordinates at most
+    /// 1e9 in magnitude; one outside the disk of --radius (no part's contact) is computed
+    /// with a warning.
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub contact: Point,
     /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees, at
@@ -118,14 +119,15 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
     }
     let c = Vec2::new(args.contact.0, args.contact.1);
     if c.norm() > args.radius * (1.0 + tol.length) {
-        bail!(
-            "--contact {},{} lies outside the disk of --radius {} (its distance from the CM \
-             is {:.6}): the contact point is on the part, inside its circumscribed disk",
+        crate::output::warn_line(format_args!(
+            "warning: --contact {},{} lies outside the disk of --radius {} ({:.6} from the \
+             CM): no part of that circumscribed radius touches the pusher there; the locus is \
+             computed for the geometry as given",
             args.contact.0,
             args.contact.1,
             args.radius,
             c.norm()
-        );
+        ));
     }
     let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians()).map_err(|e| {
         anyhow::anyhow!(
