@@ -170,3 +170,46 @@ pub const TICK_AT_ZERO: f64 = 1e-12;
 /// rounding), and `1e-6` ° leaves room for the replay's own round-off while still
 /// catching any edit of the stated angles in their first six decimals.
 pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;
+
+// Verification.
+
+/// Relative tolerance (times the larger magnitude) for comparing a strategy file's stated
+/// guaranteed distances with the ones `pushplan verify` recomputes, default `1e-6`. The
+/// planners cost steps from lookup tables and verification from the direct distances (the
+/// push contact walk, the squeeze width over the hull), which agree to round-off (about
+/// `1e-12` relative); the files keep 9 decimals. `1e-6` leaves room for both and still
+/// catches any edit in a distance's first six significant digits.
+pub const STATED_DISTANCE_RELATIVE: f64 = 1e-6;
+
+/// Relative floor (times the part's circumscribed radius `a`) under the tolerance of
+/// [`STATED_DISTANCE_RELATIVE`], default `1e-8`, for distances near zero (a step that
+/// barely turns the part), where a relative tolerance vanishes: it covers the files'
+/// rounding to 9 decimals (`5·10⁻¹⁰` units) for any part of radius `a ≥ 0.05` units, and
+/// is 0.3 nm on a 30 mm part, far below any edit worth making.
+pub const STATED_DISTANCE_FLOOR: f64 = 1e-8;
+// Part validation.
+
+/// Smallest accepted size of a part (the diagonal of its vertices' bounding box), absolute,
+/// in the file's own units: `1e-50`. Validation itself is scale-free (it scales the
+/// vertices by a power of two), but the planners work in the file's units and multiply
+/// lengths (squared lengths, areas, products with tolerances), which underflow into the
+/// subnormal range (below `2.2e-308`, where relative precision is lost) for tiny parts: an
+/// L-bracket scaled to `1e-120` gets a `-inf` push distance, a square of `1e-150` the wrong
+/// symmetry order, while both plan correctly at `1e-100`. `1e-50` leaves fifty orders of
+/// magnitude of margin.
+pub const MIN_PART_SIZE: f64 = 1e-50;
+
+/// Largest accepted size of a part (the diagonal of its vertices' bounding box), absolute,
+/// in the file's own units: `1e50`, the mirror of [`MIN_PART_SIZE`]. Squared lengths
+/// overflow for large parts: a square of `1e150` and an L-bracket of `1e120` never finish
+/// planning, while both plan correctly at `1e100`.
+pub const MAX_PART_SIZE: f64 = 1e50;
+
+// Planning options.
+
+/// Smallest start margin (radians, absolute) a plan's first step may cover: `10⁻⁶` rad
+/// (5.7·10⁻⁵°). The guaranteed distance of the first step grows without bound as the
+/// margin shrinks, and below about a thousand angle tolerances ([`Tolerances::angle`]) the
+/// starts it covers are no longer told from the breakpoint in f64 (a start `10⁻¹⁵` rad from
+/// a breakpoint is the breakpoint), so no honest finite distance can be stated.
+pub const MIN_START_MARGIN: f64 = 1e-6;

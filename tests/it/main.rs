@@ -15,8 +15,10 @@ mod cli_hygiene;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;
+mod part_input;
 mod part_plans;
 mod part_props;
 mod parts_library;
@@ -24,6 +26,8 @@ mod plan_distances;
 mod planners;
 mod step_distance_tables;
 mod strategies;
+mod tolerances;
+mod verify_fields;
 
 /// Proptest settings with `cases` cases whose failures are kept beside the test's source
 /// file, in `tests/it/<module>.proptest-regressions`, and rerun first.

@@ -8,12 +8,12 @@
 /// near 10¹⁶° it could not tell 0° from 360°.
 pub const MAX_ANGLE_DEG: f64 = 360_000.0;
 
-/// The smallest `--start-margin`, in degrees (1.7·10⁻⁸ rad). The guaranteed first-step
-/// distance grows without bound as the margin shrinks, and a start within the library's
-/// angle tolerance (10⁻⁹ rad), or within the 8 tolerances the advance tables guard, of an
-/// unstable equilibrium counts as that equilibrium: below about 5·10⁻⁷° the distance
-/// becomes an error or a wrong 0. 10⁻⁶° keeps twice that guard.
-pub const MIN_START_MARGIN_DEG: f64 = 1e-6;
+/// The smallest `--start-margin`, in degrees: the library's [`pushplan::tol::MIN_START_MARGIN`]
+/// (10⁻⁶ rad, about 5.7·10⁻⁵°). The guaranteed first-step distance grows without bound as
+/// the margin shrinks, and a start much nearer an unstable equilibrium is not told from it
+/// in f64 (below about 10⁻¹⁰° the distance came out as an error or a wrong 0).
+pub const MIN_START_MARGIN_DEG: f64 =
+    pushplan::tol::MIN_START_MARGIN * (180.0 / std::f64::consts::PI);
 
 /// The fence face's angle from its motion must lie in `[MIN_FENCE_ANGLE_DEG, 180° −
 /// MIN_FENCE_ANGLE_DEG]`: the advance grows like `1/sin α`, and a face within 1° of its
@@ -90,9 +90,9 @@ pub fn start_margin_deg(s: &str) -> Result<f64, String> {
     let v = number(s)?;
     if !(MIN_START_MARGIN_DEG..90.0).contains(&v) {
         return Err(format!(
-            "must be at least {MIN_START_MARGIN_DEG} degrees (below, the angle tolerance \
-             swamps the margin and the distance, which grows without bound as the margin \
-             shrinks, cannot be guaranteed) and less than 90, got {s}"
+            "must be at least {MIN_START_MARGIN_DEG:.4e} degrees (1e-6 rad: the distance grows \
+             without bound as the margin shrinks, and f64 cannot tell a nearer start from the \
+             unstable equilibrium) and less than 90, got {s}"
         ));
     }
     Ok(v)
@@ -159,10 +159,11 @@ mod tests {
 
     #[test]
     fn the_start_margin_has_a_floor() {
-        assert_eq!(start_margin_deg("1e-6"), Ok(1e-6));
+        assert_eq!(start_margin_deg("1e-4"), Ok(1e-4));
+        assert!(start_margin_deg("5e-5").is_err());
         assert!(start_margin_deg("1e-15")
             .unwrap_err()
-            .contains("at least 0.000001"));
+            .contains("at least 5.7296e-5 degrees (1e-6 rad"));
         assert!(start_margin_deg("90").is_err());
         assert!(start_margin_deg("0").is_err());
     }

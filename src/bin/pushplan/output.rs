@@ -194,3 +194,43 @@ pub fn plan_message(e: &PlanError) -> String {
         other => other.to_string(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_distance_error_quotes_degrees_and_its_cause_once() {
+        let e = pushplan::Error::Plan(PlanError::Distance {
+            psi: std::f64::consts::PI,
+            source: MechanicsError::InvalidParameter {
+                name: "orientation",
+                requirement: "not at an unstable equilibrium",
+                value: std::f64::consts::FRAC_PI_2,
+            },
+        });
+        let text = format!(
+            "{:#}",
+            in_degrees(e, "planning c.ron with --start-margin 1°")
+        );
+        assert_eq!(
+            text,
+            "planning c.ron with --start-margin 1°: no guaranteed distance for a start at ψ = \
+             180.000000° (part frame): orientation must be not at an unstable equilibrium, got \
+             90.000000°"
+        );
+    }
+
+    #[test]
+    fn an_invalid_distance_quotes_degrees() {
+        let e = PlanError::InvalidDistance {
+            psi: std::f64::consts::FRAC_PI_4,
+            value: -1.0,
+        };
+        assert_eq!(
+            plan_message(&e),
+            "guaranteed distance for a start at ψ = 45.000000° (part frame) must be >= 0 (or \
+             +inf), got -1"
+        );
+    }
+}

@@ -9,8 +9,9 @@
 //! missing, or belong to no part are listed, and the exit status is 1 when there are any.
 //!
 //! With `--json` the report is one JSON object on stdout instead: every file with its part
-//! file, kind, state (`missing`, `stale`, `up-to-date`, `written`, `failed`) and failure
-//! reason, and the orphans.
+//! file, kind, state (`missing`, `stale`, `up-to-date`, `written`, `failed`; for a part and
+//! kind with no plan `no-plan`, or `retracted`/`removed` when a file claimed one) and
+//! failure reason, and the orphans.
 //!
 //! Exit status: 0 all up to date (or written), 1 stale files with `--check`, 2 a part could
 //! not be planned or a file could not be written.
@@ -20,8 +21,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pushplan::catalog::{
-    part_files, plan_parts, sync_catalog, CatalogEntry, CatalogOptions, CatalogProgress, FileState,
-    SyncMode, SyncReport,
+    part_files, plan_parts, sync_catalog, CatalogEntry, CatalogFailure, CatalogOptions,
+    CatalogProgress, FileState, SyncMode, SyncReport,
 };
 use serde_json::{json, Value};
 
@@ -44,7 +45,8 @@ pub struct StrategiesArgs {
     #[arg(long)]
     pub check: bool,
     /// Print the report as JSON on stdout: every file (part file, kind, file name, state
-    /// `missing`/`stale`/`up-to-date`/`written`/`failed`, failure reason) and the orphans.
+    /// `missing`/`stale`/`up-to-date`/`written`/`failed`, or `no-plan`/`retracted`/`removed`
+    /// for a part and kind with no plan; the reason) and the orphans.
     /// The exit status is the same as without it.
     #[arg(long)]
     pub json: bool,
@@ -95,8 +97,14 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     for e in &entries {
-        if let Err(failure) = &e.outcome {
-            warn_line(format_args!("error: {}: {failure}", e.file_name));
+        match &e.outcome {
+            Err(
+                failure @ CatalogFailure::Plan {
+                    unorientable: true, ..
+                },
+            ) => warn_line(format_args!("note: {}: {failure}", e.file_name)),
+            Err(failure) => warn_line(format_args!("error: {}: {failure}", e.file_name)),
+            Ok(_) => {}
         }
     }
     let mode = if args.check {
@@ -108,7 +116,11 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     let mut printed: std::io::Result<()> = Ok(());
     let report = sync_catalog(&entries, &args.out, mode, &mut |f| {
         if !args.json && printed.is_ok() {
-            printed = writeln!(out, "wrote {} (was {})", f.path.display(), f.state.as_str());
+            printed = if f.state == FileState::Retracted {
+                writeln!(out, "removed {} (no plan exists now)", f.path.display())
+            } else {
+                writeln!(out, "wrote {} (was {})", f.path.display(), f.state.as_str())
+            };
         }
     })?;
     printed.context("writing to stdout")?;
@@ -148,9 +160,13 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         if stale.is_empty() && report.failed == 0 {
             writeln!(
                 out,
-                "{} strategy files in {} are up to date",
-                entries.len(),
-                args.out.display()
+                "{} strategy files in {} are up to date{}",
+                entries.len() - report.no_plan.len(),
+                args.out.display(),
+                match report.no_plan.len() {
+                    0 => String::new(),
+                    n => format!(" ({n} part and kind pairs have no plan: see the notes)"),
+                }
             )
             .context("writing to stdout")?;
         }
@@ -178,6 +194,21 @@ fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncRep
             let path = args.out.join(&e.file_name);
             let changed = report.changed.iter().find(|f| f.path == path);
             let (state, reason) = match (&e.outcome, changed) {
+                (
+                    Err(
+                        failure @ CatalogFailure::Plan {
+                            unorientable: true, ..
+                        },
+                    ),
+                    changed,
+                ) => (
+                    match changed {
+                        None => "no-plan",
+                        Some(_) if args.check => "retracted",
+                        Some(_) => "removed",
+                    },
+                    Some(failure.to_string()),
+                ),
                 (Err(failure), _) => ("failed", Some(failure.to_string())),
                 (Ok(_), None) => ("up-to-date", None),
                 (Ok(_), Some(_)) if !args.check => ("written", None),
@@ -203,6 +234,7 @@ fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncRep
         "up_to_date": report.up_to_date,
         "changed": report.changed.len(),
         "failed": report.failed,
+        "no_plan": report.no_plan.len(),
     })
 }
 
@@ -212,6 +244,7 @@ fn state_name(state: FileState) -> &'static str {
         FileState::Missing => "missing",
         FileState::Stale => "stale",
         FileState::UpToDate => "up-to-date",
+        FileState::Retracted => "retracted",
     }
 }
 
