@@ -1,5 +1,6 @@
 //! `pushplan locus`: the COR locus of a pushed disk (Peshkin & Sanderson 1985).
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -18,20 +19,29 @@ const CHECK_POINTS: usize = 4096;
 /// Monte-Carlo check with random support tripods.
 #[derive(Debug, clap::Args)]
 pub struct LocusArgs {
-    /// Disk radius `a` about the CM (the part's circumscribed radius), > 0.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Disk radius `a` about the CM (the part's circumscribed radius), in [1e-9, 1e9].
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::length)]
     pub radius: f64,
-    /// Contact point `X,Y` in the CM frame (the pusher moves along +x).
+    /// Contact point `X,Y` in the CM frame (the pusher moves along +x), coordinates at most
+    /// 1e9 in magnitude; one outside the disk of --radius (no part's contact) is computed
+    /// with a warning.
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub contact: Point,
-    /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees.
-    #[arg(long = "edge-angle", allow_hyphen_values = true)]
+    /// Angle of the pushed edge (or fence face) from the line of pushing, in degrees, at
+    /// most 360000 in magnitude and not parallel to the line of pushing.
+    #[arg(
+        long = "edge-angle",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::angle_deg
+    )]
     pub edge_angle: f64,
-    /// Number of boundary points (rounded up to even).
-    #[arg(long, default_value_t = 256)]
+    /// Number of boundary points (rounded up to even), 8 to 1000000; the ceiling takes
+    /// about 2 s and 250 MB (the boundary is held, and printed with --json).
+    #[arg(long, default_value_t = 256, value_parser = crate::flags::locus_points)]
     pub points: usize,
-    /// Number of random support tripods whose CORs are sampled.
-    #[arg(long)]
+    /// Number of random support tripods whose CORs are sampled, at most 10000000: they are
+    /// streamed (constant memory), about 1 s per million on 2 cores.
+    #[arg(long, value_parser = crate::flags::locus_samples)]
     pub samples: Option<usize>,
     /// Seed of the random supports.
     #[arg(long, default_value_t = 1)]
@@ -60,8 +70,11 @@ fn parse_point(s: &str) -> Result<Point, String> {
             .trim()
             .parse()
             .map_err(|_| format!("{which} of X,Y is not a number: {t:?}"))?;
-        if !v.is_finite() {
-            return Err(format!("{which} of X,Y must be finite, got {t:?}"));
+        if !v.is_finite() || v.abs() > crate::flags::LENGTH_RANGE.1 {
+            return Err(format!(
+                "{which} of X,Y must be a finite number of magnitude at most {:e}, got {t:?}",
+                crate::flags::LENGTH_RANGE.1
+            ));
         }
         Ok(v)
     };
@@ -94,9 +107,34 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
         bail!("--points must be at least 8, got {}", args.points);
     }
     let tol = Tolerances::default();
+    let near_parallel = crate::flags::MIN_FENCE_ANGLE_DEG.to_radians().sin();
+    let sin = args.edge_angle.to_radians().sin().abs();
+    if sin > 0.0 && sin < near_parallel {
+        crate::output::warn_line(format_args!(
+            "warning: --edge-angle {}° is within {}° of the line of pushing: the locus reaches \
+             far beyond the disk (its extent grows like 1/sin α)",
+            args.edge_angle,
+            crate::flags::MIN_FENCE_ANGLE_DEG,
+        ));
+    }
     let c = Vec2::new(args.contact.0, args.contact.1);
-    let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians())
-        .context("invalid --radius, --contact or --edge-angle")?;
+    if c.norm() > args.radius * (1.0 + tol.length) {
+        crate::output::warn_line(format_args!(
+            "warning: --contact {},{} lies outside the disk of --radius {} ({:.6} from the \
+             CM): no part of that circumscribed radius touches the pusher there; the locus is \
+             computed for the geometry as given",
+            args.contact.0,
+            args.contact.1,
+            args.radius,
+            c.norm()
+        ));
+    }
+    let g = PushGeometry::new(args.radius, c, args.edge_angle.to_radians()).map_err(|e| {
+        anyhow::anyhow!(
+            "invalid --radius, --contact or --edge-angle: {}",
+            crate::output::mechanics_message(&e)
+        )
+    })?;
     let rotation = g.rotation(&tol);
     let boundary = match g.lever(&tol) {
         Some(_) => Some(
@@ -204,18 +242,26 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(path) = &args.svg {
         let svg = locus_svg(&g, boundary.as_ref(), &dots, &tol);
-        crate::output::write_atomically(path, svg.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+        crate::output::write_output(path, svg.as_bytes(), "--svg")?;
+        if crate::output::is_stdout(path) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+    let mut o = crate::output::stdout();
+    let printed = if args.json {
+        serde_json::to_writer_pretty(&mut o, &out)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(o))
     } else {
-        print_table(&out);
-    }
+        print_table(&mut o, &out)
+    };
+    printed
+        .and_then(|()| o.flush())
+        .context("writing to stdout")?;
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(v: &Value) {
+fn print_table(o: &mut impl Write, v: &Value) -> std::io::Result<()> {
     let f = |key: &str| match &v[key] {
         Value::Null => "— (at infinity)".to_string(),
         Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
@@ -227,42 +273,53 @@ fn print_table(v: &Value) {
             .join(", "),
         other => other.to_string(),
     };
-    println!("COR locus of a pushed disk (Peshkin & Sanderson 1985)");
-    println!("  {:<34} {}", "rotation", f("rotation"));
-    println!("  {:<34} {}", "α·c", f("alpha_dot_c"));
-    println!("  {:<34} {}", "r_min (eq. 31)", f("r_min"));
-    println!("  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"));
-    println!("  {:<34} {}", "tip polar angle (deg)", f("tip_angle_deg"));
-    println!(
+    writeln!(o, "COR locus of a pushed disk (Peshkin & Sanderson 1985)")?;
+    writeln!(o, "  {:<34} {}", "rotation", f("rotation"))?;
+    writeln!(o, "  {:<34} {}", "α·c", f("alpha_dot_c"))?;
+    writeln!(o, "  {:<34} {}", "r_min (eq. 31)", f("r_min"))?;
+    writeln!(o, "  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"))?;
+    writeln!(
+        o,
+        "  {:<34} {}",
+        "tip polar angle (deg)",
+        f("tip_angle_deg")
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "radius of curvature at tip",
         f("tip_radius_of_curvature")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "radius of curvature at r_min (eq. 34)",
         f("min_radius_of_curvature")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "disk crossing angles (deg, eq. 32)",
         f("disk_crossing_angles_deg")
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "  {:<34} {}",
         "farthest boundary point",
         f("boundary_max_distance")
-    );
+    )?;
     if let Value::Object(s) = &v["slowest_rotation"] {
-        println!(
+        writeln!(
+            o,
             "  {:<34} {:.6} rad per unit push (lever arm {:.6})",
             "slowest rotation",
             s["rate_rad_per_unit_push"].as_f64().unwrap_or(f64::NAN),
             s["lever_arm"].as_f64().unwrap_or(f64::NAN)
-        );
+        )?;
     }
     if let Value::Object(s) = &v["samples"] {
-        println!(
+        writeln!(
+            o,
             "  {:<34} {} CORs, {} outside (tolerance {}), farthest {}",
             "random tripods",
             s["count"],
@@ -275,6 +332,7 @@ fn print_table(v: &Value) {
                 Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
                 _ => "— (translation)".into(),
             }
-        );
+        )?;
     }
+    Ok(())
 }

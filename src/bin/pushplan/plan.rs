@@ -5,14 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use pushplan::error::PlanError;
 use pushplan::plan::{PlanKind, StrategyFile};
 use pushplan::planners::part::{plan_part, PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
 use pushplan::Tolerances;
 
-use crate::output::{kind_parser, opt_deg, rounded, strategy_ron, write_atomically};
+use crate::output::{
+    check_one_stdout, is_stdout, kind_parser, opt_deg, rounded, strategy_ron, write_output,
+};
 
 /// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
 /// orientation; replay the plan exactly before writing it.
@@ -26,7 +27,9 @@ pub struct PlanArgs {
     pub kind: PlanKind,
     /// The part file (RON).
     pub part: PathBuf,
-    /// Write the strategy file (RON) to FILE, atomically.
+    /// Write the strategy file (RON) to FILE: atomically when FILE is missing or a regular
+    /// file, written through when it is a symlink, device or FIFO; `-` writes the RON to
+    /// stdout instead of the table (and cannot be combined with --json).
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Print the strategy as JSON instead of a table.
@@ -34,16 +37,28 @@ pub struct PlanArgs {
     pub json: bool,
     /// Ask for this final world orientation in degrees, unique modulo 360°. A part whose
     /// function has a smaller period (any symmetric part, every squeeze) cannot give that:
-    /// exit 1 with the reason, unless --modulo-period.
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    /// exit 1 with the reason, unless --modulo-period. At most 360000 in magnitude.
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_hyphen_values = true,
+        value_parser = crate::flags::angle_deg
+    )]
     pub final_orientation: Option<f64>,
     /// With --final-orientation: accept the orientation modulo the function's period.
     #[arg(long, requires = "final_orientation")]
     pub modulo_period: bool,
     /// The first step's guaranteed distance covers every initial orientation at least DEG
     /// degrees from an unstable equilibrium (a part balanced on a vertex may take
-    /// arbitrarily long to leave it, so no finite distance covers those).
-    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    /// arbitrarily long to leave it, so no finite distance covers those). At least 5.73e-5
+    /// (1e-6 rad, the library's floor) and below 90: the distance grows without bound as the
+    /// margin shrinks, and f64 cannot tell a nearer start from the equilibrium itself.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 1.0,
+        value_parser = crate::flags::start_margin_deg
+    )]
     pub start_margin: f64,
     /// The error of a fence or jaw angle as set on the machine, in degrees: every step
     /// after the first keeps every orientation entering it farther than DEG from a
@@ -76,15 +91,8 @@ pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan veri
 
 /// Runs the command.
 pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
+    check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
     let tol = Tolerances::default();
-    if let Some(d) = args.final_orientation {
-        anyhow::ensure!(d.is_finite(), "--final-orientation must be finite, got {d}");
-    }
-    anyhow::ensure!(
-        args.start_margin.is_finite() && args.start_margin > 0.0 && args.start_margin < 90.0,
-        "--start-margin must be between 0 and 90 degrees (exclusive), got {}",
-        args.start_margin
-    );
     anyhow::ensure!(
         args.angle_tol.is_finite() && (0.0..45.0).contains(&args.angle_tol),
         "--angle-tol must be at least 0 and below 45 degrees, got {}",
@@ -130,15 +138,22 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     let pp = match plan_part(&part, kind, &opts) {
         Ok(pp) => pp,
         Err(pushplan::Error::Plan(PlanError::Unorientable { reason })) => {
-            eprintln!(
+            crate::output::warn_line(format_args!(
                 "{}: no {} plan exists: {reason}",
                 args.part.display(),
                 kind_word(kind)
-            );
+            ));
             return Ok(ExitCode::from(1));
         }
         Err(e) => {
-            return Err(anyhow::Error::new(e).context(format!("planning {}", args.part.display())))
+            return Err(crate::output::in_degrees(
+                e,
+                format_args!(
+                    "planning {} with --start-margin {}°",
+                    args.part.display(),
+                    args.start_margin
+                ),
+            ))
         }
     };
     anyhow::ensure!(
@@ -153,14 +168,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     let file = rounded(pp.strategy_file(&part));
     if let Some(out) = &args.output {
         let text = strategy_ron(&file, HEADER)?;
-        write_atomically(out, text.as_bytes())
-            .with_context(|| format!("writing {}", out.display()))?;
+        write_output(out, text.as_bytes(), "-o")?;
+        if is_stdout(out) {
+            return Ok(ExitCode::SUCCESS);
+        }
     }
-    match print(args, &pp, &file, part.units()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
-        Err(e) => Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => Ok(ExitCode::SUCCESS),
-    }
+    print(args, &pp, &file, part.units())
+        .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `push` or `squeeze`.
@@ -186,7 +201,7 @@ pub fn cross_check(pp: &PartPlan) -> String {
 }
 
 fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     if args.json {
         serde_json::to_writer_pretty(&mut out, file)?;
         writeln!(out)?;

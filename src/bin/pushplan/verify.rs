@@ -41,7 +41,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
     let part_path = match &args.part {
         Some(p) => p.clone(),
-        None => default_part_path(&args.plan, &file.part),
+        None => {
+            check_part_name(&args.plan, &file.part)?;
+            default_part_path(&args.plan, &file.part)
+        }
     };
     let part = pushplan::io::load_part_with(&part_path, &tol)?;
     let check = match verify_strategy(&file, &part, &tol) {
@@ -73,6 +76,25 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     })
 }
 
+/// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
+/// `parts/`: empty, `.`, `..`, absolute, or with a path separator.
+fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
+    use std::path::Component;
+    let mut components = Path::new(name).components();
+    let single = matches!(
+        (components.next(), components.next()),
+        (Some(Component::Normal(_)), None)
+    );
+    if !single || name.contains(['/', '\\']) {
+        anyhow::bail!(
+            "{}: field `part`: {name:?} is not a part name (a file stem in parts/, without \
+             a path separator, `.` or `..`); give the part file with --part",
+            plan.display()
+        );
+    }
+    Ok(())
+}
+
 fn print_json(
     args: &VerifyArgs,
     part_path: &Path,
@@ -100,7 +122,7 @@ fn print_json(
         })).collect::<Vec<_>>(),
         "mismatches": mismatches,
     });
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     serde_json::to_writer_pretty(&mut out, &v)?;
     writeln!(out)?;
     out.flush()
@@ -114,7 +136,7 @@ fn print_table(
     mismatches: &[FieldMismatch],
     ok: bool,
 ) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::output::stdout();
     writeln!(
         out,
         "{}: {} plan of {} steps for part {} ({})",
