@@ -52,8 +52,22 @@ fn synthetic(n: usize, seed: u64) -> StepFunction {
     StepFunction { steps, period: TAU }
 }
 
+/// Planning options of the benches: no angle tolerance beyond the numerical one and an exact
+/// part, so that the figures compare with those from before tolerances were planned for
+/// (the same plans; `tolerant` benches the defaults).
+fn exact() -> PlanOptions {
+    PlanOptions {
+        angle_tolerance: 0.0,
+        part_tolerances: Some(pushplan::action::robust::PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        }),
+        ..PlanOptions::default()
+    }
+}
+
 fn bench(c: &mut Criterion) {
-    let opts = PlanOptions::default();
+    let opts = exact();
     let d = common::stand_in_distance;
     let mut cases: Vec<(String, PlanKind, StepFunction)> = Vec::new();
     for n in [20usize, 1000] {
@@ -122,7 +136,8 @@ fn bench_parts(c: &mut Criterion) {
     let random = Part::new("20-random", "mm", random, None, &tol).expect("20-random");
     let blob_path = concat!(env!("CARGO_MANIFEST_DIR"), "/parts/blob-1000.ron");
     let blob = pushplan::io::load_part(blob_path).expect("blob-1000");
-    let opts = PlanOptions::default();
+    let opts = exact();
+    let tolerant = PlanOptions::default();
     for (name, part) in [
         ("20_gon", &gon),
         ("20_random", &random),
@@ -137,6 +152,11 @@ fn bench_parts(c: &mut Criterion) {
             );
             c.bench_function(&format!("part/{name}/{kind:?}"), |b| {
                 b.iter(|| plan_part(black_box(part), kind, &opts).expect("plan"))
+            });
+            // With the default angle and part tolerances (a plan, or the refusal with its
+            // reason: the bisection for the largest workable tolerance included).
+            c.bench_function(&format!("tolerant/{name}/{kind:?}"), |b| {
+                b.iter(|| plan_part(black_box(part), kind, &tolerant).is_ok())
             });
         }
     }
