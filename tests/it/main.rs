@@ -22,6 +22,7 @@ mod part_input;
 mod part_plans;
 mod part_props;
 mod parts_library;
+mod perturbed;
 mod plan_distances;
 mod planners;
 mod step_distance_tables;

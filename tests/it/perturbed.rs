@@ -1,0 +1,124 @@
+//! Plans replayed on parts as made: random convex parts are planned with CM and vertex
+//! tolerances and an angle tolerance, then each plan is replayed, with every action's angle
+//! off by up to the angle tolerance, on copies of the part whose CM and vertices are moved
+//! at random within their tolerances. The perturbed parts' push and squeeze functions come
+//! from the test's own sampling (`common`), not the crate's, and the replay from
+//! `verify::verify_plan`; every class must end in the claimed orientation.
+
+use std::f64::consts::TAU;
+
+use proptest::prelude::*;
+use pushplan::action::robust::PartTolerances;
+use pushplan::action::PlanKind;
+use pushplan::geometry::Part;
+use pushplan::planners::part::plan_part;
+use pushplan::planners::PlanOptions;
+use pushplan::verify::verify_plan;
+use pushplan::{Error, PlanError, Tolerances, Vec2};
+use rand::{Rng, SeedableRng};
+
+use crate::common;
+
+/// Random convex polygons: 5 to 9 vertices at sorted random angles, random radii.
+fn convex() -> impl Strategy<Value = Vec<(f64, f64)>> {
+    (5usize..10)
+        .prop_flat_map(|n| {
+            (
+                prop::collection::vec(0.0f64..1.0, n),
+                prop::collection::vec(20.0f64..40.0, n),
+            )
+        })
+        .prop_map(|(mut a, r)| {
+            a.sort_by(f64::total_cmp);
+            a.iter()
+                .zip(&r)
+                .map(|(t, r)| {
+                    let t = t * TAU;
+                    (r * t.cos(), r * t.sin())
+                })
+                .collect()
+        })
+}
+
+/// A point uniformly inside the disk of radius `r`.
+fn in_disk(rng: &mut impl Rng, r: f64) -> (f64, f64) {
+    let (t, s) = (
+        rng.random_range(0.0..TAU),
+        r * rng.random_range(0.0f64..1.0).sqrt(),
+    );
+    (s * t.cos(), s * t.sin())
+}
+
+fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
+    let d = (a - b).rem_euclid(p);
+    d.min(p - d)
+}
+
+proptest! {
+    #![proptest_config(crate::proptest_config(32))]
+
+    #[test]
+    fn plans_hold_on_parts_perturbed_within_their_tolerances(v in convex(), seed in any::<u64>()) {
+        let tol = Tolerances::default();
+        let verts: Vec<Vec2> = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+        let Ok(part) = Part::new("random", "mm", verts, None, &tol) else {
+            return Ok(());
+        };
+        let a = part.radius();
+        let tols = PartTolerances { cm: 0.005 * a, vertex: 0.001 * a };
+        let angle_tol = 0.5f64.to_radians();
+        let opts = PlanOptions {
+            angle_tolerance: angle_tol,
+            part_tolerances: Some(tols),
+            ..PlanOptions::default()
+        };
+        let cm = part.center_of_mass();
+        let shortest_edge = v
+            .iter()
+            .zip(v.iter().cycle().skip(1))
+            .map(|(p, q)| (q.0 - p.0).hypot(q.1 - p.1))
+            .fold(f64::INFINITY, f64::min);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        for kind in PlanKind::ALL {
+            let pp = match plan_part(&part, kind, &opts) {
+                Ok(pp) => pp,
+                Err(Error::Plan(PlanError::Unorientable { .. })) => continue,
+                Err(e) => return Err(TestCaseError::fail(format!("{kind}: {e}"))),
+            };
+            let claimed = pp.plan.final_orientations[0];
+            let period = pp.plan.period;
+            // The last action's angle error moves the final orientation with it, and so
+            // may an edge normal turned by the vertex tolerance.
+            let slack = angle_tol + (2.0 * tols.vertex / shortest_edge).asin() + 1e-6;
+            for _ in 0..6 {
+                let (dx, dy) = in_disk(&mut rng, tols.cm);
+                let moved: Vec<(f64, f64)> = v
+                    .iter()
+                    .map(|&(x, y)| {
+                        let (ex, ey) = in_disk(&mut rng, tols.vertex);
+                        (x + ex, y + ey)
+                    })
+                    .collect();
+                let f = match kind {
+                    PlanKind::Push => common::push_function(&moved, (cm.x + dx, cm.y + dy)),
+                    PlanKind::Squeeze => common::squeeze_function(&moved),
+                };
+                let Some(f) = f else { continue };
+                let angles: Vec<f64> = pp
+                    .plan
+                    .angles()
+                    .iter()
+                    .map(|&phi| phi + rng.random_range(-0.99..0.99) * angle_tol)
+                    .collect();
+                let r = verify_plan(&f, &angles, &tol).expect("replay");
+                prop_assert!(r.failures.is_empty(), "{kind}: {:?} on {moved:?}", r.failures);
+                for &fin in &r.final_orientations {
+                    prop_assert!(
+                        dist_mod(fin, claimed, period) < slack,
+                        "{kind}: ends at {fin}, claimed {claimed} mod {period} (slack {slack})"
+                    );
+                }
+            }
+        }
+    }
+}
