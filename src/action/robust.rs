@@ -12,13 +12,17 @@
 //! - **Stable normals** (edge normals) turn by at most `asin(2δ_v/|e|)` for an edge of
 //!   length `|e|`; the CM does not move them.
 //!
-//! [`angle_allowance`] is the largest of these over the part, added to the fence or jaw
-//! angle tolerance: a plan whose every step keeps that margin to every breakpoint acts the
-//! same on every part within the tolerances, provided no edge changes its stability.
+//! [`angle_allowance`] is the largest breakpoint turn plus the largest normal turn over the
+//! part (a resting normal and a breakpoint may turn towards each other), added to the fence
+//! or jaw angle tolerance: a plan whose every step keeps that margin to every breakpoint
+//! acts the same on every part within the tolerances, provided no edge changes its
+//! stability. `tests/it/perturbed.rs` replays plans on randomly perturbed parts; it caught
+//! an earlier version that took the larger of the two turns instead of their sum.
 //!
-//! - **Stability** flips where the CM's foot on a hull edge lies within `δ_cm + 2δ_v` of
-//!   the edge's end (push), or where the two jaws' contacts overlap by less than `2δ_v`
-//!   (squeeze): the part may stop on that edge or go on. Such an edge is a *knife edge*
+//! - **Stability** flips where the CM's foot on a hull edge lies within `δ_cm + 2δ_v + h tan
+//!   asin(2δ_v/|e|)` of the edge's end (push; `h` the edge's distance from the CM: turning
+//!   the edge slides the foot), or where the two jaws' contacts overlap by less than `2δ_v +
+//!   w tan asin(2δ_v/|e|)` (squeeze, `w` the width): the part may stop on that edge or go on. Such an edge is a *knife edge*
 //!   ([`knife_edges`]); so is a stable edge whose well is shallower than
 //!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
 //!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
@@ -133,17 +137,29 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
                 (offset, pa.dot(&n) - low, 2.0 * tols.vertex)
             }
         };
+        // Moving its ends by δ_v turns the edge by up to asin(2δ_v/|e|), which slides the
+        // foot of a point `height` away along the edge by `height · tan` of that turn: the
+        // CM's foot (push), the other jaw's contact (squeeze).
+        let turn = if 2.0 * tols.vertex >= len {
+            0.5 * PI
+        } else {
+            (2.0 * tols.vertex / len).asin()
+        };
+        let slide = height * turn.tan();
+        let slack = slack + slide;
         // A stable edge's well: the rise from the edge to its nearer end vertex.
         let shallow = offset > 0.0 && (height.hypot(offset) - height) < min_depth;
         if offset.abs() <= slack || shallow {
-            let others = match kind {
-                PlanKind::Push => 2.0 * tols.vertex,
-                PlanKind::Squeeze => 0.0,
-            };
             let room = if shallow {
                 0.0
             } else {
-                (offset.abs() - others).max(0.0)
+                match kind {
+                    // The CM tolerance that would settle it, the vertices' share kept.
+                    PlanKind::Push => (offset.abs() - 2.0 * tols.vertex - slide).max(0.0),
+                    // Twice the vertex tolerance that would settle it: |offset| = 2δ_v (1 +
+                    // height/|e|) to first order.
+                    PlanKind::Squeeze => offset.abs() / (1.0 + height / len),
+                }
             };
             out.push(KnifeEdge {
                 hull_edge: k,
@@ -160,13 +176,16 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
 /// function of `part` can move within `tols` (see the module docs).
 pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f64 {
     let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
-    let mut worst = 0.0f64;
-    let es = edges(part);
+    // The stable normals' largest turn, then the breakpoints': an orientation resting on a
+    // normal meets the next action at `r + δ`, so its distance to a breakpoint shrinks by
+    // both.
+    let mut normals = 0.0f64;
     if tols.vertex > 0.0 {
-        for &(_, _, _, len) in &es {
-            worst = worst.max(turn(2.0 * tols.vertex, len));
+        for &(_, _, _, len) in &edges(part) {
+            normals = normals.max(turn(2.0 * tols.vertex, len));
         }
     }
+    let mut worst = 0.0f64;
     let h = part.hull();
     match kind {
         PlanKind::Push => {
@@ -184,7 +203,7 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
             }
         }
     }
-    worst
+    worst + normals
 }
 
 #[cfg(test)]
@@ -259,5 +278,16 @@ mod tests {
         let want = (0.1 / nearest).asin();
         assert!((angle_allowance(&p, PlanKind::Push, &t) - want).abs() < 1e-15);
         assert_eq!(angle_allowance(&p, PlanKind::Squeeze, &t), 0.0);
+        // Vertices off by 0.1: the breakpoints' turn plus the short edges' normals' turn.
+        let t = PartTolerances {
+            cm: 0.0,
+            vertex: 0.1,
+        };
+        let want = (0.1 / nearest).asin() + (0.2f64 / 25.0).asin();
+        assert!((angle_allowance(&p, PlanKind::Push, &t) - want).abs() < 1e-15);
+        // The nearest vertex pair (a short edge's ends) and the short edges' normals.
+        let want = 2.0 * (0.2f64 / 25.0).asin();
+        let got = angle_allowance(&p, PlanKind::Squeeze, &t);
+        assert!((got - want).abs() < 1e-15, "{got} vs {want}");
     }
 }

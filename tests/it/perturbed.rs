@@ -73,10 +73,9 @@ proptest! {
             ..PlanOptions::default()
         };
         let cm = part.center_of_mass();
-        let shortest_edge = v
-            .iter()
-            .zip(v.iter().cycle().skip(1))
-            .map(|(p, q)| (q.0 - p.0).hypot(q.1 - p.1))
+        let h = part.hull();
+        let shortest_edge = (0..h.len())
+            .map(|k| (h[(k + 1) % h.len()] - h[k]).norm())
             .fold(f64::INFINITY, f64::min);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         for kind in PlanKind::ALL {
@@ -89,7 +88,7 @@ proptest! {
             let period = pp.plan.period;
             // The last action's angle error moves the final orientation with it, and so
             // may an edge normal turned by the vertex tolerance.
-            let slack = angle_tol + (2.0 * tols.vertex / shortest_edge).asin() + 1e-6;
+            let slack = angle_tol + (2.0 * tols.vertex / shortest_edge).min(1.0).asin() + 1e-6;
             for _ in 0..6 {
                 let (dx, dy) = in_disk(&mut rng, tols.cm);
                 let moved: Vec<(f64, f64)> = v
