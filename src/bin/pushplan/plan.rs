@@ -265,6 +265,16 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
         v.unstable_equilibria,
         opt_deg(v.min_margin_deg)
     )?;
+    if let (Some(cm), Some(vertex)) = (file.cm_tolerance, file.vertex_tolerance) {
+        writeln!(
+            out,
+            "  holds for fence or jaw angles within {}° of the plan's, a CM within {:.4} {units} \
+             and vertices within {:.4} {units} of the part file's",
+            crate::output::deg3(file.angle_tolerance_deg),
+            cm,
+            vertex
+        )?;
+    }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;
     if let Some(o) = &args.output {
         writeln!(out, "  wrote {}", o.display())?;
