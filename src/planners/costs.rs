@@ -46,6 +46,7 @@ impl<'m> StepCosts<'m> {
     ///
     /// [`PlanError::Distance`] when the model fails, [`PlanError::InvalidDistance`] when it
     /// returns a negative value or NaN.
+    #[inline]
     pub fn get(&self, action: &Action, psi: f64, result: f64) -> Result<f64, PlanError> {
         let angle = if self.keyed_by_angle {
             action.angle.to_bits()
