@@ -52,18 +52,11 @@ fn synthetic(n: usize, seed: u64) -> StepFunction {
     StepFunction { steps, period: TAU }
 }
 
-/// Planning options of the benches: no angle tolerance beyond the numerical one and an exact
-/// part, so that the figures compare with those from before tolerances were planned for
-/// (the same plans; `tolerant` benches the defaults).
+/// Planning options of the benches: [`PlanOptions::exact`], so that the figures compare with
+/// those from before tolerances were planned for (the same plans; `tolerant` benches the
+/// defaults).
 fn exact() -> PlanOptions {
-    PlanOptions {
-        angle_tolerance: 0.0,
-        part_tolerances: Some(pushplan::action::robust::PartTolerances {
-            cm: 0.0,
-            vertex: 0.0,
-        }),
-        ..PlanOptions::default()
-    }
+    PlanOptions::exact()
 }
 
 fn bench(c: &mut Criterion) {

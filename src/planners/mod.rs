@@ -127,6 +127,23 @@ pub const DEFAULT_ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// orientation uncertainty, and where the bound for a push is still finite and moderate.
 pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;
 
+impl PlanOptions {
+    /// The defaults with no tolerance but the numerical one: exact fence or jaw angles
+    /// (`angle_tolerance` 0) and an exact part (CM and vertex tolerances 0). Plans are then
+    /// those of the ideal mechanics, as combinatorial results (shortest plans, Goldberg's
+    /// length) are stated; knife edges too shallow to count are still refused.
+    pub fn exact() -> Self {
+        Self {
+            angle_tolerance: 0.0,
+            part_tolerances: Some(crate::action::robust::PartTolerances {
+                cm: 0.0,
+                vertex: 0.0,
+            }),
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for PlanOptions {
     fn default() -> Self {
         Self {

@@ -131,14 +131,7 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
 /// orientable part has a plan, at most `2n − 1` steps, invariance) are those of exact
 /// planning; `tests/it/tolerances.rs` checks plans under a tolerance.
 fn combinatorial() -> PlanOptions {
-    PlanOptions {
-        angle_tolerance: 0.0,
-        part_tolerances: Some(pushplan::action::robust::PartTolerances {
-            cm: 0.0,
-            vertex: 0.0,
-        }),
-        ..PlanOptions::default()
-    }
+    PlanOptions::exact()
 }
 
 /// Whether planning `p` for `kind` refuses it for a knife edge (a well too shallow to

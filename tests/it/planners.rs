@@ -21,10 +21,7 @@ use crate::common::{centroid, hull, push_function, rotate, squeeze_function, sta
 /// length, invariance): no angle tolerance beyond the numerical one, so that every
 /// orientable function has a plan (`tests/it/tolerances.rs` checks the tolerance).
 fn combinatorial() -> PlanOptions {
-    PlanOptions {
-        angle_tolerance: 0.0,
-        ..PlanOptions::default()
-    }
+    PlanOptions::exact()
 }
 
 /// [`planners::plan`] on the function `f` costed by `d`.

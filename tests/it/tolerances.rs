@@ -4,7 +4,6 @@
 //! largest tolerance that works, and that figure is checked by planning on both sides of it.
 
 use proptest::prelude::*;
-use pushplan::action::robust::PartTolerances;
 use pushplan::action::PlanKind;
 use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
@@ -23,11 +22,7 @@ fn part(name: &str, v: &[(f64, f64)]) -> Part {
 fn with_tolerance(deg: f64) -> PlanOptions {
     PlanOptions {
         angle_tolerance: deg.to_radians(),
-        part_tolerances: Some(PartTolerances {
-            cm: 0.0,
-            vertex: 0.0,
-        }),
-        ..PlanOptions::default()
+        ..PlanOptions::exact()
     }
 }
 
