@@ -34,6 +34,7 @@ use std::f64::consts::PI;
 
 use super::PlanKind;
 use crate::angle;
+use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
 use crate::Vec2;
@@ -98,11 +99,55 @@ fn normal_of(e: Vec2) -> f64 {
     angle::normalize(e.y.atan2(e.x) - 0.5 * PI)
 }
 
+/// The hull's lowest vertices along `n` (within `near` of the lowest, `low`): the other
+/// jaw's contacts when one jaw lies on the edge from `pa` along `e`, as the interval
+/// `(lo, hi)` of their positions along the edge, and `low`. The support vertex in
+/// direction `−n` is looked up, then its neighbours are walked while they are as low (a
+/// cone boundary may return either end of a parallel edge).
+fn contacts_below(
+    hull: &[Vec2],
+    support: &SupportIndex,
+    pa: Vec2,
+    e: Vec2,
+    n: Vec2,
+    near: f64,
+) -> (f64, f64, f64) {
+    let m = hull.len();
+    let height = |i: usize| hull[i].dot(&n);
+    let s = support.vertex(angle::normalize((-n.y).atan2(-n.x)));
+    let start = [(s + m - 1) % m, s, (s + 1) % m]
+        .into_iter()
+        .min_by(|&a, &b| height(a).total_cmp(&height(b)))
+        .expect("three candidates");
+    let low = height(start);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut take = |i: usize| {
+        let t = (hull[i] - pa).dot(&e);
+        lo = lo.min(t);
+        hi = hi.max(t);
+    };
+    take(start);
+    for step in [1, m - 1] {
+        let mut i = (start + step) % m;
+        let mut walked = 1;
+        while walked < m && height(i) <= low + near {
+            take(i);
+            i = (i + step) % m;
+            walked += 1;
+        }
+    }
+    (lo, hi, low)
+}
+
 /// The hull edges of `part` whose stability for `kind` can flip within `tols`, or whose
 /// well is too shallow to count (see the module docs).
 pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<KnifeEdge> {
     let a = part.radius();
     let min_depth = MIN_WELL_DEPTH_RATIO * a;
+    let hull = part.hull();
+    // The other jaw's contacts are found by the support lookup, not a pass over the hull.
+    let support = SupportIndex::new(hull);
+    let near = part.length_tolerance(&crate::Tolerances::default());
     let mut out = Vec::new();
     for (k, &(pa, pb, e, len)) in edges(part).iter().enumerate() {
         let n = Vec2::new(e.y, -e.x);
@@ -115,20 +160,7 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
             // The other jaw touches the hull's lowest points along −n; their projections
             // onto the edge must overlap the edge.
             PlanKind::Squeeze => {
-                let low = part
-                    .hull()
-                    .iter()
-                    .map(|v| v.dot(&n))
-                    .fold(f64::INFINITY, f64::min);
-                let near = part.length_tolerance(&crate::Tolerances::default());
-                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-                for v in part.hull() {
-                    if v.dot(&n) <= low + near {
-                        let t = (v - pa).dot(&e);
-                        lo = lo.min(t);
-                        hi = hi.max(t);
-                    }
-                }
+                let (lo, hi, low) = contacts_below(hull, &support, pa, e, n, near);
                 let offset = if hi - lo <= near {
                     (lo).min(len - lo)
                 } else {
@@ -224,6 +256,38 @@ mod tests {
     }
 
     const RECT: [(f64, f64); 4] = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+
+    /// The lookup finds the same contacts as a pass over every hull vertex.
+    #[test]
+    fn contacts_below_agree_with_every_vertex() {
+        let gon = |n: usize, r: f64| -> Vec<(f64, f64)> {
+            (0..n)
+                .map(|i| {
+                    let t = std::f64::consts::TAU * i as f64 / n as f64 + 0.1;
+                    (r * t.cos() * (1.0 + 0.3 * (3.0 * t).sin()), r * t.sin())
+                })
+                .collect()
+        };
+        for v in [RECT.to_vec(), gon(7, 30.0), gon(40, 25.0), gon(12, 10.0)] {
+            let p = part(&v, None);
+            let hull = p.hull();
+            let support = SupportIndex::new(hull);
+            let near = p.length_tolerance(&Tolerances::default());
+            for &(pa, _, e, _) in &edges(&p) {
+                let n = Vec2::new(e.y, -e.x);
+                let low = hull.iter().map(|v| v.dot(&n)).fold(f64::INFINITY, f64::min);
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for v in hull.iter().filter(|v| v.dot(&n) <= low + near) {
+                    lo = lo.min((v - pa).dot(&e));
+                    hi = hi.max((v - pa).dot(&e));
+                }
+                assert_eq!(
+                    contacts_below(hull, &support, pa, e, n, near),
+                    (lo, hi, low)
+                );
+            }
+        }
+    }
 
     #[test]
     fn a_rectangle_has_no_knife_edge() {
