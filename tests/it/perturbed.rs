@@ -19,27 +19,6 @@ use rand::{Rng, SeedableRng};
 
 use crate::common;
 
-/// Random convex polygons: 5 to 9 vertices at sorted random angles, random radii.
-fn convex() -> impl Strategy<Value = Vec<(f64, f64)>> {
-    (5usize..10)
-        .prop_flat_map(|n| {
-            (
-                prop::collection::vec(0.0f64..1.0, n),
-                prop::collection::vec(20.0f64..40.0, n),
-            )
-        })
-        .prop_map(|(mut a, r)| {
-            a.sort_by(f64::total_cmp);
-            a.iter()
-                .zip(&r)
-                .map(|(t, r)| {
-                    let t = t * TAU;
-                    (r * t.cos(), r * t.sin())
-                })
-                .collect()
-        })
-}
-
 /// A point uniformly inside the disk of radius `r`.
 fn in_disk(rng: &mut impl Rng, r: f64) -> (f64, f64) {
     let (t, s) = (
@@ -58,7 +37,7 @@ proptest! {
     #![proptest_config(crate::proptest_config(32))]
 
     #[test]
-    fn plans_hold_on_parts_perturbed_within_their_tolerances(v in convex(), seed in any::<u64>()) {
+    fn plans_hold_on_parts_perturbed_within_their_tolerances(v in crate::common::star_polygon(5..10), seed in any::<u64>()) {
         let tol = Tolerances::default();
         let verts: Vec<Vec2> = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
         let Ok(part) = Part::new("random", "mm", verts, None, &tol) else {

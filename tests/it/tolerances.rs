@@ -179,34 +179,13 @@ fn issue_9_the_first_step_bound_is_monotone_in_the_start_margin_and_has_a_floor(
     }
 }
 
-/// Random convex polygons: `n` vertices at sorted random angles and random radii.
-fn convex() -> impl Strategy<Value = Vec<(f64, f64)>> {
-    (5usize..12)
-        .prop_flat_map(|n| {
-            (
-                prop::collection::vec(0.0f64..1.0, n),
-                prop::collection::vec(20.0f64..40.0, n),
-            )
-        })
-        .prop_map(|(mut a, r)| {
-            a.sort_by(f64::total_cmp);
-            a.iter()
-                .zip(&r)
-                .map(|(t, r)| {
-                    let t = t * std::f64::consts::TAU;
-                    (r * t.cos(), r * t.sin())
-                })
-                .collect()
-        })
-}
-
 proptest! {
     #![proptest_config(crate::proptest_config(48))]
 
     /// Whatever the tolerance, a plan keeps it in the replay, and a refusal states a
     /// largest tolerance at which a plan exists.
     #[test]
-    fn plans_keep_the_requested_angle_tolerance(v in convex(), deg in 0.05f64..3.0) {
+    fn plans_keep_the_requested_angle_tolerance(v in crate::common::star_polygon(5..12), deg in 0.05f64..3.0) {
         let Ok(p) = Part::new("random", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &Tolerances::default()) else {
             return Ok(());
         };

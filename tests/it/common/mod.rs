@@ -224,3 +224,28 @@ pub fn rotate(verts: &[(f64, f64)], a: f64) -> Vec<(f64, f64)> {
         .map(|&(x, y)| (c * x - s * y, s * x + c * y))
         .collect()
 }
+
+/// Random star-shaped polygons with `n` vertices in `vertices`: sorted random angles and
+/// radii from 20 to 40 (the mechanics see their convex hull).
+pub fn star_polygon(
+    vertices: std::ops::Range<usize>,
+) -> impl proptest::strategy::Strategy<Value = Vec<(f64, f64)>> {
+    use proptest::prelude::*;
+    vertices
+        .prop_flat_map(|n| {
+            (
+                prop::collection::vec(0.0f64..1.0, n),
+                prop::collection::vec(20.0f64..40.0, n),
+            )
+        })
+        .prop_map(|(mut a, r)| {
+            a.sort_by(f64::total_cmp);
+            a.iter()
+                .zip(&r)
+                .map(|(t, r)| {
+                    let t = t * TAU;
+                    (r * t.cos(), r * t.sin())
+                })
+                .collect()
+        })
+}
