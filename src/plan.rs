@@ -57,6 +57,10 @@ pub struct Plan {
     /// The part tolerances the plan holds for (set by
     /// [`crate::planners::part::plan_part`]; `None` for a bare step function).
     pub part_tolerances: Option<crate::action::robust::PartTolerances>,
+    /// The part-frame normals (radians, `[0, 2π)`) of the knife edges the plan branches at:
+    /// a step that turns the part onto one may leave it there or past it, and every branch
+    /// is planned (see [`crate::action::branches`]). Empty for a plan without branches.
+    pub knife_normals: Vec<f64>,
 }
 
 impl Plan {
@@ -235,6 +239,11 @@ pub struct StrategyFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
     pub vertex_tolerance: Option<f64>,
+    /// The part-frame normals (degrees) of the knife edges the plan branches at: a step
+    /// that turns the part onto one may leave it there or past it, and the plan orients
+    /// every branch ([`crate::action::branches`]). Absent when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knife_normals_deg: Vec<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
 }
@@ -274,6 +283,7 @@ impl StrategyFile {
             angle_tolerance_deg: plan.angle_tolerance.to_degrees(),
             cm_tolerance: plan.part_tolerances.map(|t| t.cm),
             vertex_tolerance: plan.part_tolerances.map(|t| t.vertex),
+            knife_normals_deg: plan.knife_normals.iter().map(|n| n.to_degrees()).collect(),
             verification,
         }
     }
@@ -365,6 +375,11 @@ impl StrategyFile {
                 }
                 _ => None,
             },
+            knife_normals: self
+                .knife_normals_deg
+                .iter()
+                .map(|n| crate::angle::normalize(n.to_radians()))
+                .collect(),
         })
     }
 }
@@ -406,6 +421,7 @@ mod tests {
             start_margin: 0.0,
             angle_tolerance: 0.01,
             part_tolerances: None,
+            knife_normals: Vec::new(),
         };
         let ev = VerificationEvidence {
             verified: true,

@@ -119,6 +119,9 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     file.angle_tolerance_deg = round(file.angle_tolerance_deg);
     file.cm_tolerance = file.cm_tolerance.map(round_length);
     file.vertex_tolerance = file.vertex_tolerance.map(round_length);
+    for n in &mut file.knife_normals_deg {
+        *n = round(*n);
+    }
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -255,6 +258,7 @@ mod tests {
             angle_tolerance_deg: 0.5,
             cm_tolerance: None,
             vertex_tolerance: None,
+            knife_normals_deg: Vec::new(),
             verification: VerificationEvidence {
                 verified: true,
                 classes_checked: 2,

@@ -66,6 +66,7 @@ use crate::geometry::Part;
 use crate::mechanics::StepFunction;
 use crate::Tolerances;
 
+pub mod branches;
 pub mod distance;
 mod push;
 pub mod robust;

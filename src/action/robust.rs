@@ -27,8 +27,10 @@
 //!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
 //!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
 //!   of such wells). A plan through a knife edge would hold for one side only, so
-//!   [`crate::planners::part::plan_part`] refuses the part, naming the edge, the offset and
-//!   how small the tolerance would have to be.
+//!   [`crate::planners::part::plan_part`] plans both: a step onto a knife edge has a set of
+//!   outcomes, and the plan orients every branch ([`super::branches`]). When no plan does,
+//!   or most edges are knife edges (a nearly round part), the part is refused, naming the
+//!   edges, the offsets and how small the tolerance would have to be.
 
 use std::f64::consts::PI;
 

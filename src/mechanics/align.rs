@@ -504,6 +504,57 @@ pub fn exact_advance(
     Ok((exact_of(h, part.radius(), alpha, &w).0, w.psi_final))
 }
 
+/// The exact bound of the part of the push from `psi_start` until the normal `until` faces
+/// the fence (radians, any unwrapping), or `None` when the contact walk stops at a stable
+/// edge (or turns past its start) before it gets there.
+///
+/// The bound of a push onto a *knife edge* (see [`crate::action::robust`]): an edge that
+/// may be stable on the part as made, or not (a CM over its end vertex, a well too shallow
+/// to count). [`exact_advance`] walks past such an edge when its nominal well is missing,
+/// and the part as made may stop there instead; the travel that guarantees it has reached
+/// the edge (or gone past it) is this partial walk's.
+///
+/// # Errors
+///
+/// As [`align`].
+pub fn exact_advance_until(
+    part: &Part,
+    psi_start: f64,
+    alpha: f64,
+    until: f64,
+    tol: &Tolerances,
+) -> Result<Option<f64>, MechanicsError> {
+    let h = part.hull();
+    let w = checked_walk(h, psi_start, alpha, tol)?;
+    let near = |x: f64| angle::diff(x, until).abs() <= 64.0 * tol.angle;
+    if near(w.psi_start) && w.pieces.is_empty() {
+        return Ok(Some(0.0));
+    }
+    for (k, &(_, from, to)) in w.pieces.iter().enumerate() {
+        let lo = from.min(to);
+        let hi = from.max(to);
+        // `until` unwrapped next to the piece.
+        let u = from + angle::diff(until, from);
+        let inside = u >= lo - 64.0 * tol.angle && u <= hi + 64.0 * tol.angle;
+        if inside {
+            let mut pieces = w.pieces[..k].to_vec();
+            let (v, from, _) = w.pieces[k];
+            if (u - from).abs() > 0.0 {
+                pieces.push((v, from, u));
+            }
+            let partial = Walk {
+                psi_start: w.psi_start,
+                psi_final: u,
+                sense: w.sense,
+                pieces,
+                stable_edge: w.stable_edge,
+            };
+            return Ok(Some(exact_of(h, part.radius(), alpha, &partial).0));
+        }
+    }
+    Ok(None)
+}
+
 /// The largest exact bound over every start `ψ ∈ [psi_lo, psi_hi]` (one push-function step:
 /// both ends must settle on the same stable edge). The advance grows with the distance from
 /// the stable edge on either side, so the largest is at one of the two ends; it is infinite

@@ -335,6 +335,7 @@ fn assemble(
         start_margin: opts.start_margin,
         angle_tolerance: t.min_margin,
         part_tolerances: None,
+        knife_normals: Vec::new(),
     })
 }
 

@@ -58,6 +58,7 @@ use crate::mechanics::StepFunction;
 use crate::plan::{Plan, PlanKind, PlanStep};
 use crate::tol::Tolerances;
 
+pub mod branching;
 mod costs;
 pub mod goldberg;
 mod limited;
@@ -843,6 +844,7 @@ impl StepTable {
             start_margin: opts.start_margin,
             angle_tolerance: self.min_margin,
             part_tolerances: None,
+            knife_normals: Vec::new(),
         }
     }
 }

@@ -8,15 +8,17 @@
 //! used instead. The plan is then replayed; callers must check
 //! [`PartPlan::report`]`.is_verified()` before writing it anywhere.
 
+use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
 use crate::action::{ActionModel, PlanKind};
 use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::mechanics::StepFunction;
 use crate::plan::{Plan, StrategyFile};
+use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
 use crate::planners::{plan_with, PlanOptions, StepCosts};
-use crate::verify::{verify_plan, VerifyReport};
+use crate::verify::{verify_branching, verify_plan, VerifyReport};
 
 /// Which planner produced [`PartPlan::plan`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +27,9 @@ pub enum PlannerUsed {
     Search,
     /// Goldberg's interval algorithm (the search hit its state limit).
     Goldberg,
+    /// The search over set-valued outcomes of a part with knife edges
+    /// ([`crate::planners::branching`]; Goldberg's algorithm does not apply).
+    Branching,
 }
 
 /// A plan for a part, with what was checked about it.
@@ -88,7 +93,7 @@ pub fn plan_part(
         .part_tolerances
         .unwrap_or_else(|| PartTolerances::default_for(part));
     let knives = knife_edges(part, kind, &tols);
-    if !knives.is_empty() {
+    if !knives.is_empty() && nearly_round(part, &knives) {
         return Err(PlanError::Unorientable {
             reason: knife_reason(part, kind, &tols, &knives),
         }
@@ -111,9 +116,66 @@ pub fn plan_part(
         }
         .into());
     }
+    if !knives.is_empty() {
+        return plan_branches(part, kind, opts, &tols, &knives, allowance);
+    }
     let mut pp = plan_with_allowance(kind.model(part, &opts.tolerances).as_ref(), opts, allowance)?;
     pp.plan.part_tolerances = Some(tols);
     Ok(pp)
+}
+
+/// Whether most hull edges are knife edges: a nearly round part (a fine tessellation of a
+/// circle), which no plan orients.
+fn nearly_round(part: &Part, knives: &[KnifeEdge]) -> bool {
+    knives.len() > 3 && 2 * knives.len() > part.hull().len()
+}
+
+/// [`plan_part`] for a part with knife edges: every branch planned
+/// ([`crate::planners::branching`]) and replayed ([`crate::verify::verify_branching`]).
+fn plan_branches(
+    part: &Part,
+    kind: PlanKind,
+    opts: &PlanOptions,
+    tols: &PartTolerances,
+    knives: &[KnifeEdge],
+    allowance: f64,
+) -> Result<PartPlan, crate::Error> {
+    let refuse = |why: String| -> crate::Error {
+        PlanError::Unorientable {
+            reason: format!("{}; {why}", knife_reason(part, kind, tols, knives)),
+        }
+        .into()
+    };
+    let branching = Branching::new(part, kind, tols, &opts.tolerances)
+        .map_err(refuse)?
+        .expect("a part with knife edges has branches");
+    let model = branching.model(part, &opts.tolerances);
+    let robust = PlanOptions {
+        angle_tolerance: opts.angle_tolerance + allowance,
+        ..opts.clone()
+    };
+    let mut plan = match plan_branching(&branching, &model, &robust) {
+        Ok(p) => p,
+        Err(PlanError::Unorientable { reason }) => return Err(refuse(reason)),
+        Err(e) => return Err(e.into()),
+    };
+    let (report, _) = verify_branching(
+        &branching,
+        part,
+        &plan.angles(),
+        plan.start_margin,
+        &opts.tolerances,
+    )?;
+    plan.angle_tolerance = (plan.angle_tolerance - allowance).max(0.0);
+    plan.part_tolerances = Some(*tols);
+    Ok(PartPlan {
+        search_steps: Some(plan.steps.len()),
+        plan,
+        function: branching.function.clone(),
+        report,
+        goldberg_steps: None,
+        planner: PlannerUsed::Branching,
+    })
 }
 
 /// Why a part with knife edges is refused, in words (see [`crate::action::robust`]).
@@ -157,7 +219,7 @@ fn knife_reason(
     };
     let head = format!(
         "the part may stop on an edge or go on past it, within the CM tolerance {:.4} {u} and \
-         the vertex tolerance {:.4} {u}, and no plan holds for both",
+         the vertex tolerance {:.4} {u}",
         tols.cm, tols.vertex
     );
     if knives.len() > 3 && 2 * knives.len() > n {

@@ -10,6 +10,8 @@
 //! - [`verify_strategy`]: checks a strategy file against its part (the geometry hash, then
 //!   the replay of its steps, then every field the file states against what the part
 //!   gives: [`FieldMismatch`] names each one that differs);
+//! - [`verify_branching`]: replays every branch of a plan for a part with knife edges
+//!   (set-valued outcomes, [`crate::action::branches`]);
 //! - [`default_part_path`]: where a strategy file's part is found by default.
 //!
 //! # Method
@@ -38,10 +40,12 @@
 //! distance grows from a step's result towards both of its breakpoints, so that is the
 //! worse of the two covered ends of each step.
 
+mod branches;
 mod recompute;
 mod replay;
 mod strategy;
 
+pub use branches::verify_branching;
 pub use recompute::{Recomputed, RecomputedStep};
 pub use replay::{verify_plan, ClassFailure, VerifyReport};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};

@@ -95,20 +95,7 @@ pub fn verify_plan(
     angles: &[f64],
     tol: &Tolerances,
 ) -> Result<VerifyReport, PlanError> {
-    f.check_invariants(tol.angle)
-        .map_err(|reason| PlanError::InvalidFunction { reason })?;
-    if angles.is_empty() {
-        return Err(PlanError::InvalidPlan {
-            field: "steps".into(),
-            reason: "a plan needs at least one step".into(),
-        });
-    }
-    if let Some(i) = angles.iter().position(|a| !a.is_finite()) {
-        return Err(PlanError::InvalidPlan {
-            field: format!("steps[{i}]"),
-            reason: "angle must be finite".into(),
-        });
-    }
+    check_input(f, angles, tol)?;
     let phi1 = angles[0];
     let mut unstable = Vec::with_capacity(f.steps.len());
     let mut finals: Vec<f64> = Vec::new();
@@ -149,8 +136,32 @@ pub fn verify_plan(
     })
 }
 
+/// Refuses a function that breaks its invariants and a plan without steps or with an angle
+/// that is not finite.
+pub(super) fn check_input(
+    f: &StepFunction,
+    angles: &[f64],
+    tol: &Tolerances,
+) -> Result<(), PlanError> {
+    f.check_invariants(tol.angle)
+        .map_err(|reason| PlanError::InvalidFunction { reason })?;
+    if angles.is_empty() {
+        return Err(PlanError::InvalidPlan {
+            field: "steps".into(),
+            reason: "a plan needs at least one step".into(),
+        });
+    }
+    if let Some(i) = angles.iter().position(|a| !a.is_finite()) {
+        return Err(PlanError::InvalidPlan {
+            field: format!("steps[{i}]"),
+            reason: "angle must be finite".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Sorts values in `[0, p)` and merges those closer than `eps` (also across `0 ≡ p`).
-fn merge_modulo(mut v: Vec<f64>, p: f64, eps: f64) -> Vec<f64> {
+pub(super) fn merge_modulo(mut v: Vec<f64>, p: f64, eps: f64) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
     let mut out: Vec<f64> = Vec::new();
     for x in v {

@@ -5,9 +5,11 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use super::branches::verify_branching;
 use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, VerifyReport};
-use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
+use crate::action::branches::Branching;
+use crate::action::robust::{angle_allowance, PartTolerances};
 use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::plan::StrategyFile;
@@ -158,15 +160,35 @@ pub fn verify_strategy(
         });
     }
     let plan = file.to_plan()?;
-    let f = file.kind.function(part, tol);
     let angles = plan.angles();
-    let report = verify_plan(&f, &angles, tol)?;
-    let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
+    // Within the stated tolerances, a part with knife edges has set-valued outcomes: every
+    // branch is replayed.
+    let branching = match (file.cm_tolerance, file.vertex_tolerance) {
+        (Some(cm), Some(vertex)) => {
+            Branching::new(part, file.kind, &PartTolerances { cm, vertex }, tol)
+                .map_err(|reason| PlanError::Unorientable { reason })?
+        }
+        _ => None,
+    };
+    let (report, recomputed) = match &branching {
+        Some(b) => verify_branching(b, part, &angles, plan.start_margin, tol)?,
+        None => {
+            let f = file.kind.function(part, tol);
+            let report = verify_plan(&f, &angles, tol)?;
+            let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
+            (report, recomputed)
+        }
+    };
+    let knife_normals: Vec<f64> = branching
+        .as_ref()
+        .map(|b| b.knife_normals.iter().map(|n| n.to_degrees()).collect())
+        .unwrap_or_default();
     let mismatches = Comparison {
         file,
         part,
         report: &report,
         recomputed: &recomputed,
+        knife_normals: &knife_normals,
         out: Vec::new(),
     }
     .run();
@@ -217,6 +239,8 @@ struct Comparison<'a> {
     part: &'a Part,
     report: &'a VerifyReport,
     recomputed: &'a Recomputed,
+    /// The knife edges' normals within the stated tolerances (degrees).
+    knife_normals: &'a [f64],
     out: Vec<FieldMismatch>,
 }
 
@@ -296,26 +320,17 @@ impl Comparison<'_> {
             _ => None,
         };
         let allowance = match tols {
-            Some(t) => {
-                let knives = knife_edges(self.part, file.kind, &t);
-                if let Some(k) = knives.first() {
-                    self.push(
-                        "cm_tolerance",
-                        FieldValue::Number(t.cm),
-                        FieldValue::Text(format!(
-                            "{} knife edge(s) within it, first hull edge {} (normal {:.3}°, \
-                             offset {:.3e})",
-                            knives.len(),
-                            k.hull_edge,
-                            k.normal.to_degrees(),
-                            k.offset
-                        )),
-                    );
-                }
-                angle_allowance(self.part, file.kind, &t)
-            }
+            Some(t) => angle_allowance(self.part, file.kind, &t),
             None => 0.0,
         };
+        // The knife edges within the tolerances are the plan's branches.
+        let knives = self.knife_normals.to_vec();
+        self.angles(
+            "knife_normals_deg",
+            &file.knife_normals_deg.clone(),
+            knives,
+            360.0,
+        );
         let need = file.angle_tolerance_deg + allowance.to_degrees();
         if let Some(m) = self.report.min_margin.map(f64::to_degrees) {
             if m <= need {

@@ -234,8 +234,13 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
             .all(|(_, st)| st == "up-to-date" || st == "no-plan"),
         "{s:?}"
     );
-    let no_plan = &v["files"].as_array().unwrap()[10];
-    assert_eq!(no_plan["file"], "l-bracket.push.ron");
+    let no_plan = v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["state"] == "no-plan")
+        .expect("a part with no plan");
+    assert_eq!(no_plan["file"], "right-triangle-345.squeeze.ron");
     assert_eq!(no_plan["state"], "no-plan");
     assert!(no_plan["reason"]
         .as_str()

@@ -1,6 +1,7 @@
 //! Issue 9, cases 1 and 2: parts whose plan would hinge on a knife edge (a stable edge too
-//! shallow to count, a CM over a hull vertex, a finely tessellated round part) are refused
-//! with the reason, never planned as if the edge were not there. The claims are checked by
+//! shallow to count, a CM over a hull vertex, a finely tessellated round part) are never
+//! planned as if the edge were not there: planned on both branches (`branches.rs`), or,
+//! when no plan orients every branch or the part is nearly round, refused with the reason. The claims are checked by
 //! an independent descent on the part's vertices (not the crate's push function).
 
 use std::f64::consts::TAU;
@@ -68,16 +69,18 @@ fn issue_9_a_cm_a_micron_inside_an_edge_end_is_refused_naming_the_edge() {
 }
 
 #[test]
-fn issue_9_a_cm_over_a_hull_vertex_is_a_neutral_equilibrium() {
+fn issue_9_a_cm_over_a_hull_vertex_is_a_neutral_equilibrium_planned_with_branches() {
     // parts/l-bracket.ron: the CM's foot on the hull edge with normal 0° falls exactly on
     // the edge's end vertex, so the part can reach that edge flush and translate without
-    // turning, or go on.
+    // turning, or go on. The plan says so and orients both branches (`branches.rs` checks
+    // them by simulation).
     let out = run(root(), &["plan", "push", &part_file("l-bracket.ron")]);
-    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
-    let err = text(&out.stderr);
-    assert!(err.contains("neutral equilibrium"), "{err}");
-    assert!(err.contains("normal 0.000°"), "{err}");
-    // Its squeeze function does not depend on the CM and plans.
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("branches at knife edges (normals 0.000°)"),
+        "{stdout}"
+    );
     let out = run(root(), &["plan", "squeeze", &part_file("l-bracket.ron")]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }

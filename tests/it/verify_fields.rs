@@ -57,8 +57,9 @@ fn write_with_part(dir: &Path, file: &StrategyFile, part: &str) {
 #[test]
 fn every_committed_strategy_verifies_with_no_mismatch() {
     let names = strategies();
-    // 12 parts, two kinds; three pairs have no plan (neutral equilibria, `knife_edges.rs`).
-    assert_eq!(names.len(), 21);
+    // 12 parts, two kinds; one pair has no plan (the right triangle's squeeze: both of its
+    // legs are neutral for the jaws and no squeeze orients every branch, `knife_edges.rs`).
+    assert_eq!(names.len(), 23);
     for name in names {
         let f = committed(&name);
         assert_eq!(mismatched_fields(&f), Vec::<String>::new(), "{name}");
@@ -98,8 +99,14 @@ fn cases() -> Vec<Case> {
         },
         Case {
             file: "rectangle.push.ron",
+            // Within 20 mm the long sides' stability can flip: the plan would have to branch
+            // there, and it does not orient every branch.
             edit: |f| f.cm_tolerance = Some(20.0),
-            fields: &["cm_tolerance", "angle_tolerance_deg"],
+            fields: &[
+                "knife_normals_deg",
+                "angle_tolerance_deg",
+                "verification.verified",
+            ],
         },
         Case {
             file: "rectangle.push.ron",

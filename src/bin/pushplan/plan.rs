@@ -193,6 +193,10 @@ pub fn cross_check(pp: &PartPlan) -> String {
             format!("search ({s} steps); Goldberg's algorithm: {g} steps, DIFFERENT")
         }
         (PlannerUsed::Search, _, None) => "search; Goldberg's algorithm failed".into(),
+        (PlannerUsed::Branching, ..) => {
+            "search over every branch at the knife edges (Goldberg's algorithm does not apply)"
+                .into()
+        }
         (PlannerUsed::Goldberg, ..) => {
             "Goldberg's algorithm (the search hit its state limit)".into()
         }
@@ -273,6 +277,18 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
             crate::output::deg3(file.angle_tolerance_deg),
             cm,
             vertex
+        )?;
+    }
+    if !file.knife_normals_deg.is_empty() {
+        writeln!(
+            out,
+            "  branches at knife edges (normals {}): within those tolerances the part may stop on \
+             such an edge or go on past it; every branch is planned and replayed",
+            file.knife_normals_deg
+                .iter()
+                .map(|n| format!("{}°", crate::output::deg3(*n)))
+                .collect::<Vec<_>>()
+                .join(", ")
         )?;
     }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;
