@@ -356,3 +356,77 @@ fn the_cli_writes_and_verifies_a_plan_with_branches() {
         text(&out.stdout)
     );
 }
+
+/// The five-sided part's squeeze: the other jaw's contact, the corner (0, 0), lies exactly
+/// under the end of the edge with normal 56.31°. With vertices within 0.2 mm, parts as made
+/// have that edge stable for the jaws or not; the plan, replayed exactly on each one's own
+/// squeeze function, ends in its orientation (to the turn of the final edge's normal).
+#[test]
+fn a_squeeze_neutral_for_the_jaws_is_planned_on_both_branches() {
+    let p = pushplan::io::load_part(part_file("five-sided.ron")).unwrap();
+    let tol = Tolerances::default();
+    let vertex = 0.2;
+    let opts = PlanOptions {
+        part_tolerances: Some(PartTolerances {
+            cm: PartTolerances::default_for(&p).cm,
+            vertex,
+        }),
+        ..PlanOptions::default()
+    };
+    let pp = plan_part(&p, PlanKind::Squeeze, &opts).expect("a plan");
+    assert_eq!(pp.planner, PlannerUsed::Branching);
+    assert!(pp.report.is_verified());
+    let knife = 56.31f64.to_radians();
+    assert!(pp
+        .plan
+        .knife_normals
+        .iter()
+        .any(|&n| angle::diff(n, knife).abs() < 1e-4));
+    let period = pp.plan.period;
+    let want = pp.plan.final_orientations[0].rem_euclid(period);
+    // The plan of the nominal squeeze function, which ignores the branch.
+    let nominal = plan_model(PlanKind::Squeeze.model(&p, &tol).as_ref(), &opts)
+        .expect("a nominal plan")
+        .plan;
+    let mut nominal_failures = 0;
+    let mut rng = chunk_rng(95, 0);
+    let (mut with, mut without) = (0, 0);
+    for world in 0..200 {
+        let v: Vec<Vec2> = p
+            .vertices()
+            .iter()
+            .map(|&v| {
+                let r = vertex * rng.random_range(0.0f64..1.0).sqrt();
+                v + r * angle::unit(rng.random_range(0.0..TAU))
+            })
+            .collect();
+        let q = Part::new("q", "mm", v, None, &tol).unwrap();
+        let f = PlanKind::Squeeze.function(&q, &tol);
+        if f.steps
+            .iter()
+            .any(|s| angle::diff(s.result, knife).abs() < 0.02)
+        {
+            with += 1;
+        } else {
+            without += 1;
+        }
+        let n = verify_plan(&f, &nominal.angles(), &tol).unwrap();
+        let nominal_ok = n.is_verified() && {
+            let d = (n.final_orientations[0] - nominal.final_orientations[0]).rem_euclid(period);
+            d.min(period - d) < 1f64.to_radians()
+        };
+        nominal_failures += usize::from(!nominal_ok);
+        let r = verify_plan(&f, &pp.plan.angles(), &tol).unwrap();
+        assert!(r.is_verified(), "world {world}: {r:?}");
+        let d = (r.final_orientations[0] - want).rem_euclid(period);
+        assert!(
+            d.min(period - d) < 1f64.to_radians(),
+            "world {world}: ends at {}°, the plan says {}°",
+            r.final_orientations[0].to_degrees(),
+            want.to_degrees()
+        );
+    }
+    assert!(with > 0 && without > 0, "{with} stable, {without} not");
+    println!("five-sided squeeze: {with} parts with the edge stable, {without} without; the nominal plan fails on {nominal_failures} of 200");
+    assert!(nominal_failures > 0);
+}
