@@ -430,3 +430,91 @@ fn a_squeeze_neutral_for_the_jaws_is_planned_on_both_branches() {
     println!("five-sided squeeze: {with} parts with the edge stable, {without} without; the nominal plan fails on {nominal_failures} of 200");
     assert!(nominal_failures > 0);
 }
+
+/// Random parts with their CM placed exactly over a hull vertex (its foot on one hull edge
+/// at that edge's end): each is planned on both branches, or refused with the reason; every
+/// plan, replayed exactly on parts with the CM moved to either side within the tolerance,
+/// ends in its orientation.
+#[test]
+fn random_parts_with_a_cm_over_a_hull_vertex_plan_every_branch() {
+    let tol = Tolerances::default();
+    let mut rng = chunk_rng(96, 0);
+    let (mut planned, mut refused) = (0, 0);
+    for case in 0..60 {
+        let n = rng.random_range(5..10);
+        let mut t: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
+        t.sort_by(f64::total_cmp);
+        let v: Vec<Vec2> = t
+            .iter()
+            .map(|&t| rng.random_range(20.0..40.0) * angle::unit(t))
+            .collect();
+        let Ok(drawn) = Part::new("random", "mm", v.clone(), None, &tol) else {
+            continue;
+        };
+        // The hull in file coordinates, and one of its edges A → B.
+        let c = drawn.center_of_mass();
+        let hull: Vec<Vec2> = drawn.hull().iter().map(|h| h + c).collect();
+        let k = rng.random_range(0..hull.len());
+        let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
+        let e = (b - a).normalize();
+        let inward = Vec2::new(-e.y, e.x);
+        let depth = hull
+            .iter()
+            .map(|h| (h - b).dot(&inward))
+            .fold(0.0f64, f64::max);
+        let cm = b + rng.random_range(0.2..0.5) * depth * inward;
+        let inside = (0..hull.len()).all(|i| {
+            let (p, q) = (hull[i], hull[(i + 1) % hull.len()]);
+            let d = (q - p).normalize();
+            Vec2::new(-d.y, d.x).dot(&(cm - p)) > 1e-6 * depth
+        });
+        if !inside {
+            continue;
+        }
+        let p = Part::new("random", "mm", v, Some(cm), &tol).unwrap();
+        let cm_tol = 0.02 * p.radius();
+        // Every CM within the tolerance inside the hull.
+        let clear = (0..hull.len()).all(|i| {
+            let (p, q) = (hull[i], hull[(i + 1) % hull.len()]);
+            let d = (q - p).normalize();
+            Vec2::new(-d.y, d.x).dot(&(cm - p)) > 2.0 * cm_tol
+        });
+        if !clear {
+            continue;
+        }
+        let opts = PlanOptions {
+            part_tolerances: Some(PartTolerances {
+                cm: cm_tol,
+                vertex: 0.0,
+            }),
+            ..PlanOptions::default()
+        };
+        let pp = match plan_part(&p, PlanKind::Push, &opts) {
+            Ok(pp) => pp,
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(msg.contains("neutral equilibrium"), "case {case}: {msg}");
+                refused += 1;
+                continue;
+            }
+        };
+        assert_eq!(pp.planner, PlannerUsed::Branching, "case {case}");
+        planned += 1;
+        let want = pp.plan.final_orientations[0].rem_euclid(pp.plan.period);
+        for s in shifts(cm_tol) {
+            let q = moved(&p, s);
+            let f = push_function(&q, &tol);
+            let r = verify_plan(&f, &pp.plan.angles(), &tol).unwrap();
+            assert!(r.is_verified(), "case {case}, CM moved by {s:?}: {r:?}");
+            let d = (r.final_orientations[0] - want).rem_euclid(r.period);
+            assert!(
+                d.min(r.period - d) < 1e-6,
+                "case {case}, CM moved by {s:?}: ends at {}°, the plan says {}°",
+                r.final_orientations[0].to_degrees(),
+                want.to_degrees()
+            );
+        }
+    }
+    println!("CM over a hull vertex: {planned} parts planned on both branches, {refused} refused");
+    assert!(planned >= 10, "{planned} planned, {refused} refused");
+}
