@@ -156,7 +156,11 @@ fn plan_branches(
     };
     let mut plan = match plan_branching(&branching, &model, &robust) {
         Ok(p) => p,
-        Err(PlanError::Unorientable { reason }) => return Err(refuse(reason)),
+        Err(PlanError::Unorientable { reason }) => {
+            return Err(refuse(branch_tolerance_reason(
+                &branching, &model, opts, allowance, reason,
+            )))
+        }
         Err(e) => return Err(e.into()),
     };
     let (report, _) = verify_branching(
@@ -307,6 +311,45 @@ fn plan_with_allowance(
         goldberg_steps,
         planner,
     })
+}
+
+/// Why no plan orients every branch, saying when the fence or jaw angle tolerance is what
+/// prevents it and the largest one any plan keeps (as [`tolerance_reason`]).
+fn branch_tolerance_reason(
+    branching: &Branching,
+    model: &dyn ActionModel,
+    opts: &PlanOptions,
+    allowance: f64,
+    reason: String,
+) -> String {
+    let exists = |tolerance: f64| {
+        let o = PlanOptions {
+            angle_tolerance: tolerance + allowance,
+            ..opts.clone()
+        };
+        !matches!(
+            plan_branching(branching, model, &o),
+            Err(PlanError::Unorientable { .. })
+        )
+    };
+    if opts.angle_tolerance <= opts.tolerances.angle || !exists(0.0) {
+        return reason;
+    }
+    let (mut lo, mut hi) = (0.0, opts.angle_tolerance);
+    for _ in 0..TOLERANCE_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if exists(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    format!(
+        "no plan that orients every branch keeps every step farther than the angle tolerance \
+         {:.3}° from a breakpoint; the largest angle tolerance any such plan keeps is {:.4}°",
+        opts.angle_tolerance.to_degrees(),
+        lo.to_degrees()
+    )
 }
 
 /// Bisection steps of [`tolerance_reason`]: the largest workable angle tolerance is found

@@ -518,3 +518,23 @@ fn random_parts_with_a_cm_over_a_hull_vertex_plan_every_branch() {
     println!("CM over a hull vertex: {planned} parts planned on both branches, {refused} refused");
     assert!(planned >= 10, "{planned} planned, {refused} refused");
 }
+
+/// Too coarse a fence for every branch: the refusal names the largest angle tolerance any
+/// plan keeps, and that is where plans stop existing.
+#[test]
+fn the_largest_angle_tolerance_for_every_branch_is_stated_and_holds() {
+    let l = part_file("l-bracket.ron");
+    let out = run(root(), &["plan", "push", &l, "--angle-tol", "20"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
+    let err = text(&out.stderr);
+    let key = "the largest angle tolerance any such plan keeps is ";
+    let at = err.find(key).unwrap_or_else(|| panic!("{err}")) + key.len();
+    let largest: f64 = err[at..].split('°').next().unwrap().parse().unwrap();
+    assert!(largest > 1.0 && largest < 20.0, "{largest}");
+    let below = format!("{}", largest - 0.01);
+    let above = format!("{}", largest + 0.01);
+    let out = run(root(), &["plan", "push", &l, "--angle-tol", &below]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = run(root(), &["plan", "push", &l, "--angle-tol", &above]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
+}
