@@ -61,6 +61,11 @@ pub struct Plan {
     /// a step that turns the part onto one may leave it there or past it, and every branch
     /// is planned (see [`crate::action::branches`]). Empty for a plan without branches.
     pub knife_normals: Vec<f64>,
+    /// For a part symmetric only to within its tolerances: the largest difference (radians)
+    /// between the copies of its function that the plan ignores, orienting the part modulo
+    /// [`Plan::period`], a fraction of its own function's period (see
+    /// [`crate::action::symmetric`]). `None` otherwise.
+    pub symmetry_slack: Option<f64>,
 }
 
 impl Plan {
@@ -244,6 +249,12 @@ pub struct StrategyFile {
     /// every branch ([`crate::action::branches`]). Absent when there are none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub knife_normals_deg: Vec<f64>,
+    /// For a part symmetric only to within the tolerances: the largest difference (degrees)
+    /// between the copies of its function that the plan ignores; the part is oriented modulo
+    /// `period_deg`, a fraction of its own function's period. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_some", deserialize_with = "de_some")]
+    pub symmetry_slack_deg: Option<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
 }
@@ -284,6 +295,7 @@ impl StrategyFile {
             cm_tolerance: plan.part_tolerances.map(|t| t.cm),
             vertex_tolerance: plan.part_tolerances.map(|t| t.vertex),
             knife_normals_deg: plan.knife_normals.iter().map(|n| n.to_degrees()).collect(),
+            symmetry_slack_deg: plan.symmetry_slack.map(f64::to_degrees),
             verification,
         }
     }
@@ -380,6 +392,7 @@ impl StrategyFile {
                 .iter()
                 .map(|n| crate::angle::normalize(n.to_radians()))
                 .collect(),
+            symmetry_slack: self.symmetry_slack_deg.map(f64::to_radians),
         })
     }
 }
@@ -422,6 +435,7 @@ mod tests {
             angle_tolerance: 0.01,
             part_tolerances: None,
             knife_normals: Vec::new(),
+            symmetry_slack: None,
         };
         let ev = VerificationEvidence {
             verified: true,

@@ -122,6 +122,7 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     for n in &mut file.knife_normals_deg {
         *n = round(*n);
     }
+    file.symmetry_slack_deg = file.symmetry_slack_deg.map(round);
     let v = &mut file.verification;
     v.min_margin_deg = v.min_margin_deg.map(round);
     for t in &mut v.final_orientations_deg {
@@ -259,6 +260,7 @@ mod tests {
             cm_tolerance: None,
             vertex_tolerance: None,
             knife_normals_deg: Vec::new(),
+            symmetry_slack_deg: None,
             verification: VerificationEvidence {
                 verified: true,
                 classes_checked: 2,

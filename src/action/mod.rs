@@ -71,6 +71,7 @@ pub mod distance;
 mod push;
 pub mod robust;
 mod squeeze;
+pub mod symmetric;
 
 pub use push::{push_model, PushModel};
 pub use squeeze::{squeeze_model, SqueezeModel};

@@ -146,6 +146,84 @@ impl StepFunction {
     }
 }
 
+impl StepFunction {
+    /// The function with the larger symmetry it has to within `slack` (radians), if any:
+    /// the largest `k' > k` periods per turn (a multiple of this function's `k`, dividing its
+    /// number of steps) whose copies' breakpoints and results differ from a turn of `2π/k'`
+    /// by at most `slack`, each step averaged over its copies, and that largest difference.
+    ///
+    /// A part drawn a micron off a symmetry has a function of period `2π`, whose halves no
+    /// tolerance-bound plan can tell apart: planned on the symmetrized function, it is
+    /// oriented modulo the smaller period (see [`crate::planners::part::plan_part`]).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pushplan::mechanics::{Step, StepFunction};
+    /// use std::f64::consts::{PI, TAU};
+    /// // Two steps of a half turn each, one copy 1e-6 rad off.
+    /// let steps = vec![
+    ///     Step { from: 0.1, to: 0.1 + PI, result: 1.0 },
+    ///     Step { from: 0.1 + PI, to: 0.1 + TAU, result: 1.0 + PI + 1e-6 },
+    /// ];
+    /// let f = StepFunction { steps, period: TAU };
+    /// let (g, off) = f.near_symmetry(1e-5).unwrap();
+    /// assert!((g.period - PI).abs() < 1e-15 && (off - 1e-6).abs() < 1e-12);
+    /// assert!(f.near_symmetry(1e-7).is_none());
+    /// ```
+    pub fn near_symmetry(&self, slack: f64) -> Option<(StepFunction, f64)> {
+        let n = self.steps.len();
+        let k = (TAU / self.period).round() as usize;
+        let mut best = None;
+        for k2 in (2 * k..=n).step_by(k.max(1)) {
+            if n % k2 != 0 {
+                continue;
+            }
+            let m = n / k2;
+            let p = TAU / k2 as f64;
+            let mut off = 0.0f64;
+            for i in 0..n - m {
+                let (a, b) = (self.steps[i], self.steps[i + m]);
+                off = off
+                    .max((b.from - a.from - p).abs())
+                    .max((b.result - a.result - p).abs());
+            }
+            if off > slack {
+                continue;
+            }
+            let mut steps = Vec::with_capacity(n);
+            for c in 0..k2 {
+                for i in 0..m {
+                    let mean = |g: fn(&Step) -> f64| {
+                        (0..k2)
+                            .map(|d| g(&self.steps[i + d * m]) - d as f64 * p)
+                            .sum::<f64>()
+                            / k2 as f64
+                            + c as f64 * p
+                    };
+                    steps.push(Step {
+                        from: mean(|s| s.from),
+                        to: 0.0,
+                        result: mean(|s| s.result),
+                    });
+                }
+            }
+            for i in 0..n {
+                steps[i].to = if i + 1 < n {
+                    steps[i + 1].from
+                } else {
+                    steps[0].from + TAU
+                };
+            }
+            if !(0.0..TAU).contains(&steps[0].from) {
+                continue;
+            }
+            best = Some((StepFunction { steps, period: p }, off));
+        }
+        best
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -336,6 +336,7 @@ fn assemble(
         angle_tolerance: t.min_margin,
         part_tolerances: None,
         knife_normals: Vec::new(),
+        symmetry_slack: None,
     })
 }
 

@@ -845,6 +845,7 @@ impl StepTable {
             angle_tolerance: self.min_margin,
             part_tolerances: None,
             knife_normals: Vec::new(),
+            symmetry_slack: None,
         }
     }
 }

@@ -10,6 +10,7 @@
 
 use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
+use crate::action::symmetric::SymmetrizedModel;
 use crate::action::{ActionModel, PlanKind};
 use crate::error::PlanError;
 use crate::geometry::Part;
@@ -18,7 +19,9 @@ use crate::plan::{Plan, StrategyFile};
 use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
 use crate::planners::{plan_with, PlanOptions, StepCosts};
-use crate::verify::{verify_branching, verify_plan, VerifyReport};
+use crate::verify::{
+    recompute_steps, verify_branching, verify_plan, verify_plan_modulo, VerifyReport,
+};
 
 /// Which planner produced [`PartPlan::plan`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,9 +122,77 @@ pub fn plan_part(
     if !knives.is_empty() {
         return plan_branches(part, kind, opts, &tols, &knives, allowance);
     }
-    let mut pp = plan_with_allowance(kind.model(part, &opts.tolerances).as_ref(), opts, allowance)?;
+    let model = kind.model(part, &opts.tolerances);
+    let mut pp = match plan_with_allowance(model.as_ref(), opts, allowance) {
+        Ok(pp) => pp,
+        Err(crate::Error::Plan(PlanError::Unorientable { reason })) => {
+            match plan_near_symmetric(part, model.as_ref(), opts, allowance)? {
+                Some(pp) => pp,
+                None => return Err(PlanError::Unorientable { reason }.into()),
+            }
+        }
+        Err(e) => return Err(e),
+    };
     pp.plan.part_tolerances = Some(tols);
     Ok(pp)
+}
+
+/// A plan modulo the larger symmetry the part has to within the tolerances, when its own
+/// function has none that a plan can keep (see [`crate::action::symmetric`]): planned on
+/// the symmetrized function with every margin above the difference it ignores too, and
+/// replayed on the part's own function modulo the smaller period. `None` when the part is
+/// not symmetric to within the angle tolerance plus the breakpoints' movement, when a
+/// unique orientation modulo a full turn is asked for, or when no plan exists on the
+/// symmetrized function either.
+fn plan_near_symmetric(
+    part: &Part,
+    model: &dyn ActionModel,
+    opts: &PlanOptions,
+    allowance: f64,
+) -> Result<Option<PartPlan>, crate::Error> {
+    let own = model.function();
+    let slack = opts.angle_tolerance + allowance;
+    let Some((symmetrized, off)) = own.near_symmetry(slack) else {
+        return Ok(None);
+    };
+    if opts.unique_modulo_full_turn || off <= opts.tolerances.angle {
+        return Ok(None);
+    }
+    let period = symmetrized.period;
+    let sym = SymmetrizedModel::new(model, symmetrized, opts.tolerances.angle);
+    let mut pp = match plan_with_allowance(&sym, opts, allowance + off) {
+        Ok(pp) => pp,
+        Err(crate::Error::Plan(PlanError::Unorientable { .. })) => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    // The replay that counts: on the part's own function, modulo the smaller period.
+    let angles = pp.plan.angles();
+    pp.report = verify_plan_modulo(own, &angles, &opts.tolerances, period, off)?;
+    // The steps' margins and distances on the part itself (the direct distances, from its
+    // own breakpoints), not on the symmetrized function.
+    let re = recompute_steps(
+        model.kind(),
+        part,
+        own,
+        &angles,
+        pp.plan.start_margin,
+        &opts.tolerances,
+    );
+    for (step, r) in pp.plan.steps.iter_mut().zip(&re.steps) {
+        step.margin = r.margin;
+        step.guaranteed_distance = r
+            .guaranteed_distance
+            .clone()
+            .map_err(|reason| PlanError::Unorientable { reason })?;
+    }
+    // Where the part itself ends (its copies end within `off` of these).
+    if let (Some(&base), Some(normal)) = (pp.report.final_orientations.first(), re.final_normal) {
+        let k = (std::f64::consts::TAU / period).round() as usize;
+        pp.plan.final_orientations = (0..k).map(|j| base + j as f64 * period).collect();
+        pp.plan.final_normal = normal.rem_euclid(period);
+    }
+    pp.plan.symmetry_slack = Some(off);
+    Ok(Some(pp))
 }
 
 /// Whether most hull edges are knife edges: a nearly round part (a fine tessellation of a

@@ -46,8 +46,9 @@ mod replay;
 mod strategy;
 
 pub use branches::verify_branching;
+pub(crate) use recompute::recompute_steps;
 pub use recompute::{Recomputed, RecomputedStep};
-pub use replay::{verify_plan, ClassFailure, VerifyReport};
+pub use replay::{verify_plan, verify_plan_modulo, ClassFailure, VerifyReport};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};
 
 #[cfg(test)]

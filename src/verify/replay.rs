@@ -95,7 +95,38 @@ pub fn verify_plan(
     angles: &[f64],
     tol: &Tolerances,
 ) -> Result<VerifyReport, PlanError> {
+    verify_plan_modulo(f, angles, tol, f.period, 0.0)
+}
+
+/// [`verify_plan`] with the final orientations taken modulo `period`, a fraction of `f`'s
+/// period, and merged when closer than `within` (radians; plus the angle tolerance): the
+/// replay of a plan for a part symmetric to within its tolerances, oriented modulo the
+/// larger symmetry's period up to the difference `within` between its function's copies
+/// (see [`crate::action::symmetric`]).
+///
+/// # Errors
+///
+/// As [`verify_plan`], and [`PlanError::InvalidPlan`] for a `period` that does not divide
+/// `f`'s.
+pub fn verify_plan_modulo(
+    f: &StepFunction,
+    angles: &[f64],
+    tol: &Tolerances,
+    period: f64,
+    within: f64,
+) -> Result<VerifyReport, PlanError> {
     check_input(f, angles, tol)?;
+    let k = f.period / period;
+    if !(k.is_finite() && k >= 1.0 - 1e-9 && (k - k.round()).abs() <= 1e-9) {
+        return Err(PlanError::InvalidPlan {
+            field: "period_deg".into(),
+            reason: format!(
+                "{}° does not divide the function's period {}°",
+                period.to_degrees(),
+                f.period.to_degrees()
+            ),
+        });
+    }
     let phi1 = angles[0];
     let mut unstable = Vec::with_capacity(f.steps.len());
     let mut finals: Vec<f64> = Vec::new();
@@ -123,16 +154,16 @@ pub fn verify_plan(
                 }
             }
         }
-        finals.push(theta.rem_euclid(f.period));
+        finals.push(theta.rem_euclid(period));
     }
     unstable.sort_by(f64::total_cmp);
     Ok(VerifyReport {
         classes_checked: f.steps.len(),
         unstable_equilibria: unstable,
-        final_orientations: merge_modulo(finals, f.period, tol.angle),
+        final_orientations: merge_modulo(finals, period, tol.angle + within),
         min_margin,
         failures,
-        period: f.period,
+        period,
     })
 }
 

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::branches::verify_branching;
 use super::recompute::{recompute_steps, Recomputed};
-use super::replay::{verify_plan, VerifyReport};
+use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, PartTolerances};
 use crate::error::PlanError;
@@ -163,18 +163,37 @@ pub fn verify_strategy(
     let angles = plan.angles();
     // Within the stated tolerances, a part with knife edges has set-valued outcomes: every
     // branch is replayed.
-    let branching = match (file.cm_tolerance, file.vertex_tolerance) {
-        (Some(cm), Some(vertex)) => {
-            Branching::new(part, file.kind, &PartTolerances { cm, vertex }, tol)
-                .map_err(|reason| PlanError::Unorientable { reason })?
-        }
+    let stated_tols = match (file.cm_tolerance, file.vertex_tolerance) {
+        (Some(cm), Some(vertex)) => Some(PartTolerances { cm, vertex }),
         _ => None,
     };
+    let branching = match stated_tols {
+        Some(t) => Branching::new(part, file.kind, &t, tol)
+            .map_err(|reason| PlanError::Unorientable { reason })?,
+        None => None,
+    };
+    let mut symmetry_slack = None;
     let (report, recomputed) = match &branching {
         Some(b) => verify_branching(b, part, &angles, plan.start_margin, tol)?,
         None => {
             let f = file.kind.function(part, tol);
-            let report = verify_plan(&f, &angles, tol)?;
+            // A part symmetric to within the tolerances is oriented modulo the smaller
+            // period, up to the difference between its function's copies.
+            let within = match file.symmetry_slack_deg {
+                Some(_) => {
+                    let slack = stated_tols.map_or(0.0, |t| angle_allowance(part, file.kind, &t))
+                        + plan.angle_tolerance;
+                    f.near_symmetry(slack)
+                        .filter(|(g, _)| (g.period - plan.period).abs() <= tol.angle)
+                        .map(|(_, off)| off)
+                }
+                None => None,
+            };
+            symmetry_slack = within;
+            let report = match within {
+                Some(off) => verify_plan_modulo(&f, &angles, tol, plan.period, off)?,
+                None => verify_plan(&f, &angles, tol)?,
+            };
             let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
             (report, recomputed)
         }
@@ -189,6 +208,7 @@ pub fn verify_strategy(
         report: &report,
         recomputed: &recomputed,
         knife_normals: &knife_normals,
+        symmetry_slack: symmetry_slack.map(f64::to_degrees),
         out: Vec::new(),
     }
     .run();
@@ -241,6 +261,9 @@ struct Comparison<'a> {
     recomputed: &'a Recomputed,
     /// The knife edges' normals within the stated tolerances (degrees).
     knife_normals: &'a [f64],
+    /// The difference between the copies of the part's function that a plan modulo a
+    /// smaller period ignores (degrees), recomputed.
+    symmetry_slack: Option<f64>,
     out: Vec<FieldMismatch>,
 }
 
@@ -382,6 +405,12 @@ impl Comparison<'_> {
             );
         }
         self.angle("period_deg".into(), Some(file.period_deg), Some(p), None);
+        self.angle(
+            "symmetry_slack_deg".into(),
+            file.symmetry_slack_deg,
+            self.symmetry_slack,
+            None,
+        );
         self.tolerances();
         let total = file.total_guaranteed_distance;
         self.distance(

@@ -66,38 +66,87 @@ fn every_example_plan_keeps_its_margin_above_the_default_tolerance() {
     }
 }
 
+/// The 1 µm rectangle of issue 9, case 4.
+const RECT_1UM: [(f64, f64); 4] = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)];
+
+/// `opts` asking for one orientation modulo a full turn.
+fn unique(opts: PlanOptions) -> PlanOptions {
+    PlanOptions {
+        unique_modulo_full_turn: true,
+        ..opts
+    }
+}
+
 /// Issue 9, case 4: one vertex of the 60 × 25 mm rectangle moved by 1 µm makes the part
 /// lose its symmetry, and the plan that tells the two halves apart needs a 0.001° step.
+/// Asked to tell them apart (one orientation modulo a full turn), it is refused with the
+/// largest tolerance that works.
 #[test]
 fn issue_9_a_rectangle_moved_by_a_micron_is_refused_with_the_largest_workable_tolerance() {
-    let p = part(
-        "rect-1um",
-        &[(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)],
-    );
+    let p = part("rect-1um", &RECT_1UM);
     // With the default CM tolerance the breakpoints alone may move by more than any plan's
     // margin.
-    let e = plan_part(&p, PlanKind::Push, &PlanOptions::default()).unwrap_err();
+    let e = plan_part(&p, PlanKind::Push, &unique(PlanOptions::default())).unwrap_err();
     assert!(
         matches!(e, Error::Plan(PlanError::Unorientable { .. })),
         "{e}"
     );
     assert!(e.to_string().contains("CM and vertex tolerances"), "{e}");
     // On an exact part, the fence angle alone.
-    let e = plan_part(&p, PlanKind::Push, &with_tolerance(0.5)).unwrap_err();
+    let e = plan_part(&p, PlanKind::Push, &unique(with_tolerance(0.5))).unwrap_err();
     let largest = stated_largest(&e);
     assert!(largest > 0.0 && largest < 0.5, "{largest}");
     // Below the stated figure a plan exists, and its replayed margins keep it.
     let below = 0.9 * largest;
-    let m = replayed_margin(&p, PlanKind::Push, &with_tolerance(below))
+    let m = replayed_margin(&p, PlanKind::Push, &unique(with_tolerance(below)))
         .expect("a plan below the stated tolerance")
         .expect("a plan of several steps");
     assert!(m.to_degrees() > below, "{} <= {below}", m.to_degrees());
     // Above it none does.
     let above = 1.1 * largest;
     assert!(matches!(
-        plan_part(&p, PlanKind::Push, &with_tolerance(above)),
+        plan_part(&p, PlanKind::Push, &unique(with_tolerance(above))),
         Err(Error::Plan(PlanError::Unorientable { .. }))
     ));
+}
+
+/// The same part when any orientation will do: its halves differ by less than the
+/// tolerances blur, so it is oriented modulo 180°, stating the difference it ignores. The
+/// replay on its own push function (period 360°) ends in the two stated orientations, to
+/// within that difference.
+#[test]
+fn issue_9_a_rectangle_moved_by_a_micron_is_oriented_modulo_its_near_symmetry() {
+    let p = part("rect-1um", &RECT_1UM);
+    let tol = Tolerances::default();
+    for opts in [PlanOptions::default(), with_tolerance(0.5)] {
+        let pp = plan_part(&p, PlanKind::Push, &opts).expect("a plan modulo 180°");
+        let plan = &pp.plan;
+        assert_eq!(plan.steps.len(), 2);
+        assert!((plan.period - std::f64::consts::PI).abs() < 1e-12);
+        let slack = plan.symmetry_slack.expect("the ignored difference");
+        // The copies differ by about 1 µm over the 25 mm side, seen from the CM.
+        assert!(slack > 1e-6 && slack < 1e-4, "{slack}");
+        for s in &plan.steps[1..] {
+            assert!(s.margin.unwrap() > opts.angle_tolerance + slack);
+        }
+        let f = PlanKind::Push.function(&p, &tol);
+        assert!((f.period - std::f64::consts::TAU).abs() < 1e-12);
+        let r = verify_plan(&f, &plan.angles(), &tol).unwrap();
+        assert!(r.failures.is_empty(), "{r:?}");
+        assert_eq!(r.final_orientations.len(), 2, "{r:?}");
+        for got in &r.final_orientations {
+            let near = plan
+                .final_orientations
+                .iter()
+                .map(|w| pushplan::angle::diff(*got, *w).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near <= slack + 1e-9,
+                "{got} vs {:?}",
+                plan.final_orientations
+            );
+        }
+    }
 }
 
 #[test]
@@ -110,8 +159,12 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
     )
     .unwrap();
     let f = f.display().to_string();
-    let exact = ["--cm-tol", "0"];
-    let out = run(dir.path(), &["plan", "push", &f, exact[0], exact[1]]);
+    // Asked for one orientation modulo a full turn: the halves must be told apart.
+    let exact = ["--cm-tol", "0", "--final-orientation", "0"];
+    let out = run(
+        dir.path(),
+        &["plan", "push", &f, exact[0], exact[1], exact[2], exact[3]],
+    );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(
         text(&out.stderr).contains("angle tolerance 0.500°"),
@@ -126,18 +179,48 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
             &f,
             exact[0],
             exact[1],
+            exact[2],
+            exact[3],
             "--angle-tol",
             "0.0005",
         ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     // The default CM tolerance alone moves the breakpoints more than any plan allows.
-    let out = run(dir.path(), &["plan", "push", &f]);
+    let out = run(dir.path(), &["plan", "push", &f, exact[2], exact[3]]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(
         text(&out.stderr).contains("CM and vertex tolerances"),
         "{}",
         text(&out.stderr)
+    );
+    // Any orientation will do: oriented modulo 180°, and verify agrees.
+    let o = dir.path().join("rect-1um.push.ron");
+    let out = run(dir.path(), &["plan", "push", &f, "-o", o.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("oriented modulo 180.000°"),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = run(dir.path(), &["verify", o.to_str().unwrap(), "--part", &f]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+    // A stated difference that is not the part's is caught by field.
+    let body = std::fs::read_to_string(&o).unwrap();
+    let at = body.find("symmetry_slack_deg: ").unwrap();
+    let line_end = at + body[at..].find(',').unwrap();
+    let tampered = format!(
+        "{}symmetry_slack_deg: 0.5{}",
+        &body[..at],
+        &body[line_end..]
+    );
+    std::fs::write(&o, tampered).unwrap();
+    let out = run(dir.path(), &["verify", o.to_str().unwrap(), "--part", &f]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
+    assert!(
+        text(&out.stdout).contains("symmetry_slack_deg"),
+        "{}",
+        text(&out.stdout)
     );
     for bad in ["--angle-tol=-1", "--cm-tol=-1", "--vertex-tol=nan"] {
         let out = run(dir.path(), &["plan", "push", &f, bad]);

@@ -279,6 +279,15 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
             vertex
         )?;
     }
+    if let Some(slack) = file.symmetry_slack_deg {
+        writeln!(
+            out,
+            "  the part is symmetric only to within its tolerances (copies of its function \
+             differ by {slack:.4}°, less than the tolerances blur): oriented modulo {}°, \
+             its copies told apart by no plan",
+            crate::output::deg3(file.period_deg)
+        )?;
+    }
     if !file.knife_normals_deg.is_empty() {
         writeln!(
             out,
