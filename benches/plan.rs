@@ -155,9 +155,56 @@ fn bench_parts(c: &mut Criterion) {
     }
 }
 
+/// Parts with a knife edge, planned on every branch (`planners::branching`): the
+/// L-bracket's push (CM exactly over a hull vertex) and blob-1000 with its CM moved (by
+/// 0.06 mm) to lie exactly over the end of one of its 173 hull edges.
+fn bench_branches(c: &mut Criterion) {
+    use pushplan::geometry::Part;
+    use pushplan::planners::part::{plan_part, PlannerUsed};
+    use pushplan::{Tolerances, Vec2};
+    let tol = Tolerances::default();
+    let load = |name: &str| {
+        let path = format!("{}/parts/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+        pushplan::io::load_part(path).expect("an example part")
+    };
+    let l = load("l-bracket");
+    let blob = load("blob-1000");
+    // The foot of the new CM on hull edge A → B at B, as near the old CM as possible.
+    let h = blob.hull();
+    let moved = (0..h.len())
+        .map(|i| {
+            let (a, b) = (h[i], h[(i + 1) % h.len()]);
+            let e = (b - a).normalize();
+            let inward = Vec2::new(-e.y, e.x);
+            b - b.dot(&inward) * inward
+        })
+        .min_by(|p, q| p.norm().total_cmp(&q.norm()))
+        .expect("a hull");
+    let knife = Part::new(
+        "blob-knife",
+        "mm",
+        blob.vertices().to_vec(),
+        Some(blob.center_of_mass() + moved),
+        &tol,
+    )
+    .expect("blob with its CM over a hull vertex");
+    let opts = PlanOptions::default();
+    for (name, part) in [("l_bracket", &l), ("blob_1000_knife", &knife)] {
+        let pp = plan_part(part, PlanKind::Push, &opts).expect("plan");
+        assert_eq!(pp.planner, PlannerUsed::Branching);
+        eprintln!(
+            "{name}: push plan of {} actions on every branch",
+            pp.plan.steps.len()
+        );
+        c.bench_function(&format!("branches/{name}/Push"), |b| {
+            b.iter(|| plan_part(black_box(part), PlanKind::Push, &opts).expect("plan"))
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = bench, bench_parts
+    targets = bench, bench_parts, bench_branches
 }
 criterion_main!(benches);
