@@ -24,6 +24,7 @@
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
 //! | simulated fence advances against the guaranteed bound: supports, statistics | [`mechanics::align_stats`] |
+//! | gripper close-rate feasibility: guaranteed ranges, critical closure, hinge grasp | [`grasp`] |
 //! | SVG pictures | [`render`] |
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
@@ -38,6 +39,7 @@ pub mod catalog;
 pub mod error;
 pub mod fsutil;
 pub mod geometry;
+pub mod grasp;
 pub mod io;
 pub mod mechanics;
 pub mod plan;
