@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod align;
 mod flags;
+mod grasp;
 mod locus;
 mod output;
 mod part;
@@ -25,6 +26,9 @@ struct Cli {
 enum Command {
     /// The stable orientation against a fence and the guaranteed fence advance to reach it.
     Align(align::AlignArgs),
+    /// Whether a closing gripper aligns a part before the other jaw touches: guaranteed
+    /// ranges, critical closure, the hinge grasp's critical convergence angle.
+    Grasp(grasp::GraspArgs),
     /// The COR locus of a pushed disk: extremes, boundary, sampled CORs, SVG.
     Locus(locus::LocusArgs),
     /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
@@ -49,6 +53,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Align(args) => align::run(args),
+        Command::Grasp(args) => grasp::run(&args),
         Command::Locus(args) => locus::run(args),
         Command::Part(args) => part::run(&args),
         Command::Plan(args) => plan::run(&args),
