@@ -94,8 +94,11 @@
 //!   part tolerances: a CM over a hull vertex, an edge whose stability flips within the CM
 //!   tolerance, a well too shallow to count) may stop the part or let it go on: both are
 //!   possible, so the grasp would end in one of two poses. A start whose rotation passes
-//!   within `tol.angle` of a knife edge's normal is not guaranteed, and a range stops
-//!   there ([`RangeEnd::KnifeEdge`]).
+//!   within a margin of a knife edge's normal (`tol.angle` plus how far the push
+//!   function's breakpoints and normals move within the part tolerances,
+//!   [`crate::action::robust::angle_allowance`]; on both sides, since within the
+//!   tolerances the edge may hold a capture region of its own) is not guaranteed, and a
+//!   range stops twice that margin short of it ([`RangeEnd::KnifeEdge`]).
 //!
 //! # Tightness
 //!
@@ -107,7 +110,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use crate::action::robust::{knife_edges, PartTolerances};
+use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
 use crate::action::PlanKind;
 use crate::error::MechanicsError;
 use crate::geometry::{Part, PiecewiseSinusoid};
@@ -151,6 +154,9 @@ pub struct GraspModel<'p> {
     peaks: Vec<(f64, f64)>,
     /// Normals (radians, `[0, 2π)`) of the push knife edges.
     knives: Vec<f64>,
+    /// How close to a knife edge's normal a rotation may pass: `tol.angle` plus how far
+    /// the push function's breakpoints and normals move within the part tolerances.
+    knife_margin: f64,
 }
 
 /// Why an orientation is not guaranteed, when it is not.
@@ -281,7 +287,9 @@ impl<'p> GraspModel<'p> {
             }
         }
         peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let knives = knife_edges(part, PlanKind::Push, &PartTolerances::default_for(part))
+        let tols = PartTolerances::default_for(part);
+        let knife_margin = tol.angle + angle_allowance(part, PlanKind::Push, &tols);
+        let knives = knife_edges(part, PlanKind::Push, &tols)
             .iter()
             .map(|k| angle::normalize(k.normal))
             .collect();
@@ -293,6 +301,7 @@ impl<'p> GraspModel<'p> {
             width,
             peaks,
             knives,
+            knife_margin,
         })
     }
 
@@ -347,8 +356,8 @@ impl<'p> GraspModel<'p> {
         }
     }
 
-    /// Whether the rotation from `psi` to `result` passes within `tol.angle` of a knife
-    /// edge's normal.
+    /// Whether the rotation from `psi` to `result` passes within the knife margin of a
+    /// knife edge's normal.
     fn passes_knife(&self, psi: f64, result: f64) -> bool {
         let (lo, hi) = if psi < result {
             (psi, result)
@@ -356,8 +365,8 @@ impl<'p> GraspModel<'p> {
             (result, psi)
         };
         self.knives.iter().any(|&k| {
-            let off = angle::normalize(k - lo + self.tol.angle);
-            off <= hi - lo + 2.0 * self.tol.angle
+            let off = angle::normalize(k - lo + self.knife_margin);
+            off <= hi - lo + 2.0 * self.knife_margin
         })
     }
 
@@ -458,8 +467,9 @@ impl<'p> GraspModel<'p> {
                 let mut end = RangeEnd::UnstableEquilibrium;
                 for &k in &self.knives {
                     let off = angle::normalize(dir * (k - r));
-                    if off < len && off - 2.0 * ta < limit {
-                        limit = (off - 2.0 * ta).max(0.0);
+                    let cut = off - 2.0 * self.knife_margin;
+                    if off < len + self.knife_margin && cut < limit {
+                        limit = cut.max(0.0);
                         end = RangeEnd::KnifeEdge;
                     }
                 }

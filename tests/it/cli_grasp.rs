@@ -1,0 +1,92 @@
+//! Runs the real `pushplan grasp` binary: the JSON keys, the exit statuses, the SVG, and
+//! bad flags.
+
+use crate::cli_support::{part_file, root, run, text};
+
+fn json(args: &[&str]) -> (serde_json::Value, i32) {
+    let out = run(root(), args);
+    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+    (
+        serde_json::from_slice(&out.stdout).expect("json"),
+        out.status.code().unwrap(),
+    )
+}
+
+#[test]
+fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
+    let hinge = part_file("hinge-plate.ron");
+    let (j, code) = json(&[
+        "grasp", &hinge, "--opening", "45", "--convergence", "30", "--range", "-3,3", "--json",
+    ]);
+    assert_eq!(code, 0, "{j:#}");
+    let ranges = j["guaranteed_ranges_deg"].as_array().unwrap();
+    assert!(!ranges.is_empty());
+    // The flush pose 0° (the long edge on the jaw) lies in one of them.
+    assert!(ranges.iter().any(|r| {
+        let (a, b) = (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
+        (a <= 0.0 && b >= 0.0) || (a <= 360.0 && b >= 360.0)
+    }));
+    let measure = j["guaranteed_measure_deg"].as_f64().unwrap();
+    let sum: f64 = ranges
+        .iter()
+        .map(|r| r[1].as_f64().unwrap() - r[0].as_f64().unwrap())
+        .sum();
+    assert!((measure - sum).abs() < 1e-9);
+    let gamma = j["critical_convergence_deg"].as_f64().unwrap();
+    assert!(gamma > 30.0 && gamma <= 90.0, "{gamma}");
+    assert_eq!(j["range"]["guaranteed"], true);
+}
+
+#[test]
+fn an_orientation_verdict_carries_its_distances() {
+    let rect = part_file("rectangle.ron");
+    let (j, code) = json(&[
+        "grasp", &rect, "--opening", "70", "--closure", "1", "--orientation", "20", "--json",
+    ]);
+    let v = &j["verdict"];
+    for key in ["guaranteed_distance", "available_push", "critical_closure"] {
+        assert!(v[key].is_number(), "{key}: {v:#}");
+    }
+    let d = v["guaranteed_distance"].as_f64().unwrap();
+    let p = v["available_push"].as_f64().unwrap();
+    assert_eq!(v["guaranteed"], d < p);
+    assert_eq!(code, if d < p { 0 } else { 1 });
+    // Flush: guaranteed, with an unbounded critical closure (null).
+    let (j, code) = json(&[
+        "grasp", &rect, "--opening", "26", "--speed-ratio", "1000", "--orientation", "0", "--json",
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(j["verdict"]["guaranteed"], true);
+    assert!(j["verdict"]["critical_closure"].is_null());
+}
+
+#[test]
+fn the_svg_is_written_and_bad_flags_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("g.svg");
+    let hinge = part_file("hinge-plate.ron");
+    let out = run(
+        dir.path(),
+        &["grasp", &hinge, "--opening", "45", "--convergence", "30", "--svg", svg.to_str().unwrap()],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    for (args, flag) in [
+        (vec!["--opening", "45", "--convergence", "95"], "--convergence"),
+        (vec!["--opening", "-1", "--closure", "1"], "--opening"),
+        (vec!["--opening", "45", "--closure", "nan"], "--closure"),
+        (vec!["--opening", "45", "--closure", "1", "--range", "10,5"], "--range"),
+        (vec!["--opening", "45"], "--convergence"),
+        (vec!["--opening", "45", "--closure", "1", "--speed-ratio", "2"], "--speed-ratio"),
+    ] {
+        let mut a = vec!["grasp", hinge.as_str()];
+        a.extend(args);
+        let out = run(dir.path(), &a);
+        assert_eq!(out.status.code(), Some(2), "{a:?}");
+        assert!(text(&out.stderr).contains(flag), "{a:?}: {}", text(&out.stderr));
+    }
+    let out = run(dir.path(), &["grasp", "missing.ron", "--opening", "45", "--closure", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("missing.ron"));
+}
