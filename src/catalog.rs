@@ -47,7 +47,7 @@ impl CatalogOptions {
     /// use pushplan::plan::PlanKind;
     ///
     /// let opts = CatalogOptions::new("generated");
-    /// assert_eq!(opts.kinds, [PlanKind::Push, PlanKind::Squeeze]);
+    /// assert_eq!(opts.kinds, [PlanKind::Push, PlanKind::Squeeze, PlanKind::PushGrasp]);
     /// ```
     pub fn new(header: impl Into<String>) -> Self {
         Self {
@@ -239,7 +239,7 @@ pub fn part_files(dir: impl AsRef<Path>) -> Result<Vec<PathBuf>, CatalogError> {
 ///     eprintln!("{}/{} {}", p.done, p.total, p.part_file.display())
 /// })?;
 /// let names: Vec<_> = entries.iter().map(|e| e.file_name.as_str()).collect();
-/// assert_eq!(names, ["square.push.ron", "square.squeeze.ron"]);
+/// assert_eq!(names, ["square.push.ron", "square.squeeze.ron", "square.push-grasp.ron"]);
 /// assert!(entries.iter().all(|e| e.outcome.is_ok()));
 /// # Ok::<(), pushplan::catalog::CatalogError>(())
 /// ```
@@ -436,12 +436,12 @@ pub struct SyncReport {
 /// let out = tempfile::tempdir().unwrap();
 /// let entries = plan_parts(&["parts/square.ron".into()], &CatalogOptions::new("h"), &|_| {});
 /// let check = sync_catalog(&entries, out.path(), SyncMode::Check, &mut |_| {})?;
-/// assert_eq!(check.changed.len(), 2);
+/// assert_eq!(check.changed.len(), 3);
 /// assert_eq!(check.changed[0].state, FileState::Missing);
 /// sync_catalog(&entries, out.path(), SyncMode::Write, &mut |_| {})?;
 /// let again = sync_catalog(&entries, out.path(), SyncMode::Check, &mut |_| {})?;
 /// assert!(again.changed.is_empty());
-/// assert_eq!(again.up_to_date, 2);
+/// assert_eq!(again.up_to_date, 3);
 /// # Ok::<(), pushplan::catalog::CatalogError>(())
 /// ```
 pub fn sync_catalog(
@@ -559,19 +559,22 @@ mod tests {
             [
                 "a.push.ron",
                 "a.squeeze.ron",
+                "a.push-grasp.ron",
                 "b.push.ron",
                 "b.squeeze.ron",
+                "b.push-grasp.ron",
                 "c.push.ron",
-                "c.squeeze.ron"
+                "c.squeeze.ron",
+                "c.push-grasp.ron"
             ]
         );
         assert!(matches!(
             entries[0].outcome,
             Err(CatalogFailure::NameMismatch { .. })
         ));
-        assert!(entries[2].outcome.is_ok() && entries[3].outcome.is_ok());
+        assert!(entries[3].outcome.is_ok() && entries[4].outcome.is_ok());
         assert!(matches!(
-            entries[4].outcome,
+            entries[6].outcome,
             Err(CatalogFailure::BadPart { .. })
         ));
     }
@@ -600,7 +603,7 @@ mod tests {
         .unwrap();
         assert_eq!(r.changed, written);
         let states: Vec<_> = r.changed.iter().map(|f| f.state).collect();
-        assert_eq!(states, [FileState::Stale, FileState::Missing]);
+        assert_eq!(states, [FileState::Stale, FileState::Missing, FileState::Missing]);
         assert_eq!(r.orphans, [out.path().join("gone.squeeze.ron")]);
         let text = std::fs::read_to_string(out.path().join("sq.push.ron")).unwrap();
         assert_eq!(&text, &entries[0].outcome.as_ref().unwrap().text);
@@ -608,6 +611,6 @@ mod tests {
             panic!("check mode writes nothing")
         })
         .unwrap();
-        assert_eq!((r.changed.len(), r.up_to_date, r.failed), (0, 2, 0));
+        assert_eq!((r.changed.len(), r.up_to_date, r.failed), (0, 3, 0));
     }
 }

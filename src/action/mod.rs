@@ -68,10 +68,12 @@ use crate::Tolerances;
 
 pub mod distance;
 mod push;
+pub mod push_grasp;
 pub mod robust;
 mod squeeze;
 
 pub use push::{push_model, PushModel};
+pub use push_grasp::{push_grasp_model, PushGraspModel};
 pub use squeeze::{squeeze_model, SqueezeModel};
 
 /// One action of a plan, as the distance of a step sees it.
@@ -164,17 +166,22 @@ pub enum PlanKind {
     Push,
     /// Parallel-jaw squeezes (squeeze function, Goldberg 1993).
     Squeeze,
+    /// Push-grasps: one jaw pushes the part flush, then the jaws squeeze it (Goldberg 1993).
+    #[serde(rename = "push_grasp")]
+    PushGrasp,
 }
 
 impl PlanKind {
     /// Every kind, in the order of strategy files and listings.
-    pub const ALL: [PlanKind; 2] = [PlanKind::Push, PlanKind::Squeeze];
+    pub const ALL: [PlanKind; 3] = [PlanKind::Push, PlanKind::Squeeze, PlanKind::PushGrasp];
 
-    /// The kind's name in files, file names and messages: `push`, `squeeze`.
+    /// The kind's name in file names, the command line and messages: `push`, `squeeze`,
+    /// `push-grasp` (its tag in strategy files is `push_grasp`, a RON identifier).
     pub fn name(self) -> &'static str {
         match self {
             PlanKind::Push => "push",
             PlanKind::Squeeze => "squeeze",
+            PlanKind::PushGrasp => "push-grasp",
         }
     }
 
@@ -183,6 +190,7 @@ impl PlanKind {
         match self {
             PlanKind::Push => "push_angle_deg",
             PlanKind::Squeeze => "squeeze_angle_deg",
+            PlanKind::PushGrasp => "push_grasp_angle_deg",
         }
     }
 
@@ -191,6 +199,7 @@ impl PlanKind {
         match self {
             PlanKind::Push => "Fence pushes",
             PlanKind::Squeeze => "Frictionless parallel-jaw squeezes",
+            PlanKind::PushGrasp => "Push-grasps: one jaw pushes the part flush, then the jaws squeeze",
         }
     }
 
@@ -199,6 +208,10 @@ impl PlanKind {
         match self {
             PlanKind::Push => "fence advance, exact COR-locus bound for any support distribution",
             PlanKind::Squeeze => "jaw closure once both jaws touch (exact for frictionless jaws)",
+            PlanKind::PushGrasp => {
+                "pushing jaw's normal push until flush (exact COR-locus bound) plus the jaw \
+                 closure once both jaws touch"
+            }
         }
     }
 
@@ -225,6 +238,7 @@ impl PlanKind {
         match self {
             PlanKind::Push => Box::new(push_model(part, tol)),
             PlanKind::Squeeze => Box::new(squeeze_model(part, tol)),
+            PlanKind::PushGrasp => Box::new(push_grasp_model(part, tol)),
         }
     }
 
@@ -234,6 +248,7 @@ impl PlanKind {
         match self {
             PlanKind::Push => crate::mechanics::push::push_function(part, tol),
             PlanKind::Squeeze => crate::mechanics::squeeze::squeeze_function(part, tol),
+            PlanKind::PushGrasp => push_grasp::push_grasp_function(part, tol),
         }
     }
 }
@@ -359,10 +374,11 @@ mod tests {
     #[test]
     fn angle_keys_name_their_kind_and_round_trip() {
         for k in PlanKind::ALL {
-            assert_eq!(k.angle_key(), format!("{}_angle_deg", k.name()));
+            let tag = k.name().replace('-', "_");
+            assert_eq!(k.angle_key(), format!("{tag}_angle_deg"));
             assert_eq!(PlanKind::from_angle_key(k.angle_key()), Some(k));
             let json = serde_json::to_value(k).unwrap();
-            assert_eq!(json, k.name());
+            assert_eq!(json, tag.as_str());
         }
         assert_eq!(PlanKind::from_angle_key("fence_angle"), None);
     }

@@ -142,6 +142,12 @@ fn contacts_below(
 /// The hull edges of `part` whose stability for `kind` can flip within `tols`, or whose
 /// well is too shallow to count (see the module docs).
 pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<KnifeEdge> {
+    if kind == PlanKind::PushGrasp {
+        // A push, then a squeeze from where it left the part: either may meet a knife edge.
+        let mut out = knife_edges(part, PlanKind::Push, tols);
+        out.extend(knife_edges(part, PlanKind::Squeeze, tols));
+        return out;
+    }
     let a = part.radius();
     let min_depth = MIN_WELL_DEPTH_RATIO * a;
     let hull = part.hull();
@@ -159,7 +165,7 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
             }
             // The other jaw touches the hull's lowest points along −n; their projections
             // onto the edge must overlap the edge.
-            PlanKind::Squeeze => {
+            PlanKind::Squeeze | PlanKind::PushGrasp => {
                 let (lo, hi, low) = contacts_below(hull, &support, pa, e, n, near);
                 let offset = if hi - lo <= near {
                     (lo).min(len - lo)
@@ -190,7 +196,7 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
                     PlanKind::Push => (offset.abs() - 2.0 * tols.vertex - slide).max(0.0),
                     // Twice the vertex tolerance that would settle it: |offset| = 2δ_v (1 +
                     // height/|e|) to first order.
-                    PlanKind::Squeeze => offset.abs() / (1.0 + height / len),
+                    PlanKind::Squeeze | PlanKind::PushGrasp => offset.abs() / (1.0 + height / len),
                 }
             };
             out.push(KnifeEdge {
@@ -207,6 +213,12 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
 /// The largest angle (radians) by which a breakpoint or a stable normal of `kind`'s
 /// function of `part` can move within `tols` (see the module docs).
 pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f64 {
+    if kind == PlanKind::PushGrasp {
+        // Its breakpoints are the push function's; the push's results meet the squeeze
+        // function's breakpoints.
+        return angle_allowance(part, PlanKind::Push, tols)
+            .max(angle_allowance(part, PlanKind::Squeeze, tols));
+    }
     let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
     // The stable normals' largest turn, then the breakpoints': an orientation resting on a
     // normal meets the next action at `r + δ`, so its distance to a breakpoint shrinks by
@@ -225,7 +237,7 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
                 worst = worst.max(turn(tols.cm + tols.vertex, v.norm()));
             }
         }
-        PlanKind::Squeeze => {
+        PlanKind::Squeeze | PlanKind::PushGrasp => {
             if tols.vertex > 0.0 {
                 for (i, v) in h.iter().enumerate() {
                     for w in &h[i + 1..] {

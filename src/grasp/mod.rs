@@ -120,8 +120,10 @@ use crate::mechanics::step::{StepFunction, StepOutcome};
 use crate::{angle, Tolerances};
 
 mod closure;
+mod plan;
 
 pub use closure::{critical_convergence, kappa_of_convergence, kappa_of_speed_ratio, Closure};
+pub use plan::{plan_closure_limits, PlanLimits, StepLimit};
 
 /// The world direction along which the pushing jaw advances (radians): `90°`, up.
 pub const JAW_DIRECTION: f64 = FRAC_PI_2;

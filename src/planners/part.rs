@@ -94,6 +94,11 @@ pub fn plan_part(
         }
         .into());
     }
+    if kind == PlanKind::PushGrasp {
+        if let Some(reason) = crate::action::push_grasp::unrepresentable(part, &opts.tolerances) {
+            return Err(PlanError::Unorientable { reason }.into());
+        }
+    }
     // Every breakpoint and stable normal may move by the allowance on a part within the
     // tolerances: the steps keep it on top of the fence or jaw angle tolerance.
     let allowance = angle_allowance(part, kind, &tols);
@@ -130,6 +135,11 @@ fn knife_reason(
         let (what, tolerance, room) = match kind {
             PlanKind::Push => ("the CM's foot", "CM", k.room),
             PlanKind::Squeeze => ("the other jaw's contact", "vertex", 0.5 * k.room),
+            PlanKind::PushGrasp => (
+                "the CM's foot (push) or the other jaw's contact (squeeze)",
+                "CM or vertex",
+                0.5 * k.room,
+            ),
         };
         let at = if k.offset.abs() <= exact {
             format!(

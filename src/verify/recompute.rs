@@ -63,6 +63,10 @@ fn direct_distance(
     let d = match kind {
         PlanKind::Push => push_step_distance(part, psi, result, tol).map_err(|e| e.to_string()),
         PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
+        PlanKind::PushGrasp => {
+            crate::action::push_grasp::push_grasp_step_distance(part, psi, result, tol)
+                .map_err(|e| e.to_string())
+        }
     };
     d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
 }

@@ -228,14 +228,19 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
     let (out, v) = strategies_json(root(), &["--check"]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
     let s = states(&v);
-    assert_eq!(s.len(), 24);
+    // 12 parts, three kinds.
+    assert_eq!(s.len(), 36);
     assert!(
         s.iter()
             .all(|(_, st)| st == "up-to-date" || st == "no-plan"),
         "{s:?}"
     );
-    let no_plan = &v["files"].as_array().unwrap()[10];
-    assert_eq!(no_plan["file"], "l-bracket.push.ron");
+    let no_plan = v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["file"] == "l-bracket.push.ron")
+        .unwrap();
     assert_eq!(no_plan["state"], "no-plan");
     assert!(no_plan["reason"]
         .as_str()
@@ -297,7 +302,8 @@ fn strategies_json_names_the_failure_reason() {
         s,
         vec![
             ("other-name.push.ron".to_string(), "failed".to_string()),
-            ("other-name.squeeze.ron".to_string(), "failed".to_string())
+            ("other-name.squeeze.ron".to_string(), "failed".to_string()),
+            ("other-name.push-grasp.ron".to_string(), "failed".to_string())
         ]
     );
     let reason = v["files"][0]["reason"].as_str().unwrap();

@@ -27,6 +27,7 @@ mod part_props;
 mod parts_library;
 mod perturbed;
 mod plan_distances;
+mod push_grasp_plans;
 mod planners;
 mod step_distance_tables;
 mod strategies;

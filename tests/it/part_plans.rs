@@ -65,6 +65,7 @@ fn potential(verts: &[Vec2], kind: PlanKind, psi: f64) -> f64 {
     match kind {
         PlanKind::Push => hi,
         PlanKind::Squeeze => hi + verts.iter().map(|v| -v.dot(&u)).fold(f64::MIN, f64::max),
+        PlanKind::PushGrasp => unreachable!("a push-grasp descends the push, then the squeeze"),
     }
 }
 
@@ -77,6 +78,10 @@ fn potential(verts: &[Vec2], kind: PlanKind, psi: f64) -> f64 {
 /// from the last grid point (at a kink the two differ by up to slope × `H`, far more than
 /// the depth tolerance).
 fn descend(verts: &[Vec2], kind: PlanKind, psi: f64, depth: f64) -> f64 {
+    if kind == PlanKind::PushGrasp {
+        let pushed = descend(verts, PlanKind::Push, psi, depth);
+        return descend(verts, PlanKind::Squeeze, pushed, depth);
+    }
     let g = |x: f64| potential(verts, kind, x);
     const H: f64 = 1e-4;
     const MAX_CLIMB: usize = 5_000;
@@ -156,11 +161,21 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
         .collect();
     let n = p.hull().len();
     let depth = pushplan::tol::MIN_WELL_DEPTH_RATIO * p.radius();
-    for kind in [PlanKind::Push, PlanKind::Squeeze] {
+    for kind in PlanKind::ALL {
         if knife_edged(&p, kind) {
             continue;
         }
-        let pp = plan_part(&p, kind, &combinatorial()).expect("plan");
+        let pp = match plan_part(&p, kind, &combinatorial()) {
+            Ok(pp) => pp,
+            // A push-grasp whose squeeze leaves the push steps that lead to it.
+            Err(pushplan::Error::Plan(pushplan::PlanError::Unorientable { reason }))
+                if kind == PlanKind::PushGrasp =>
+            {
+                prop_assert!(reason.contains("outside that range"), "{reason}");
+                continue;
+            }
+            Err(e) => return Err(TestCaseError::fail(format!("{kind}: {e}"))),
+        };
         prop_assert!(pp.report.is_verified(), "{kind:?} plan does not verify");
         prop_assert!(
             pp.plan.steps.len() < 2 * n,

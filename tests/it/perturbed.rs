@@ -80,6 +80,16 @@ proptest! {
                 let f = match kind {
                     PlanKind::Push => common::push_function(&moved, (cm.x + dx, cm.y + dy)),
                     PlanKind::Squeeze => common::squeeze_function(&moved),
+                    // The composition of the two, on the moved part as the library builds
+                    // it (the composition itself is checked against the push then the
+                    // squeeze in `push_grasp_plans.rs`).
+                    PlanKind::PushGrasp => {
+                        let pts = moved.iter().map(|&(x, y)| pushplan::Vec2::new(x, y)).collect();
+                        let c = pushplan::Vec2::new(cm.x + dx, cm.y + dy);
+                        pushplan::geometry::Part::new("moved", "mm", pts, Some(c), &tol)
+                            .ok()
+                            .map(|p| pushplan::action::push_grasp::push_grasp_function(&p, &tol))
+                    }
                 };
                 let Some(f) = f else { continue };
                 let angles: Vec<f64> = pp

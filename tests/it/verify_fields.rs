@@ -57,8 +57,9 @@ fn write_with_part(dir: &Path, file: &StrategyFile, part: &str) {
 #[test]
 fn every_committed_strategy_verifies_with_no_mismatch() {
     let names = strategies();
-    // 12 parts, two kinds; three pairs have no plan (neutral equilibria, `knife_edges.rs`).
-    assert_eq!(names.len(), 21);
+    // 12 parts, three kinds; six pairs have no plan (neutral equilibria, `knife_edges.rs`:
+    // three push or squeeze pairs, and the push-grasps of the same three parts).
+    assert_eq!(names.len(), 30);
     for name in names {
         let f = committed(&name);
         assert_eq!(mismatched_fields(&f), Vec::<String>::new(), "{name}");

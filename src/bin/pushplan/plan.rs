@@ -84,6 +84,11 @@ pub struct PlanArgs {
         allow_hyphen_values = true
     )]
     pub vertex_tol: f64,
+    /// push-grasp only: the jaws' opening at first contact, in the part's units; prints,
+    /// step by step, the fastest closure ratio that keeps every orientation entering the
+    /// step guaranteed to lie flush before the other jaw touches, and the plan's limit.
+    #[arg(long, value_name = "W", value_parser = crate::flags::length)]
+    pub opening: Option<f64>,
 }
 
 /// Header of written strategy files.
@@ -126,6 +131,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let kind = args.kind;
+    anyhow::ensure!(
+        args.opening.is_none() || kind == PlanKind::PushGrasp,
+        "--opening applies to push-grasp plans only, not {}",
+        kind.name()
+    );
     let opts = PlanOptions {
         tolerances: tol,
         final_orientation: args.final_orientation.map(f64::to_radians),
@@ -173,7 +183,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::SUCCESS);
         }
     }
-    print(args, &pp, &file, part.units())
+    let limits = match args.opening {
+        Some(w) => Some(
+            pushplan::grasp::plan_closure_limits(&part, &pp.plan, w, &tol)
+                .map_err(|e| anyhow::anyhow!("{}", crate::output::mechanics_message(&e)))?,
+        ),
+        None => None,
+    };
+    print(args, &pp, &file, part.units(), limits.as_ref())
         .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
 }
@@ -200,10 +217,20 @@ pub fn cross_check(pp: &PartPlan) -> String {
     }
 }
 
-fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> std::io::Result<()> {
+fn print(
+    args: &PlanArgs,
+    pp: &PartPlan,
+    file: &StrategyFile,
+    units: &str,
+    limits: Option<&pushplan::grasp::PlanLimits>,
+) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
     if args.json {
-        serde_json::to_writer_pretty(&mut out, file)?;
+        let mut value = serde_json::to_value(file)?;
+        if let (Some(l), Some(map)) = (limits, value.as_object_mut()) {
+            map.insert("closure_limits".into(), closure_limits_json(l));
+        }
+        serde_json::to_writer_pretty(&mut out, &value)?;
         writeln!(out)?;
         return out.flush();
     }
@@ -275,9 +302,61 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
             vertex
         )?;
     }
+    if let Some(l) = limits {
+        writeln!(
+            out,
+            "  with the jaws {:.4} {units} apart at first contact, the fastest closure ratio κ \
+             that keeps every orientation entering a step flush before the other jaw touches:",
+            l.opening
+        )?;
+        for s in &l.steps {
+            writeln!(
+                out,
+                "    step {}: κ ≤ {}{}",
+                s.index + 1,
+                kappa_text(s.critical_closure),
+                s.worst.map_or_else(String::new, |v| format!(
+                    " (worst entering orientation: push {}, widest pose {:.4} {units})",
+                    crate::output::distance_text(v.guaranteed_distance),
+                    v.swept_width
+                ))
+            )?;
+        }
+        writeln!(
+            out,
+            "    plan: κ ≤ {} (hinge grasp: convergence γ ≤ {})",
+            kappa_text(l.critical_closure),
+            l.critical_convergence
+                .map_or_else(|| "none: even 0° closes too fast".into(), |g| format!("{:.3}°", g.to_degrees()))
+        )?;
+    }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;
     if let Some(o) = &args.output {
         writeln!(out, "  wrote {}", o.display())?;
     }
     out.flush()
+}
+
+fn kappa_text(k: f64) -> String {
+    if k.is_finite() {
+        format!("{k:.4}")
+    } else {
+        "unbounded (every entering orientation is flush)".into()
+    }
+}
+
+/// The closure limits as JSON: `null` for an unbounded closure.
+fn closure_limits_json(l: &pushplan::grasp::PlanLimits) -> serde_json::Value {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    serde_json::json!({
+        "opening": l.opening,
+        "critical_closure": finite(l.critical_closure),
+        "critical_convergence_deg": l.critical_convergence.map(f64::to_degrees),
+        "steps": l.steps.iter().map(|s| serde_json::json!({
+            "step": s.index + 1,
+            "critical_closure": finite(s.critical_closure),
+            "worst_guaranteed_distance": s.worst.and_then(|v| finite(v.guaranteed_distance)),
+            "worst_swept_width": s.worst.map(|v| v.swept_width),
+        })).collect::<Vec<_>>(),
+    })
 }

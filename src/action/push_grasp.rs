@@ -1,0 +1,387 @@
+//! Push-grasps (Goldberg 1993, *Orienting polygonal parts without sensors*, section 5):
+//! frictionless parallel jaws close on the part, one jaw touches it first and pushes it
+//! flush (the push function), then the other jaw arrives and the jaws squeeze it (the
+//! squeeze function from the pose the push left).
+//!
+//! # The step function
+//!
+//! The composition `g(ψ) = s(p(ψ))` of the push function `p` and the squeeze function `s`,
+//! `ψ` the part-frame normal facing the pushing jaw. It is a monotone step function with
+//! the push function's breakpoints (where two neighbouring push steps end in the same
+//! squeeze step they merge) and the push function's period (the squeeze function's period
+//! divides it: the width has every rotational symmetry of the part, and period π). Each
+//! step's result must lie in its own step, as [`StepFunction`] requires; a part for which
+//! the squeeze carries a push result out of the merged step (the part pivots off its
+//! pushed edge onto a pose no start of that step pushes to) is refused by
+//! [`crate::planners::part::plan_part`] as having no push-grasp plan, with the reason
+//! ([`unrepresentable`]): a limit of the representation, not of the mechanics.
+//!
+//! # The step distance
+//!
+//! The pushing jaw's guaranteed normal push until the part is flush (the exact COR-locus
+//! bound of [`crate::mechanics::align`], for every support distribution) plus the jaw
+//! closure once both jaws touch, `w(p(ψ)) − w(g(ψ))` (exact for frictionless jaws, see
+//! [`super::distance`]): `D_push + D_squeeze`.
+//!
+//! A push-grasp step may hold several push steps (their push results squeeze to the same
+//! pose), and the push distance grows without bound at each of their breakpoints, not
+//! only at the step's own ends. The planners cost a plan's first step at its steps' ends
+//! (`start_margin` inside them), trusting the distance to grow from the result towards
+//! them; so the distance from a start `ψ` that lies `δ` inside its step is the worst of
+//! the push and closure from `ψ` and from the ends, `δ` inside, of every push step between
+//! `ψ` and the one holding the result ([`PushGraspModel::guaranteed`]). At the first step
+//! this is the worst over every start at least `start_margin` from every unstable
+//! equilibrium of the push; at a later step (one known entering orientation) it is an
+//! upper bound, larger than the entering start alone needs when the step holds several
+//! push steps. This holds when the other jaw arrives after
+//! the push is complete, which depends on the gripper's closure rate and opening:
+//! [`crate::grasp::plan_closure_limits`] gives the fastest closure for which every step is
+//! guaranteed, and `pushplan plan push-grasp --opening W` prints it.
+//!
+//! # Guarantee
+//!
+//! The push part is the bound the quasi-static simulator checks (`tests/it/align_sim.rs`,
+//! `tests/it/plan_distances.rs`); the closure phase is the squeeze distance; the ordering
+//! of the two phases is checked by simulation in `tests/it/grasp_sim.rs`.
+
+use super::distance::{push_step_distance, width, PushStepDistances};
+use super::{Action, ActionModel, PlanKind};
+use crate::error::MechanicsError;
+use crate::geometry::Part;
+use crate::mechanics::push::{detect_period, push_function};
+use crate::mechanics::squeeze::squeeze_function;
+use crate::mechanics::step::{Step, StepFunction, StepOutcome};
+use crate::{angle, Tolerances};
+
+/// The result of `f` for `psi` (any angle), unwrapped next to `psi`; `None` at a
+/// breakpoint (within `angle_tol`).
+pub fn unwrapped_result(f: &StepFunction, psi: f64, angle_tol: f64) -> Option<f64> {
+    match f.locate(psi, angle_tol) {
+        StepOutcome::Inside(i) => {
+            let s = &f.steps[i];
+            let x = s.from + angle::normalize(psi - s.from);
+            Some(psi + (s.result - x))
+        }
+        StepOutcome::Breakpoint(_) => None,
+    }
+}
+
+/// The push-grasp function `s(p(ψ))` of `part` (module docs).
+pub fn push_grasp_function(part: &Part, tol: &Tolerances) -> StepFunction {
+    compose(&push_function(part, tol), &squeeze_function(part, tol), tol)
+}
+
+/// The squeeze of a push result `r1`: the squeeze function's result, unwrapped next to
+/// `r1`. At a squeeze breakpoint (a knife edge of the squeeze, which the planners refuse)
+/// the part stays (`r1`).
+fn squeeze_of(squeeze: &StepFunction, r1: f64) -> f64 {
+    unwrapped_result(squeeze, r1, 0.0).unwrap_or(r1)
+}
+
+fn compose(push: &StepFunction, squeeze: &StepFunction, tol: &Tolerances) -> StepFunction {
+    let raw: Vec<Step> = push
+        .steps
+        .iter()
+        .map(|s| Step {
+            from: s.from,
+            to: s.to,
+            result: squeeze_of(squeeze, s.result),
+        })
+        .collect();
+    let n = raw.len();
+    if n == 0 {
+        return push.clone();
+    }
+    let same = |a: &Step, b: &Step| angle::diff(a.result, b.result).abs() <= tol.angle;
+    // Start at a step whose result differs from the one before it (cyclically).
+    let Some(k) = (0..n).find(|&i| !same(&raw[(i + n - 1) % n], &raw[i])) else {
+        let first = raw[0];
+        return StepFunction {
+            steps: vec![Step {
+                from: first.from,
+                to: first.from + std::f64::consts::TAU,
+                result: first.from + angle::normalize(first.result - first.from),
+            }],
+            period: std::f64::consts::TAU,
+        };
+    };
+    let mut steps: Vec<Step> = Vec::with_capacity(n);
+    for j in 0..n {
+        let i = (k + j) % n;
+        let shift = if i < k { std::f64::consts::TAU } else { 0.0 };
+        let s = Step {
+            from: raw[i].from + shift,
+            to: raw[i].to + shift,
+            result: raw[i].result + shift,
+        };
+        match steps.last_mut() {
+            Some(last) if same(last, &s) => last.to = s.to,
+            _ => steps.push(s),
+        }
+    }
+    if steps[0].from >= std::f64::consts::TAU {
+        for s in &mut steps {
+            s.from -= std::f64::consts::TAU;
+            s.to -= std::f64::consts::TAU;
+            s.result -= std::f64::consts::TAU;
+        }
+    }
+    // A merged step's result, unwrapped into the step when it lies there on the circle.
+    for s in &mut steps {
+        let r = s.from + angle::normalize(s.result - s.from);
+        if r <= s.to + tol.angle {
+            s.result = r;
+        }
+    }
+    let period = detect_period(&steps, tol.angle);
+    StepFunction { steps, period }
+}
+
+/// Why the push-grasp function of `part` cannot be planned on, if it cannot: a push
+/// result that the squeeze carries out of the push steps leading to it (a step whose
+/// result lies outside it, which the planners' step functions do not allow).
+pub fn unrepresentable(part: &Part, tol: &Tolerances) -> Option<String> {
+    let g = push_grasp_function(part, tol);
+    let s = g
+        .steps
+        .iter()
+        .find(|s| s.result < s.from - tol.angle || s.result > s.to + tol.angle)?;
+    Some(format!(
+        "the squeeze after the push carries every start in [{:.3}°, {:.3}°] to the normal \
+         {:.3}°, outside that range: a step whose result lies outside it, which pushplan's \
+         step functions do not represent (plan pushes, then squeezes, instead)",
+        s.from.to_degrees(),
+        s.to.to_degrees(),
+        angle::normalize(s.result).to_degrees()
+    ))
+}
+
+/// Push-grasps with frictionless parallel jaws at any world angle.
+#[derive(Debug, Clone)]
+pub struct PushGraspModel<'p> {
+    function: StepFunction,
+    push_fn: StepFunction,
+    squeeze_fn: StepFunction,
+    push: PushStepDistances<'p>,
+    part: &'p Part,
+    direct: bool,
+    tol: Tolerances,
+}
+
+/// The push-grasp model of `part` (see the module docs, `# Guarantee`).
+pub fn push_grasp_model<'p>(part: &'p Part, tol: &Tolerances) -> PushGraspModel<'p> {
+    let push_fn = push_function(part, tol);
+    let squeeze_fn = squeeze_function(part, tol);
+    PushGraspModel {
+        function: compose(&push_fn, &squeeze_fn, tol),
+        push_fn,
+        squeeze_fn,
+        push: PushStepDistances::new(part, tol),
+        part,
+        direct: false,
+        tol: *tol,
+    }
+}
+
+/// The two phases of one push-grasp step's distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushGraspDistance {
+    /// The push-stable normal the pushing jaw leaves the part on (unwrapped next to the
+    /// start).
+    pub pushed: f64,
+    /// The guaranteed normal push of the pushing jaw until the part is flush.
+    pub push: f64,
+    /// The jaw closure once both jaws touch.
+    pub closure: f64,
+}
+
+impl PushGraspModel<'_> {
+    /// The push and the closure of a step from `psi_start` (radians) to `result`
+    /// (unwrapped) for that start alone; the push is `+∞` when the step does not reach
+    /// `result`.
+    ///
+    /// # Errors
+    ///
+    /// A start at an unstable equilibrium of the push ([`MechanicsError`]).
+    pub fn phases(&self, psi_start: f64, result: f64) -> Result<PushGraspDistance, MechanicsError> {
+        let Some(r1) = unwrapped_result(&self.push_fn, psi_start, self.tol.angle) else {
+            return Err(unstable(psi_start));
+        };
+        let push = if self.direct {
+            push_step_distance(self.part, psi_start, r1, &self.tol).map_err(|e| match e {
+                crate::Error::Mechanics(m) => m,
+                other => MechanicsError::NoConvergence {
+                    solver: "push distance",
+                    reason: other.to_string(),
+                },
+            })?
+        } else {
+            self.push.get(psi_start, r1)?
+        };
+        let r2 = squeeze_of(&self.squeeze_fn, r1);
+        let reaches = angle::diff(r2, result).abs() <= self.tol.angle;
+        Ok(PushGraspDistance {
+            pushed: r1,
+            push: if reaches { push } else { f64::INFINITY },
+            closure: (width(self.part, r1) - width(self.part, r2)).max(0.0),
+        })
+    }
+
+    /// The guaranteed distance of a step from `psi_start` to `result` (module docs, `#
+    /// The step distance`): the push and the closure from `psi_start`, and from every
+    /// start between it and the push step holding `result` that is at least as far from
+    /// every unstable equilibrium of the push as `psi_start` is from the step's ends.
+    ///
+    /// # Errors
+    ///
+    /// As [`PushGraspModel::phases`].
+    pub fn guaranteed(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
+        let g = &self.function;
+        let StepOutcome::Inside(i) = g.locate(psi_start, self.tol.angle) else {
+            return Err(unstable(psi_start));
+        };
+        let s = g.steps[i];
+        let x = s.from + angle::normalize(psi_start - s.from);
+        let total = |psi: f64| self.phases(psi, result).map(|d| d.push + d.closure);
+        let mut worst = total(x)?;
+        if worst.is_infinite() {
+            return Ok(worst);
+        }
+        let delta = (x - s.from).min(s.to - x);
+        // The push steps inside the push-grasp step, unwrapped alongside it (its ends are
+        // push breakpoints).
+        let push = &self.push_fn.steps;
+        let n = push.len();
+        let Some(mut j) = (0..n).find(|&j| angle::diff(push[j].from, s.from).abs() <= self.tol.angle)
+        else {
+            return Ok(worst);
+        };
+        let mut subs: Vec<(f64, f64)> = Vec::new();
+        let mut at = s.from;
+        while at < s.to - self.tol.angle && subs.len() < n {
+            let len = push[j].to - push[j].from;
+            subs.push((at, at + len));
+            at += len;
+            j = (j + 1) % n;
+        }
+        let holds = |v: f64| subs.iter().position(|&(a, b)| v >= a && v <= b);
+        let (Some(j), Some(k)) = (holds(x), holds(s.result)) else {
+            return Ok(worst);
+        };
+        for &(a, b) in &subs[j.min(k)..=j.max(k)] {
+            for end in [a + delta, b - delta] {
+                if end > a && end < b && (end - x).abs() > self.tol.angle {
+                    if let Some(r1) = unwrapped_result(&self.push_fn, end, self.tol.angle) {
+                        if (end - r1).abs() > self.tol.angle {
+                            worst = worst.max(total(end)?);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(worst)
+    }
+}
+
+fn unstable(psi: f64) -> MechanicsError {
+    MechanicsError::InvalidParameter {
+        name: "orientation",
+        requirement: "not at an unstable equilibrium (a hull vertex pointing straight at the jaw)",
+        value: psi,
+    }
+}
+
+/// The guaranteed distance of a push-grasp step of `part` from `psi_start` to `result`,
+/// computed directly (contact walks, no tables): what verification recomputes.
+///
+/// # Errors
+///
+/// As [`PushGraspModel::phases`].
+pub fn push_grasp_step_distance(
+    part: &Part,
+    psi_start: f64,
+    result: f64,
+    tol: &Tolerances,
+) -> Result<f64, MechanicsError> {
+    let mut m = push_grasp_model(part, tol);
+    m.direct = true;
+    m.guaranteed(psi_start, result)
+}
+
+impl ActionModel for PushGraspModel<'_> {
+    fn kind(&self) -> PlanKind {
+        PlanKind::PushGrasp
+    }
+
+    fn function(&self) -> &StepFunction {
+        &self.function
+    }
+
+    /// The pushing jaw's guaranteed push plus the closure once both jaws touch (module
+    /// docs).
+    fn step_distance(
+        &self,
+        _action: &Action,
+        psi_start: f64,
+        result: f64,
+    ) -> Result<f64, MechanicsError> {
+        self.guaranteed(psi_start, result)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec2;
+
+    fn part(v: &[(f64, f64)]) -> Part {
+        let tol = Tolerances::default();
+        Part::new(
+            "p",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap()
+    }
+
+    /// For every sampled start, the composed function gives what the push then the squeeze
+    /// give one after the other.
+    #[test]
+    fn the_function_is_the_push_then_the_squeeze() {
+        let tol = Tolerances::default();
+        for v in [
+            vec![(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)],
+            vec![(0.0, 0.0), (40.0, 0.0), (30.0, 20.0), (5.0, 18.0)],
+            vec![(0.0, 0.0), (30.0, 0.0), (0.0, 40.0)],
+        ] {
+            let p = part(&v);
+            let (push, sq) = (push_function(&p, &tol), squeeze_function(&p, &tol));
+            let g = push_grasp_function(&p, &tol);
+            g.check_invariants(tol.angle).unwrap();
+            for j in 0..720 {
+                let psi = j as f64 * std::f64::consts::TAU / 720.0 + 1e-3;
+                let (Some(r1), Some(r)) = (push.eval(psi, 1e-6), g.eval(psi, 1e-6)) else {
+                    continue;
+                };
+                let Some(r2) = sq.eval(r1, 1e-6) else { continue };
+                assert!(angle::diff(r, r2).abs() < 1e-9, "ψ = {psi}: {r} vs {r2}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_costs_the_push_and_the_closure() {
+        let tol = Tolerances::default();
+        let p = part(&[(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)]);
+        let m = push_grasp_model(&p, &tol);
+        let psi = 270f64.to_radians() + 0.3;
+        let d = m.phases(psi, 270f64.to_radians()).unwrap();
+        let push = crate::action::distance::push_step_distance(&p, psi, 270f64.to_radians(), &tol)
+            .unwrap();
+        assert!((d.push - push).abs() < 1e-9);
+        // A rectangle flush on a jaw is squeeze-stable: no further closure.
+        assert!(d.closure.abs() < 1e-9);
+    }
+}
