@@ -603,7 +603,10 @@ mod tests {
         .unwrap();
         assert_eq!(r.changed, written);
         let states: Vec<_> = r.changed.iter().map(|f| f.state).collect();
-        assert_eq!(states, [FileState::Stale, FileState::Missing, FileState::Missing]);
+        assert_eq!(
+            states,
+            [FileState::Stale, FileState::Missing, FileState::Missing]
+        );
         assert_eq!(r.orphans, [out.path().join("gone.squeeze.ron")]);
         let text = std::fs::read_to_string(out.path().join("sq.push.ron")).unwrap();
         assert_eq!(&text, &entries[0].outcome.as_ref().unwrap().text);

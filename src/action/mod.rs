@@ -199,7 +199,9 @@ impl PlanKind {
         match self {
             PlanKind::Push => "Fence pushes",
             PlanKind::Squeeze => "Frictionless parallel-jaw squeezes",
-            PlanKind::PushGrasp => "Push-grasps: one jaw pushes the part flush, then the jaws squeeze",
+            PlanKind::PushGrasp => {
+                "Push-grasps: one jaw pushes the part flush, then the jaws squeeze"
+            }
         }
     }
 

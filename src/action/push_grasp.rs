@@ -252,7 +252,8 @@ impl PushGraspModel<'_> {
         // push breakpoints).
         let push = &self.push_fn.steps;
         let n = push.len();
-        let Some(mut j) = (0..n).find(|&j| angle::diff(push[j].from, s.from).abs() <= self.tol.angle)
+        let Some(mut j) =
+            (0..n).find(|&j| angle::diff(push[j].from, s.from).abs() <= self.tol.angle)
         else {
             return Ok(worst);
         };
@@ -365,7 +366,9 @@ mod tests {
                 let (Some(r1), Some(r)) = (push.eval(psi, 1e-6), g.eval(psi, 1e-6)) else {
                     continue;
                 };
-                let Some(r2) = sq.eval(r1, 1e-6) else { continue };
+                let Some(r2) = sq.eval(r1, 1e-6) else {
+                    continue;
+                };
                 assert!(angle::diff(r, r2).abs() < 1e-9, "ψ = {psi}: {r} vs {r2}");
             }
         }

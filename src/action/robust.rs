@@ -216,8 +216,11 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
     if kind == PlanKind::PushGrasp {
         // Its breakpoints are the push function's; the push's results meet the squeeze
         // function's breakpoints.
-        return angle_allowance(part, PlanKind::Push, tols)
-            .max(angle_allowance(part, PlanKind::Squeeze, tols));
+        return angle_allowance(part, PlanKind::Push, tols).max(angle_allowance(
+            part,
+            PlanKind::Squeeze,
+            tols,
+        ));
     }
     let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
     // The stable normals' largest turn, then the breakpoints': an orientation resting on a

@@ -30,6 +30,7 @@ pub fn grasp_svg(
     kappa: f64,
     ranges: &[GuaranteedRange],
     verdict: Option<&Verdict>,
+    convergence: Option<f64>,
 ) -> String {
     let part = model.part();
     let theta0 = verdict.map(|v| v.theta).unwrap_or_else(|| {
@@ -68,6 +69,7 @@ pub fn grasp_svg(
         }
     );
     jaws_panel(&mut s, model, v.theta, opening, 170.0, k, &title0, None);
+    motion_arrows(&mut s, 170.0, opening * k, kappa, convergence);
     if let Some(tf) = v.theta_final {
         let gap = opening - kappa * d;
         let title1 = if d.is_finite() {
@@ -129,7 +131,10 @@ fn jaws_panel(
         poly.join(" ")
     );
     let (x0, y0) = map(Vec2::new(0.0, 0.0));
-    let _ = writeln!(s, r##"<circle cx="{x0:.2}" cy="{y0:.2}" r="3" fill="#234"/>"##);
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{x0:.2}" cy="{y0:.2}" r="3" fill="#234"/>"##
+    );
     let half = 150.0;
     let _ = writeln!(
         s,
@@ -163,6 +168,48 @@ fn jaws_panel(
             d
         );
     }
+}
+
+/// The jaws' motion at first contact: the pushing jaw head-on; the other jaw towards it,
+/// for the hinge grasp along its path at `γ` to the faces.
+fn motion_arrows(s: &mut String, cx: f64, gap_px: f64, kappa: f64, convergence: Option<f64>) {
+    let base = 380.0;
+    let top = base - gap_px;
+    let _ = writeln!(
+        s,
+        r##"<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" markerHeight="7" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#a40"/></marker></defs>"##
+    );
+    let x1 = cx - 110.0;
+    let _ = writeln!(
+        s,
+        r##"<line x1="{x1:.1}" y1="{:.1}" x2="{x1:.1}" y2="{:.1}" stroke="#a40" stroke-width="2" marker-end="url(#arrow)"/>"##,
+        base + 55.0,
+        base + 14.0
+    );
+    let (dx, dy, label) = match convergence {
+        Some(g) => (
+            g.cos(),
+            g.sin(),
+            format!(
+                "hinge grasp: both jaws at speed v, the other along a path at γ = {:.1}° to the faces: κ = 1 + sin γ = {kappa:.3}",
+                g.to_degrees()
+            ),
+        ),
+        None => (0.0, 1.0, format!("the jaws' separation shrinks κ = {kappa:.3} per unit push")),
+    };
+    let (x2, y2) = (cx + 60.0, top - 60.0);
+    let _ = writeln!(
+        s,
+        r##"<line x1="{x2:.1}" y1="{y2:.1}" x2="{:.1}" y2="{:.1}" stroke="#a40" stroke-width="2" marker-end="url(#arrow)"/>"##,
+        x2 + 45.0 * dx,
+        y2 + 45.0 * dy
+    );
+    let _ = writeln!(
+        s,
+        r##"<text x="10" y="{:.1}" fill="#a40" font-size="11">{}</text>"##,
+        H - 10.0,
+        escape(&label)
+    );
 }
 
 fn circle_panel(s: &mut String, model: &GraspModel<'_>, ranges: &[GuaranteedRange]) {
@@ -207,7 +254,10 @@ fn circle_panel(s: &mut String, model: &GraspModel<'_>, ranges: &[GuaranteedRang
             r##"<path d="M {x1:.2} {y1:.2} A {r} {r} 0 {large} 0 {x2:.2} {y2:.2}" fill="none" stroke="#2a2" stroke-width="8"/>"##
         );
         let (x, y) = at(angle::normalize(g.aligned), r - 20.0);
-        let _ = writeln!(s, r##"<circle cx="{x:.2}" cy="{y:.2}" r="3" fill="#2a2"/>"##);
+        let _ = writeln!(
+            s,
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="3" fill="#2a2"/>"##
+        );
     }
     let _ = writeln!(
         s,

@@ -16,7 +16,15 @@ fn json(args: &[&str]) -> (serde_json::Value, i32) {
 fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
     let hinge = part_file("hinge-plate.ron");
     let (j, code) = json(&[
-        "grasp", &hinge, "--opening", "45", "--convergence", "30", "--range", "-3,3", "--json",
+        "grasp",
+        &hinge,
+        "--opening",
+        "45",
+        "--convergence",
+        "30",
+        "--range",
+        "-3,3",
+        "--json",
     ]);
     assert_eq!(code, 0, "{j:#}");
     let ranges = j["guaranteed_ranges_deg"].as_array().unwrap();
@@ -41,7 +49,15 @@ fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
 fn an_orientation_verdict_carries_its_distances() {
     let rect = part_file("rectangle.ron");
     let (j, code) = json(&[
-        "grasp", &rect, "--opening", "70", "--closure", "1", "--orientation", "20", "--json",
+        "grasp",
+        &rect,
+        "--opening",
+        "70",
+        "--closure",
+        "1",
+        "--orientation",
+        "20",
+        "--json",
     ]);
     let v = &j["verdict"];
     for key in ["guaranteed_distance", "available_push", "critical_closure"] {
@@ -53,7 +69,15 @@ fn an_orientation_verdict_carries_its_distances() {
     assert_eq!(code, if d < p { 0 } else { 1 });
     // Flush: guaranteed, with an unbounded critical closure (null).
     let (j, code) = json(&[
-        "grasp", &rect, "--opening", "26", "--speed-ratio", "1000", "--orientation", "0", "--json",
+        "grasp",
+        &rect,
+        "--opening",
+        "26",
+        "--speed-ratio",
+        "1000",
+        "--orientation",
+        "0",
+        "--json",
     ]);
     assert_eq!(code, 0);
     assert_eq!(j["verdict"]["guaranteed"], true);
@@ -67,26 +91,51 @@ fn the_svg_is_written_and_bad_flags_are_refused() {
     let hinge = part_file("hinge-plate.ron");
     let out = run(
         dir.path(),
-        &["grasp", &hinge, "--opening", "45", "--convergence", "30", "--svg", svg.to_str().unwrap()],
+        &[
+            "grasp",
+            &hinge,
+            "--opening",
+            "45",
+            "--convergence",
+            "30",
+            "--svg",
+            svg.to_str().unwrap(),
+        ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let s = std::fs::read_to_string(&svg).unwrap();
     assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
     for (args, flag) in [
-        (vec!["--opening", "45", "--convergence", "95"], "--convergence"),
+        (
+            vec!["--opening", "45", "--convergence", "95"],
+            "--convergence",
+        ),
         (vec!["--opening", "-1", "--closure", "1"], "--opening"),
         (vec!["--opening", "45", "--closure", "nan"], "--closure"),
-        (vec!["--opening", "45", "--closure", "1", "--range", "10,5"], "--range"),
+        (
+            vec!["--opening", "45", "--closure", "1", "--range", "10,5"],
+            "--range",
+        ),
         (vec!["--opening", "45"], "--convergence"),
-        (vec!["--opening", "45", "--closure", "1", "--speed-ratio", "2"], "--speed-ratio"),
+        (
+            vec!["--opening", "45", "--closure", "1", "--speed-ratio", "2"],
+            "--speed-ratio",
+        ),
     ] {
         let mut a = vec!["grasp", hinge.as_str()];
         a.extend(args);
         let out = run(dir.path(), &a);
         assert_eq!(out.status.code(), Some(2), "{a:?}");
-        assert!(text(&out.stderr).contains(flag), "{a:?}: {}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains(flag),
+            "{a:?}: {}",
+            text(&out.stderr)
+        );
     }
-    let out = run(dir.path(), &["grasp", "missing.ron", "--opening", "45", "--closure", "1"]);
+    let out = run(
+        dir.path(),
+        &["grasp", "missing.ron", "--opening", "45", "--closure", "1"],
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("missing.ron"));
 }

@@ -303,7 +303,10 @@ fn strategies_json_names_the_failure_reason() {
         vec![
             ("other-name.push.ron".to_string(), "failed".to_string()),
             ("other-name.squeeze.ron".to_string(), "failed".to_string()),
-            ("other-name.push-grasp.ron".to_string(), "failed".to_string())
+            (
+                "other-name.push-grasp.ron".to_string(),
+                "failed".to_string()
+            )
         ]
     );
     let reason = v["files"][0]["reason"].as_str().unwrap();

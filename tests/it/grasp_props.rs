@@ -90,7 +90,11 @@ fn the_fastest_closure_and_smallest_opening_of_a_range_are_tight() {
     for j in 0..=400 {
         let theta = from + (to - from) * j as f64 / 400.0;
         let v = m.verdict(theta, opening, kappa * (1.0 - 1e-9));
-        assert!(v.guaranteed, "{:.4}° at κ = {kappa}: {v:?}", theta.to_degrees());
+        assert!(
+            v.guaranteed,
+            "{:.4}° at κ = {kappa}: {v:?}",
+            theta.to_degrees()
+        );
     }
     let faster = m.requirement(from, to, opening, kappa * 1.01);
     assert!(!faster.guaranteed);

@@ -18,7 +18,13 @@ use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
 use pushplan::{angle, Tolerances};
 
-const PARTS: [&str; 5] = ["rectangle", "hinge-plate", "trapezoid", "t-part", "offset-cm-plate"];
+const PARTS: [&str; 5] = [
+    "rectangle",
+    "hinge-plate",
+    "trapezoid",
+    "t-part",
+    "offset-cm-plate",
+];
 
 #[test]
 fn the_first_step_covers_every_start_away_from_the_push_breakpoints() {
@@ -44,7 +50,9 @@ fn the_first_step_covers_every_start_away_from_the_push_breakpoints() {
             let r1 = push.eval(psi, tol.angle).unwrap();
             let r1 = psi + angle::diff(r1, psi);
             let d = push_step_distance(&part, psi, r1, &tol).unwrap();
-            let r2 = squeeze.eval(r1, tol.angle).expect("no squeeze breakpoint at a push result");
+            let r2 = squeeze
+                .eval(r1, tol.angle)
+                .expect("no squeeze breakpoint at a push result");
             let total = d + (width(&part, r1) - width(&part, r2)).max(0.0);
             worst = worst.max(total);
             assert!(
@@ -54,7 +62,10 @@ fn the_first_step_covers_every_start_away_from_the_push_breakpoints() {
             );
         }
         // Not vacuous: the sampled starts come close to the stated worst.
-        assert!(worst > 0.9 * stated, "{name}: worst sampled {worst} of {stated}");
+        assert!(
+            worst > 0.9 * stated,
+            "{name}: worst sampled {worst} of {stated}"
+        );
     }
 }
 

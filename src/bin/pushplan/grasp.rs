@@ -75,7 +75,9 @@ fn ratio(s: &str) -> Result<f64, String> {
         .parse()
         .map_err(|_| format!("not a number: {s:?}"))?;
     if !(v.is_finite() && (0.0..=MAX_RATIO).contains(&v)) {
-        return Err(format!("must be a ratio between 0 and {MAX_RATIO:e}, got {s}"));
+        return Err(format!(
+            "must be a ratio between 0 and {MAX_RATIO:e}, got {s}"
+        ));
     }
     Ok(v)
 }
@@ -224,6 +226,7 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
             kappa,
             &ranges,
             verdict.as_ref(),
+            args.convergence.map(f64::to_radians),
         );
         write_output(svg, text.as_bytes(), "--svg")?;
         if is_stdout(svg) {
@@ -254,16 +257,22 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
         guaranteed_measure_deg: measure(&ranges).to_degrees(),
         critical_convergence_deg: critical_convergence.map(f64::to_degrees),
         verdict: verdict.as_ref().map(|v| verdict_json(v, slant)),
-        range: requirement.as_ref().zip(args.range).map(|(r, (a, b))| RequirementJson {
-            from_deg: a,
-            to_deg: b,
-            guaranteed: r.guaranteed,
-            critical_closure: finite(r.critical_closure),
-            critical_convergence_deg: r.critical_convergence.map(f64::to_degrees),
-            min_opening: finite(r.min_opening),
-            reason: r.reason.clone(),
-            ends: [verdict_json(&r.ends[0], slant), verdict_json(&r.ends[1], slant)],
-        }),
+        range: requirement
+            .as_ref()
+            .zip(args.range)
+            .map(|(r, (a, b))| RequirementJson {
+                from_deg: a,
+                to_deg: b,
+                guaranteed: r.guaranteed,
+                critical_closure: finite(r.critical_closure),
+                critical_convergence_deg: r.critical_convergence.map(f64::to_degrees),
+                min_opening: finite(r.min_opening),
+                reason: r.reason.clone(),
+                ends: [
+                    verdict_json(&r.ends[0], slant),
+                    verdict_json(&r.ends[1], slant),
+                ],
+            }),
     };
     print(args, &json, closure.is_hinge()).context("writing to stdout")?;
     Ok(exit(&ranges, verdict.as_ref(), requirement.as_ref()))
@@ -308,7 +317,12 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
     writeln!(
         out,
         "  opening {:.4} {u}, closure ratio κ = {:.6} ({} = {}), pushing jaw along {}°, slant {}°",
-        j.opening, j.closure.kappa, j.closure.model, j.closure.value, j.jaw_direction_deg, j.slant_deg
+        j.opening,
+        j.closure.kappa,
+        j.closure.model,
+        j.closure.value,
+        j.jaw_direction_deg,
+        j.slant_deg
     )?;
     writeln!(
         out,
@@ -334,15 +348,21 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
             "    {}°: {}; guaranteed push D {}, available push {}, critical closure κ* {}{}; \
              widths {:.4} at contact, {:.4} swept{}",
             deg3(v.orientation_deg),
-            if v.guaranteed { "guaranteed" } else { "NOT guaranteed" },
+            if v.guaranteed {
+                "guaranteed"
+            } else {
+                "NOT guaranteed"
+            },
             distance_text(v.guaranteed_distance.unwrap_or(f64::INFINITY)),
             opt(v.available_push),
             opt(v.critical_closure),
             if hinge {
                 format!(
                     ", critical convergence γ* {}",
-                    v.critical_convergence_deg
-                        .map_or_else(|| "none (even 0° closes too fast)".into(), |g| format!("{g:.3}°"))
+                    v.critical_convergence_deg.map_or_else(
+                        || "none (even 0° closes too fast)".into(),
+                        |g| format!("{g:.3}°")
+                    )
                 )
             } else {
                 String::new()
@@ -365,7 +385,11 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
             "  range [{}°, {}°]: {}",
             deg3(r.from_deg),
             deg3(r.to_deg),
-            if r.guaranteed { "guaranteed" } else { "NOT guaranteed" }
+            if r.guaranteed {
+                "guaranteed"
+            } else {
+                "NOT guaranteed"
+            }
         )?;
         if let Some(reason) = &r.reason {
             writeln!(out, "    no closure guarantees it: {reason}")?;

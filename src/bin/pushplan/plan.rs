@@ -22,7 +22,7 @@ use crate::output::{
 /// 2 error (bad part file, unwritable output).
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// Push (fence) or squeeze (parallel jaws).
+    /// Push (fence), squeeze (parallel jaws) or push-grasp (one jaw pushes, then both squeeze).
     #[arg(value_parser = kind_parser())]
     pub kind: PlanKind,
     /// The part file (RON).
@@ -326,8 +326,10 @@ fn print(
             out,
             "    plan: κ ≤ {} (hinge grasp: convergence γ ≤ {})",
             kappa_text(l.critical_closure),
-            l.critical_convergence
-                .map_or_else(|| "none: even 0° closes too fast".into(), |g| format!("{:.3}°", g.to_degrees()))
+            l.critical_convergence.map_or_else(
+                || "none: even 0° closes too fast".into(),
+                |g| format!("{:.3}°", g.to_degrees())
+            )
         )?;
     }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;
