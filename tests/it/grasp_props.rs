@@ -54,6 +54,40 @@ proptest! {
         prop_assert!(covered(&base, &m.ranges(opening, k)));
     }
 
+    /// The ranges (bisection on the monotone margin) agree with the verdict of each
+    /// orientation on its own, sampled every 0.1°, away from the ranges' ends.
+    #[test]
+    fn the_ranges_are_the_orientations_whose_verdict_is_guaranteed(
+        v in star_polygon(3..12),
+        w in 1.0f64..1.6,
+        k in 0.0f64..2.0,
+    ) {
+        let Some(p) = part_of(&v) else { return Ok(()) };
+        let tol = Tolerances::default();
+        let m = GraspModel::new(&p, PI / 2.0, &tol).unwrap();
+        let opening = w * 2.0 * p.radius();
+        let ranges = m.ranges(opening, k);
+        let near_end = |t: f64| {
+            ranges.iter().any(|r| {
+                angle::diff(t, r.from).abs() < 1e-6 || angle::diff(t, r.to).abs() < 1e-6
+            })
+        };
+        for j in 0..3600 {
+            let theta = j as f64 * PI / 1800.0 + 1e-7;
+            if near_end(theta) {
+                continue;
+            }
+            let v = m.verdict(theta, opening, k);
+            prop_assert_eq!(
+                v.guaranteed,
+                pushplan::grasp::contains(&ranges, theta),
+                "θ = {:.4}°: {:?}",
+                theta.to_degrees(),
+                v
+            );
+        }
+    }
+
     #[test]
     fn a_flush_part_is_guaranteed_whatever_the_closure(
         v in star_polygon(3..12),
