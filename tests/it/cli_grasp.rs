@@ -139,3 +139,31 @@ fn the_svg_is_written_and_bad_flags_are_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("missing.ron"));
 }
+
+#[test]
+fn plan_push_grasp_reports_the_closure_of_every_step() {
+    let hinge = part_file("hinge-plate.ron");
+    let (j, code) = json(&["plan", "push-grasp", &hinge, "--opening", "60", "--json"]);
+    assert_eq!(code, 0);
+    assert_eq!(j["kind"], "push_grasp");
+    let limits = &j["closure_limits"];
+    let steps = limits["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), j["steps"].as_array().unwrap().len());
+    let least = steps
+        .iter()
+        .map(|s| s["critical_closure"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(limits["critical_closure"].as_f64().unwrap(), least);
+    assert!(least > 0.0);
+    // A wider opening allows a faster closure.
+    let (wide, _) = json(&["plan", "push-grasp", &hinge, "--opening", "80", "--json"]);
+    assert!(wide["closure_limits"]["critical_closure"].as_f64().unwrap() > least);
+    // --opening belongs to push-grasp plans.
+    let out = run(root(), &["plan", "push", &hinge, "--opening", "60"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--opening"),
+        "{}",
+        text(&out.stderr)
+    );
+}
