@@ -595,7 +595,10 @@ fn available(opening: f64, swept: f64, kappa: f64) -> f64 {
 
 /// The total measure (radians) of a list of ranges.
 pub fn measure(ranges: &[GuaranteedRange]) -> f64 {
-    ranges.iter().map(GuaranteedRange::measure).sum()
+    ranges
+        .iter()
+        .map(GuaranteedRange::measure)
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Whether the world orientation `theta` lies in one of `ranges`.

@@ -301,6 +301,14 @@ fn range_json(r: &GuaranteedRange) -> RangeJson {
     }
 }
 
+fn end_text(e: pushplan::grasp::RangeEnd) -> &'static str {
+    match e {
+        pushplan::grasp::RangeEnd::Closure => "closure",
+        pushplan::grasp::RangeEnd::UnstableEquilibrium => "unstable equilibrium",
+        pushplan::grasp::RangeEnd::KnifeEdge => "knife edge",
+    }
+}
+
 fn opt(x: Option<f64>) -> String {
     x.map_or_else(|| "unbounded".into(), |v| format!("{v:.4}"))
 }
@@ -333,13 +341,20 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
     for r in &j.ranges {
         writeln!(
             out,
-            "    [{}°, {}°] → aligned at {}° (stable normal {}°); ends: {:?} / {:?}",
+            "    [{}°, {}°] → aligned at {}° (stable normal {}°); ends: {} / {}",
             deg3(r.from_deg),
             deg3(r.to_deg),
             deg3(r.aligned_deg),
             deg3(r.stable_normal_deg),
-            r.from_end,
-            r.to_end
+            end_text(r.from_end),
+            end_text(r.to_end)
+        )?;
+    }
+    if j.ranges.is_empty() {
+        writeln!(
+            out,
+            "    none: the opening is at most the part's width in every flush pose, or the \
+             closure is too fast for every start"
         )?;
     }
     let verdict = |out: &mut crate::output::Stdout, v: &VerdictJson| -> std::io::Result<()> {
@@ -370,7 +385,12 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
             v.start_width,
             v.swept_width,
             match v.doubt {
-                Some(d) => format!(" ({d:?}: both outcomes possible)"),
+                Some(pushplan::grasp::Doubt::KnifeEdge) => {
+                    " (passes a knife edge: the part may stop there or go on)".to_string()
+                }
+                Some(pushplan::grasp::Doubt::UnstableEquilibrium) => {
+                    " (at an unstable equilibrium: the part may turn either way)".to_string()
+                }
                 None => String::new(),
             }
         )
