@@ -44,7 +44,6 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use super::distance::{PushStepDistances, SqueezeStepDistances};
 use super::robust::{knife_edges, PartTolerances};
 use super::{Action, ActionModel, PlanKind};
 use crate::angle;
@@ -94,6 +93,15 @@ impl Branching {
         let knives = knife_edges(part, kind, tols);
         if knives.is_empty() {
             return Ok(None);
+        }
+        if kind == PlanKind::PushGrasp {
+            // A push-grasp's function composes the push and the squeeze functions: a knife
+            // edge of either would branch inside one step, which the arcs here do not
+            // describe.
+            return Err(
+                "set-valued outcomes are planned for pushes and squeezes, not for push-grasps"
+                    .into(),
+            );
         }
         let f = kind.function(part, tol);
         let eps = SPLIT_OFFSET * tol.angle;
@@ -244,15 +252,11 @@ impl Branching {
 
     /// The action model planning on [`Branching::function`] (see the module docs).
     pub fn model<'a>(&'a self, part: &'a Part, tol: &Tolerances) -> BranchModel<'a> {
-        let distances = match self.kind {
-            PlanKind::Push => KindDistances::Push(PushStepDistances::new(part, tol)),
-            PlanKind::Squeeze => KindDistances::Squeeze(SqueezeStepDistances::new(part)),
-        };
         BranchModel {
             branching: self,
             part,
             tol: *tol,
-            distances,
+            inner: self.kind.model(part, tol),
         }
     }
 }
@@ -278,23 +282,21 @@ pub fn knife_step_distance(
         PlanKind::Squeeze => Ok(super::distance::squeeze_step_distance(
             part, psi_start, result,
         )),
+        PlanKind::PushGrasp => Err(MechanicsError::InvalidParameter {
+            name: "plan kind",
+            requirement: "a push or a squeeze (push-grasps have no branches)",
+            value: f64::NAN,
+        }),
     }
 }
 
-/// The kind's own step distances.
-#[derive(Debug, Clone)]
-enum KindDistances<'p> {
-    Push(PushStepDistances<'p>),
-    Squeeze(SqueezeStepDistances<'p>),
-}
-
 /// The action model of a [`Branching`] (see the module docs).
-#[derive(Debug, Clone)]
 pub struct BranchModel<'a> {
     branching: &'a Branching,
     part: &'a Part,
     tol: Tolerances,
-    distances: KindDistances<'a>,
+    /// The kind's own model, for the steps onto surely stable edges.
+    inner: Box<dyn ActionModel + 'a>,
 }
 
 impl BranchModel<'_> {
@@ -315,7 +317,7 @@ impl ActionModel for BranchModel<'_> {
 
     fn step_distance(
         &self,
-        _action: &Action,
+        action: &Action,
         psi_start: f64,
         result: f64,
     ) -> Result<f64, MechanicsError> {
@@ -328,10 +330,7 @@ impl ActionModel for BranchModel<'_> {
                 &self.tol,
             );
         }
-        match &self.distances {
-            KindDistances::Push(d) => d.get(psi_start, result),
-            KindDistances::Squeeze(d) => Ok(d.get(psi_start, result)),
-        }
+        self.inner.step_distance(action, psi_start, result)
     }
 }
 

@@ -20,8 +20,6 @@ use std::f64::consts::PI;
 use super::recompute::{Recomputed, RecomputedStep};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::{knife_step_distance, Branching};
-use crate::action::distance::{push_step_distance, squeeze_step_distance};
-use crate::action::PlanKind;
 use crate::angle;
 use crate::error::PlanError;
 use crate::geometry::Part;
@@ -36,15 +34,12 @@ fn distance(
     result: f64,
     tol: &Tolerances,
 ) -> Result<f64, String> {
-    let d = if b.is_knife_normal(result) {
-        knife_step_distance(b.kind, part, psi, result, tol).map_err(|e| e.to_string())
+    if b.is_knife_normal(result) {
+        knife_step_distance(b.kind, part, psi, result, tol)
+            .map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
     } else {
-        match b.kind {
-            PlanKind::Push => push_step_distance(part, psi, result, tol).map_err(|e| e.to_string()),
-            PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
-        }
-    };
-    d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
+        super::recompute::direct_distance(b.kind, part, psi, result, tol)
+    }
 }
 
 fn worsen(worst: &mut Result<f64, String>, d: Result<f64, String>) {

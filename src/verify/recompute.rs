@@ -53,7 +53,7 @@ impl Recomputed {
 /// The one `match` on [`PlanKind`] outside [`crate::action`]: the planners cost steps through
 /// the kind's model and its tables, and verification must not, so it names each kind's
 /// direct distance here (a new kind fails to compile until it is given one).
-fn direct_distance(
+pub(super) fn direct_distance(
     kind: PlanKind,
     part: &Part,
     psi: f64,
@@ -63,6 +63,10 @@ fn direct_distance(
     let d = match kind {
         PlanKind::Push => push_step_distance(part, psi, result, tol).map_err(|e| e.to_string()),
         PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
+        PlanKind::PushGrasp => {
+            crate::action::push_grasp::push_grasp_step_distance(part, psi, result, tol)
+                .map_err(|e| e.to_string())
+        }
     };
     d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
 }

@@ -57,9 +57,12 @@ fn write_with_part(dir: &Path, file: &StrategyFile, part: &str) {
 #[test]
 fn every_committed_strategy_verifies_with_no_mismatch() {
     let names = strategies();
-    // 12 parts, two kinds; one pair has no plan (the right triangle's squeeze: both of its
-    // legs are neutral for the jaws and no squeeze orients every branch, `knife_edges.rs`).
-    assert_eq!(names.len(), 23);
+    // 12 parts, three kinds; four pairs have no plan: the right triangle's squeeze (both
+    // of its legs are neutral for the jaws and no squeeze orients every branch,
+    // `knife_edges.rs`), the push-grasps of the L-bracket and the right triangle (knife
+    // edges: push-grasps have no branches) and of the five-sided part (a squeeze result
+    // outside its push steps).
+    assert_eq!(names.len(), 32);
     for name in names {
         let f = committed(&name);
         assert_eq!(mismatched_fields(&f), Vec::<String>::new(), "{name}");
