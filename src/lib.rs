@@ -25,6 +25,7 @@
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
 //! | simulated fence advances against the guaranteed bound: supports, statistics | [`mechanics::align_stats`] |
 //! | SVG pictures | [`render`] |
+//! | conveyor fence design: belt, fences, exit windows, belt simulation | [`fences`] |
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
@@ -36,6 +37,7 @@ pub mod analysis;
 pub mod angle;
 pub mod catalog;
 pub mod error;
+pub mod fences;
 pub mod fsutil;
 pub mod geometry;
 pub mod io;

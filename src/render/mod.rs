@@ -1,5 +1,6 @@
 //! SVG pictures.
 
 pub mod align;
+pub mod fences;
 pub mod locus;
 pub mod part;

@@ -38,6 +38,7 @@
 //! distance grows from a step's result towards both of its breakpoints, so that is the
 //! worse of the two covered ends of each step.
 
+pub mod fences;
 mod recompute;
 mod replay;
 mod strategy;

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod align;
+mod fences;
 mod flags;
 mod locus;
 mod output;
@@ -39,6 +40,20 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // `plan fences` has flags of its own (a belt), so it is parsed apart from `plan KIND`.
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if argv.len() > 2 && argv[1] == "plan" && argv[2] == "fences" {
+        let rest = std::iter::once(std::ffi::OsString::from("pushplan plan fences"))
+            .chain(argv[3..].iter().cloned());
+        return match <fences::FencesArgs as clap::Parser>::try_parse_from(rest) {
+            Ok(args) => finish(fences::run(&args)),
+            Err(e) => {
+                let code = if e.use_stderr() { 2 } else { 0 };
+                let _ = e.print();
+                ExitCode::from(code)
+            }
+        };
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -55,6 +70,11 @@ fn main() -> ExitCode {
         Command::Verify(args) => verify::run(&args),
         Command::Strategies(args) => strategies::run(&args),
     };
+    finish(result)
+}
+
+/// The exit code of a command's result, printing its error.
+fn finish(result: anyhow::Result<ExitCode>) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -1,0 +1,247 @@
+//! `pushplan plan fences PART.ron --belt-width W [--min-angle DEG] [--max-angle DEG]
+//! [--entry X0,X1] [-o FILE] [--json] [--svg FILE]`: design conveyor fences, verify them
+//! (exact replay and belt simulation), write the design file.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use pushplan::fences::{design, Belt, DesignOptions, FenceDesign, FenceError};
+use pushplan::Tolerances;
+
+use crate::output::{check_one_stdout, is_stdout, write_output};
+
+/// The header of design files written by the command line.
+pub const HEADER: &str = "pushplan fence design: verified by exact replay (windows included) and \
+by a belt simulation.\nRegenerate with `pushplan plan fences`; check with `pushplan verify`.";
+
+/// Design fences over a conveyor belt that leave a part in one orientation from any
+/// orientation on entry, each long enough by the exact alignment bound; verify by exact
+/// replay and a belt simulation before writing.
+///
+/// Exit status: 0 design found and verified, 1 no design fits (the reason says what would:
+/// the smallest belt width or the angle range), 2 error.
+#[derive(Debug, clap::Parser)]
+#[command(name = "pushplan plan fences")]
+pub struct FencesArgs {
+    /// The part file (RON).
+    pub part: PathBuf,
+    /// Width of the belt between its rails, in the part's units.
+    #[arg(long, value_name = "W", value_parser = crate::flags::length)]
+    pub belt_width: f64,
+    /// Smallest fence angle to the belt's motion, degrees (default 15).
+    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::DEFAULT_MIN_ANGLE_DEG)]
+    pub min_angle: f64,
+    /// Largest fence angle to the belt's motion, degrees (default 45: a fence hands the next
+    /// an orientation window as wide as its angle).
+    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::DEFAULT_MAX_ANGLE_DEG)]
+    pub max_angle: f64,
+    /// The lane X0,X1 (across the belt, from the left rail) every point of an arriving part
+    /// lies in. Default: the left half of the belt, 0,W/2 (a fence leaves a gap at its tip,
+    /// so parts arriving in that gap could not be caught).
+    #[arg(long, value_name = "X0,X1", value_parser = parse_entry, allow_hyphen_values = true)]
+    pub entry: Option<(f64, f64)>,
+    /// The error of a fence angle as set, degrees (kept on top of the exit windows).
+    #[arg(long = "angle-tol", value_name = "DEG", default_value_t = 0.5)]
+    pub angle_tol: f64,
+    /// Simulated passes through the design (random supports, entries and orientations).
+    #[arg(long, value_name = "N", default_value_t = pushplan::fences::sim::DEFAULT_PASSES)]
+    pub sim_passes: usize,
+    /// Seed of the simulation.
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    pub seed: u64,
+    /// Write the design file (RON) to FILE (`-`: stdout, no table).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Print the design as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the belt, rails, fences and the part at first contact, flush and leaving each
+    /// fence (SVG) to FILE (`-`: stdout).
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+fn parse_entry(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("must be X0,X1, got {s:?}"))?;
+    let x0 = crate::flags::distance(a)?;
+    let x1 = crate::flags::distance(b)?;
+    if !(x0 < x1) {
+        return Err(format!("must be X0,X1 with X0 < X1, got {s}"));
+    }
+    Ok((x0, x1))
+}
+
+/// Runs `pushplan plan fences`.
+pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
+    check_one_stdout(
+        args.json,
+        &[
+            ("-o", args.output.as_deref()),
+            ("--svg", args.svg.as_deref()),
+        ],
+    )?;
+    anyhow::ensure!(
+        args.angle_tol.is_finite() && (0.0..10.0).contains(&args.angle_tol),
+        "--angle-tol must be at least 0 and below 10 degrees, got {}",
+        args.angle_tol
+    );
+    anyhow::ensure!(
+        (1..=1_000_000).contains(&args.sim_passes),
+        "--sim-passes must be between 1 and 1000000, got {}",
+        args.sim_passes
+    );
+    let tol = Tolerances::default();
+    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let mut belt = Belt::new(args.belt_width);
+    belt.min_angle = args.min_angle.to_radians();
+    belt.max_angle = args.max_angle.to_radians();
+    if let Some(e) = args.entry {
+        belt.entry = e;
+    }
+    let opts = DesignOptions {
+        angle_tolerance: args.angle_tol.to_radians(),
+        sim_seed: args.seed,
+        sim_passes: args.sim_passes,
+        ..DesignOptions::default()
+    };
+    let d = match design(&part, &belt, &opts) {
+        Ok(d) => d,
+        Err(FenceError::Infeasible { reason }) => {
+            crate::output::warn_line(format_args!(
+                "{}: no fence design: {reason}",
+                args.part.display()
+            ));
+            return Ok(ExitCode::from(1));
+        }
+        Err(FenceError::InvalidBelt { field, reason }) => {
+            let flag = match field {
+                "belt width" => "--belt-width",
+                "min angle" => "--min-angle",
+                "max angle" => "--max-angle",
+                _ => "--entry",
+            };
+            anyhow::bail!("{flag}: {field} {reason}");
+        }
+        Err(e) => anyhow::bail!("designing fences for {}: {e}", args.part.display()),
+    };
+    if let Some(svg) = &args.svg {
+        let text = pushplan::render::fences::design_svg(&part, &d, &tol);
+        write_output(svg, text.as_bytes(), "--svg")?;
+        if is_stdout(svg) {
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
+    if let Some(out) = &args.output {
+        let text = pushplan::fences::file::to_ron(&d, HEADER)?;
+        write_output(out, text.as_bytes(), "-o")?;
+        if is_stdout(out) {
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
+    print(args, &d).map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print(args: &FencesArgs, d: &FenceDesign) -> std::io::Result<()> {
+    let mut out = crate::output::stdout();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, d)?;
+        writeln!(out)?;
+        return out.flush();
+    }
+    print_table(&mut out, d, &args.part.display().to_string())?;
+    if let Some(o) = &args.output {
+        writeln!(out, "  wrote {}", o.display())?;
+    }
+    if let Some(o) = &args.svg {
+        writeln!(out, "  drew {}", o.display())?;
+    }
+    out.flush()
+}
+
+/// The table of a design (also used by `verify`).
+pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::io::Result<()> {
+    let u = &d.units;
+    writeln!(
+        out,
+        "part {} ({source}): {} fence{} on a belt {} {u} wide, {:.3} {u} long (entry lane {}..{})",
+        d.part,
+        d.fences.len(),
+        if d.fences.len() == 1 { "" } else { "s" },
+        d.belt_width,
+        d.belt_length,
+        d.entry.0,
+        d.entry.1
+    )?;
+    writeln!(
+        out,
+        "  {:>5}  {:>5}  {:>9}  {:>14}  {:>10}  {:>10}  {:>19}  {:>10}  exit windows (deg)",
+        "fence",
+        "rail",
+        "angle_deg",
+        "push_angle_deg",
+        "position",
+        "length",
+        "guaranteed_distance",
+        "margin_deg"
+    )?;
+    for (i, f) in d.fences.iter().enumerate() {
+        writeln!(
+            out,
+            "  {:>5}  {:>5}  {:>9.3}  {:>14.3}  {:>10.3}  {:>10.3}  {:>19.4}  {:>10}  {}",
+            i + 1,
+            f.side.name(),
+            f.angle_deg,
+            f.push_angle_deg,
+            f.position,
+            f.length,
+            f.guaranteed_distance,
+            crate::output::opt_deg(f.margin_deg),
+            f.exit_window_deg
+                .iter()
+                .map(|w| format!("{:.2}..{:.2}", w.0, w.1))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+    }
+    writeln!(
+        out,
+        "  final orientation{}: {} (period {:.3}°), before the last exit turn",
+        if d.final_orientations_deg.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+        d.final_orientations_deg
+            .iter()
+            .map(|t| format!("{}°", crate::output::deg3(*t)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        d.period_deg
+    )?;
+    writeln!(
+        out,
+        "  distances are belt travel in {u}: the exact COR-locus bound for each fence's face \
+         angle; fence 1 covers starts at least {}° from an unstable equilibrium",
+        crate::output::deg3(d.start_margin_deg)
+    )?;
+    let v = &d.verification;
+    let s = &v.simulation;
+    writeln!(
+        out,
+        "  verified: exact replay of {} classes, smallest window margin {}°; belt simulation \
+         (seed {}): {} passes, {} failures, travel ≤ {:.4} of guaranteed, exit turn ≤ {:.3}° \
+         ({:.4} of its bound)",
+        v.classes_checked,
+        crate::output::opt_deg(v.min_margin_deg),
+        s.seed,
+        s.passes,
+        s.failures,
+        s.max_travel_ratio,
+        s.max_exit_turn_deg,
+        s.max_exit_turn_ratio
+    )
+}
