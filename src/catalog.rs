@@ -611,3 +611,6 @@ mod tests {
         assert_eq!((r.changed.len(), r.up_to_date, r.failed), (0, 2, 0));
     }
 }
+
+/// Fence designs (`NAME.fences.ron`) for a catalog's parts: see [`crate::fences::catalog`].
+pub use crate::fences::catalog::{sync_fence_designs, FenceFile, FenceFileState};

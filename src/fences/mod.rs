@@ -117,6 +117,7 @@
 //! with the reason and what would make them fit (the smallest belt width, or the angle
 //! range needed).
 
+pub mod catalog;
 pub mod exit;
 pub mod file;
 pub mod sim;
@@ -150,7 +151,7 @@ pub const DEFAULT_MAX_ANGLE_DEG: f64 = 45.0;
 pub const ANGLE_STEP_DEG: f64 = 2.5;
 
 /// The belt width the catalog (`strategies/`) uses: this many part diameters.
-pub const CATALOG_BELT_DIAMETERS: f64 = 6.0;
+pub const CATALOG_BELT_DIAMETERS: f64 = 12.0;
 
 /// The rail a fence is fixed to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -714,7 +715,14 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         let plan = match crate::planners::plan(&model, &popts) {
             Ok(p) => p,
             Err(e @ (PlanError::Unorientable { .. } | PlanError::SearchLimit { .. })) => {
-                plan_failure = Some(e.to_string());
+                // Keep the widest windows' reason.
+                plan_failure.get_or_insert(format!(
+                    "with fence angles up to {:.1}° every exit window is up to that wide and \
+                     the next fence must hold it with {:.2}° to spare on each side of its \
+                     centre: {e}",
+                    cap.to_degrees(),
+                    margin.to_degrees()
+                ));
                 continue;
             }
             Err(e) => return Err(e.into()),

@@ -245,3 +245,88 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
         s.max_exit_turn_ratio
     )
 }
+
+/// `pushplan verify NAME.fences.ron`: the design file read back, replayed exactly and every
+/// stated field recomputed (the simulation rerun with its seed); exit 1 listing each field
+/// that differs.
+pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances::default();
+    let d = pushplan::fences::file::read(&args.plan)?;
+    let part_path = match &args.part {
+        Some(p) => p.clone(),
+        None => {
+            anyhow::ensure!(
+                !d.part.is_empty()
+                    && d.part != "."
+                    && d.part != ".."
+                    && !d.part.contains(['/', '\\']),
+                "{}: field `part` {:?} is not a part name (give --part)",
+                args.plan.display(),
+                d.part
+            );
+            pushplan::verify::default_part_path(&args.plan, &d.part)
+        }
+    };
+    let part = pushplan::io::load_part_with(&part_path, &tol)?;
+    if d.part_hash != part.geometry_hash() {
+        anyhow::bail!(
+            "{}: geometry hash differs: the design was made for geometry {} but {} has {}; \
+             refusing to verify a design for another part (re-plan with `pushplan plan fences`)",
+            args.plan.display(),
+            d.part_hash,
+            part_path.display(),
+            part.geometry_hash()
+        );
+    }
+    let mismatches = pushplan::verify::fences::verify_design(&part, &d, &tol);
+    let ok = mismatches.is_empty();
+    let mut out = crate::output::stdout();
+    let printed = (|| -> std::io::Result<()> {
+        if args.json {
+            let j = serde_json::json!({
+                "file": args.plan.display().to_string(),
+                "part": part_path.display().to_string(),
+                "kind": "fences",
+                "verified": ok,
+                "mismatches": mismatches,
+                "design": d,
+            });
+            serde_json::to_writer_pretty(&mut out, &j)?;
+            writeln!(out)?;
+        } else {
+            print_table(&mut out, &d, &args.plan.display().to_string())?;
+            if ok {
+                writeln!(
+                    out,
+                    "  verify: every stated field recomputed from {}: OK",
+                    part_path.display()
+                )?;
+            } else {
+                writeln!(
+                    out,
+                    "  verify: {} field(s) differ from {}:",
+                    mismatches.len(),
+                    part_path.display()
+                )?;
+                for m in &mismatches {
+                    writeln!(
+                        out,
+                        "    {}: stated {}, recomputed {}",
+                        m.field, m.stated, m.recomputed
+                    )?;
+                }
+            }
+        }
+        out.flush()
+    })();
+    match printed {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => return Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => {}
+    }
+    Ok(if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

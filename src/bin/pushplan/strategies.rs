@@ -124,6 +124,47 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     })?;
     printed.context("writing to stdout")?;
+    // Fence designs, one per part, on the catalog's belt.
+    let fence_files = pushplan::catalog::sync_fence_designs(&parts, &args.out, !args.check, HEADER)
+        .map_err(|(p, e)| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let mut fence_stale = Vec::new();
+    let mut fence_failed = 0;
+    for f in &fence_files {
+        use pushplan::catalog::FenceFileState as S;
+        match f.state {
+            S::Missing | S::Stale | S::Retracted => {
+                let what = match f.state {
+                    S::Missing => "missing",
+                    S::Stale => "stale",
+                    _ => "stale: no design exists now",
+                };
+                if args.check {
+                    fence_stale.push(format!("{what}: {}", f.path.display()));
+                } else if !args.json {
+                    if f.state == S::Retracted {
+                        writeln!(out, "removed {} (no design exists now)", f.path.display())
+                    } else {
+                        writeln!(out, "wrote {} (was {what})", f.path.display())
+                    }
+                    .context("writing to stdout")?;
+                }
+            }
+            S::NoDesign => warn_line(format_args!(
+                "note: {}: {}",
+                pushplan::fences::catalog::design_file_name(&f.part_file),
+                f.reason.as_deref().unwrap_or("")
+            )),
+            S::Failed => {
+                fence_failed += 1;
+                warn_line(format_args!(
+                    "error: {}: {}",
+                    pushplan::fences::catalog::design_file_name(&f.part_file),
+                    f.reason.as_deref().unwrap_or("")
+                ))
+            }
+            S::UpToDate => {}
+        }
+    }
     if args.json {
         let v = json_report(args, &entries, &report);
         serde_json::to_writer_pretty(&mut out, &v)
@@ -132,7 +173,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
             .and_then(|()| out.flush())
             .context("writing to stdout")?;
     }
-    let mut stale: Vec<String> = Vec::new();
+    let mut stale: Vec<String> = fence_stale;
     if args.check {
         stale.extend(
             report
@@ -157,7 +198,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         for s in &stale {
             writeln!(out, "{s}").context("writing to stdout")?;
         }
-        if stale.is_empty() && report.failed == 0 {
+        if stale.is_empty() && report.failed == 0 && fence_failed == 0 {
             writeln!(
                 out,
                 "{} strategy files in {} are up to date{}",
@@ -172,10 +213,10 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     out.flush().context("writing to stdout")?;
-    if report.failed > 0 {
+    if report.failed > 0 || fence_failed > 0 {
         warn_line(format_args!(
             "{} strategy file(s) could not be made",
-            report.failed
+            report.failed + fence_failed
         ));
         return Ok(ExitCode::from(2));
     }

@@ -36,6 +36,13 @@ pub struct VerifyArgs {
 /// Runs the command.
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     let tol = Tolerances::default();
+    if args
+        .plan
+        .file_name()
+        .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron"))
+    {
+        return crate::fences::verify(args);
+    }
     let file = read_strategy(&args.plan)?;
     file.to_plan()
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;

@@ -1,0 +1,117 @@
+//! Fence designs in a catalog: one `NAME.fences.ron` per part of a folder, on a belt
+//! [`CATALOG_BELT_DIAMETERS`] part diameters wide with the default angle limits and lane,
+//! kept current by `pushplan strategies` (and `--check`).
+
+use std::path::{Path, PathBuf};
+
+use crate::fences::{
+    design, diameter, file, Belt, DesignOptions, FenceError, CATALOG_BELT_DIAMETERS,
+};
+use crate::Tolerances;
+
+/// What became of one part.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FenceFileState {
+    /// The file is what the part gives.
+    UpToDate,
+    /// The file was missing (written, or to write).
+    Missing,
+    /// The file differed (written, or to write).
+    Stale,
+    /// No design exists now and a file claimed one (removed, or to remove).
+    Retracted,
+    /// No design exists; no file.
+    NoDesign,
+    /// The part or the design failed (an error, not "no design").
+    Failed,
+}
+
+/// One part's fence file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FenceFile {
+    /// The part file.
+    pub part_file: PathBuf,
+    /// The design file.
+    pub path: PathBuf,
+    /// Its state before the sync.
+    pub state: FenceFileState,
+    /// Why there is no design, or what failed.
+    pub reason: Option<String>,
+}
+
+/// The file name of a part's design: `NAME.fences.ron` for part file `NAME.ron`.
+pub fn design_file_name(part_file: &Path) -> String {
+    let stem = part_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    format!("{stem}.fences.ron")
+}
+
+/// The catalog's belt for a part of diameter `d`: `CATALOG_BELT_DIAMETERS · d` wide,
+/// default limits and lane.
+pub fn catalog_belt(d: f64) -> Belt {
+    Belt::new(CATALOG_BELT_DIAMETERS * d)
+}
+
+/// Designs the fences of every part file (in order) and brings `out_dir` in line: with
+/// `write`, each missing or stale file is written atomically and a file whose part has no
+/// design now is removed; without, nothing is written. The header heads every file.
+///
+/// # Errors
+///
+/// The I/O error of a write or removal, with its path.
+pub fn sync_fence_designs(
+    parts: &[PathBuf],
+    out_dir: &Path,
+    write: bool,
+    header: &str,
+) -> Result<Vec<FenceFile>, (PathBuf, std::io::Error)> {
+    let tol = Tolerances::default();
+    let mut out = Vec::new();
+    for part_file in parts {
+        let path = out_dir.join(design_file_name(part_file));
+        let planned = crate::io::load_part_with(part_file, &tol)
+            .map_err(|e| (false, e.to_string()))
+            .and_then(|part| {
+                let belt = catalog_belt(diameter(&part));
+                match design(&part, &belt, &DesignOptions::default()) {
+                    Ok(d) => file::to_ron(&d, header).map_err(|e| (false, e.to_string())),
+                    Err(FenceError::Infeasible { reason }) => Err((
+                        true,
+                        format!("no fence design on a belt {} wide: {reason}", belt.width),
+                    )),
+                    Err(e) => Err((false, e.to_string())),
+                }
+            });
+        let existing = std::fs::read_to_string(&path).ok();
+        let (state, reason) = match (&planned, &existing) {
+            (Ok(text), Some(old)) if old == text => (FenceFileState::UpToDate, None),
+            (Ok(_), Some(_)) => (FenceFileState::Stale, None),
+            (Ok(_), None) => (FenceFileState::Missing, None),
+            (Err((true, r)), Some(_)) => (FenceFileState::Retracted, Some(r.clone())),
+            (Err((true, r)), None) => (FenceFileState::NoDesign, Some(r.clone())),
+            (Err((false, r)), _) => (FenceFileState::Failed, Some(r.clone())),
+        };
+        if write {
+            match (&state, &planned) {
+                (FenceFileState::Missing | FenceFileState::Stale, Ok(text)) => {
+                    std::fs::create_dir_all(out_dir).map_err(|e| (out_dir.to_path_buf(), e))?;
+                    crate::fsutil::write_atomically(&path, text.as_bytes())
+                        .map_err(|e| (path.clone(), e))?;
+                }
+                (FenceFileState::Retracted, _) => {
+                    std::fs::remove_file(&path).map_err(|e| (path.clone(), e))?;
+                }
+                _ => {}
+            }
+        }
+        out.push(FenceFile {
+            part_file: part_file.clone(),
+            path,
+            state,
+            reason,
+        });
+    }
+    Ok(out)
+}
