@@ -693,7 +693,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         caps.push(belt.min_angle);
     }
     let mut best: Option<FenceDesign> = None;
-    let mut geometry_failure: Option<(Vec<PlannedFence>, String)> = None;
+    let mut geometry_failures: Vec<(Vec<PlannedFence>, String)> = Vec::new();
     let mut plan_failure: Option<String> = None;
     for &cap in &caps {
         let margin = 0.5 * cap + opts.angle_tolerance;
@@ -785,19 +785,19 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
                     best = Some(design);
                 }
             }
-            Err(reason) => {
-                if geometry_failure.is_none() {
-                    geometry_failure = Some((planned, reason));
-                }
-            }
+            Err(reason) => geometry_failures.push((planned, reason)),
         }
     }
     let Some(mut design) = best else {
-        if let Some((fences, reason)) = geometry_failure {
-            let w = smallest_width(&fences, belt, a, d);
+        // The smallest width over every plan that failed only for its geometry.
+        let narrowest = geometry_failures
+            .iter()
+            .map(|(fences, reason)| (smallest_width(fences, belt, a, d), reason))
+            .min_by(|x, y| x.0.total_cmp(&y.0));
+        if let Some((w, reason)) = narrowest {
             return Err(FenceError::Infeasible {
                 reason: format!(
-                    "{reason}; the smallest belt width that fits this design is {w:.6}{}",
+                    "{reason}; the smallest belt width that fits a design is {w:.6}{}",
                     if belt.entry == Belt::default_entry(belt.width) {
                         " (with the default lane, the left half of the belt)"
                     } else {

@@ -245,7 +245,7 @@ fn run_pass(
             );
         // n·(cm − anchor) = −mh with cm = (cm_x, y): n.x (cm_x − ax) + n.y (y − ay) = −mh.
         let y = line.anchor.y + (-mh - line.n.x * (cm_x - line.anchor.x)) / line.n.y;
-        if y < cm_y_floor - 1e-9 * design.part_radius {
+        if y < cm_y_floor - 4e-3 * design.part_radius {
             return Err(format!(
                 "fence {}: the part would have to move upstream to touch it (it is not \
                  upstream of the fence when it leaves the previous one: CM at y = {:.6}, \
@@ -258,7 +258,9 @@ fn run_pass(
         let cm = Vec2::new(cm_x, y);
         let contact = cm + rot(hull[j], theta);
         let s_first = line.t.dot(&(contact - line.anchor));
-        let slack = 1e-9 * design.part_radius;
+        // After an exit, the exit simulator's last step may carry the part up to 0.002 a
+        // (its step's displacement bound) past the moment it left the tip.
+        let slack = if i == 0 { 1e-9 } else { 4e-3 } * design.part_radius;
         if !(s_first >= -slack && s_first <= line.len + slack) {
             return Err(format!(
                 "fence {}: first contact {:.6} along it, outside 0..{:.6}",
@@ -310,7 +312,7 @@ fn run_pass(
             .filter(|q| line.n.dot(&(*q - line.anchor)) <= end_contact + 1e-7 * design.part_radius)
             .map(|q| line.t.dot(&(q - line.anchor)))
             .fold(f64::INFINITY, f64::min);
-        if on_fence > line.len + slack {
+        if on_fence > line.len + 1e-9 * design.part_radius {
             return Err(format!(
                 "fence {}: aligned at {:.6} along it, past its tip at {:.6}",
                 i + 1,

@@ -11,10 +11,13 @@ mod common;
 
 mod align_sim;
 mod cli_align;
+mod cli_fences;
 mod cli_hygiene;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod fences_designs;
+mod fences_exit;
 mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;

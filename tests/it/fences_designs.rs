@@ -1,0 +1,223 @@
+//! Fence designs for the parts library and random parts: every design verifies by the
+//! exact replay and field by field, its angles and rails keep the limits, a belt too narrow
+//! is refused with the smallest width that works, a part already flush on entry passes.
+
+use std::f64::consts::PI;
+
+use proptest::prelude::*;
+use pushplan::angle;
+use pushplan::fences::{design, diameter, Belt, DesignOptions, FenceDesign, FenceError, Side};
+use pushplan::geometry::Part;
+use pushplan::mechanics::push::push_function;
+use pushplan::verify::fences::verify_design;
+use pushplan::{Tolerances, Vec2};
+
+use crate::cli_support::part_file;
+
+fn load(name: &str) -> Part {
+    pushplan::io::load_part_with(part_file(name), &Tolerances::default()).unwrap()
+}
+
+fn quick() -> DesignOptions {
+    DesignOptions {
+        sim_passes: 40,
+        ..DesignOptions::default()
+    }
+}
+
+/// Rails alternate, angles within the limits, push angles on their rails, lengths fit the
+/// belt with a tip gap of at least the part's diameter.
+fn check_limits(d: &FenceDesign, belt: &Belt) {
+    for (i, f) in d.fences.iter().enumerate() {
+        let b = f.angle_deg.to_radians();
+        assert!(b >= belt.min_angle - 1e-12 && b <= belt.max_angle + 1e-12);
+        assert_eq!(
+            Side::of_push_angle(f.push_angle_deg.to_radians())
+                .unwrap()
+                .0,
+            f.side
+        );
+        if i > 0 {
+            assert_ne!(d.fences[i - 1].side, f.side, "rails alternate");
+        }
+        assert!(f.length * b.sin() + d.part_diameter <= belt.width * (1.0 + 1e-12));
+        assert!(f.guaranteed_distance > 0.0);
+    }
+}
+
+#[test]
+fn designs_for_the_parts_library_verify() {
+    let tol = Tolerances::default();
+    let mut designed = 0;
+    for name in [
+        "rectangle.ron",
+        "square.ron",
+        "equilateral-triangle.ron",
+        "t-part.ron",
+    ] {
+        let p = load(name);
+        let belt = Belt::new(12.0 * diameter(&p));
+        match design(&p, &belt, &quick()) {
+            Ok(d) => {
+                check_limits(&d, &belt);
+                let m = verify_design(&p, &d, &tol);
+                assert!(m.is_empty(), "{name}: {m:?}");
+                designed += 1;
+            }
+            Err(FenceError::Infeasible { reason }) => {
+                assert!(reason.contains("exit window"), "{name}: {reason}");
+            }
+            Err(e) => panic!("{name}: {e}"),
+        }
+    }
+    assert!(designed >= 3);
+}
+
+/// A tampered design is caught, by field.
+#[test]
+fn a_changed_field_is_named() {
+    let tol = Tolerances::default();
+    let p = load("rectangle.ron");
+    let d = design(&p, &Belt::new(800.0), &quick()).unwrap();
+    let mut e = d.clone();
+    e.fences[0].length *= 0.9;
+    let m = verify_design(&p, &e, &tol);
+    assert!(m.iter().any(|m| m.field == "fences[0].length"), "{m:?}");
+    let mut e = d.clone();
+    e.fences[1].guaranteed_distance *= 0.5;
+    let m = verify_design(&p, &e, &tol);
+    assert!(
+        m.iter().any(|m| m.field == "fences[1].guaranteed_distance"),
+        "{m:?}"
+    );
+    let mut e = d;
+    e.fences[1].side = e.fences[0].side;
+    assert!(!verify_design(&p, &e, &tol).is_empty());
+}
+
+#[test]
+fn a_narrow_belt_is_refused_with_the_smallest_width_that_works() {
+    let p = load("rectangle.ron");
+    let err = design(&p, &Belt::new(300.0), &quick()).unwrap_err();
+    let FenceError::Infeasible { reason } = err else {
+        panic!("{err}")
+    };
+    let tail = reason
+        .split("smallest belt width that fits a design is ")
+        .nth(1)
+        .unwrap();
+    let w: f64 = tail.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(w > 300.0);
+    // That width works (with the same default lane, half the belt), a little less does not.
+    let ok = design(&p, &Belt::new(w * 1.0001), &quick());
+    assert!(ok.is_ok(), "{:?}", ok.err());
+    assert!(design(&p, &Belt::new(w * 0.99), &quick()).is_err());
+}
+
+#[test]
+fn a_lane_narrower_than_the_part_is_refused() {
+    let p = load("rectangle.ron");
+    let mut belt = Belt::new(800.0);
+    belt.entry = (0.0, 40.0);
+    let err = design(&p, &belt, &quick()).unwrap_err();
+    assert!(err.to_string().contains("entry lane"), "{err}");
+}
+
+/// A part that arrives already flush against the first fence (a stable orientation) ends
+/// where every other does: replayed here with the push function and the windows, not the
+/// library's replay.
+#[test]
+fn a_part_already_flush_on_entry_passes() {
+    let tol = Tolerances::default();
+    let p = load("rectangle.ron");
+    let d = design(&p, &Belt::new(800.0), &quick()).unwrap();
+    let f = push_function(&p, &tol);
+    let per = d.period_deg.to_radians();
+    let fin = d.final_orientations_deg[0].to_radians();
+    let phi1 = d.fences[0].push_angle_deg.to_radians();
+    for s in &f.steps {
+        // Flush on the first fence: ψ is the stable normal itself.
+        let mut theta = phi1 + PI - s.result;
+        let b0 = pushplan::mechanics::align::guaranteed_advance(
+            &p,
+            angle::normalize(s.result),
+            d.fences[0].side.alpha(d.fences[0].angle_deg.to_radians()),
+            &tol,
+        )
+        .unwrap();
+        assert!(
+            b0.exact.abs() < 1e-9,
+            "flush: no travel needed, got {}",
+            b0.exact
+        );
+        for (i, fence) in d.fences.iter().enumerate() {
+            let phi = fence.push_angle_deg.to_radians();
+            if i > 0 {
+                let prev = &d.fences[i - 1];
+                let beta = prev.angle_deg.to_radians();
+                // Both ends of the exit window reach the same normal.
+                let ends = [theta, theta + prev.side.exit_sense() * beta];
+                let r: Vec<f64> = ends
+                    .iter()
+                    .map(|t| f.eval(phi + PI - t, tol.angle).unwrap())
+                    .collect();
+                assert!(angle::diff(r[0], r[1]).abs() < 1e-9);
+                theta = phi + PI - r[0];
+            } else {
+                theta = phi + PI - angle::normalize(s.result);
+            }
+        }
+        let dd = (theta - fin).rem_euclid(per);
+        assert!(dd.min(per - dd) < 1e-9);
+    }
+}
+
+fn convex(n: std::ops::Range<usize>) -> impl Strategy<Value = Vec<(f64, f64)>> {
+    (prop::collection::vec(0.0f64..1.0, n), 0.4f64..1.0).prop_map(|(mut a, sy)| {
+        a.sort_by(f64::total_cmp);
+        a.iter()
+            .map(|t| {
+                let t = t * std::f64::consts::TAU;
+                (30.0 * t.cos(), 30.0 * sy * t.sin())
+            })
+            .collect()
+    })
+}
+
+fn part_of(v: &[(f64, f64)]) -> Option<Part> {
+    let tol = Tolerances::default();
+    let v: Vec<Vec2> = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+    Part::new("random", "mm", v, None, &tol).ok()
+}
+
+/// A random part gets a design that verifies, or a refusal with a reason (never an error).
+fn designs_verify_or_are_refused(v: Vec<(f64, f64)>) -> Result<(), TestCaseError> {
+    let Some(p) = part_of(&v) else {
+        return Ok(());
+    };
+    let belt = Belt::new(12.0 * diameter(&p));
+    match design(&p, &belt, &quick()) {
+        Ok(d) => {
+            check_limits(&d, &belt);
+            let m = verify_design(&p, &d, &Tolerances::default());
+            prop_assert!(m.is_empty(), "{:?}", m);
+        }
+        Err(FenceError::Infeasible { reason }) => prop_assert!(!reason.is_empty()),
+        Err(e) => prop_assert!(false, "{}", e),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(crate::proptest_config(6))]
+
+    #[test]
+    fn random_convex_parts_verify_or_are_refused(v in convex(3..9)) {
+        designs_verify_or_are_refused(v)?;
+    }
+
+    #[test]
+    fn random_star_parts_verify_or_are_refused(v in crate::common::star_polygon(5..12)) {
+        designs_verify_or_are_refused(v)?;
+    }
+}
