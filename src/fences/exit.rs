@@ -165,8 +165,8 @@ pub fn simulate_exit(
         // a step that would need the tip to move back overshoots the turn the push drives
         // (the edge is close to parallel to the motion): halve it.
         // Far CORs (k small: r_tip = a²/k) move the part a lot per radian: keep every step's
-        // displacement of the CM below 1/500 of the part's size as well.
-        let mut step = max_step.min(0.002 * scale / r_b.norm().max(1e-300));
+        // displacement of the CM below 1/200 of the part's size as well.
+        let mut step = max_step.min(0.005 * scale / r_b.norm().max(1e-300));
         let mut moved = false;
         while step >= 1e-12 {
             let dth = sense * step;

@@ -119,9 +119,14 @@ pub fn simulate_design(
     let poly: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
     let sampler = SupportSampler::polygon(&poly, tol)?;
     let f = push_function(part, tol);
+    // Whether corner tripods exist (a square's have the CM on an edge: none does), tried
+    // once rather than by every pass's rejection sampler.
+    let tripods = sampler
+        .corner_tripod(&mut chunk_rng(seed, usize::MAX))
+        .is_ok();
     let results: Vec<Pass> = (0..passes)
         .into_par_iter()
-        .map(|i| one_pass(part, design, &sampler, &f, seed, i, tol))
+        .map(|i| one_pass(part, design, &sampler, tripods, &f, seed, i, tol))
         .collect();
     let mut ev = SimEvidence {
         seed,
@@ -142,10 +147,12 @@ pub fn simulate_design(
     Ok(ev)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn one_pass(
     part: &Part,
     design: &FenceDesign,
     sampler: &SupportSampler,
+    tripods: bool,
     f: &crate::mechanics::StepFunction,
     seed: u64,
     pass: usize,
@@ -157,7 +164,7 @@ fn one_pass(
         exit_turn: 0.0,
         exit_ratio: 0.0,
     };
-    match run_pass(part, design, sampler, f, seed, pass, tol, &mut out) {
+    match run_pass(part, design, sampler, tripods, f, seed, pass, tol, &mut out) {
         Ok(()) => {}
         Err(why) => out.failure = Some(format!("pass {pass}: {why}")),
     }
@@ -169,6 +176,7 @@ fn run_pass(
     part: &Part,
     design: &FenceDesign,
     sampler: &SupportSampler,
+    tripods: bool,
     f: &crate::mechanics::StepFunction,
     seed: u64,
     pass: usize,
@@ -181,10 +189,11 @@ fn run_pass(
     // whose corner triangles all have the CM on an edge, a square) four corners.
     let support = if pass % 2 == 0 {
         sampler.tripod(&mut rng)
+    } else if tripods {
+        sampler.corner_tripod(&mut rng)
     } else {
         sampler
-            .corner_tripod(&mut rng)
-            .or_else(|_| sampler.corner_k_point(&mut rng, 4))
+            .corner_k_point(&mut rng, 4)
             .or_else(|_| sampler.k_point(&mut rng, 6))
     }
     .map_err(|e| e.to_string())?;
@@ -227,7 +236,13 @@ fn run_pass(
     // The part's lowest y does not matter: it moves along +y until it touches.
     let mut cm_y_floor = f64::NEG_INFINITY;
     let n = design.fences.len();
-    let sopts = SimOptions::default();
+    // 1/100 rad per step: the simulated travel converges to about 1e-3 relative (the
+    // alignment tests of `mechanics::simulate` use 1/400); the ratios checked are far below
+    // 1 - 1e-3 or fail outright.
+    let sopts = SimOptions {
+        max_step: 1.0 / 100.0,
+        record: false,
+    };
     for i in 0..n {
         let fence = &design.fences[i];
         let line = line_of(design, i);
@@ -245,7 +260,7 @@ fn run_pass(
             );
         // n·(cm − anchor) = −mh with cm = (cm_x, y): n.x (cm_x − ax) + n.y (y − ay) = −mh.
         let y = line.anchor.y + (-mh - line.n.x * (cm_x - line.anchor.x)) / line.n.y;
-        if y < cm_y_floor - 4e-3 * design.part_radius {
+        if y < cm_y_floor - 1e-2 * design.part_radius {
             return Err(format!(
                 "fence {}: the part would have to move upstream to touch it (it is not \
                  upstream of the fence when it leaves the previous one: CM at y = {:.6}, \
@@ -258,9 +273,9 @@ fn run_pass(
         let cm = Vec2::new(cm_x, y);
         let contact = cm + rot(hull[j], theta);
         let s_first = line.t.dot(&(contact - line.anchor));
-        // After an exit, the exit simulator's last step may carry the part up to 0.002 a
+        // After an exit, the exit simulator's last step may carry the part up to 0.005 a
         // (its step's displacement bound) past the moment it left the tip.
-        let slack = if i == 0 { 1e-9 } else { 4e-3 } * design.part_radius;
+        let slack = if i == 0 { 1e-9 } else { 1e-2 } * design.part_radius;
         if !(s_first >= -slack && s_first <= line.len + slack) {
             return Err(format!(
                 "fence {}: first contact {:.6} along it, outside 0..{:.6}",
