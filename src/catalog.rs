@@ -527,6 +527,9 @@ pub fn sync_catalog(
     Ok(report)
 }
 
+/// Fence designs (`NAME.fences.ron`) for a catalog's parts: see [`crate::fences::catalog`].
+pub use crate::fences::catalog::{sync_fence_designs, FenceFile, FenceFileState};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -611,6 +614,3 @@ mod tests {
         assert_eq!((r.changed.len(), r.up_to_date, r.failed), (0, 2, 0));
     }
 }
-
-/// Fence designs (`NAME.fences.ron`) for a catalog's parts: see [`crate::fences::catalog`].
-pub use crate::fences::catalog::{sync_fence_designs, FenceFile, FenceFileState};

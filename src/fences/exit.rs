@@ -62,6 +62,7 @@ fn cross(a: Vec2, b: Vec2) -> f64 {
 ///
 /// [`MechanicsError::InvalidParameter`] for an edge whose foot is not inside it (not a
 /// stable edge) or a bad step; the COR solver's errors.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_exit(
     hull: &[Vec2],
     support: &Support,

@@ -266,7 +266,7 @@ impl Belt {
             );
         }
         let (lo, hi) = (self.min_angle.to_degrees(), self.max_angle.to_degrees());
-        if !(lo.is_finite() && lo >= 1.0 && lo < 89.0) {
+        if !(1.0..89.0).contains(&lo) {
             return bad(
                 "min angle",
                 format!("must be at least 1° and below 89°, got {lo}°"),

@@ -68,7 +68,7 @@ fn parse_entry(s: &str) -> Result<(f64, f64), String> {
         .ok_or_else(|| format!("must be X0,X1, got {s:?}"))?;
     let x0 = crate::flags::distance(a)?;
     let x1 = crate::flags::distance(b)?;
-    if !(x0 < x1) {
+    if x0 >= x1 {
         return Err(format!("must be X0,X1 with X0 < X1, got {s}"));
     }
     Ok((x0, x1))
