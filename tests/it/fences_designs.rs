@@ -73,6 +73,33 @@ fn designs_for_the_parts_library_verify() {
     assert!(designed >= 3);
 }
 
+/// Every committed design file reads back and verifies field by field (the simulation
+/// rerun with its seed).
+#[test]
+fn committed_designs_verify() {
+    let tol = Tolerances::default();
+    let dir = crate::cli_support::root().join("strategies");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.ends_with(".fences.ron") {
+            continue;
+        }
+        let d = pushplan::fences::file::read(&path).unwrap();
+        let p = load(&format!("{}.ron", d.part));
+        let m = verify_design(&p, &d, &tol);
+        assert!(m.is_empty(), "{name}: {m:?}");
+        assert_eq!(
+            d.belt_width,
+            12.0 * diameter(&p),
+            "{name}: the catalog's belt"
+        );
+        n += 1;
+    }
+    assert!(n >= 3, "{n} designs");
+}
+
 /// A tampered design is caught, by field.
 #[test]
 fn a_changed_field_is_named() {

@@ -18,7 +18,8 @@ fn strategies() -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(root().join("strategies"))
         .expect("strategies/")
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".ron"))
+        // Fence designs have their own format (checked in `fences_designs.rs`).
+        .filter(|n| n.ends_with(".ron") && !n.ends_with(".fences.ron"))
         .collect();
     v.sort();
     v

@@ -16,7 +16,8 @@ use crate::output::{
 };
 
 /// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
-/// orientation; replay the plan exactly before writing it.
+/// orientation; replay the plan exactly before writing it. Conveyor fences over a belt:
+/// `pushplan plan fences PART.ron --belt-width W` (flags: `pushplan plan fences --help`).
 ///
 /// Exit status: 0 plan found and verified, 1 no plan exists (the reason is printed),
 /// 2 error (bad part file, unwritable output).
