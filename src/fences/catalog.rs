@@ -74,6 +74,20 @@ pub fn sync_fence_designs(
         let planned = crate::io::load_part_with(part_file, &tol)
             .map_err(|e| (false, e.to_string()))
             .and_then(|part| {
+                let stem = part_file
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                if part.name() != stem {
+                    return Err((
+                        false,
+                        format!(
+                            "{}: the part's name {:?} differs from the file name {stem:?}",
+                            part_file.display(),
+                            part.name()
+                        ),
+                    ));
+                }
                 let belt = catalog_belt(diameter(&part));
                 match design(&part, &belt, &DesignOptions::default()) {
                     Ok(d) => file::to_ron(&d, header).map_err(|e| (false, e.to_string())),
