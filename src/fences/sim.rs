@@ -24,6 +24,21 @@
 //! simulated travel to guaranteed (must be ≤ 1), the largest exit turn and its ratio to the
 //! bound (must be ≤ 1). Passes whose first contact is within the start margin of an unstable
 //! equilibrium are drawn again (the first fence's distance does not cover them).
+//!
+//! # Numbers
+//!
+//! `pushplan plan fences PART --belt-width W --sim-passes 10000` (seed 1) on the designs of
+//! `strategies/`: the rectangle (780 mm belt, 2 fences) 0 failures, travel at most 0.908 of
+//! the guarantee, exit turn at most 33.419° for a 33.440° fence (0.9994 of the bound); the
+//! square (1 fence) 0 failures, 0.921, 0.9988; the equilateral triangle (1 fence) 0 failures,
+//! 0.553, 0.9993. The exit bound is tight: corner supports turn the edge almost all the way
+//! to the belt's direction.
+//!
+//! # Step sizes
+//!
+//! The alignment runs at 1/100 rad per step and the exit at 1/200 rad with at most 0.005 a
+//! of CM motion per step; the hand-over checks allow 0.01 a for the exit's last step, which
+//! may carry the part past the moment it left the tip.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};

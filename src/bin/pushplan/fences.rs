@@ -234,7 +234,7 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
         out,
         "  verified: exact replay of {} classes, smallest window margin {}°; belt simulation \
          (seed {}): {} passes, {} failures, travel ≤ {:.4} of guaranteed, exit turn ≤ {:.3}° \
-         ({:.4} of its bound)",
+         ({:.5} of its bound)",
         v.classes_checked,
         crate::output::opt_deg(v.min_margin_deg),
         s.seed,
