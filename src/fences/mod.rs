@@ -655,7 +655,6 @@ pub fn edge_of_normal(part: &Part, normal: f64, tol: f64) -> Option<usize> {
 /// written).
 pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDesign, FenceError> {
     belt.validate()?;
-    let tol = opts.tolerances;
     let a = part.radius();
     let d = diameter(part);
     if belt.entry.1 - belt.entry.0 < d * (1.0 - 1e-12) {
@@ -682,112 +681,11 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             ),
         });
     }
-    let mut caps = Vec::new();
-    let mut b = belt.max_angle;
-    let step = ANGLE_STEP_DEG.to_radians();
-    while b >= belt.min_angle - 1e-12 {
-        caps.push(b);
-        b -= step;
-    }
-    if caps.last().is_none_or(|&c| c > belt.min_angle + 1e-12) {
-        caps.push(belt.min_angle);
-    }
-    let mut best: Option<FenceDesign> = None;
-    let mut geometry_failures: Vec<(Vec<PlannedFence>, String)> = Vec::new();
-    let mut plan_failure: Option<String> = None;
-    for &cap in &caps {
-        let margin = 0.5 * cap + opts.angle_tolerance;
-        if margin >= 0.25 * PI {
-            plan_failure.get_or_insert(format!(
-                "fence angles up to {:.1}° hand on exit windows too wide to plan with (the \
-                 margins must stay below 45°)",
-                cap.to_degrees()
-            ));
-            continue;
-        }
-        let model = FenceModel::new(part, belt.min_angle, cap, &tol);
-        let popts = PlanOptions {
-            tolerances: tol,
-            angle_tolerance: margin,
-            start_margin: opts.start_margin,
-            ..PlanOptions::default()
-        };
-        let plan = match crate::planners::plan(&model, &popts) {
-            Ok(p) => p,
-            Err(e @ (PlanError::Unorientable { .. } | PlanError::SearchLimit { .. })) => {
-                // Keep the widest windows' reason.
-                plan_failure.get_or_insert(format!(
-                    "with fence angles up to {:.1}° every exit window is up to that wide and \
-                     the next fence must hold it with {:.2}° to spare on each side of its \
-                     centre: {e}",
-                    cap.to_degrees(),
-                    margin.to_degrees()
-                ));
-                continue;
-            }
-            Err(e) => return Err(e.into()),
-        };
-        let sides: Vec<(Side, f64)> = plan
-            .steps
-            .iter()
-            .map(|s| model.push_angle(s.angle).expect("a window's angle"))
-            .collect();
-        let provisional = provisional_design(part, belt, &sides, opts);
-        let replay = crate::verify::fences::replay(part, &provisional, &tol);
-        if !replay.verified {
-            plan_failure = Some(format!(
-                "the plan for fence angles up to {:.1}° does not replay: {}",
-                cap.to_degrees(),
-                replay.problems.join("; ")
-            ));
-            continue;
-        }
-        // Clean release at every tip, from every edge the fence leaves the part on.
-        let mut release_ok = true;
-        for ((side, beta), r) in sides.iter().zip(&replay.fences) {
-            for w in &r.exit_windows_deg {
-                let theta = w.0.to_radians() + if *side == Side::Left { 0.0 } else { *beta };
-                let normal = angle::normalize(side.push_angle(*beta) + PI - theta);
-                match edge_of_normal(part, normal, 1e-6) {
-                    Some(e) if releases_cleanly(part, e, *side, *beta, tol.angle) => {}
-                    _ => release_ok = false,
-                }
-            }
-        }
-        if !release_ok {
-            plan_failure.get_or_insert(format!(
-                "with fence angles up to {:.1}° the tip would catch the part on the next edge \
-                 (a hull corner wider than 180° minus the fence angle)",
-                cap.to_degrees()
-            ));
-            continue;
-        }
-        let planned: Vec<PlannedFence> = sides
-            .iter()
-            .zip(&replay.fences)
-            .map(|(&(side, beta), r)| PlannedFence {
-                side,
-                beta,
-                distance: r.distance,
-            })
-            .collect();
-        match complete(part, belt, provisional, &replay, &planned) {
-            Ok(design) => {
-                let better = match &best {
-                    None => true,
-                    Some(b) => {
-                        design.fences.len() < b.fences.len()
-                            || (design.fences.len() == b.fences.len()
-                                && design.belt_length < b.belt_length)
-                    }
-                };
-                if better {
-                    best = Some(design);
-                }
-            }
-            Err(reason) => geometry_failures.push((planned, reason)),
-        }
-    }
+    let Search {
+        best,
+        geometry_failures,
+        plan_failure,
+    } = search(part, belt, opts)?;
     let Some(mut design) = best else {
         // The smallest width over every plan that failed only for its geometry.
         let narrowest = geometry_failures
@@ -809,10 +707,11 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         return Err(FenceError::Infeasible {
             reason: format!(
                 "no sequence of alternating fences with angles {:.1}°..{:.1}° orients the part: \
-                 {}; try a wider angle range (a smaller --min-angle) or a smaller angle tolerance",
+                 {}; {}",
                 belt.min_angle.to_degrees(),
                 belt.max_angle.to_degrees(),
-                plan_failure.unwrap_or_else(|| "no plan".into())
+                plan_failure.unwrap_or_else(|| "no plan".into()),
+                wider_ranges(part, belt, opts)
             ),
         });
     };
@@ -955,6 +854,162 @@ fn complete(
     design.verification.classes_checked = replay.classes_checked;
     design.verification.min_margin_deg = replay.min_margin_deg;
     Ok(design)
+}
+
+/// What [`search`] found.
+struct Search {
+    best: Option<FenceDesign>,
+    geometry_failures: Vec<(Vec<PlannedFence>, String)>,
+    plan_failure: Option<String>,
+}
+
+/// The planner's loop over the largest fence angle (module docs, *Planner*): the best
+/// design that fits (not yet simulated), the plans that failed only for their geometry, and
+/// the reason of the widest windows' failure.
+fn search(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<Search, FenceError> {
+    let tol = opts.tolerances;
+    let mut caps = Vec::new();
+    let mut b = belt.max_angle;
+    let step = ANGLE_STEP_DEG.to_radians();
+    while b >= belt.min_angle - 1e-12 {
+        caps.push(b);
+        b -= step;
+    }
+    if caps.last().is_none_or(|&c| c > belt.min_angle + 1e-12) {
+        caps.push(belt.min_angle);
+    }
+    let mut best: Option<FenceDesign> = None;
+    let mut geometry_failures: Vec<(Vec<PlannedFence>, String)> = Vec::new();
+    let mut plan_failure: Option<String> = None;
+    for &cap in &caps {
+        let margin = 0.5 * cap + opts.angle_tolerance;
+        if margin >= 0.25 * PI {
+            plan_failure.get_or_insert(format!(
+                "fence angles up to {:.1}° hand on exit windows too wide to plan with (the \
+                 margins must stay below 45°)",
+                cap.to_degrees()
+            ));
+            continue;
+        }
+        let model = FenceModel::new(part, belt.min_angle, cap, &tol);
+        let popts = PlanOptions {
+            tolerances: tol,
+            angle_tolerance: margin,
+            start_margin: opts.start_margin,
+            ..PlanOptions::default()
+        };
+        let plan = match crate::planners::plan(&model, &popts) {
+            Ok(p) => p,
+            Err(e @ (PlanError::Unorientable { .. } | PlanError::SearchLimit { .. })) => {
+                // Keep the widest windows' reason.
+                plan_failure.get_or_insert(format!(
+                    "with fence angles up to {:.1}° every exit window is up to that wide and \
+                     the next fence must hold it with {:.2}° to spare on each side of its \
+                     centre: {e}",
+                    cap.to_degrees(),
+                    margin.to_degrees()
+                ));
+                continue;
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let sides: Vec<(Side, f64)> = plan
+            .steps
+            .iter()
+            .map(|s| model.push_angle(s.angle).expect("a window's angle"))
+            .collect();
+        let provisional = provisional_design(part, belt, &sides, opts);
+        let replay = crate::verify::fences::replay(part, &provisional, &tol);
+        if !replay.verified {
+            plan_failure = Some(format!(
+                "the plan for fence angles up to {:.1}° does not replay: {}",
+                cap.to_degrees(),
+                replay.problems.join("; ")
+            ));
+            continue;
+        }
+        // Clean release at every tip, from every edge the fence leaves the part on.
+        let mut release_ok = true;
+        for ((side, beta), r) in sides.iter().zip(&replay.fences) {
+            for w in &r.exit_windows_deg {
+                let theta = w.0.to_radians() + if *side == Side::Left { 0.0 } else { *beta };
+                let normal = angle::normalize(side.push_angle(*beta) + PI - theta);
+                match edge_of_normal(part, normal, 1e-6) {
+                    Some(e) if releases_cleanly(part, e, *side, *beta, tol.angle) => {}
+                    _ => release_ok = false,
+                }
+            }
+        }
+        if !release_ok {
+            plan_failure.get_or_insert(format!(
+                "with fence angles up to {:.1}° the tip would catch the part on the next edge \
+                 (a hull corner wider than 180° minus the fence angle)",
+                cap.to_degrees()
+            ));
+            continue;
+        }
+        let planned: Vec<PlannedFence> = sides
+            .iter()
+            .zip(&replay.fences)
+            .map(|(&(side, beta), r)| PlannedFence {
+                side,
+                beta,
+                distance: r.distance,
+            })
+            .collect();
+        match complete(part, belt, provisional, &replay, &planned) {
+            Ok(design) => {
+                let better = match &best {
+                    None => true,
+                    Some(b) => {
+                        design.fences.len() < b.fences.len()
+                            || (design.fences.len() == b.fences.len()
+                                && design.belt_length < b.belt_length)
+                    }
+                };
+                if better {
+                    best = Some(design);
+                }
+            }
+            Err(reason) => geometry_failures.push((planned, reason)),
+        }
+    }
+    Ok(Search {
+        best,
+        geometry_failures,
+        plan_failure,
+    })
+}
+
+/// Which wider angle ranges would give a design (the belt's width aside), in words.
+fn wider_ranges(part: &Part, belt: &Belt, opts: &DesignOptions) -> String {
+    let lo0 = belt.min_angle.to_degrees();
+    let hi0 = belt.max_angle.to_degrees();
+    for (lo, hi) in [(5.0, 45.0), (5.0, 60.0), (2.0, 80.0)] {
+        if lo >= lo0 - 1e-9 && hi <= hi0 + 1e-9 {
+            continue;
+        }
+        let wider = Belt {
+            min_angle: f64::min(lo, lo0).to_radians(),
+            max_angle: f64::max(hi, hi0).to_radians(),
+            ..*belt
+        };
+        if let Ok(s) = search(part, &wider, opts) {
+            if s.best.is_some() || !s.geometry_failures.is_empty() {
+                return format!(
+                    "with fence angles {:.1}°..{:.1}° a sequence exists (--min-angle {} \
+                     --max-angle {}; it may need a wider belt)",
+                    wider.min_angle.to_degrees(),
+                    wider.max_angle.to_degrees(),
+                    wider.min_angle.to_degrees(),
+                    wider.max_angle.to_degrees()
+                );
+            }
+        }
+    }
+    "no wider range up to 2°..80° gives one either (the exit windows, each as wide as its \
+     fence's angle, do not fit the part's capture intervals)"
+        .into()
 }
 
 #[cfg(test)]

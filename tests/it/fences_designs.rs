@@ -248,3 +248,24 @@ proptest! {
         designs_verify_or_are_refused(v)?;
     }
 }
+
+/// Angle limits too tight are refused with the range that would work, or the statement that
+/// none up to 2°..80° does.
+#[test]
+fn tight_angle_limits_are_refused_with_the_range_needed() {
+    let p = load("rectangle.ron");
+    let mut belt = Belt::new(800.0);
+    belt.min_angle = 15f64.to_radians();
+    belt.max_angle = 16f64.to_radians();
+    let err = design(&p, &belt, &quick()).unwrap_err().to_string();
+    assert!(err.contains("--min-angle 5 --max-angle 45"), "{err}");
+    // And that range does give a design, on a belt wide enough.
+    let mut wider = Belt::new(2000.0);
+    wider.min_angle = 5f64.to_radians();
+    assert!(design(&p, &wider, &quick()).is_ok());
+    let t = load("t-part.ron");
+    let err = design(&t, &Belt::new(800.0), &quick())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no wider range"), "{err}");
+}
