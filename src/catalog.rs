@@ -527,6 +527,9 @@ pub fn sync_catalog(
     Ok(report)
 }
 
+/// Fence designs (`NAME.fences.ron`) for a catalog's parts: see [`crate::fences::catalog`].
+pub use crate::fences::catalog::{sync_fence_designs, FenceFile, FenceFileState};
+
 #[cfg(test)]
 mod tests {
     use super::*;

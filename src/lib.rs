@@ -26,6 +26,7 @@
 //! | simulated fence advances against the guaranteed bound: supports, statistics | [`mechanics::align_stats`] |
 //! | gripper close-rate feasibility: guaranteed ranges, critical closure, hinge grasp | [`grasp`] |
 //! | SVG pictures | [`render`] |
+//! | conveyor fence design: belt, fences, exit windows, belt simulation | [`fences`] |
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
@@ -37,6 +38,7 @@ pub mod analysis;
 pub mod angle;
 pub mod catalog;
 pub mod error;
+pub mod fences;
 pub mod fsutil;
 pub mod geometry;
 pub mod grasp;

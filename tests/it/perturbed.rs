@@ -67,7 +67,12 @@ proptest! {
             let period = pp.plan.period;
             // The last action's angle error moves the final orientation with it, and so
             // may an edge normal turned by the vertex tolerance.
-            let slack = angle_tol + (2.0 * tols.vertex / shortest_edge).min(1.0).asin() + 1e-6;
+            // A part symmetric only to within its tolerances ends within the difference
+            // between its copies of the orientation claimed modulo the smaller period.
+            let slack = angle_tol
+                + (2.0 * tols.vertex / shortest_edge).min(1.0).asin()
+                + pp.plan.symmetry_slack.unwrap_or(0.0)
+                + 1e-6;
             for _ in 0..6 {
                 let (dx, dy) = in_disk(&mut rng, tols.cm);
                 let moved: Vec<(f64, f64)> = v

@@ -8,7 +8,7 @@ use pushplan::action::PlanKind;
 use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
-use pushplan::verify::verify_plan;
+use pushplan::verify::{verify_plan, verify_plan_modulo};
 use pushplan::{Error, PlanError, Tolerances, Vec2};
 
 use crate::cli_support::{run, text};
@@ -30,7 +30,13 @@ fn with_tolerance(deg: f64) -> PlanOptions {
 fn replayed_margin(p: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Option<f64>, Error> {
     let pp = plan_part(p, kind, opts)?;
     let f = kind.function(p, &Tolerances::default());
-    let r = verify_plan(&f, &pp.plan.angles(), &Tolerances::default()).expect("replay");
+    let tol = Tolerances::default();
+    // A part symmetric only to within the tolerances is oriented modulo that symmetry.
+    let r = match pp.plan.symmetry_slack {
+        Some(slack) => verify_plan_modulo(&f, &pp.plan.angles(), &tol, pp.plan.period, slack),
+        None => verify_plan(&f, &pp.plan.angles(), &tol),
+    }
+    .expect("replay");
     assert!(r.is_verified(), "{}: {r:?}", p.name());
     Ok(r.min_margin)
 }
