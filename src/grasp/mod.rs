@@ -175,6 +175,10 @@ pub enum Doubt {
     UnstableEquilibrium,
     /// The rotation passes a knife edge: the part may stop there or go on.
     KnifeEdge,
+    /// Guaranteed for the nominal jaw and part, but within the angle tolerance plus the
+    /// breakpoints' movement of a range's end: a jaw set that far off, or a part as made,
+    /// may not be (see [`eroded`]).
+    Tolerance,
 }
 
 /// What happens to one initial orientation.
@@ -591,6 +595,28 @@ fn available(opening: f64, swept: f64, kappa: f64) -> f64 {
     } else {
         room
     }
+}
+
+/// The ranges that hold for a pushing jaw set up to `by` (radians) off its nominal angle,
+/// and for a part as made whose push breakpoints and normals move by up to the rest of
+/// `by`: each range eroded by `by` at both ends, those that vanish left out.
+///
+/// A jaw turned by `δ` meets a part at world orientation `θ` as the nominal jaw meets one at
+/// `θ + δ`, so the orientations guaranteed for every `|δ| ≤ by` are those whose whole
+/// neighbourhood `[θ − by, θ + by]` is guaranteed nominally. A breakpoint that moves by up
+/// to the allowance moves an unstable-equilibrium end with it. The closure ends move only
+/// through the bound's dependence on the CM (relative changes of order `δ_cm / |v|`), which
+/// the erosion does not add.
+pub fn eroded(ranges: &[GuaranteedRange], by: f64) -> Vec<GuaranteedRange> {
+    ranges
+        .iter()
+        .filter(|r| r.to - r.from > 2.0 * by)
+        .map(|r| GuaranteedRange {
+            from: angle::normalize(r.from + by),
+            to: angle::normalize(r.from + by) + (r.to - r.from - 2.0 * by),
+            ..*r
+        })
+        .collect()
 }
 
 /// The total measure (radians) of a list of ranges.

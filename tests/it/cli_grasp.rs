@@ -24,6 +24,10 @@ fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
         "30",
         "--range",
         "-3,3",
+        "--angle-tol",
+        "0",
+        "--cm-tol",
+        "0",
         "--json",
     ]);
     assert_eq!(code, 0, "{j:#}");
@@ -43,6 +47,36 @@ fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
     let gamma = j["critical_convergence_deg"].as_f64().unwrap();
     assert!(gamma > 30.0 && gamma <= 90.0, "{gamma}");
     assert_eq!(j["range"]["guaranteed"], true);
+    // With the default jaw angle and part tolerances every range shrinks at both ends, by
+    // the same amount, and ±3° then needs a slower closure than γ = 30°.
+    let (d, code) = json(&[
+        "grasp",
+        &hinge,
+        "--opening",
+        "45",
+        "--convergence",
+        "30",
+        "--range",
+        "-3,3",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{d:#}");
+    assert_eq!(d["angle_tolerance_deg"], 0.5);
+    let robust = d["guaranteed_ranges_deg"].as_array().unwrap();
+    assert_eq!(robust.len(), ranges.len());
+    let pair = |r: &serde_json::Value| (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
+    let (a0, b0) = pair(&ranges[0]);
+    let (a1, b1) = pair(&robust[0]);
+    let shrink = a1 - a0;
+    assert!(shrink > 0.5 && shrink < 0.6, "{shrink}");
+    for (r, e) in robust.iter().zip(ranges) {
+        let ((a1, b1), (a0, b0)) = (pair(r), pair(e));
+        assert!((a1 - a0 - shrink).abs() < 1e-9 && (b0 - b1 - shrink).abs() < 1e-9);
+    }
+    assert!((b0 - b1 - shrink).abs() < 1e-9);
+    assert_eq!(d["range"]["guaranteed"], false);
+    let slower = d["range"]["critical_convergence_deg"].as_f64().unwrap();
+    assert!(slower < 30.0 && slower < gamma, "{slower} vs {gamma}");
 }
 
 #[test]
@@ -67,21 +101,32 @@ fn an_orientation_verdict_carries_its_distances() {
     let p = v["available_push"].as_f64().unwrap();
     assert_eq!(v["guaranteed"], d < p);
     assert_eq!(code, if d < p { 0 } else { 1 });
-    // Flush: guaranteed, with an unbounded critical closure (null).
-    let (j, code) = json(&[
-        "grasp",
-        &rect,
-        "--opening",
-        "26",
-        "--speed-ratio",
-        "1000",
-        "--orientation",
-        "0",
-        "--json",
-    ]);
+    // Flush for an exact jaw: guaranteed, with an unbounded critical closure (null).
+    let flush = |extra: &[&str]| {
+        let mut args = vec![
+            "grasp",
+            &rect,
+            "--opening",
+            "26",
+            "--speed-ratio",
+            "1000",
+            "--orientation",
+            "0",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&args)
+    };
+    let (j, code) = flush(&["--angle-tol", "0", "--cm-tol", "0"]);
     assert_eq!(code, 0);
     assert_eq!(j["verdict"]["guaranteed"], true);
     assert!(j["verdict"]["critical_closure"].is_null());
+    // A jaw that may be 0.5° off does not meet it flush, and this closure leaves no time to
+    // turn: guaranteed only nominally.
+    let (j, code) = flush(&[]);
+    assert_eq!(code, 1);
+    assert_eq!(j["verdict"]["guaranteed"], false);
+    assert_eq!(j["verdict"]["doubt"], "tolerance");
 }
 
 #[test]

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use pushplan::action::PlanKind;
 use pushplan::grasp::{measure, Closure, GraspModel, GuaranteedRange, Requirement, Verdict};
 use pushplan::Tolerances;
 
@@ -63,6 +64,28 @@ pub struct GraspArgs {
     /// stdout instead of the table.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// The error of the jaw's angle as set on the gripper, in degrees: the ranges stated
+    /// hold for a jaw up to DEG off (each range is shrunk by it at both ends).
+    #[arg(
+        long = "angle-tol",
+        value_name = "DEG",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
+    pub angle_tol: f64,
+    /// How far the real CM may be from the part file's, in the part's units. Default: 0.001
+    /// times the part's circumscribed radius. The ranges also shrink by how far this moves
+    /// the push function's breakpoints.
+    #[arg(long = "cm-tol", value_name = "LEN", allow_hyphen_values = true)]
+    pub cm_tol: Option<f64>,
+    /// How far the real vertices may be from the part file's, in the part's units.
+    #[arg(
+        long = "vertex-tol",
+        value_name = "LEN",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub vertex_tol: f64,
 }
 
 /// The largest `--closure` and `--speed-ratio`: a closure of 10⁶ already leaves a
@@ -166,6 +189,11 @@ struct GraspJson {
     opening: f64,
     closure: ClosureJson,
     slant_deg: f64,
+    /// The jaw angle error the ranges hold for (degrees).
+    angle_tolerance_deg: f64,
+    /// The CM and vertex tolerances they hold for (the part's units).
+    cm_tolerance: f64,
+    vertex_tolerance: f64,
     jaw_direction_deg: f64,
     guaranteed_ranges_deg: Vec<[f64; 2]>,
     ranges: Vec<RangeJson>,
@@ -211,13 +239,46 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     let slant = args.slant.to_radians();
     let model = GraspModel::new(&part, slant, &tol)
         .map_err(|e| anyhow::anyhow!("--slant: {}", crate::output::mechanics_message(&e)))?;
-    let ranges = model.ranges(args.opening, kappa);
-    let verdict = args
-        .orientation
-        .map(|o| model.verdict(o.to_radians(), args.opening, kappa));
+    anyhow::ensure!(
+        args.angle_tol.is_finite() && (0.0..45.0).contains(&args.angle_tol),
+        "--angle-tol must be at least 0 and below 45 degrees, got {}",
+        args.angle_tol
+    );
+    let mut tols = pushplan::action::robust::PartTolerances::default_for(&part);
+    if let Some(cm) = args.cm_tol {
+        tols.cm = cm;
+    }
+    tols.vertex = args.vertex_tol;
+    for (flag, v) in [("--cm-tol", tols.cm), ("--vertex-tol", tols.vertex)] {
+        anyhow::ensure!(
+            v.is_finite() && v >= 0.0 && v < part.radius(),
+            "{flag} must be at least 0 and below the part's circumscribed radius {:.4} {}, got {v}",
+            part.radius(),
+            part.units()
+        );
+    }
+    // The ranges hold for a jaw up to the angle tolerance off and for a part as made
+    // (breakpoints moved by the allowance).
+    let allowance = pushplan::action::robust::angle_allowance(&part, PlanKind::Push, &tols);
+    let shrink = args.angle_tol.to_radians() + allowance;
+    let ranges = pushplan::grasp::eroded(&model.ranges(args.opening, kappa), shrink);
+    let verdict = args.orientation.map(|o| {
+        let mut v = model.verdict(o.to_radians(), args.opening, kappa);
+        if v.guaranteed && !pushplan::grasp::contains(&ranges, v.theta) {
+            v.guaranteed = false;
+            v.doubt = Some(pushplan::grasp::Doubt::Tolerance);
+        }
+        v
+    });
     let requirement = args.range.map(|(a, b)| {
-        let from = a.to_radians();
-        model.requirement(from, from + (b - a).to_radians(), args.opening, kappa)
+        // Every orientation within the tolerances of the range must be guaranteed.
+        let from = a.to_radians() - shrink;
+        model.requirement(
+            from,
+            from + (b - a).to_radians() + 2.0 * shrink,
+            args.opening,
+            kappa,
+        )
     });
     if let Some(svg) = &args.svg {
         let text = pushplan::render::grasp::grasp_svg(
@@ -248,6 +309,9 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
             kappa,
         },
         slant_deg: args.slant,
+        angle_tolerance_deg: args.angle_tol,
+        cm_tolerance: tols.cm,
+        vertex_tolerance: tols.vertex,
         jaw_direction_deg: pushplan::grasp::JAW_DIRECTION.to_degrees(),
         guaranteed_ranges_deg: ranges
             .iter()
@@ -334,6 +398,14 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
     )?;
     writeln!(
         out,
+        "  holds for a jaw within {}° of its angle, a CM within {:.4} {u} and vertices within \
+         {:.4} {u} of the part file's",
+        deg3(j.angle_tolerance_deg),
+        j.cm_tolerance,
+        j.vertex_tolerance
+    )?;
+    writeln!(
+        out,
         "  guaranteed ranges ({}, {:.3}° in all):",
         j.ranges.len(),
         j.guaranteed_measure_deg
@@ -390,6 +462,11 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
                 }
                 Some(pushplan::grasp::Doubt::UnstableEquilibrium) => {
                     " (at an unstable equilibrium: the part may turn either way)".to_string()
+                }
+                Some(pushplan::grasp::Doubt::Tolerance) => {
+                    " (guaranteed for the nominal jaw and part only: within the angle \
+                     tolerance plus the breakpoints' movement of a range's end)"
+                        .to_string()
                 }
                 None => String::new(),
             }
