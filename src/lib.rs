@@ -34,6 +34,7 @@
 pub mod action;
 pub mod analysis;
 pub mod angle;
+pub mod batch;
 pub mod catalog;
 pub mod error;
 pub mod fsutil;

@@ -5,11 +5,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod align;
+mod batch;
 mod flags;
 mod locus;
 mod output;
 mod part;
 mod plan;
+mod report;
 mod strategies;
 mod verify;
 
@@ -36,6 +38,10 @@ enum Command {
     Verify(verify::VerifyArgs),
     /// Write (or --check) the strategy files of every part in a folder.
     Strategies(strategies::StrategiesArgs),
+    /// Plan a catalog of part files and folders in parallel, with a report; shardable.
+    Batch(batch::BatchArgs),
+    /// Merge the batch reports of an output folder and check every part was planned once.
+    Report(report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +60,8 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Strategies(args) => strategies::run(&args),
+        Command::Batch(args) => batch::run(&args),
+        Command::Report(args) => report::run(&args),
     };
     match result {
         Ok(code) => code,
