@@ -384,9 +384,10 @@ impl BatchOptions {
     /// whose header states another fingerprint is planned again.
     pub fn fingerprint(&self) -> String {
         let text = format!(
-            "pushplan {} {:?}",
+            "pushplan {} {:?} evidence {}",
             env!("CARGO_PKG_VERSION"),
-            self.catalog.plan
+            self.catalog.plan,
+            self.catalog.evidence_runs
         );
         format!("{:016x}", stable_hash(text.as_bytes()))
     }
@@ -429,6 +430,8 @@ pub enum FailureReason {
     Planner,
     /// A plan did not verify (a bug).
     NotVerified,
+    /// The simulated evidence contradicts the plan.
+    Evidence,
     /// The strategy file could not be rendered or written.
     Write,
 }
@@ -442,6 +445,7 @@ impl FailureReason {
             FailureReason::NameClash => "name-clash",
             FailureReason::Planner => "planner",
             FailureReason::NotVerified => "not-verified",
+            FailureReason::Evidence => "evidence",
             FailureReason::Write => "write",
         }
     }
@@ -787,6 +791,7 @@ fn plan_input(
                         CatalogFailure::NameMismatch { .. } => FailureReason::BadName,
                         CatalogFailure::Plan { .. } => FailureReason::Planner,
                         CatalogFailure::NotVerified { .. } => FailureReason::NotVerified,
+                        CatalogFailure::Evidence { .. } => FailureReason::Evidence,
                         CatalogFailure::Render { .. } => FailureReason::Write,
                     });
                     rec.message = Some(f.to_string());

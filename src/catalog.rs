@@ -34,6 +34,10 @@ pub struct CatalogOptions {
     pub plan: PlanOptions,
     /// The header comment of every file ([`crate::strategy::to_ron`]).
     pub header: String,
+    /// Simulated runs of each plan's Monte-Carlo evidence ([`crate::evidence`]; seed
+    /// [`crate::evidence::default_seed`]); 0 for none. A plan whose evidence fails is
+    /// refused ([`CatalogFailure::Evidence`]).
+    pub evidence_runs: usize,
 }
 
 impl CatalogOptions {
@@ -54,6 +58,7 @@ impl CatalogOptions {
             kinds: PlanKind::ALL.to_vec(),
             plan: PlanOptions::default(),
             header: header.into(),
+            evidence_runs: crate::evidence::DEFAULT_RUNS,
         }
     }
 }
@@ -108,6 +113,17 @@ pub enum CatalogFailure {
         path: PathBuf,
         /// The plan kind.
         kind: PlanKind,
+    },
+    /// The simulator's evidence contradicts the plan (a failed run or a simulated travel
+    /// above the guaranteed one): a bug, or a knife edge the bounds missed.
+    #[error("{path}: the {kind} plan's simulated evidence fails: {message}", path = path.display(), kind = kind.name())]
+    Evidence {
+        /// The part file.
+        path: PathBuf,
+        /// The plan kind.
+        kind: PlanKind,
+        /// The first failure, in words.
+        message: String,
     },
     /// The strategy file could not be rendered.
     #[error("{message}")]
@@ -348,7 +364,31 @@ fn plan_file(
             kind,
         });
     }
-    let file = round_for_file(plan.strategy_file(part));
+    let mut file = round_for_file(plan.strategy_file(part));
+    if opts.evidence_runs > 0 {
+        // From the plan as the file states it, which `pushplan verify` recomputes.
+        let stated = file.to_plan().map_err(|e| CatalogFailure::Render {
+            message: format!("{}: {e}", path.display()),
+        })?;
+        let seed = crate::evidence::default_seed(part, kind);
+        let ev = crate::evidence::compute(
+            part,
+            &stated,
+            opts.evidence_runs,
+            seed,
+            &opts.plan.tolerances,
+        );
+        if !ev.holds() {
+            return Err(CatalogFailure::Evidence {
+                path: path.to_path_buf(),
+                kind,
+                message: ev.first_failure.clone().unwrap_or_else(|| {
+                    format!("largest simulated/guaranteed ratio {}", ev.max_ratio)
+                }),
+            });
+        }
+        file.evidence = Some(ev);
+    }
     let text = to_ron(&file, &opts.header).map_err(|e| CatalogFailure::Render {
         message: format!("{e:#}"),
     })?;

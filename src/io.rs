@@ -20,6 +20,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub mod dxf;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error as ThisError;
 
@@ -169,7 +171,8 @@ impl PartFileError {
     }
 }
 
-/// Loads and validates a part file with the default [`Tolerances`].
+/// Loads and validates a part file with the default [`Tolerances`]: RON, or DXF for a
+/// `*.dxf` file ([`dxf`], default options).
 ///
 /// # Errors
 ///
@@ -186,6 +189,12 @@ pub fn load_part(path: impl AsRef<Path>) -> Result<Part, PartFileError> {
 /// As [`load_part`].
 pub fn load_part_with(path: impl AsRef<Path>, tol: &Tolerances) -> Result<Part, PartFileError> {
     let path = path.as_ref();
+    if path
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("dxf"))
+    {
+        return dxf::load_dxf(path, tol);
+    }
     let bytes = std::fs::read(path).map_err(|source| PartFileError::Read {
         path: path.to_path_buf(),
         source,

@@ -37,6 +37,7 @@ pub mod angle;
 pub mod batch;
 pub mod catalog;
 pub mod error;
+pub mod evidence;
 pub mod fsutil;
 pub mod geometry;
 pub mod io;

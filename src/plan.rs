@@ -237,6 +237,11 @@ pub struct StrategyFile {
     pub vertex_tolerance: Option<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
+    /// Monte-Carlo evidence from the quasi-static simulator ([`crate::evidence`]); absent
+    /// in files written without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_inner", deserialize_with = "de_inner")]
+    pub evidence: Option<crate::evidence::Evidence>,
 }
 
 impl StrategyFile {
@@ -275,6 +280,7 @@ impl StrategyFile {
             cm_tolerance: plan.part_tolerances.map(|t| t.cm),
             vertex_tolerance: plan.part_tolerances.map(|t| t.vertex),
             verification,
+            evidence: None,
         }
     }
 
@@ -374,6 +380,19 @@ fn ser_some<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Err
         Some(x) => s.serialize_f64(*x),
         None => s.serialize_none(),
     }
+}
+
+fn ser_inner<T: Serialize, S: serde::Serializer>(v: &Option<T>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => x.serialize(s),
+        None => s.serialize_none(),
+    }
+}
+
+fn de_inner<'de, T: Deserialize<'de>, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
 }
 
 fn de_some<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {

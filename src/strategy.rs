@@ -262,6 +262,7 @@ mod tests {
                 min_margin_deg: None,
                 final_orientations_deg: vec![90.000_000_000_1],
             },
+            evidence: None,
         }
     }
 

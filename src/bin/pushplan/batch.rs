@@ -37,10 +37,29 @@ pub struct BatchArgs {
     /// inside a Slurm array job: SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// Simulated runs of each plan's Monte-Carlo evidence (quasi-static simulator, seed from
+    /// the part's geometry hash and the kind), stored in every plan file; 0 for none. A plan
+    /// whose evidence fails is refused. At most 100000.
+    #[arg(long, value_name = "N", default_value_t = pushplan::evidence::DEFAULT_RUNS, value_parser = evidence_runs)]
+    pub evidence: usize,
     /// Write the machine-readable report OUTDIR/report.json (report.I-of-N.json for a
     /// shard) as well; `pushplan report OUTDIR` merges them.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--evidence`: 0 to 100000 runs.
+pub fn evidence_runs(s: &str) -> Result<usize, String> {
+    let v: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a whole number >= 0: {s:?}"))?;
+    if v > 100_000 {
+        return Err(format!(
+            "must be at most 100000 (about 100 s per plan at the ceiling), got {s}"
+        ));
+    }
+    Ok(v)
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
@@ -70,6 +89,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         None => Shard::from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::ALL),
     };
     let mut catalog = CatalogOptions::new(HEADER);
+    catalog.evidence_runs = args.evidence;
     if !args.kinds.is_empty() {
         let mut kinds = Vec::new();
         for &k in &args.kinds {

@@ -84,6 +84,11 @@ pub struct PlanArgs {
         allow_hyphen_values = true
     )]
     pub vertex_tol: f64,
+    /// Simulated runs of the plan's Monte-Carlo evidence (quasi-static simulator; seed from
+    /// the part's geometry hash and the kind), stored in the strategy file; 0 for none. A
+    /// plan whose evidence fails is refused (exit 2). At most 100000.
+    #[arg(long, value_name = "N", default_value_t = pushplan::evidence::DEFAULT_RUNS, value_parser = crate::batch::evidence_runs)]
+    pub evidence: usize,
 }
 
 /// Header of written strategy files.
@@ -165,7 +170,24 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         pp.report.failures.len(),
         pp.report.final_orientations.len()
     );
-    let file = rounded(pp.strategy_file(&part));
+    let mut file = rounded(pp.strategy_file(&part));
+    if args.evidence > 0 {
+        let stated = file.to_plan()?;
+        let seed = pushplan::evidence::default_seed(&part, kind);
+        let ev = pushplan::evidence::compute(&part, &stated, args.evidence, seed, &tol);
+        anyhow::ensure!(
+            ev.holds(),
+            "{}: the {} plan's simulated evidence fails ({} of {} runs; largest \
+             simulated/guaranteed {}): {}; nothing written",
+            args.part.display(),
+            kind_word(kind),
+            ev.failures,
+            ev.runs,
+            ev.max_ratio,
+            ev.first_failure.as_deref().unwrap_or("ratio above 1")
+        );
+        file.evidence = Some(ev);
+    }
     if let Some(out) = &args.output {
         let text = strategy_ron(&file, HEADER)?;
         write_output(out, text.as_bytes(), "-o")?;
@@ -273,6 +295,14 @@ fn print(args: &PlanArgs, pp: &PartPlan, file: &StrategyFile, units: &str) -> st
             crate::output::deg3(file.angle_tolerance_deg),
             cm,
             vertex
+        )?;
+    }
+    if let Some(e) = &file.evidence {
+        writeln!(
+            out,
+            "  simulated: {} runs (seed {}; {} tripods, {} k-point, {} rim supports), {} \
+             failures, largest simulated/guaranteed {}",
+            e.runs, e.seed, e.tripods, e.k_point_supports, e.rim_supports, e.failures, e.max_ratio
         )?;
     }
     writeln!(out, "  geometry hash {}", file.geometry_hash)?;

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pushplan::error::PlanError;
+use pushplan::evidence::EvidenceCheck;
 use pushplan::plan::StrategyFile;
 use pushplan::verify::{default_part_path, verify_strategy, FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
@@ -18,8 +19,11 @@ use crate::output::{opt_deg, read_strategy};
 /// states (part name, margins, guaranteed distances and their total, final orientations and
 /// normal, period, verification evidence), listing each one that differs.
 ///
-/// Exit status: 0 verified, 1 the plan does not orient the part or a stated field is not
-/// what the part gives, 2 error (bad file, part not found, geometry hash differs).
+/// When the file carries simulated evidence, recompute it from its seed and runs with the
+/// quasi-static simulator and say whether it matches.
+///
+/// Exit status: 0 verified, 1 the plan does not orient the part, a stated field is not
+/// what the part gives, or the simulated evidence differs or fails, 2 error (bad file, part not found, geometry hash differs).
 #[derive(Debug, clap::Args)]
 pub struct VerifyArgs {
     /// The strategy file (RON).
@@ -57,12 +61,36 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         ),
         Err(e) => anyhow::bail!("{}: {e}", args.plan.display()),
     };
-    let ok = check.is_verified();
+    // The simulated evidence, recomputed from the file's seed and runs.
+    let evidence = match (&file.evidence, file.to_plan()) {
+        (Some(stated), Ok(plan)) => Some(pushplan::evidence::check(stated, &part, &plan, &tol)),
+        _ => None,
+    };
+    let evidence_ok = evidence
+        .as_ref()
+        .is_none_or(|e| e.matches() && e.recomputed.holds());
+    let ok = check.is_verified() && evidence_ok;
     let (report, mismatches) = (&check.report, &check.mismatches);
     let printed = if args.json {
-        print_json(args, &part_path, &file, report, mismatches, ok)
+        print_json(
+            args,
+            &part_path,
+            &file,
+            report,
+            mismatches,
+            evidence.as_ref(),
+            ok,
+        )
     } else {
-        print_table(args, &part_path, &file, report, mismatches, ok)
+        print_table(
+            args,
+            &part_path,
+            &file,
+            report,
+            mismatches,
+            evidence.as_ref(),
+            ok,
+        )
     };
     match printed {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
@@ -101,6 +129,7 @@ fn print_json(
     file: &StrategyFile,
     report: &VerifyReport,
     mismatches: &[FieldMismatch],
+    evidence: Option<&EvidenceCheck>,
     ok: bool,
 ) -> std::io::Result<()> {
     let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
@@ -121,6 +150,12 @@ fn print_json(
             "step": c.step,
         })).collect::<Vec<_>>(),
         "mismatches": mismatches,
+        "evidence": evidence.map(|e| json!({
+            "stated": e.stated,
+            "recomputed": e.recomputed,
+            "matches": e.matches(),
+            "holds": e.recomputed.holds(),
+        })),
     });
     let mut out = crate::output::stdout();
     serde_json::to_writer_pretty(&mut out, &v)?;
@@ -134,6 +169,7 @@ fn print_table(
     file: &StrategyFile,
     report: &VerifyReport,
     mismatches: &[FieldMismatch],
+    evidence: Option<&EvidenceCheck>,
     ok: bool,
 ) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
@@ -187,12 +223,41 @@ fn print_table(
     for m in mismatches {
         writeln!(out, "  mismatch: {m}")?;
     }
+    match evidence {
+        None => writeln!(out, "  simulated evidence: none in the file")?,
+        Some(e) => {
+            let r = &e.recomputed;
+            writeln!(
+                out,
+                "  simulated evidence (seed {}): {} runs, {} simulated steps, {} failures, \
+                 largest simulated/guaranteed {}: {}",
+                r.seed,
+                r.runs,
+                r.simulated_steps,
+                r.failures,
+                r.max_ratio,
+                match (e.matches(), r.holds()) {
+                    (true, true) => "matches the file".to_string(),
+                    (false, _) => format!(
+                        "DIFFERS from the file ({} failures, largest ratio {})",
+                        e.stated.failures, e.stated.max_ratio
+                    ),
+                    (true, false) => "matches the file, but the plan FAILS it".to_string(),
+                }
+            )?;
+            if let Some(f) = &r.first_failure {
+                writeln!(out, "  first failed run: {f}")?;
+            }
+        }
+    }
     writeln!(
         out,
         "  {}",
         if ok {
             "VERIFIED: every initial orientation ends in one orientation modulo the period, \
              and every stated field is what the part gives"
+        } else if report.is_verified() && mismatches.is_empty() {
+            "NOT VERIFIED: the simulated evidence does not match the file or fails"
         } else if report.is_verified() {
             "NOT VERIFIED: the file states fields the part does not give"
         } else {

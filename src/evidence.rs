@@ -1,0 +1,547 @@
+//! Monte-Carlo evidence for a plan from the quasi-static simulator, reproducible from a seed.
+//!
+//! The exact replay ([`crate::verify`]) proves that a plan orients the part; the evidence
+//! checks the *distances* it states, by a different route: each run draws an initial
+//! orientation and a support distribution and plays the whole plan through a simulator
+//! that knows nothing of the bounds, comparing every simulated fence (or jaw) travel with
+//! the step's `guaranteed_distance` and the final orientation with the plan's.
+//!
+//! # A run
+//!
+//! Run `r` draws from `ChaCha8Rng` seeded with [`Evidence::seed`] on stream `r`
+//! ([`crate::mechanics::sample::chunk_rng`]), so the result depends only on the part, the
+//! plan, the seed and the number of runs, never on the threads:
+//!
+//! 1. an initial part-frame normal `ψ₀` facing the first fence, uniform on the circle,
+//!    drawn again while it lies within the plan's start margin of a breakpoint (the
+//!    guarantee is for those starts only; at a breakpoint the part balances);
+//! 2. for pushes, a support distribution inside the part's own polygon, cycling through
+//!    four families: a random tripod and a random k-point support (`k` from 4 to 8) of
+//!    section 3.3, and a tripod and a k-point support on the polygon's corners (rim
+//!    supports: the COR-locus extremes come from them);
+//! 3. each step is simulated from the orientation the previous simulated step left:
+//!    pushes with [`crate::mechanics::simulate::simulate_part`] (a fence perpendicular to
+//!    its motion, the part's hull about its CM), squeezes with [`simulate_squeeze`];
+//! 4. a **failure** is a simulated travel above the step's guaranteed distance (beyond the
+//!    simulator's step tolerance [`STEP_TOLERANCE`] and round-off), a final orientation
+//!    that is not one of the plan's modulo its period, or a simulation that does not
+//!    finish. The largest ratio of simulated to guaranteed travel is kept; it must not
+//!    exceed 1 (up to the same tolerance).
+//!
+//! # Squeezes: no support is sampled
+//!
+//! Between frictionless parallel jaws that both touch, the part can only turn the way that
+//! lowers the jaw separation, and the separation is the width `w(ψ)` at every instant,
+//! whatever the support distribution ([`crate::action::distance`]). [`simulate_squeeze`]
+//! therefore integrates the rotation from the hull's width directly (steps of at most
+//! 1/400 rad down the width, then bisection on the sign of `w′` to the minimum), without a
+//! support; `supports` counts 0 for squeeze runs. The phase before the second jaw touches
+//! is not part of the guaranteed distance and is not simulated.
+//!
+//! # Cost and the default number of runs
+//!
+//! A simulated push takes about 0.1–1 ms (hundreds of steps of a Newton solve for the
+//! COR); a run of a plan costs its steps' sum. [`DEFAULT_RUNS`] is 16: see the README
+//! ("Batch planning") for the measured cost per plan.
+
+use std::f64::consts::PI;
+
+use rand::Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::Part;
+use crate::mechanics::sample::chunk_rng;
+use crate::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
+use crate::mechanics::support::{corner_tripods, Support, SupportSampler};
+use crate::mechanics::StepFunction;
+use crate::plan::{Plan, PlanKind};
+use crate::{angle, Tolerances, Vec2};
+
+/// The default number of simulated runs per plan (`--evidence`), chosen from the measured
+/// cost (module docs, README): enough to meet each support family four times and to start
+/// from many orientation classes, cheap enough that evidence does not dominate a batch.
+pub const DEFAULT_RUNS: usize = 16;
+
+/// How far (radians) a simulated final orientation may lie from the plan's.
+pub const FINAL_ORIENTATION_TOLERANCE: f64 = 1e-6;
+
+/// Decimal places of [`Evidence::max_ratio`] in files.
+const RATIO_DECIMALS: i32 = 6;
+
+/// The evidence stored with a plan (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Evidence {
+    /// Simulated runs of the whole plan.
+    pub runs: usize,
+    /// The seed of the runs' random streams.
+    pub seed: u64,
+    /// Random tripods (push runs).
+    pub tripods: usize,
+    /// Random k-point supports (push runs).
+    pub k_point_supports: usize,
+    /// Tripods and k-point supports on the polygon's corners (push runs).
+    pub rim_supports: usize,
+    /// Simulated steps (pushes or squeezes) in all.
+    pub simulated_steps: usize,
+    /// Runs that failed (must be 0).
+    pub failures: usize,
+    /// The largest simulated travel over the guaranteed one (must be at most 1), rounded to
+    /// 6 decimals; 0 when no step has a finite guaranteed distance.
+    pub max_ratio: f64,
+    /// The first failed run's description, when any failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_failure: Option<String>,
+}
+
+impl Evidence {
+    /// Whether the evidence supports the plan: no failure and no ratio above 1 (up to the
+    /// simulator's step tolerance).
+    pub fn holds(&self) -> bool {
+        self.failures == 0 && self.max_ratio <= 1.0 + STEP_TOLERANCE
+    }
+}
+
+/// The seed of a part's plan of `kind` when none is given: a stable hash of the geometry
+/// hash and the kind, so that a plan's evidence is reproducible and files are byte-stable.
+pub fn default_seed(part: &Part, kind: PlanKind) -> u64 {
+    let text = format!("{}:{}", part.geometry_hash(), kind.name());
+    crate::batch::stable_hash(text.as_bytes())
+}
+
+/// The width `w(ψ)` of the hull along `ψ` and its derivative `w′(ψ)`.
+fn width_and_slope(hull: &[Vec2], psi: f64) -> (f64, f64) {
+    let (s, c) = psi.sin_cos();
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut vhi, mut vlo) = (Vec2::zeros(), Vec2::zeros());
+    for v in hull {
+        let h = v.x * c + v.y * s;
+        if h > hi {
+            hi = h;
+            vhi = *v;
+        }
+        if h < lo {
+            lo = h;
+            vlo = *v;
+        }
+    }
+    let d = vhi - vlo;
+    (hi - lo, -d.x * s + d.y * c)
+}
+
+/// Simulates a squeeze of frictionless parallel jaws both touching a part whose hull (about
+/// its CM) has part-frame normal `psi` facing one jaw: the part turns down the width until
+/// it reaches a minimum. Returns `(jaw closure, rotation of ψ)`; the part's world
+/// orientation turns by minus that rotation. `None` when `psi` is at a stationary point of
+/// the width (a balanced start) or the minimum is not found within a turn.
+pub fn simulate_squeeze(hull: &[Vec2], psi: f64) -> Option<(f64, f64)> {
+    let (w0, slope0) = width_and_slope(hull, psi);
+    if slope0 == 0.0 || !slope0.is_finite() {
+        return None;
+    }
+    let dir = -slope0.signum();
+    let h = 1.0 / 400.0;
+    let mut a = psi;
+    for _ in 0..(2.0 * PI / h) as usize + 2 {
+        let b = a + dir * h;
+        let (_, slope) = width_and_slope(hull, b);
+        if slope * dir >= 0.0 {
+            // The width stops falling between a and b: bisect on the sign of w′.
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let (_, s) = width_and_slope(hull, mid);
+                if s * dir >= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let end = 0.5 * (lo + hi);
+            let (w1, _) = width_and_slope(hull, end);
+            return Some((w0 - w1, end - psi));
+        }
+        a = b;
+    }
+    None
+}
+
+/// One run's outcome.
+#[derive(Debug, Clone, Default)]
+struct RunOutcome {
+    tripods: usize,
+    k_point: usize,
+    rim: usize,
+    steps: usize,
+    max_ratio: f64,
+    failure: Option<String>,
+}
+
+/// The supports of a push run's family `family` (module docs): a random tripod, a random
+/// k-point support, a tripod on the hull's corners holding the CM (`corners`, when there is
+/// one), a k-point support on the corners. A family the part cannot give (a rectangle has
+/// no corner tripod with the CM strictly inside) falls back to the next one, and the counts
+/// say what was drawn.
+fn draw_support(
+    sampler: &SupportSampler,
+    corners: &[Support],
+    family: usize,
+    rng: &mut rand_chacha::ChaCha8Rng,
+    out: &mut RunOutcome,
+) -> Result<Support, String> {
+    let mut last = String::new();
+    for f in [family, 3, 0] {
+        let r = match f {
+            0 => sampler.tripod(rng).map(|s| (s, 0)),
+            1 => {
+                let k = rng.random_range(4..=8);
+                sampler.k_point(rng, k).map(|s| (s, 1))
+            }
+            2 if !corners.is_empty() => {
+                let i = rng.random_range(0..corners.len());
+                Ok((corners[i].clone(), 2))
+            }
+            2 => continue,
+            _ => {
+                let k = rng.random_range(4..=8);
+                sampler.corner_k_point(rng, k).map(|s| (s, 2))
+            }
+        };
+        match r {
+            Ok((s, kind)) => {
+                match kind {
+                    0 => out.tripods += 1,
+                    1 => out.k_point += 1,
+                    _ => out.rim += 1,
+                }
+                return Ok(s);
+            }
+            Err(e) => last = e.to_string(),
+        }
+    }
+    Err(format!("drawing a support: {last}"))
+}
+
+fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
+    let d = (a - b).rem_euclid(p);
+    d.min(p - d)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_once(
+    part: &Part,
+    plan: &Plan,
+    function: &StepFunction,
+    sampler: Option<&SupportSampler>,
+    corners: &[Support],
+    seed: u64,
+    r: usize,
+    tol: &Tolerances,
+) -> RunOutcome {
+    let mut out = RunOutcome::default();
+    let mut rng = chunk_rng(seed, r);
+    let fail = |out: &mut RunOutcome, m: String| {
+        out.failure = Some(format!("run {r}: {m}"));
+    };
+    // 1. The start, away from the breakpoints by the start margin.
+    let margin = plan.start_margin.max(tol.angle);
+    let mut psi0 = None;
+    for _ in 0..10_000 {
+        let p = rng.random_range(0.0..2.0 * PI);
+        if matches!(
+            function.locate(p, margin),
+            crate::mechanics::StepOutcome::Inside(_)
+        ) {
+            psi0 = Some(p);
+            break;
+        }
+    }
+    let Some(psi0) = psi0 else {
+        fail(&mut out, "no start outside the start margin".into());
+        return out;
+    };
+    // 2. The support (pushes).
+    let support = match (plan.kind, sampler) {
+        (PlanKind::Push, Some(s)) => match draw_support(s, corners, r % 4, &mut rng, &mut out) {
+            Ok(s) => Some(s),
+            Err(m) => {
+                fail(&mut out, m);
+                return out;
+            }
+        },
+        _ => None,
+    };
+    // 3. The steps. World orientation θ with ψ = φ + π − θ.
+    let sim = SimOptions::default();
+    let slack = 1e-9 * part.radius();
+    let mut theta = plan.steps[0].angle + PI - psi0;
+    for (i, step) in plan.steps.iter().enumerate() {
+        let psi = angle::normalize(step.angle + PI - theta);
+        let (travel, rotation) = match (plan.kind, &support) {
+            (PlanKind::Push, Some(sup)) => {
+                match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
+                    Ok(s) => (s.advance, s.rotation),
+                    Err(e) => {
+                        fail(&mut out, format!("step {i}: the simulation failed: {e}"));
+                        return out;
+                    }
+                }
+            }
+            (PlanKind::Squeeze, _) => match simulate_squeeze(part.hull(), psi) {
+                Some((closure, dpsi)) => (closure, -dpsi),
+                None => {
+                    fail(
+                        &mut out,
+                        format!("step {i}: the squeeze found no stable width"),
+                    );
+                    return out;
+                }
+            },
+            #[allow(unreachable_patterns)]
+            _ => {
+                fail(
+                    &mut out,
+                    format!("no simulator for {} plans", plan.kind.name()),
+                );
+                return out;
+            }
+        };
+        out.steps += 1;
+        let g = step.guaranteed_distance;
+        if g.is_finite() {
+            if travel > g * (1.0 + STEP_TOLERANCE) + slack {
+                fail(
+                    &mut out,
+                    format!(
+                        "step {i} from ψ = {:.6}°: simulated travel {travel} exceeds the \
+                         guaranteed {g}",
+                        psi.to_degrees()
+                    ),
+                );
+            }
+            if g > 0.0 {
+                out.max_ratio = out.max_ratio.max(travel / g);
+            }
+        }
+        theta += rotation;
+    }
+    // 4. The final orientation.
+    let near = plan
+        .final_orientations
+        .iter()
+        .map(|&t| dist_mod(theta, t, plan.period))
+        .fold(f64::INFINITY, f64::min);
+    if near > FINAL_ORIENTATION_TOLERANCE && out.failure.is_none() {
+        fail(
+            &mut out,
+            format!(
+                "ends at {:.6}°, {:.3e} rad from the plan's final orientation",
+                angle::normalize(theta).to_degrees(),
+                near
+            ),
+        );
+    }
+    out
+}
+
+/// Simulates `runs` runs of `plan` on `part` from `seed` (module docs), in parallel.
+///
+/// `runs == 0` gives an evidence of no runs.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::evidence::{compute, default_seed};
+/// use pushplan::plan::PlanKind;
+/// use pushplan::planners::{part::plan_part, PlanOptions};
+///
+/// let part = pushplan::io::load_part("parts/rectangle.ron").unwrap();
+/// let pp = plan_part(&part, PlanKind::Push, &PlanOptions::default()).unwrap();
+/// let tol = pushplan::Tolerances::default();
+/// let ev = compute(&part, &pp.plan, 8, default_seed(&part, PlanKind::Push), &tol);
+/// assert_eq!((ev.runs, ev.failures), (8, 0));
+/// assert!(ev.max_ratio > 0.0 && ev.max_ratio <= 1.0);
+/// ```
+pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerances) -> Evidence {
+    let function = plan.kind.function(part, tol);
+    let cm = part.center_of_mass();
+    let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+    let sampler = match plan.kind {
+        PlanKind::Push => match SupportSampler::polygon(&polygon, tol) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                return Evidence {
+                    runs,
+                    seed,
+                    tripods: 0,
+                    k_point_supports: 0,
+                    rim_supports: 0,
+                    simulated_steps: 0,
+                    failures: runs,
+                    max_ratio: 0.0,
+                    first_failure: Some(format!("no supports inside the part: {e}")),
+                }
+            }
+        },
+        _ => None,
+    };
+    let corners = match plan.kind {
+        PlanKind::Push => corner_tripods(part.hull(), 64),
+        _ => Vec::new(),
+    };
+    let outcomes: Vec<RunOutcome> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            run_once(
+                part,
+                plan,
+                &function,
+                sampler.as_ref(),
+                &corners,
+                seed,
+                r,
+                tol,
+            )
+        })
+        .collect();
+    let scale = 10f64.powi(RATIO_DECIMALS);
+    let max_ratio = outcomes.iter().map(|o| o.max_ratio).fold(0.0, f64::max);
+    Evidence {
+        runs,
+        seed,
+        tripods: outcomes.iter().map(|o| o.tripods).sum(),
+        k_point_supports: outcomes.iter().map(|o| o.k_point).sum(),
+        rim_supports: outcomes.iter().map(|o| o.rim).sum(),
+        simulated_steps: outcomes.iter().map(|o| o.steps).sum(),
+        failures: outcomes.iter().filter(|o| o.failure.is_some()).count(),
+        max_ratio: (max_ratio * scale).round() / scale,
+        first_failure: outcomes.iter().find_map(|o| o.failure.clone()),
+    }
+}
+
+/// The result of [`check`]: the evidence a file states against the one recomputed from its
+/// seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvidenceCheck {
+    /// What the file states.
+    pub stated: Evidence,
+    /// What the simulator gives now from the same seed and number of runs.
+    pub recomputed: Evidence,
+}
+
+impl EvidenceCheck {
+    /// Whether the two are the same (the ratio to its 6 decimals, within one unit of the
+    /// last place for round-off across platforms).
+    pub fn matches(&self) -> bool {
+        let (a, b) = (&self.stated, &self.recomputed);
+        (
+            a.runs,
+            a.seed,
+            a.tripods,
+            a.k_point_supports,
+            a.rim_supports,
+        ) == (
+            b.runs,
+            b.seed,
+            b.tripods,
+            b.k_point_supports,
+            b.rim_supports,
+        ) && (a.simulated_steps, a.failures) == (b.simulated_steps, b.failures)
+            && (a.max_ratio - b.max_ratio).abs() <= 1.5 * 10f64.powi(-RATIO_DECIMALS)
+    }
+}
+
+/// Recomputes the evidence of a plan from its stated seed and runs.
+pub fn check(stated: &Evidence, part: &Part, plan: &Plan, tol: &Tolerances) -> EvidenceCheck {
+    EvidenceCheck {
+        stated: stated.clone(),
+        recomputed: compute(part, plan, stated.runs, stated.seed, tol),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect() -> Part {
+        let tol = Tolerances::default();
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        Part::new(
+            "r",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_squeeze_of_a_rectangle_turns_to_its_narrow_width() {
+        let p = rect();
+        // 10° off the long side facing the jaw: turns back to ψ = 90° (width 25).
+        let psi = (90.0f64 + 10.0).to_radians();
+        let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
+        let w0 = 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
+        assert!((closure - (w0 - 25.0)).abs() < 1e-9, "{closure}");
+        assert!((dpsi + 10f64.to_radians()).abs() < 1e-9, "{dpsi}");
+        // At a width maximum (the diagonal) the squeeze is balanced either way: no answer
+        // is forced; just off it, each side goes to its own minimum.
+        let diag = (25.0f64).atan2(60.0);
+        let (_, a) = simulate_squeeze(p.hull(), diag - 1e-3).unwrap();
+        let (_, b) = simulate_squeeze(p.hull(), diag + 1e-3).unwrap();
+        assert!(a < 0.0 && b > 0.0, "{a} {b}");
+    }
+
+    #[test]
+    fn evidence_is_reproducible_and_independent_of_threads() {
+        let p = rect();
+        let tol = Tolerances::default();
+        let pp = crate::planners::part::plan_part(
+            &p,
+            PlanKind::Push,
+            &crate::planners::PlanOptions::default(),
+        )
+        .unwrap();
+        let a = compute(&p, &pp.plan, 12, 7, &tol);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let b = pool.install(|| compute(&p, &pp.plan, 12, 7, &tol));
+        assert_eq!(a, b);
+        assert_eq!(a.tripods + a.k_point_supports + a.rim_supports, 12);
+        assert!(a.holds(), "{a:?}");
+        let c = compute(&p, &pp.plan, 12, 8, &tol);
+        assert_ne!(a.max_ratio, c.max_ratio, "another seed draws other runs");
+    }
+
+    #[test]
+    fn a_plan_with_a_halved_distance_fails_its_evidence() {
+        let p = rect();
+        let tol = Tolerances::default();
+        for kind in [PlanKind::Push, PlanKind::Squeeze] {
+            let pp = crate::planners::part::plan_part(
+                &p,
+                kind,
+                &crate::planners::PlanOptions::default(),
+            )
+            .unwrap();
+            let mut plan = pp.plan.clone();
+            for s in &mut plan.steps {
+                s.guaranteed_distance *= 0.3;
+            }
+            let ev = compute(&p, &plan, 16, 1, &tol);
+            assert!(ev.failures > 0 && !ev.holds(), "{kind:?}: {ev:?}");
+            assert!(ev.first_failure.unwrap().contains("exceeds the guaranteed"));
+            // A wrong final orientation fails too.
+            let mut plan = pp.plan.clone();
+            for t in &mut plan.final_orientations {
+                *t = angle::normalize(*t + 0.3);
+            }
+            let ev = compute(&p, &plan, 4, 1, &tol);
+            assert_eq!(ev.failures, 4, "{kind:?}: {ev:?}");
+        }
+    }
+}
