@@ -522,10 +522,12 @@ pub fn load_dxf(path: impl AsRef<Path>, tol: &Tolerances) -> Result<Part, PartFi
 /// # Examples
 ///
 /// ```
-/// use dxf::entities::{Entity, EntityType, LwPolyline, LwPolylineVertex};
+/// use dxf::entities::{Entity, EntityType, LwPolyline};
+/// use dxf::LwPolylineVertex;
 /// let dir = tempfile::tempdir().unwrap();
 /// let path = dir.path().join("plate.dxf");
 /// let mut d = dxf::Drawing::new();
+/// d.header.version = dxf::enums::AcadVersion::R2018; // LWPOLYLINE needs R14 or later
 /// d.header.default_drawing_units = dxf::enums::Units::Millimeters;
 /// let mut p = LwPolyline::default();
 /// p.set_is_closed(true);

@@ -15,6 +15,7 @@ mod cli_hygiene;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod dxf_parts;
 mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;

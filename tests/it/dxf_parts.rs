@@ -1,0 +1,313 @@
+//! Parts from DXF files: files written by the tests with the `dxf` crate, and hand-made ones
+//! in the R12 and 2018 formats (`tests/parts/dxf/`). Expected values come from the
+//! geometry (areas, centroids of rectangles, semicircles and disks), not from the loader.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use dxf::entities::{Arc, Circle, Entity, EntityType, Line, LwPolyline};
+use dxf::enums::Units;
+use dxf::LwPolylineVertex;
+use dxf::{Drawing, Point};
+use pushplan::io::dxf::{load_dxf_with, DxfOptions};
+use pushplan::io::load_part;
+use pushplan::Tolerances;
+
+use crate::cli_support::{root, run, text};
+
+fn save(dir: &Path, name: &str, entities: Vec<EntityType>, units: Units) -> PathBuf {
+    let mut d = Drawing::new();
+    // LWPOLYLINE and $INSUNITS need R14 and R2000; the crate's default is R12.
+    d.header.version = dxf::enums::AcadVersion::R2018;
+    d.header.default_drawing_units = units;
+    for e in entities {
+        d.add_entity(Entity::new(e));
+    }
+    let path = dir.join(name);
+    d.save_file(&path).expect("save the drawing");
+    path
+}
+
+fn lw(points: &[(f64, f64, f64)], closed: bool) -> EntityType {
+    let mut p = LwPolyline::default();
+    p.set_is_closed(closed);
+    for &(x, y, bulge) in points {
+        p.vertices.push(LwPolylineVertex {
+            x,
+            y,
+            bulge,
+            ..Default::default()
+        });
+    }
+    EntityType::LwPolyline(p)
+}
+
+fn line(a: (f64, f64), b: (f64, f64)) -> EntityType {
+    EntityType::Line(Line::new(
+        Point::new(a.0, a.1, 0.0),
+        Point::new(b.0, b.1, 0.0),
+    ))
+}
+
+fn message(path: &Path) -> String {
+    load_part(path).unwrap_err().to_string()
+}
+
+#[test]
+fn a_closed_lwpolyline_is_the_part_with_units_from_insunits() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = [
+        (0.0, 0.0, 0.0),
+        (40.0, 0.0, 0.0),
+        (40.0, 20.0, 0.0),
+        (0.0, 20.0, 0.0),
+    ];
+    let p = save(dir.path(), "plate.dxf", vec![lw(&sq, true)], Units::Inches);
+    let part = load_part(&p).unwrap();
+    assert_eq!((part.name(), part.units()), ("plate", "in"));
+    assert!((part.area() - 800.0).abs() < 1e-9);
+    assert!((part.center_of_mass() - pushplan::Vec2::new(20.0, 10.0)).norm() < 1e-9);
+    // The same outline with its closing vertex repeated, open flag: still one loop.
+    let mut again = sq.to_vec();
+    again.push((0.0, 0.0, 0.0));
+    let p = save(
+        dir.path(),
+        "plate2.dxf",
+        vec![lw(&again, false)],
+        Units::Millimeters,
+    );
+    let part = load_part(&p).unwrap();
+    assert_eq!((part.vertices().len(), part.units()), (4, "mm"));
+}
+
+#[test]
+fn bulges_and_arcs_are_flattened_within_the_chord_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 30 × 10 slot with a semicircular right end (bulge 1: a half turn, counter-clockwise).
+    let pts = [
+        (0.0, 0.0, 0.0),
+        (30.0, 0.0, 1.0),
+        (30.0, 10.0, 0.0),
+        (0.0, 10.0, 0.0),
+    ];
+    let p = save(
+        dir.path(),
+        "slot.dxf",
+        vec![lw(&pts, true)],
+        Units::Millimeters,
+    );
+    let tol = Tolerances::default();
+    for chord in [0.1, 0.01, 0.001] {
+        let opts = DxfOptions {
+            chord_tol: chord,
+            ..DxfOptions::default()
+        };
+        let part = load_dxf_with(&p, &opts, &tol).unwrap();
+        let exact = 300.0 + PI * 25.0 / 2.0;
+        // Every chord cuts off at most chord × its length: the area error is below
+        // chord × the half circumference, and positive (chords lie inside the arc).
+        let err = exact - part.area();
+        assert!(
+            err > 0.0 && err <= chord * PI * 5.0,
+            "chord {chord}: error {err}"
+        );
+        // Every flattened vertex lies on the arc; every chord midpoint within `chord`.
+        let c = pushplan::Vec2::new(30.0, 5.0);
+        let v = part.vertices();
+        for i in 0..v.len() {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            if a.x > 30.0 + 1e-9 || b.x > 30.0 + 1e-9 {
+                assert!(((a - c).norm() - 5.0).abs() < 1e-9);
+                let sag = 5.0 - (0.5 * (a + b) - c).norm();
+                assert!(sag <= chord + 1e-12, "sagitta {sag} > {chord}");
+            }
+        }
+    }
+    // The same slot as LINEs and an ARC, in shuffled order and directions.
+    let mut arc = Arc::new(Point::new(30.0, 5.0, 0.0), 5.0, -90.0, 90.0);
+    arc.thickness = 0.0;
+    let ents = vec![
+        line((0.0, 10.0), (30.0, 10.0)),
+        EntityType::Arc(arc),
+        line((0.0, 0.0), (0.0, 10.0)),
+        line((30.0, 0.0), (0.0, 0.0)),
+    ];
+    let q = save(dir.path(), "slot2.dxf", ents, Units::Millimeters);
+    let a = load_part(&p).unwrap();
+    let b = load_part(&q).unwrap();
+    assert!((a.area() - b.area()).abs() < 1e-6 * a.area());
+    assert_eq!(a.hull().len(), b.hull().len());
+}
+
+#[test]
+fn holes_move_the_center_of_mass_but_not_the_hull() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = [
+        (0.0, 0.0, 0.0),
+        (40.0, 0.0, 0.0),
+        (40.0, 20.0, 0.0),
+        (0.0, 20.0, 0.0),
+    ];
+    let hole = Circle::new(Point::new(30.0, 10.0, 0.0), 5.0);
+    let p = save(
+        dir.path(),
+        "holed.dxf",
+        vec![lw(&sq, true), EntityType::Circle(hole)],
+        Units::Millimeters,
+    );
+    let tol = Tolerances::default();
+    let opts = DxfOptions {
+        chord_tol: 1e-4,
+        ..DxfOptions::default()
+    };
+    let part = load_dxf_with(&p, &opts, &tol).unwrap();
+    // Plate 800 at x = 20, hole π·25 at x = 30: x = (800·20 − 25π·30) / (800 − 25π).
+    let ah = 25.0 * PI;
+    let x = (800.0 * 20.0 - ah * 30.0) / (800.0 - ah);
+    let cm = part.center_of_mass();
+    assert!(
+        (cm.x - x).abs() < 1e-3 && (cm.y - 10.0).abs() < 1e-9,
+        "{cm:?} vs {x}"
+    );
+    assert!(part.center_of_mass_given());
+    assert_eq!(part.hull().len(), 4);
+    // Plans still come out, verified, for the shifted CM.
+    let pp = pushplan::planners::part::plan_part(
+        &part,
+        pushplan::plan::PlanKind::Push,
+        &pushplan::planners::PlanOptions::default(),
+    )
+    .unwrap();
+    assert!(pp.report.is_verified());
+}
+
+#[test]
+fn bad_drawings_get_an_error_naming_the_entity() {
+    let dir = tempfile::tempdir().unwrap();
+    // Open: three sides of a square.
+    let ents = vec![
+        line((0.0, 0.0), (10.0, 0.0)),
+        line((10.0, 0.0), (10.0, 10.0)),
+        line((10.0, 10.0), (0.0, 10.0)),
+    ];
+    let p = save(dir.path(), "open.dxf", ents, Units::Millimeters);
+    let m = message(&p);
+    assert!(
+        m.contains("open.dxf") && m.contains("open contour") && m.contains("(LINE)"),
+        "{m}"
+    );
+    // A bow tie: the outline crosses itself.
+    let bow = [
+        (0.0, 0.0, 0.0),
+        (10.0, 10.0, 0.0),
+        (10.0, 0.0, 0.0),
+        (0.0, 10.0, 0.0),
+    ];
+    let p = save(
+        dir.path(),
+        "bow.dxf",
+        vec![lw(&bow, true)],
+        Units::Millimeters,
+    );
+    let m = message(&p);
+    assert!(m.contains("crosses itself") && m.contains("entity "), "{m}");
+    // Two loops that cross.
+    let a = [
+        (0.0, 0.0, 0.0),
+        (10.0, 0.0, 0.0),
+        (10.0, 10.0, 0.0),
+        (0.0, 10.0, 0.0),
+    ];
+    let b = [
+        (5.0, 5.0, 0.0),
+        (15.0, 5.0, 0.0),
+        (15.0, 8.0, 0.0),
+        (5.0, 8.0, 0.0),
+    ];
+    let p = save(
+        dir.path(),
+        "cross.dxf",
+        vec![lw(&a, true), lw(&b, true)],
+        Units::Millimeters,
+    );
+    assert!(message(&p).contains("two loops cross"));
+    // A second part beside the first.
+    let c = [
+        (20.0, 0.0, 0.0),
+        (25.0, 0.0, 0.0),
+        (25.0, 5.0, 0.0),
+        (20.0, 5.0, 0.0),
+    ];
+    let p = save(
+        dir.path(),
+        "two.dxf",
+        vec![lw(&a, true), lw(&c, true)],
+        Units::Millimeters,
+    );
+    assert!(message(&p).contains("outside the part's outline"));
+    // No outline at all.
+    let p = save(dir.path(), "empty.dxf", vec![], Units::Millimeters);
+    let m = message(&p);
+    assert!(
+        m.contains("empty.dxf") && m.contains("no closed loop"),
+        "{m}"
+    );
+    // A branch: a fourth line from a corner.
+    let ents = vec![
+        line((0.0, 0.0), (10.0, 0.0)),
+        line((10.0, 0.0), (10.0, 10.0)),
+        line((10.0, 10.0), (0.0, 10.0)),
+        line((0.0, 10.0), (0.0, 0.0)),
+        line((0.0, 0.0), (-5.0, -5.0)),
+    ];
+    let p = save(dir.path(), "branch.dxf", ents, Units::Millimeters);
+    let m = message(&p);
+    assert!(m.contains("branches") || m.contains("open contour"), "{m}");
+    // Not a DXF file at all.
+    let p = dir.path().join("junk.dxf");
+    std::fs::write(&p, b"\x00\xff not a drawing").unwrap();
+    let m = message(&p);
+    assert!(m.contains("junk.dxf") && m.contains("malformed DXF"), "{m}");
+}
+
+#[test]
+fn hand_made_r12_and_2018_files_load() {
+    let dir = root().join("tests/parts/dxf");
+    let r12 = load_part(dir.join("l-plate-r12.dxf")).unwrap();
+    // An L of 50 × 20 and 20 × 15 (written POLYLINE/VERTEX/SEQEND, no $INSUNITS).
+    assert_eq!((r12.units(), r12.vertices().len()), ("unitless", 6));
+    assert!((r12.area() - (50.0 * 20.0 + 20.0 * 15.0)).abs() < 1e-9);
+    let slot = load_part(dir.join("slot-2018.dxf")).unwrap();
+    assert_eq!(slot.units(), "mm");
+    // 30 × 10 with a semicircular end (bulge 1) and a hole of radius 2 at (8, 5).
+    let exact = 300.0 + PI * 25.0 / 2.0;
+    assert!(slot.area() < exact && slot.area() > exact - 0.01 * PI * 5.0);
+    let outer_x = (300.0 * 15.0 + PI * 12.5 * (30.0 + 20.0 / (3.0 * PI))) / exact;
+    let hole = 4.0 * PI;
+    let x = (exact * outer_x - hole * 8.0) / (exact - hole);
+    assert!(
+        (slot.center_of_mass().x - x).abs() < 0.02,
+        "{:?}",
+        slot.center_of_mass()
+    );
+    let m = message(&dir.join("open-square.dxf"));
+    assert!(m.contains("entity 42 (LINE)"), "{m}");
+}
+
+#[test]
+fn the_commands_take_dxf_parts() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = root().join("tests/parts/dxf/slot-2018.dxf");
+    let part = dir.path().join("slot-2018.dxf");
+    std::fs::copy(&src, &part).unwrap();
+    let o = run(dir.path(), &["part", "slot-2018.dxf"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("mm"));
+    let o = run(
+        dir.path(),
+        &["plan", "squeeze", "slot-2018.dxf", "-o", "s.ron"],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let o = run(dir.path(), &["verify", "s.ron", "--part", "slot-2018.dxf"]);
+    assert!(o.status.success(), "{}", text(&o.stdout));
+}
