@@ -1188,3 +1188,66 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
     }
     Ok(m)
 }
+
+/// A synthetic part for benchmarks, tests and demonstrations: a star-shaped polygon of
+/// `vertices` vertices (at least 3) about the origin, at evenly spaced angles jittered by up
+/// to 0.3 of their spacing, at random radii from 20 to 40 mm, drawn from `seed`. Always a
+/// simple polygon (star-shaped about the origin, angles strictly increasing).
+///
+/// # Examples
+///
+/// ```
+/// let f = pushplan::batch::synthetic_part("p0", 7, 12);
+/// assert_eq!(f.vertices.len(), 12);
+/// let text = f.to_ron_string();
+/// assert!(pushplan::io::parse_part(&text, "p0.ron").is_ok());
+/// ```
+pub fn synthetic_part(name: &str, seed: u64, vertices: usize) -> crate::io::PartFile {
+    use rand::{Rng, SeedableRng};
+    let n = vertices.max(3);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let gap = std::f64::consts::TAU / n as f64;
+    let vertices = (0..n)
+        .map(|i| {
+            let t = gap * (i as f64 + rng.random_range(-0.3..0.3));
+            let r = rng.random_range(20.0..40.0);
+            let round = |x: f64| (x * 1e6).round() / 1e6;
+            (round(r * t.cos()), round(r * t.sin()))
+        })
+        .collect();
+    crate::io::PartFile {
+        name: name.to_string(),
+        units: "mm".into(),
+        vertices,
+        center_of_mass: None,
+    }
+}
+
+/// Writes `count` synthetic parts ([`synthetic_part`]) `part-00000.ron`, ... into `dir`
+/// (created if missing), part `i` with seed `seed + i` and a vertex count from `vertices`
+/// (drawn from the same stream). Returns the paths.
+///
+/// # Errors
+///
+/// The I/O error of creating the folder or writing a file.
+pub fn write_synthetic_catalog(
+    dir: &Path,
+    count: usize,
+    seed: u64,
+    vertices: std::ops::RangeInclusive<usize>,
+) -> std::io::Result<Vec<PathBuf>> {
+    use rand::{Rng, SeedableRng};
+    std::fs::create_dir_all(dir)?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let width = count.saturating_sub(1).to_string().len().max(5);
+    (0..count)
+        .map(|i| {
+            let name = format!("part-{i:0width$}");
+            let n = rng.random_range(vertices.clone());
+            let f = synthetic_part(&name, seed.wrapping_add(i as u64), n);
+            let path = dir.join(format!("{name}.ron"));
+            crate::fsutil::write_atomically(&path, f.to_ron_string().as_bytes())?;
+            Ok(path)
+        })
+        .collect()
+}

@@ -33,9 +33,8 @@
 //! Between frictionless parallel jaws that both touch, the part can only turn the way that
 //! lowers the jaw separation, and the separation is the width `w(ψ)` at every instant,
 //! whatever the support distribution ([`crate::action::distance`]). [`simulate_squeeze`]
-//! therefore integrates the rotation from the hull's width directly (steps of at most
-//! 1/400 rad down the width, then bisection on the sign of `w′` to the minimum), without a
-//! support; `supports` counts 0 for squeeze runs. The phase before the second jaw touches
+//! therefore follows the rotation down the hull's width directly (from one edge-flush event
+//! to the next, see there), without a support; `supports` counts 0 for squeeze runs. The phase before the second jaw touches
 //! is not part of the guaranteed distance and is not simulated.
 //!
 //! # Cost and the default number of runs
@@ -131,38 +130,80 @@ fn width_and_slope(hull: &[Vec2], psi: f64) -> (f64, f64) {
 }
 
 /// Simulates a squeeze of frictionless parallel jaws both touching a part whose hull (about
-/// its CM) has part-frame normal `psi` facing one jaw: the part turns down the width until
-/// it reaches a minimum. Returns `(jaw closure, rotation of ψ)`; the part's world
-/// orientation turns by minus that rotation. `None` when `psi` is at a stationary point of
-/// the width (a balanced start) or the minimum is not found within a turn.
+/// its CM, counter-clockwise) has part-frame normal `psi` facing one jaw: the part turns
+/// down the width until it reaches a minimum. Returns `(jaw closure, rotation of ψ)`; the
+/// part's world orientation turns by minus that rotation. `None` when `psi` is at a
+/// stationary point of the width (a balanced start) or the hull has fewer than 3 vertices.
+///
+/// The width is `⟨v₊ − v₋, u(ψ)⟩` for the pair of support vertices `v₊`, `v₋` in
+/// directions `±u(ψ)`, which changes only where a hull edge is flush with a jaw (its normal
+/// at `ψ` or `ψ + π`). Between those events `w″ = −w < 0`: the width has no interior
+/// minimum, and a part turning down the width keeps turning down it until an event. So
+/// the simulation steps from event to event in the direction of descent and stops at the
+/// first event after which the width would rise: exact up to round-off, however narrow the
+/// well (a fixed step would skip wells narrower than itself).
 pub fn simulate_squeeze(hull: &[Vec2], psi: f64) -> Option<(f64, f64)> {
+    let n = hull.len();
+    if n < 3 {
+        return None;
+    }
     let (w0, slope0) = width_and_slope(hull, psi);
     if slope0 == 0.0 || !slope0.is_finite() {
         return None;
     }
     let dir = -slope0.signum();
-    let h = 1.0 / 400.0;
-    let mut a = psi;
-    for _ in 0..(2.0 * PI / h) as usize + 2 {
-        let b = a + dir * h;
-        let (_, slope) = width_and_slope(hull, b);
+    // Events: every edge normal and its opposite, in [0, 2π), sorted.
+    let mut events: Vec<f64> = Vec::with_capacity(2 * n);
+    for i in 0..n {
+        let d = hull[(i + 1) % n] - hull[i];
+        let nu = d.y.atan2(d.x) - PI / 2.0;
+        events.push(angle::normalize(nu));
+        events.push(angle::normalize(nu + PI));
+    }
+    events.sort_by(f64::total_cmp);
+    events.dedup();
+    let m = events.len();
+    let base = angle::normalize(psi);
+    // Index of the first event strictly after `base` (dir > 0) or strictly before it.
+    let mut k = events.partition_point(|&e| e <= base);
+    let mut k = if dir > 0.0 {
+        k % m
+    } else {
+        k = events.partition_point(|&e| e < base);
+        (k + m - 1) % m
+    };
+    let mut travelled = 0.0; // |rotation| so far
+    let mut at = base;
+    for _ in 0..=m {
+        let e = events[k];
+        let step = if dir > 0.0 {
+            (e - at).rem_euclid(2.0 * PI)
+        } else {
+            (at - e).rem_euclid(2.0 * PI)
+        };
+        travelled += step;
+        at = e;
+        let next = events[if dir > 0.0 {
+            (k + 1) % m
+        } else {
+            (k + m - 1) % m
+        }];
+        let gap = if dir > 0.0 {
+            (next - e).rem_euclid(2.0 * PI)
+        } else {
+            (e - next).rem_euclid(2.0 * PI)
+        };
+        let gap = if gap == 0.0 { 2.0 * PI } else { gap };
+        let (_, slope) = width_and_slope(hull, e + dir * 0.5 * gap.min(1e-3));
         if slope * dir >= 0.0 {
-            // The width stops falling between a and b: bisect on the sign of w′.
-            let (mut lo, mut hi) = (a, b);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                let (_, s) = width_and_slope(hull, mid);
-                if s * dir >= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            let end = 0.5 * (lo + hi);
-            let (w1, _) = width_and_slope(hull, end);
-            return Some((w0 - w1, end - psi));
+            let (w1, _) = width_and_slope(hull, e);
+            return Some((w0 - w1, dir * travelled));
         }
-        a = b;
+        k = if dir > 0.0 {
+            (k + 1) % m
+        } else {
+            (k + m - 1) % m
+        };
     }
     None
 }

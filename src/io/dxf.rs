@@ -45,8 +45,8 @@ pub const MAX_CHORDS_PER_ARC: usize = 4096;
 pub struct DxfOptions {
     /// The largest distance from a chord to its arc, in the drawing's units.
     pub chord_tol: f64,
-    /// Ends closer than this fraction of the drawing's size (its bounding box diagonal)
-    /// are one point when loops are joined: `1e-9`.
+    /// Ends closer than this fraction of the drawing's size (the larger side of its
+    /// bounding box) are one point when loops are joined: `1e-9`.
     pub join_tol: f64,
 }
 
@@ -603,7 +603,8 @@ pub fn load_dxf_with(
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
-    let size = (hi - lo).norm();
+    // The larger side of the bounding box (not the diagonal, which overflows near 1e308).
+    let size = (hi - lo).amax();
     let eps = (opts.join_tol * size).max(f64::MIN_POSITIVE);
     let mut loops = join(pieces, eps, path)?;
     loops.retain(|l| l.points.len() >= 3 || l.points.is_empty());
