@@ -10,6 +10,7 @@ mod cli_support;
 mod common;
 
 mod align_sim;
+mod batch_cli;
 mod cli_align;
 mod cli_hygiene;
 mod cli_locus;
