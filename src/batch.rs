@@ -141,8 +141,9 @@ impl Shard {
 
     /// The shard of a Slurm array task, from `SLURM_ARRAY_TASK_ID` and
     /// `SLURM_ARRAY_TASK_COUNT` as given by `var` (`std::env::var` in the command line);
-    /// `None` outside an array job (neither set). A task id is used as is: submit the array
-    /// as `--array=0-(N-1)` (step 1, from 0).
+    /// `None` outside an array job (neither set). The index is the task id less
+    /// `SLURM_ARRAY_TASK_MIN` (0 when unset): submit the array as `--array=0-(N-1)` or
+    /// `--array=1-N`, with step 1 and no gaps.
     ///
     /// # Errors
     ///
@@ -177,7 +178,16 @@ impl Shard {
                 .parse::<usize>()
                 .map_err(|_| err(format!("{s:?} is not a whole number")))
         };
-        Shard::new(num(&id)?, num(&count)?)
+        let (id, count) = (num(&id)?, num(&count)?);
+        // An array submitted as --array=1-N counts from its minimum.
+        let min = match var("SLURM_ARRAY_TASK_MIN") {
+            Some(m) => num(&m)?,
+            None => 0,
+        };
+        let index = id
+            .checked_sub(min)
+            .ok_or_else(|| err(format!("task id {id} is below SLURM_ARRAY_TASK_MIN {min}")))?;
+        Shard::new(index, count)
             .map(Some)
             .map_err(|e| err(e.message))
     }
