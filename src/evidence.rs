@@ -540,12 +540,32 @@ impl EvidenceCheck {
     }
 }
 
+/// The most runs a file may state for [`check`] to recompute (about 100 s of a plan's
+/// simulation at the ceiling).
+pub const MAX_RUNS: usize = 100_000;
+
 /// Recomputes the evidence of a plan from its stated seed and runs.
-pub fn check(stated: &Evidence, part: &Part, plan: &Plan, tol: &Tolerances) -> EvidenceCheck {
-    EvidenceCheck {
+///
+/// # Errors
+///
+/// A message naming the field `evidence.runs` when the file states more than [`MAX_RUNS`]
+/// (a hostile file must not keep `pushplan verify` busy for ever).
+pub fn check(
+    stated: &Evidence,
+    part: &Part,
+    plan: &Plan,
+    tol: &Tolerances,
+) -> Result<EvidenceCheck, String> {
+    if stated.runs > MAX_RUNS {
+        return Err(format!(
+            "field `evidence.runs`: {} is more than the {MAX_RUNS} runs verify recomputes",
+            stated.runs
+        ));
+    }
+    Ok(EvidenceCheck {
         stated: stated.clone(),
         recomputed: compute(part, plan, stated.runs, stated.seed, tol),
-    }
+    })
 }
 
 #[cfg(test)]

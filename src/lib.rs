@@ -39,6 +39,7 @@ pub mod catalog;
 pub mod error;
 pub mod evidence;
 pub mod fsutil;
+pub mod fuzzing;
 pub mod geometry;
 pub mod io;
 pub mod mechanics;

@@ -265,6 +265,8 @@ fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<Piece>, Str
 struct Loop {
     points: Vec<Vec2>,
     handles: Vec<String>,
+    /// The first entity of the loop (for messages even when it has no edge).
+    origin: String,
 }
 
 fn signed_area(p: &[Vec2]) -> f64 {
@@ -292,6 +294,7 @@ fn join(pieces: Vec<Piece>, eps: f64, path: &Path) -> Result<Vec<Loop>, PartFile
             loops.push(Loop {
                 handles: vec![p.handle.clone(); n],
                 points: p.points,
+                origin: p.handle,
             });
         } else if p.points.len() >= 2 {
             open.push(p);
@@ -394,7 +397,11 @@ fn join(pieces: Vec<Piece>, eps: f64, path: &Path) -> Result<Vec<Loop>, PartFile
         while handles.len() < points.len() {
             handles.push(open[last_piece].handle.clone());
         }
-        loops.push(Loop { points, handles });
+        loops.push(Loop {
+            points,
+            handles,
+            origin: open[start].handle.clone(),
+        });
     }
     // Drop repeated consecutive points (a closing vertex given twice, zero-length lines).
     for l in &mut loops {
@@ -556,9 +563,31 @@ pub fn load_dxf_with(
         path: path.to_path_buf(),
         source,
     })?;
+    parse_dxf(&bytes, path, opts, tol)
+}
+
+/// Parses the bytes of a DXF file; `path` names it in errors and gives the part's name (its
+/// stem).
+///
+/// # Errors
+///
+/// As [`load_dxf_with`], without [`PartFileError::Read`].
+pub fn parse_dxf(
+    bytes: &[u8],
+    path: &Path,
+    opts: &DxfOptions,
+    tol: &Tolerances,
+) -> Result<Part, PartFileError> {
     // The dxf crate is not known to panic on bad input, but a loader must never take the
     // process down with it: a panic in it is reported as a malformed file.
-    let drawing = std::panic::catch_unwind(|| dxf::Drawing::load(&mut bytes.as_slice()))
+    if !(opts.chord_tol.is_finite() && opts.chord_tol > 0.0) {
+        return Err(invalid(
+            path,
+            "--chord-tol".into(),
+            format!("must be a positive length, got {}", opts.chord_tol),
+        ));
+    }
+    let drawing = std::panic::catch_unwind(|| dxf::Drawing::load(&mut &bytes[..]))
         .map_err(|_| {
             invalid(
                 path,
@@ -606,8 +635,17 @@ pub fn load_dxf_with(
     // The larger side of the bounding box (not the diagonal, which overflows near 1e308).
     let size = (hi - lo).amax();
     let eps = (opts.join_tol * size).max(f64::MIN_POSITIVE);
-    let mut loops = join(pieces, eps, path)?;
-    loops.retain(|l| l.points.len() >= 3 || l.points.is_empty());
+    let loops = join(pieces, eps, path)?;
+    if let Some(l) = loops.iter().find(|l| l.points.len() < 3) {
+        return Err(invalid(
+            path,
+            format!("entity {}", l.origin),
+            format!(
+                "a closed loop of {} distinct point(s): a loop needs at least 3",
+                l.points.len()
+            ),
+        ));
+    }
     if loops.is_empty() {
         return Err(invalid(
             path,

@@ -17,6 +17,7 @@ mod cli_locus;
 mod cli_part;
 mod cli_plan;
 mod dxf_parts;
+mod fuzz_bodies;
 mod knife_edges;
 mod locus_closed_forms;
 mod locus_sampling;

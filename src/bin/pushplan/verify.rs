@@ -63,7 +63,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     };
     // The simulated evidence, recomputed from the file's seed and runs.
     let evidence = match (&file.evidence, file.to_plan()) {
-        (Some(stated), Ok(plan)) => Some(pushplan::evidence::check(stated, &part, &plan, &tol)),
+        (Some(stated), Ok(plan)) => Some(
+            pushplan::evidence::check(stated, &part, &plan, &tol)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?,
+        ),
         _ => None,
     };
     let evidence_ok = evidence

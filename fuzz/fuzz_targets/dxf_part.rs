@@ -1,0 +1,4 @@
+#![no_main]
+//! Fuzz target: `pushplan::fuzzing::dxf_part` (see its docs for the command).
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| pushplan::fuzzing::dxf_part(data));
