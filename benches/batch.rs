@@ -28,19 +28,22 @@ fn batch(c: &mut Criterion) {
     for runs in [0, DEFAULT_RUNS] {
         let mut catalog = CatalogOptions::new("bench");
         catalog.evidence_runs = runs;
-        g.bench_function(format!("200 parts 8-64 vertices, push+squeeze, evidence {runs}"), |b| {
-            b.iter(|| {
-                // A fresh output folder each time, so that nothing is skipped as current.
-                let out = tempfile::tempdir_in(dir.path()).unwrap();
-                let opts = BatchOptions {
-                    catalog: catalog.clone(),
-                    out_dir: out.path().to_path_buf(),
-                    shard: Shard::ALL,
-                    write_report: true,
-                };
-                black_box(run_batch(std::slice::from_ref(&parts), &opts, &|_| {}).unwrap())
-            })
-        });
+        g.bench_function(
+            format!("200 parts 8-64 vertices, push+squeeze, evidence {runs}"),
+            |b| {
+                b.iter(|| {
+                    // A fresh output folder each time, so that nothing is skipped as current.
+                    let out = tempfile::tempdir_in(dir.path()).unwrap();
+                    let opts = BatchOptions {
+                        catalog: catalog.clone(),
+                        out_dir: out.path().to_path_buf(),
+                        shard: Shard::ALL,
+                        write_report: true,
+                    };
+                    black_box(run_batch(std::slice::from_ref(&parts), &opts, &|_| {}).unwrap())
+                })
+            },
+        );
     }
     g.finish();
 }

@@ -394,10 +394,11 @@ impl BatchOptions {
     /// whose header states another fingerprint is planned again.
     pub fn fingerprint(&self) -> String {
         let text = format!(
-            "pushplan {} {:?} evidence {}",
+            "pushplan {} {:?} evidence {} {:?}",
             env!("CARGO_PKG_VERSION"),
             self.catalog.plan,
-            self.catalog.evidence_runs
+            self.catalog.evidence_runs,
+            self.catalog.dxf
         );
         format!("{:016x}", stable_hash(text.as_bytes()))
     }
@@ -719,12 +720,13 @@ fn plan_input(
         let msg = format!("{}: not usable as an output name: {m}", path.display());
         return record_for(path, &name, kinds, FailureReason::BadName, msg);
     }
-    let part = match crate::io::load_part_with(path, &opts.catalog.plan.tolerances) {
-        Ok(p) => p,
-        Err(e) => {
-            return record_for(path, &name, kinds, FailureReason::BadPart, format!("{e:#}"));
-        }
-    };
+    let part =
+        match crate::io::load_part_opts(path, &opts.catalog.plan.tolerances, &opts.catalog.dxf) {
+            Ok(p) => p,
+            Err(e) => {
+                return record_for(path, &name, kinds, FailureReason::BadPart, format!("{e:#}"));
+            }
+        };
     if part.name() != name {
         let msg = format!(
             "{}: field `name`: the part's name {:?} differs from the file name {name:?}",

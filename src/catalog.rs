@@ -38,6 +38,8 @@ pub struct CatalogOptions {
     /// [`crate::evidence::default_seed`]); 0 for none. A plan whose evidence fails is
     /// refused ([`CatalogFailure::Evidence`]).
     pub evidence_runs: usize,
+    /// The DXF loader's options, for `*.dxf` part files.
+    pub dxf: crate::io::dxf::DxfOptions,
 }
 
 impl CatalogOptions {
@@ -59,6 +61,7 @@ impl CatalogOptions {
             plan: PlanOptions::default(),
             header: header.into(),
             evidence_runs: crate::evidence::DEFAULT_RUNS,
+            dxf: crate::io::dxf::DxfOptions::default(),
         }
     }
 }
@@ -319,7 +322,7 @@ fn plan_one(path: &Path, opts: &CatalogOptions) -> Vec<CatalogEntry> {
         file_name: format!("{stem}.{}.ron", kind.name()),
         outcome,
     };
-    let part = match crate::io::load_part_with(path, &opts.plan.tolerances) {
+    let part = match crate::io::load_part_opts(path, &opts.plan.tolerances, &opts.dxf) {
         Ok(p) => p,
         Err(e) => {
             let failure = CatalogFailure::BadPart {

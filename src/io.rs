@@ -188,12 +188,25 @@ pub fn load_part(path: impl AsRef<Path>) -> Result<Part, PartFileError> {
 ///
 /// As [`load_part`].
 pub fn load_part_with(path: impl AsRef<Path>, tol: &Tolerances) -> Result<Part, PartFileError> {
+    load_part_opts(path, tol, &dxf::DxfOptions::default())
+}
+
+/// [`load_part_with`] with the options of the DXF loader (for a `*.dxf` file).
+///
+/// # Errors
+///
+/// As [`load_part`].
+pub fn load_part_opts(
+    path: impl AsRef<Path>,
+    tol: &Tolerances,
+    dxf_opts: &dxf::DxfOptions,
+) -> Result<Part, PartFileError> {
     let path = path.as_ref();
     if path
         .extension()
         .is_some_and(|x| x.eq_ignore_ascii_case("dxf"))
     {
-        return dxf::load_dxf(path, tol);
+        return dxf::load_dxf_with(path, dxf_opts, tol);
     }
     let bytes = std::fs::read(path).map_err(|source| PartFileError::Read {
         path: path.to_path_buf(),

@@ -265,7 +265,12 @@ fn bad_drawings_get_an_error_naming_the_entity() {
     assert!(m.contains("branches") || m.contains("open contour"), "{m}");
     // A closed polyline of one repeated point (a fuzzing finding: it used to panic).
     let dot = [(3.0, 3.0, 0.0), (3.0, 3.0, 0.0)];
-    let p = save(dir.path(), "dot.dxf", vec![lw(&a, true), lw(&dot, true)], Units::Millimeters);
+    let p = save(
+        dir.path(),
+        "dot.dxf",
+        vec![lw(&a, true), lw(&dot, true)],
+        Units::Millimeters,
+    );
     let m = message(&p);
     assert!(m.contains("a closed loop of 1 distinct point"), "{m}");
     // Not a DXF file at all.

@@ -109,7 +109,12 @@ fn a_strategy_file_asking_for_endless_evidence_is_refused() {
     let part = root().join("parts/rectangle.ron");
     let o = crate::cli_support::run(
         dir.path(),
-        &["verify", "rectangle.push.ron", "--part", &part.display().to_string()],
+        &[
+            "verify",
+            "rectangle.push.ron",
+            "--part",
+            &part.display().to_string(),
+        ],
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(crate::cli_support::text(&o.stderr).contains("evidence.runs"));

@@ -1,5 +1,5 @@
 //! `pushplan batch PATH... -o OUTDIR [--kinds K,...] [--jobs N] [--shard I/N] [--evidence N]
-//! [--json]`: plan a catalog ([`pushplan::batch`]).
+//! [--chord-tol LEN] [--json]`: plan a catalog ([`pushplan::batch`]).
 //!
 //! Exit status: 0 every part planned (a part and kind with no plan is a normal outcome), 1
 //! some part failed (see the summary and the report), 2 usage error (bad flag, missing
@@ -42,6 +42,10 @@ pub struct BatchArgs {
     /// whose evidence fails is refused. At most 100000.
     #[arg(long, value_name = "N", default_value_t = pushplan::evidence::DEFAULT_RUNS, value_parser = evidence_runs)]
     pub evidence: usize,
+    /// The chord tolerance of DXF arcs and bulges, in the drawing's units: every chord lies
+    /// within this distance of its arc.
+    #[arg(long = "chord-tol", value_name = "LEN", default_value_t = pushplan::io::dxf::DEFAULT_CHORD_TOL, value_parser = crate::flags::length)]
+    pub chord_tol: f64,
     /// Write the machine-readable report OUTDIR/report.json (report.I-of-N.json for a
     /// shard) as well; `pushplan report OUTDIR` merges them.
     #[arg(long)]
@@ -90,6 +94,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     };
     let mut catalog = CatalogOptions::new(HEADER);
     catalog.evidence_runs = args.evidence;
+    catalog.dxf.chord_tol = args.chord_tol;
     if !args.kinds.is_empty() {
         let mut kinds = Vec::new();
         for &k in &args.kinds {
