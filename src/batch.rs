@@ -972,7 +972,7 @@ fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Res
         let cut = text
             .rfind("\"parts\": []")
             .ok_or_else(|| std::io::Error::other("report layout"))?;
-        w.write_all(text[..cut].as_bytes())?;
+        w.write_all(&text.as_bytes()[..cut])?;
         w.write_all(b"\"parts\": [")?;
         let r = std::io::BufReader::new(std::fs::File::open(records)?);
         let mut first = true;
