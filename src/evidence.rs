@@ -21,7 +21,8 @@
 //!    supports: the COR-locus extremes come from them);
 //! 3. each step is simulated from the orientation the previous simulated step left:
 //!    pushes with [`crate::mechanics::simulate::simulate_part`] (a fence perpendicular to
-//!    its motion, the part's hull about its CM), squeezes with [`simulate_squeeze`];
+//!    its motion, the part's hull about its CM; its step refined near a breakpoint, see
+//!    [`MIN_SIM_STEP`]), squeezes with [`simulate_squeeze`];
 //! 4. a **failure** is a simulated travel above the step's guaranteed distance (beyond the
 //!    simulator's step tolerance [`STEP_TOLERANCE`] and round-off), a final orientation
 //!    that is not one of the plan's modulo its period, or a simulation that does not
@@ -316,6 +317,28 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     d.min(p - d)
 }
 
+/// The simulator's options for a push from `psi`: the default step (1/400 rad), or half
+/// the distance from `psi` to the nearest breakpoint when that is smaller, down to
+/// [`MIN_SIM_STEP`]. Near an unstable equilibrium the rotation starts arbitrarily slowly and
+/// a fixed step overshoots the advance badly: a 60 × 25 rectangle pushed from 6·10⁻⁶ rad
+/// off its diagonal advances 256 mm with steps of 1/400 rad, 52.9 with 1/4000, 37.2 with
+/// 1/40000 and 36.7 with 1/400000 (the converged figure, far under the bound of 385 mm).
+fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
+    let delta = function
+        .breakpoints()
+        .map(|b| dist_mod(psi, b, 2.0 * PI))
+        .fold(f64::INFINITY, f64::min);
+    let default = SimOptions::default();
+    SimOptions {
+        max_step: (0.5 * delta).clamp(MIN_SIM_STEP, default.max_step),
+        ..default
+    }
+}
+
+/// The smallest simulator step of [`push_step_options`] (radians), which bounds the cost of
+/// a push from a start within round-off of a breakpoint.
+pub const MIN_SIM_STEP: f64 = 2e-6;
+
 #[allow(clippy::too_many_arguments)]
 fn run_once(
     part: &Part,
@@ -361,13 +384,13 @@ fn run_once(
         _ => None,
     };
     // 3. The steps. World orientation θ with ψ = φ + π − θ.
-    let sim = SimOptions::default();
     let slack = 1e-9 * part.radius();
     let mut theta = plan.steps[0].angle + PI - psi0;
     for (i, step) in plan.steps.iter().enumerate() {
         let psi = angle::normalize(step.angle + PI - theta);
         let (travel, rotation) = match (plan.kind, &support) {
             (PlanKind::Push, Some(sup)) => {
+                let sim = push_step_options(function, psi);
                 match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
                     Ok(s) => (s.advance, s.rotation),
                     Err(e) => {
@@ -638,6 +661,37 @@ mod tests {
         assert!(a.holds(), "{a:?}");
         let c = compute(&p, &pp.plan, 12, 8, &tol);
         assert_ne!(a.max_ratio, c.max_ratio, "another seed draws other runs");
+    }
+
+    #[test]
+    fn a_step_entering_next_to_a_breakpoint_is_simulated_with_a_finer_step() {
+        // With a fence angle tolerance of 0.0005°, step 2 enters 6e-6 rad from the
+        // rectangle's diagonal; a fixed step of 1/400 rad simulated an advance 1.8 times
+        // the bound there.
+        let tol = Tolerances::default();
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)];
+        let p = Part::new(
+            "r",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap();
+        let opts = crate::planners::PlanOptions {
+            angle_tolerance: 0.0005f64.to_radians(),
+            part_tolerances: Some(crate::action::robust::PartTolerances {
+                cm: 0.0,
+                vertex: 0.0,
+            }),
+            ..crate::planners::PlanOptions::default()
+        };
+        let pp = crate::planners::part::plan_part(&p, PlanKind::Push, &opts).unwrap();
+        let ev = compute(&p, &pp.plan, 8, default_seed(&p, PlanKind::Push), &tol);
+        assert!(ev.holds(), "{ev:?}");
+        let f = PlanKind::Push.function(&p, &tol);
+        let near = push_step_options(&f, 22.620201f64.to_radians());
+        assert!(near.max_step < 1e-5, "{near:?}");
     }
 
     #[test]
