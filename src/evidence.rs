@@ -335,7 +335,7 @@ fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
     }
 }
 
-/// The smallest simulator step of [`push_step_options`] (radians), which bounds the cost of
+/// The smallest simulator step near a breakpoint (radians; module docs), which bounds the cost of
 /// a push from a start within round-off of a breakpoint.
 pub const MIN_SIM_STEP: f64 = 2e-6;
 
