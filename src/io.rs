@@ -20,6 +20,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub mod dxf;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error as ThisError;
 
@@ -169,7 +171,8 @@ impl PartFileError {
     }
 }
 
-/// Loads and validates a part file with the default [`Tolerances`].
+/// Loads and validates a part file with the default [`Tolerances`]: RON, or DXF for a
+/// `*.dxf` file ([`dxf`], default options).
 ///
 /// # Errors
 ///
@@ -185,7 +188,26 @@ pub fn load_part(path: impl AsRef<Path>) -> Result<Part, PartFileError> {
 ///
 /// As [`load_part`].
 pub fn load_part_with(path: impl AsRef<Path>, tol: &Tolerances) -> Result<Part, PartFileError> {
+    load_part_opts(path, tol, &dxf::DxfOptions::default())
+}
+
+/// [`load_part_with`] with the options of the DXF loader (for a `*.dxf` file).
+///
+/// # Errors
+///
+/// As [`load_part`].
+pub fn load_part_opts(
+    path: impl AsRef<Path>,
+    tol: &Tolerances,
+    dxf_opts: &dxf::DxfOptions,
+) -> Result<Part, PartFileError> {
     let path = path.as_ref();
+    if path
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("dxf"))
+    {
+        return dxf::load_dxf_with(path, dxf_opts, tol);
+    }
     let bytes = std::fs::read(path).map_err(|source| PartFileError::Read {
         path: path.to_path_buf(),
         source,

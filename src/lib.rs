@@ -36,10 +36,13 @@
 pub mod action;
 pub mod analysis;
 pub mod angle;
+pub mod batch;
 pub mod catalog;
 pub mod error;
+pub mod evidence;
 pub mod fences;
 pub mod fsutil;
+pub mod fuzzing;
 pub mod geometry;
 pub mod grasp;
 pub mod io;

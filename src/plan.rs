@@ -257,6 +257,11 @@ pub struct StrategyFile {
     pub symmetry_slack_deg: Option<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
+    /// Monte-Carlo evidence from the quasi-static simulator ([`crate::evidence`]); absent
+    /// in files written without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(serialize_with = "ser_inner", deserialize_with = "de_inner")]
+    pub evidence: Option<crate::evidence::Evidence>,
 }
 
 impl StrategyFile {
@@ -297,6 +302,7 @@ impl StrategyFile {
             knife_normals_deg: plan.knife_normals.iter().map(|n| n.to_degrees()).collect(),
             symmetry_slack_deg: plan.symmetry_slack.map(f64::to_degrees),
             verification,
+            evidence: None,
         }
     }
 
@@ -402,6 +408,19 @@ fn ser_some<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Err
         Some(x) => s.serialize_f64(*x),
         None => s.serialize_none(),
     }
+}
+
+fn ser_inner<T: Serialize, S: serde::Serializer>(v: &Option<T>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => x.serialize(s),
+        None => s.serialize_none(),
+    }
+}
+
+fn de_inner<'de, T: Deserialize<'de>, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
 }
 
 fn de_some<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {

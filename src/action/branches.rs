@@ -35,9 +35,12 @@
 //!   top of the breakpoints' movement within the tolerances.
 //!
 //! Every other step's outcome is its result, as before. [`Branching::model`] costs the steps:
-//! onto a knife edge, the travel until the edge faces the fence or jaw (the part has then
-//! reached the edge or gone past it: [`crate::mechanics::align::exact_advance_until`]; the
-//! jaw closure to that width); any other step as the kind's own distance.
+//! a push onto a knife edge by the travel until the edge faces the fence (the part has then
+//! reached the edge or gone past it: [`crate::mechanics::align::exact_advance_until`]); a
+//! squeeze onto one by the closure to the arc's far end (the jaws close until the part is
+//! stalled, on the edge or past it, and the width falls all along the turn; the simulated
+//! evidence of `crate::evidence` caught an earlier version that stopped at the edge); any
+//! other step by the kind's own distance.
 //!
 //! The planners ([`crate::planners::branching`]) search over sets of outcomes (points and
 //! arcs); verification ([`crate::verify::verify_branching`]) replays every branch.
@@ -261,32 +264,62 @@ impl Branching {
     }
 }
 
-/// The travel of a step of `kind` from `psi_start` onto the knife edge with normal
-/// `result` (see the module docs): `+∞` when the part does not turn onto it.
-///
-/// # Errors
-///
-/// As [`crate::mechanics::align::exact_advance_until`].
-pub fn knife_step_distance(
-    kind: PlanKind,
-    part: &Part,
-    psi_start: f64,
-    result: f64,
-    tol: &Tolerances,
-) -> Result<f64, MechanicsError> {
-    match kind {
-        PlanKind::Push => Ok(crate::mechanics::align::exact_advance_until(
-            part, psi_start, FRAC_PI_2, result, tol,
-        )?
-        .unwrap_or(f64::INFINITY)),
-        PlanKind::Squeeze => Ok(super::distance::squeeze_step_distance(
-            part, psi_start, result,
-        )),
-        PlanKind::PushGrasp => Err(MechanicsError::InvalidParameter {
-            name: "plan kind",
-            requirement: "a push or a squeeze (push-grasps have no branches)",
-            value: f64::NAN,
-        }),
+impl Branching {
+    /// The far end of the arc outcome of the knife edge with normal `result` (radians,
+    /// unwrapped next to it): the surely stable normal the part may go on to.
+    pub fn arc_end(&self, result: f64) -> Option<f64> {
+        let eps = SPLIT_OFFSET * self.angle_tol;
+        self.function
+            .steps
+            .iter()
+            .zip(&self.arcs)
+            .find_map(|(s, a)| match a {
+                Some((lo, hi)) if angle::diff(s.result, result).abs() <= eps => {
+                    let far = if (s.result - lo).abs() <= eps {
+                        *hi
+                    } else {
+                        *lo
+                    };
+                    Some(result + (far - s.result))
+                }
+                _ => None,
+            })
+    }
+
+    /// The guaranteed travel of a step from `psi_start` onto the knife edge with normal
+    /// `result` (see the module docs), `+∞` when the part does not turn onto it:
+    ///
+    /// - a push: the fence's travel until the edge faces it (the part has then reached the
+    ///   edge or gone past it; past a neutral edge no finite travel guarantees more);
+    /// - a squeeze: the jaws close until the part is stalled, on the edge or on the surely
+    ///   stable edge past it, so the closure to the narrower of the two: the arc's far end
+    ///   (the width falls all along the turn).
+    ///
+    /// # Errors
+    ///
+    /// As [`crate::mechanics::align::exact_advance_until`].
+    pub fn knife_step_distance(
+        &self,
+        part: &Part,
+        psi_start: f64,
+        result: f64,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        match self.kind {
+            PlanKind::Push => Ok(crate::mechanics::align::exact_advance_until(
+                part, psi_start, FRAC_PI_2, result, tol,
+            )?
+            .unwrap_or(f64::INFINITY)),
+            PlanKind::Squeeze => {
+                let end = self.arc_end(result).unwrap_or(result);
+                Ok(super::distance::squeeze_step_distance(part, psi_start, end))
+            }
+            PlanKind::PushGrasp => Err(MechanicsError::InvalidParameter {
+                name: "plan kind",
+                requirement: "a push or a squeeze (push-grasps have no branches)",
+                value: f64::NAN,
+            }),
+        }
     }
 }
 
@@ -322,13 +355,9 @@ impl ActionModel for BranchModel<'_> {
         result: f64,
     ) -> Result<f64, MechanicsError> {
         if self.branching.is_knife_normal(result) {
-            return knife_step_distance(
-                self.branching.kind,
-                self.part,
-                psi_start,
-                result,
-                &self.tol,
-            );
+            return self
+                .branching
+                .knife_step_distance(self.part, psi_start, result, &self.tol);
         }
         self.inner.step_distance(action, psi_start, result)
     }

@@ -13,13 +13,13 @@
 //!
 //! The distances are the direct ones ([`crate::action::distance::push_step_distance`],
 //! [`crate::action::distance::squeeze_step_distance`], and onto a knife edge
-//! [`crate::action::branches::knife_step_distance`]), worst at the two ends of each range.
+//! [`crate::action::branches::Branching::knife_step_distance`]), worst at the two ends of each range.
 
 use std::f64::consts::PI;
 
 use super::recompute::{Recomputed, RecomputedStep};
 use super::replay::{ClassFailure, VerifyReport};
-use crate::action::branches::{knife_step_distance, Branching};
+use crate::action::branches::Branching;
 use crate::angle;
 use crate::error::PlanError;
 use crate::geometry::Part;
@@ -35,7 +35,7 @@ fn distance(
     tol: &Tolerances,
 ) -> Result<f64, String> {
     if b.is_knife_normal(result) {
-        knife_step_distance(b.kind, part, psi, result, tol)
+        b.knife_step_distance(part, psi, result, tol)
             .map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
     } else {
         super::recompute::direct_distance(b.kind, part, psi, result, tol)

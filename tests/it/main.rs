@@ -10,6 +10,7 @@ mod cli_support;
 mod common;
 
 mod align_sim;
+mod batch_cli;
 mod branches;
 mod cli_align;
 mod cli_fences;
@@ -18,8 +19,10 @@ mod cli_hygiene;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod dxf_parts;
 mod fences_designs;
 mod fences_exit;
+mod fuzz_bodies;
 mod grasp_props;
 mod grasp_sim;
 mod knife_edges;

@@ -189,6 +189,10 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
             exact[3],
             "--angle-tol",
             "0.0005",
+            // Its steps meet the part within 10⁻⁵ rad of unstable equilibria, where the
+            // simulator's COR solver may not converge: no simulated evidence is asked of it.
+            "--evidence",
+            "0",
         ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

@@ -1,0 +1,821 @@
+//! Monte-Carlo evidence for a plan from the quasi-static simulator, reproducible from a seed.
+//!
+//! The exact replay ([`crate::verify`]) proves that a plan orients the part; the evidence
+//! checks the *distances* it states, by a different route: each run draws an initial
+//! orientation and a support distribution and plays the whole plan through a simulator
+//! that knows nothing of the bounds, comparing every simulated fence (or jaw) travel with
+//! the step's `guaranteed_distance` and the final orientation with the plan's.
+//!
+//! # A run
+//!
+//! Run `r` draws from `ChaCha8Rng` seeded with [`Evidence::seed`] on stream `r`
+//! ([`crate::mechanics::sample::chunk_rng`]), so the result depends only on the part, the
+//! plan, the seed and the number of runs, never on the threads:
+//!
+//! 1. an initial part-frame normal `ψ₀` facing the first fence, uniform on the circle,
+//!    drawn again while it lies within the plan's start margin of a breakpoint (the
+//!    guarantee is for those starts only; at a breakpoint the part balances);
+//! 2. for pushes, a support distribution inside the part's own polygon, cycling through
+//!    four families: a random tripod and a random k-point support (`k` from 4 to 8) of
+//!    section 3.3, and a tripod and a k-point support on the polygon's corners (rim
+//!    supports: the COR-locus extremes come from them);
+//! 3. each step is simulated from the orientation the previous simulated step left:
+//!    pushes with [`crate::mechanics::simulate::simulate_part`] (a fence perpendicular to
+//!    its motion, the part's hull about its CM; its step refined near a breakpoint, see
+//!    [`MIN_SIM_STEP`]), squeezes with [`simulate_squeeze`];
+//! 4. a **failure** is a simulated travel above the step's guaranteed distance (beyond the
+//!    simulator's step tolerance [`STEP_TOLERANCE`] and round-off), a final orientation
+//!    that is not one of the plan's modulo its period, or a simulation that does not
+//!    finish. The largest ratio of simulated to guaranteed travel is kept; it must not
+//!    exceed 1 (up to the same tolerance).
+//!
+//! # Squeezes: no support is sampled
+//!
+//! Between frictionless parallel jaws that both touch, the part can only turn the way that
+//! lowers the jaw separation, and the separation is the width `w(ψ)` at every instant,
+//! whatever the support distribution ([`crate::action::distance`]). [`simulate_squeeze`]
+//! therefore follows the rotation down the hull's width directly (from one edge-flush event
+//! to the next, see there), without a support; `supports` counts 0 for squeeze runs. The phase before the second jaw touches
+//! is not part of the guaranteed distance and is not simulated.
+//!
+//! # Cost and the default number of runs
+//!
+//! A simulated push takes about 0.1–1 ms (hundreds of steps of a Newton solve for the
+//! COR); a run of a plan costs its steps' sum. [`DEFAULT_RUNS`] is 16: see the README
+//! ("Batch planning") for the measured cost per plan.
+
+use std::f64::consts::PI;
+
+use rand::Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::Part;
+use crate::mechanics::sample::chunk_rng;
+use crate::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
+use crate::mechanics::support::{corner_tripods, Support, SupportSampler};
+use crate::mechanics::StepFunction;
+use crate::plan::{Plan, PlanKind};
+use crate::{angle, Tolerances, Vec2};
+
+/// The default number of simulated runs per plan (`--evidence`), chosen from the measured
+/// cost (module docs, README): enough to meet each support family four times and to start
+/// from many orientation classes, cheap enough that evidence does not dominate a batch.
+pub const DEFAULT_RUNS: usize = 16;
+
+/// How far (radians) a simulated final orientation may lie from the plan's.
+pub const FINAL_ORIENTATION_TOLERANCE: f64 = 1e-6;
+
+/// Decimal places of [`Evidence::max_ratio`] in files.
+const RATIO_DECIMALS: i32 = 6;
+
+/// The evidence stored with a plan (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Evidence {
+    /// Simulated runs of the whole plan.
+    pub runs: usize,
+    /// The seed of the runs' random streams.
+    pub seed: u64,
+    /// Random tripods (push runs).
+    pub tripods: usize,
+    /// Random k-point supports (push runs).
+    pub k_point_supports: usize,
+    /// Tripods and k-point supports on the polygon's corners (push runs).
+    pub rim_supports: usize,
+    /// Simulated steps (pushes or squeezes) in all.
+    pub simulated_steps: usize,
+    /// Runs that failed (must be 0).
+    pub failures: usize,
+    /// The largest simulated travel over the guaranteed one (must be at most 1), rounded to
+    /// 6 decimals; 0 when no step has a finite guaranteed distance.
+    pub max_ratio: f64,
+    /// The first failed run's description, when any failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_failure: Option<String>,
+}
+
+impl Evidence {
+    /// Whether the evidence supports the plan: no failure and no ratio above 1 (up to the
+    /// simulator's step tolerance).
+    pub fn holds(&self) -> bool {
+        self.failures == 0 && self.max_ratio <= 1.0 + STEP_TOLERANCE
+    }
+}
+
+/// The seed of a part's plan of `kind` when none is given: a stable hash of the geometry
+/// hash and the kind, so that a plan's evidence is reproducible and files are byte-stable.
+pub fn default_seed(part: &Part, kind: PlanKind) -> u64 {
+    let text = format!("{}:{}", part.geometry_hash(), kind.name());
+    crate::batch::stable_hash(text.as_bytes())
+}
+
+/// `v₊ − v₋` for the support vertices `v₊`, `v₋` of the hull in directions `±u(ψ)`.
+fn support_pair(hull: &[Vec2], psi: f64) -> Vec2 {
+    let (s, c) = psi.sin_cos();
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut vhi, mut vlo) = (Vec2::zeros(), Vec2::zeros());
+    for v in hull {
+        let h = v.x * c + v.y * s;
+        if h > hi {
+            hi = h;
+            vhi = *v;
+        }
+        if h < lo {
+            lo = h;
+            vlo = *v;
+        }
+    }
+    vhi - vlo
+}
+
+/// The width `w(ψ)` of the hull along `ψ` and its derivative `w′(ψ)`.
+fn width_and_slope(hull: &[Vec2], psi: f64) -> (f64, f64) {
+    let (s, c) = psi.sin_cos();
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut vhi, mut vlo) = (Vec2::zeros(), Vec2::zeros());
+    for v in hull {
+        let h = v.x * c + v.y * s;
+        if h > hi {
+            hi = h;
+            vhi = *v;
+        }
+        if h < lo {
+            lo = h;
+            vlo = *v;
+        }
+    }
+    let d = vhi - vlo;
+    (hi - lo, -d.x * s + d.y * c)
+}
+
+/// Simulates a squeeze of frictionless parallel jaws both touching a part whose hull (about
+/// its CM, counter-clockwise) has part-frame normal `psi` facing one jaw: the part turns
+/// down the width until it reaches a minimum. Returns `(jaw closure, rotation of ψ)`; the
+/// part's world orientation turns by minus that rotation. `None` when `psi` is at a
+/// stationary point of the width (a balanced start) or the hull has fewer than 3 vertices.
+///
+/// The width is `⟨v₊ − v₋, u(ψ)⟩` for the pair of support vertices `v₊`, `v₋` in
+/// directions `±u(ψ)`, which changes only where a hull edge is flush with a jaw (its normal
+/// at `ψ` or `ψ + π`). Between those events `w″ = −w < 0`: the width has no interior
+/// minimum, and a part turning down the width keeps turning down it until an event. So
+/// the simulation steps from event to event in the direction of descent and stops at the
+/// first event after which the width would rise: exact up to round-off, however narrow the
+/// well (a fixed step would skip wells narrower than itself).
+pub fn simulate_squeeze(hull: &[Vec2], psi: f64) -> Option<(f64, f64)> {
+    let n = hull.len();
+    if n < 3 {
+        return None;
+    }
+    let (w0, _) = width_and_slope(hull, psi);
+    // Events: every edge normal and its opposite, in [0, 2π), sorted.
+    let mut events: Vec<f64> = Vec::with_capacity(2 * n);
+    for i in 0..n {
+        let d = hull[(i + 1) % n] - hull[i];
+        let nu = d.y.atan2(d.x) - PI / 2.0;
+        events.push(angle::normalize(nu));
+        events.push(angle::normalize(nu + PI));
+    }
+    events.sort_by(f64::total_cmp);
+    // One event for edges whose normals agree to round-off (parallel edges on both jaws).
+    events.dedup_by(|b, a| *b - *a <= 1e-9);
+    if events.len() > 1 && events[0] + 2.0 * PI - events[events.len() - 1] <= 1e-9 {
+        events.pop();
+    }
+    let m = events.len();
+    let fwd = |k: usize| (k + 1) % m;
+    let back = |k: usize| (k + m - 1) % m;
+    let ahead = |from: f64, to: f64| (to - from).rem_euclid(2.0 * PI);
+    // The slope just after event k in direction `dir`: the support pair of the interval
+    // there (found at its middle, away from the ties at its ends), evaluated at the event.
+    let slope_after = |k: usize, dir: f64| {
+        let e = events[k];
+        let gap = if dir > 0.0 {
+            ahead(e, events[fwd(k)])
+        } else {
+            ahead(events[back(k)], e)
+        };
+        let gap = if gap == 0.0 { 2.0 * PI } else { gap };
+        let d = support_pair(hull, e + dir * 0.5 * gap);
+        let (se, ce) = e.sin_cos();
+        -d.x * se + d.y * ce
+    };
+    let base = angle::normalize(psi);
+    // A start on an event (within round-off): decide from the slopes on both sides.
+    let near = (0..m)
+        .min_by(|&i, &j| {
+            let di = ahead(base, events[i]).min(ahead(events[i], base));
+            let dj = ahead(base, events[j]).min(ahead(events[j], base));
+            di.total_cmp(&dj)
+        })
+        .expect("events");
+    let on_event = ahead(base, events[near]).min(ahead(events[near], base)) <= 1e-9;
+    let (dir, mut k) = if on_event {
+        let right = slope_after(near, 1.0) < 0.0;
+        let left = slope_after(near, -1.0) > 0.0;
+        match (left, right) {
+            (false, false) => {
+                // A width minimum: the part stays.
+                let (w1, _) = width_and_slope(hull, events[near]);
+                let d = events[near] - base;
+                let d = d - (2.0 * PI) * (d / (2.0 * PI)).round();
+                return Some((w0 - w1, d));
+            }
+            (true, true) => return None, // a maximum: balanced
+            (false, true) => (1.0, fwd(near)),
+            (true, false) => (-1.0, back(near)),
+        }
+    } else {
+        let (_, slope0) = width_and_slope(hull, psi);
+        if slope0 == 0.0 || !slope0.is_finite() {
+            return None;
+        }
+        let dir = -slope0.signum();
+        if dir > 0.0 {
+            (dir, events.partition_point(|&e| e <= base) % m)
+        } else {
+            (dir, back(events.partition_point(|&e| e < base) % m))
+        }
+    };
+    let mut travelled = 0.0; // |rotation| so far
+    let mut at = base;
+    for _ in 0..=m {
+        let e = events[k];
+        travelled += if dir > 0.0 {
+            ahead(at, e)
+        } else {
+            ahead(e, at)
+        };
+        at = e;
+        if slope_after(k, dir) * dir >= 0.0 {
+            let (w1, _) = width_and_slope(hull, e);
+            return Some((w0 - w1, dir * travelled));
+        }
+        k = if dir > 0.0 { fwd(k) } else { back(k) };
+    }
+    None
+}
+
+/// One run's outcome.
+#[derive(Debug, Clone, Default)]
+struct RunOutcome {
+    tripods: usize,
+    k_point: usize,
+    rim: usize,
+    steps: usize,
+    max_ratio: f64,
+    failure: Option<String>,
+}
+
+/// The supports of a push run's family `family` (module docs): a random tripod, a random
+/// k-point support, a tripod on the hull's corners holding the CM (`corners`, when there is
+/// one), a k-point support on the corners. A family the part cannot give (a rectangle has
+/// no corner tripod with the CM strictly inside) falls back to the next one, and the counts
+/// say what was drawn.
+fn draw_support(
+    sampler: &SupportSampler,
+    corners: &[Support],
+    family: usize,
+    rng: &mut rand_chacha::ChaCha8Rng,
+    out: &mut RunOutcome,
+) -> Result<Support, String> {
+    let mut last = String::new();
+    for f in [family, 3, 0] {
+        let r = match f {
+            0 => sampler.tripod(rng).map(|s| (s, 0)),
+            1 => {
+                let k = rng.random_range(4..=8);
+                sampler.k_point(rng, k).map(|s| (s, 1))
+            }
+            2 if !corners.is_empty() => {
+                let i = rng.random_range(0..corners.len());
+                Ok((corners[i].clone(), 2))
+            }
+            2 => continue,
+            _ => {
+                let k = rng.random_range(4..=8);
+                sampler.corner_k_point(rng, k).map(|s| (s, 2))
+            }
+        };
+        match r {
+            Ok((s, kind)) => {
+                match kind {
+                    0 => out.tripods += 1,
+                    1 => out.k_point += 1,
+                    _ => out.rim += 1,
+                }
+                return Ok(s);
+            }
+            Err(e) => last = e.to_string(),
+        }
+    }
+    Err(format!("drawing a support: {last}"))
+}
+
+fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
+    let d = (a - b).rem_euclid(p);
+    d.min(p - d)
+}
+
+/// The simulator's options for a push from `psi`: the default step (1/400 rad), or half
+/// the distance from `psi` to the nearest breakpoint when that is smaller, down to
+/// [`MIN_SIM_STEP`]. Near an unstable equilibrium the rotation starts arbitrarily slowly and
+/// a fixed step overshoots the advance badly: a 60 × 25 rectangle pushed from 6·10⁻⁶ rad
+/// off its diagonal advances 256 mm with steps of 1/400 rad, 52.9 with 1/4000, 37.2 with
+/// 1/40000 and 36.7 with 1/400000 (the converged figure, far under the bound of 385 mm).
+fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
+    let delta = function
+        .breakpoints()
+        .map(|b| dist_mod(psi, b, 2.0 * PI))
+        .fold(f64::INFINITY, f64::min);
+    let default = SimOptions::default();
+    SimOptions {
+        max_step: (0.5 * delta).clamp(MIN_SIM_STEP, default.max_step),
+        ..default
+    }
+}
+
+/// The turn (radians, positive) at which a push from `psi` turning by `rotation` (the
+/// simulator's sign: the normal facing the fence goes from `psi` to `psi − rotation`) meets
+/// the first knife normal strictly inside its turn, if any.
+fn knife_crossed(knives: &[f64], psi: f64, rotation: f64) -> Option<f64> {
+    let end = psi - rotation;
+    let (lo, hi) = (psi.min(end), psi.max(end));
+    knives
+        .iter()
+        .flat_map(|&n| (-2..=2).map(move |j| n + j as f64 * 2.0 * PI))
+        .filter(|&m| m > lo + 1e-9 && m < hi - 1e-9)
+        .map(|m| (m - psi).abs())
+        .min_by(f64::total_cmp)
+}
+
+/// From a recorded trace of `(|rotation|, advance)`: the advance at which the turn reached
+/// `turn`, and the turn when the advance reached `budget` (interpolated).
+fn trace_at(trace: &[(f64, f64)], turn: f64, budget: f64) -> (f64, f64) {
+    let interpolate = |k: usize, key: usize, x: f64| -> f64 {
+        let (a, b) = (trace[k - 1], trace[k]);
+        let (xa, xb, ya, yb) = if key == 0 {
+            (a.0, b.0, a.1, b.1)
+        } else {
+            (a.1, b.1, a.0, b.0)
+        };
+        if xb > xa {
+            ya + (yb - ya) * (x - xa) / (xb - xa)
+        } else {
+            yb
+        }
+    };
+    let reach = match trace.iter().position(|&(r, _)| r >= turn) {
+        Some(0) => 0.0,
+        Some(k) => interpolate(k, 0, turn),
+        None => f64::INFINITY,
+    };
+    let at = match trace.iter().position(|&(_, a)| a >= budget) {
+        Some(0) => 0.0,
+        Some(k) => interpolate(k, 1, budget),
+        None => trace.last().map_or(0.0, |t| t.0),
+    };
+    (reach, at)
+}
+
+/// The smallest simulator step near a breakpoint (radians; module docs), which bounds the cost of
+/// a push from a start within round-off of a breakpoint.
+pub const MIN_SIM_STEP: f64 = 2e-6;
+
+#[allow(clippy::too_many_arguments)]
+fn run_once(
+    part: &Part,
+    plan: &Plan,
+    function: &StepFunction,
+    push_function: &StepFunction,
+    sampler: Option<&SupportSampler>,
+    corners: &[Support],
+    seed: u64,
+    r: usize,
+    tol: &Tolerances,
+) -> RunOutcome {
+    let mut out = RunOutcome::default();
+    let mut rng = chunk_rng(seed, r);
+    let fail = |out: &mut RunOutcome, m: String| {
+        out.failure = Some(format!("run {r}: {m}"));
+    };
+    // 1. The start, away from the breakpoints by the start margin.
+    let margin = plan.start_margin.max(tol.angle);
+    let mut psi0 = None;
+    for _ in 0..10_000 {
+        let p = rng.random_range(0.0..2.0 * PI);
+        if matches!(
+            function.locate(p, margin),
+            crate::mechanics::StepOutcome::Inside(_)
+        ) {
+            psi0 = Some(p);
+            break;
+        }
+    }
+    let Some(psi0) = psi0 else {
+        fail(&mut out, "no start outside the start margin".into());
+        return out;
+    };
+    // 2. The support (pushes).
+    let support = match (plan.kind, sampler) {
+        (PlanKind::Push | PlanKind::PushGrasp, Some(s)) => {
+            match draw_support(s, corners, r % 4, &mut rng, &mut out) {
+                Ok(s) => Some(s),
+                Err(m) => {
+                    fail(&mut out, m);
+                    return out;
+                }
+            }
+        }
+        _ => None,
+    };
+    // 3. The steps. World orientation θ with ψ = φ + π − θ.
+    let slack = 1e-9 * part.radius();
+    let mut theta = plan.steps[0].angle + PI - psi0;
+    for (i, step) in plan.steps.iter().enumerate() {
+        let psi = angle::normalize(step.angle + PI - theta);
+        let (travel, rotation) = match (plan.kind, &support) {
+            (PlanKind::Push, Some(sup)) => {
+                let mut sim = push_step_options(function, psi);
+                sim.record = !plan.knife_normals.is_empty();
+                let s = match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        fail(&mut out, format!("step {i}: the simulation failed: {e}"));
+                        return out;
+                    }
+                };
+                let g = step.guaranteed_distance;
+                match knife_crossed(&plan.knife_normals, psi, s.rotation) {
+                    // A push past a knife edge (a branch, see `crate::action::branches`):
+                    // the fence stops at the guaranteed travel, by which the part must
+                    // have reached the edge; it may still be turning, and the next push
+                    // starts wherever it then is.
+                    Some(turn) if s.advance > g * (1.0 + STEP_TOLERANCE) + slack => {
+                        let (reach, at_g) = trace_at(&s.trace, turn, g * (1.0 + STEP_TOLERANCE));
+                        if reach > g * (1.0 + STEP_TOLERANCE) + slack {
+                            fail(
+                                &mut out,
+                                format!(
+                                    "step {i} from ψ = {:.6}°: simulated travel {reach} to the \
+                                     knife edge exceeds the guaranteed {g}",
+                                    psi.to_degrees()
+                                ),
+                            );
+                        }
+                        (reach, s.rotation.signum() * at_g)
+                    }
+                    _ => (s.advance, s.rotation),
+                }
+            }
+            // A push-grasp: the pushing jaw pushes the part flush (the quasi-static push),
+            // then the jaws squeeze it from there (the width alone).
+            (PlanKind::PushGrasp, Some(sup)) => {
+                let sim = push_step_options(push_function, psi);
+                let pushed = match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        fail(&mut out, format!("step {i}: the push failed: {e}"));
+                        return out;
+                    }
+                };
+                let after = angle::normalize(psi - pushed.rotation);
+                match simulate_squeeze(part.hull(), after) {
+                    Some((closure, dpsi)) => (pushed.advance + closure, pushed.rotation - dpsi),
+                    None => {
+                        fail(
+                            &mut out,
+                            format!("step {i}: the squeeze found no stable width"),
+                        );
+                        return out;
+                    }
+                }
+            }
+            (PlanKind::Squeeze, _) => match simulate_squeeze(part.hull(), psi) {
+                Some((closure, dpsi)) => (closure, -dpsi),
+                None => {
+                    fail(
+                        &mut out,
+                        format!("step {i}: the squeeze found no stable width"),
+                    );
+                    return out;
+                }
+            },
+            #[allow(unreachable_patterns)]
+            _ => {
+                fail(
+                    &mut out,
+                    format!("no simulator for {} plans", plan.kind.name()),
+                );
+                return out;
+            }
+        };
+        out.steps += 1;
+        let g = step.guaranteed_distance;
+        if g.is_finite() {
+            if travel > g * (1.0 + STEP_TOLERANCE) + slack {
+                fail(
+                    &mut out,
+                    format!(
+                        "step {i} from ψ = {:.6}°: simulated travel {travel} exceeds the \
+                         guaranteed {g}",
+                        psi.to_degrees()
+                    ),
+                );
+            }
+            if g > 0.0 {
+                out.max_ratio = out.max_ratio.max(travel / g);
+            }
+        }
+        theta += rotation;
+    }
+    // 4. The final orientation.
+    let near = plan
+        .final_orientations
+        .iter()
+        .map(|&t| dist_mod(theta, t, plan.period))
+        .fold(f64::INFINITY, f64::min);
+    // A part symmetric only to within its tolerances ends within the difference between
+    // its copies of the orientation claimed modulo the smaller period.
+    let allowed = FINAL_ORIENTATION_TOLERANCE + plan.symmetry_slack.unwrap_or(0.0);
+    if near > allowed && out.failure.is_none() {
+        fail(
+            &mut out,
+            format!(
+                "ends at {:.6}°, {:.3e} rad from the plan's final orientation",
+                angle::normalize(theta).to_degrees(),
+                near
+            ),
+        );
+    }
+    out
+}
+
+/// Simulates `runs` runs of `plan` on `part` from `seed` (module docs), in parallel.
+///
+/// `runs == 0` gives an evidence of no runs.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::evidence::{compute, default_seed};
+/// use pushplan::plan::PlanKind;
+/// use pushplan::planners::{part::plan_part, PlanOptions};
+///
+/// let part = pushplan::io::load_part("parts/rectangle.ron").unwrap();
+/// let pp = plan_part(&part, PlanKind::Push, &PlanOptions::default()).unwrap();
+/// let tol = pushplan::Tolerances::default();
+/// let ev = compute(&part, &pp.plan, 8, default_seed(&part, PlanKind::Push), &tol);
+/// assert_eq!((ev.runs, ev.failures), (8, 0));
+/// assert!(ev.max_ratio > 0.0 && ev.max_ratio <= 1.0);
+/// ```
+pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerances) -> Evidence {
+    let function = plan.kind.function(part, tol);
+    let cm = part.center_of_mass();
+    let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+    let push_function = PlanKind::Push.function(part, tol);
+    let sampler = match plan.kind {
+        PlanKind::Push | PlanKind::PushGrasp => match SupportSampler::polygon(&polygon, tol) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                return Evidence {
+                    runs,
+                    seed,
+                    tripods: 0,
+                    k_point_supports: 0,
+                    rim_supports: 0,
+                    simulated_steps: 0,
+                    failures: runs,
+                    max_ratio: 0.0,
+                    first_failure: Some(format!("no supports inside the part: {e}")),
+                }
+            }
+        },
+        _ => None,
+    };
+    let corners = match plan.kind {
+        PlanKind::Push | PlanKind::PushGrasp => corner_tripods(part.hull(), 64),
+        _ => Vec::new(),
+    };
+    let outcomes: Vec<RunOutcome> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            run_once(
+                part,
+                plan,
+                &function,
+                &push_function,
+                sampler.as_ref(),
+                &corners,
+                seed,
+                r,
+                tol,
+            )
+        })
+        .collect();
+    let scale = 10f64.powi(RATIO_DECIMALS);
+    let max_ratio = outcomes.iter().map(|o| o.max_ratio).fold(0.0, f64::max);
+    Evidence {
+        runs,
+        seed,
+        tripods: outcomes.iter().map(|o| o.tripods).sum(),
+        k_point_supports: outcomes.iter().map(|o| o.k_point).sum(),
+        rim_supports: outcomes.iter().map(|o| o.rim).sum(),
+        simulated_steps: outcomes.iter().map(|o| o.steps).sum(),
+        failures: outcomes.iter().filter(|o| o.failure.is_some()).count(),
+        max_ratio: (max_ratio * scale).round() / scale,
+        first_failure: outcomes.iter().find_map(|o| o.failure.clone()),
+    }
+}
+
+/// The result of [`check`]: the evidence a file states against the one recomputed from its
+/// seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvidenceCheck {
+    /// What the file states.
+    pub stated: Evidence,
+    /// What the simulator gives now from the same seed and number of runs.
+    pub recomputed: Evidence,
+}
+
+impl EvidenceCheck {
+    /// Whether the two are the same (the ratio to its 6 decimals, within one unit of the
+    /// last place for round-off across platforms).
+    pub fn matches(&self) -> bool {
+        let (a, b) = (&self.stated, &self.recomputed);
+        (
+            a.runs,
+            a.seed,
+            a.tripods,
+            a.k_point_supports,
+            a.rim_supports,
+        ) == (
+            b.runs,
+            b.seed,
+            b.tripods,
+            b.k_point_supports,
+            b.rim_supports,
+        ) && (a.simulated_steps, a.failures) == (b.simulated_steps, b.failures)
+            && (a.max_ratio - b.max_ratio).abs() <= 1.5 * 10f64.powi(-RATIO_DECIMALS)
+    }
+}
+
+/// The most runs a file may state for [`check`] to recompute (about 100 s of a plan's
+/// simulation at the ceiling).
+pub const MAX_RUNS: usize = 100_000;
+
+/// Recomputes the evidence of a plan from its stated seed and runs.
+///
+/// # Errors
+///
+/// A message naming the field `evidence.runs` when the file states more than [`MAX_RUNS`]
+/// (a hostile file must not keep `pushplan verify` busy for ever).
+pub fn check(
+    stated: &Evidence,
+    part: &Part,
+    plan: &Plan,
+    tol: &Tolerances,
+) -> Result<EvidenceCheck, String> {
+    if stated.runs > MAX_RUNS {
+        return Err(format!(
+            "field `evidence.runs`: {} is more than the {MAX_RUNS} runs verify recomputes",
+            stated.runs
+        ));
+    }
+    Ok(EvidenceCheck {
+        stated: stated.clone(),
+        recomputed: compute(part, plan, stated.runs, stated.seed, tol),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect() -> Part {
+        let tol = Tolerances::default();
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        Part::new(
+            "r",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_squeeze_of_a_rectangle_turns_to_its_narrow_width() {
+        let p = rect();
+        // 10° off the long side facing the jaw: turns back to ψ = 90° (width 25).
+        let psi = (90.0f64 + 10.0).to_radians();
+        let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
+        let w0 = 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
+        assert!((closure - (w0 - 25.0)).abs() < 1e-9, "{closure}");
+        assert!((dpsi + 10f64.to_radians()).abs() < 1e-9, "{dpsi}");
+        // A start on a flush edge (a width minimum, within round-off) stays there, on
+        // either side of the event.
+        for psi in [
+            PI / 2.0,
+            PI / 2.0 + 1e-12,
+            PI / 2.0 - 1e-12,
+            0.0,
+            3.0 * PI / 2.0,
+        ] {
+            let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
+            assert!(
+                closure.abs() < 1e-9 && dpsi.abs() < 1e-9,
+                "{psi}: {closure} {dpsi}"
+            );
+        }
+        // At a width maximum (the diagonal) the squeeze is balanced either way: no answer
+        // is forced; just off it, each side goes to its own minimum.
+        let diag = (25.0f64).atan2(60.0);
+        let (_, a) = simulate_squeeze(p.hull(), diag - 1e-3).unwrap();
+        let (_, b) = simulate_squeeze(p.hull(), diag + 1e-3).unwrap();
+        assert!(a < 0.0 && b > 0.0, "{a} {b}");
+    }
+
+    #[test]
+    fn evidence_is_reproducible_and_independent_of_threads() {
+        let p = rect();
+        let tol = Tolerances::default();
+        let pp = crate::planners::part::plan_part(
+            &p,
+            PlanKind::Push,
+            &crate::planners::PlanOptions::default(),
+        )
+        .unwrap();
+        let a = compute(&p, &pp.plan, 12, 7, &tol);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let b = pool.install(|| compute(&p, &pp.plan, 12, 7, &tol));
+        assert_eq!(a, b);
+        assert_eq!(a.tripods + a.k_point_supports + a.rim_supports, 12);
+        assert!(a.holds(), "{a:?}");
+        let c = compute(&p, &pp.plan, 12, 8, &tol);
+        assert_ne!(a.max_ratio, c.max_ratio, "another seed draws other runs");
+    }
+
+    #[test]
+    fn a_step_entering_next_to_a_breakpoint_is_simulated_with_a_finer_step() {
+        // With a fence angle tolerance of 0.0005°, step 2 enters 6e-6 rad from the
+        // rectangle's diagonal; a fixed step of 1/400 rad simulated an advance 1.8 times
+        // the bound there.
+        let tol = Tolerances::default();
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.001), (0.0, 25.0)];
+        let p = Part::new(
+            "r",
+            "mm",
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            None,
+            &tol,
+        )
+        .unwrap();
+        let opts = crate::planners::PlanOptions {
+            angle_tolerance: 0.0005f64.to_radians(),
+            part_tolerances: Some(crate::action::robust::PartTolerances {
+                cm: 0.0,
+                vertex: 0.0,
+            }),
+            ..crate::planners::PlanOptions::default()
+        };
+        let pp = crate::planners::part::plan_part(&p, PlanKind::Push, &opts).unwrap();
+        let ev = compute(&p, &pp.plan, 8, default_seed(&p, PlanKind::Push), &tol);
+        assert!(ev.holds(), "{ev:?}");
+        let f = PlanKind::Push.function(&p, &tol);
+        let near = push_step_options(&f, 22.620201f64.to_radians());
+        assert!(near.max_step < 1e-5, "{near:?}");
+    }
+
+    #[test]
+    fn a_plan_with_a_halved_distance_fails_its_evidence() {
+        let p = rect();
+        let tol = Tolerances::default();
+        for kind in [PlanKind::Push, PlanKind::Squeeze] {
+            let pp = crate::planners::part::plan_part(
+                &p,
+                kind,
+                &crate::planners::PlanOptions::default(),
+            )
+            .unwrap();
+            let mut plan = pp.plan.clone();
+            for s in &mut plan.steps {
+                s.guaranteed_distance *= 0.3;
+            }
+            let ev = compute(&p, &plan, 16, 1, &tol);
+            assert!(ev.failures > 0 && !ev.holds(), "{kind:?}: {ev:?}");
+            assert!(ev.first_failure.unwrap().contains("exceeds the guaranteed"));
+            // A wrong final orientation fails too.
+            let mut plan = pp.plan.clone();
+            for t in &mut plan.final_orientations {
+                *t = angle::normalize(*t + 0.3);
+            }
+            let ev = compute(&p, &plan, 4, 1, &tol);
+            assert_eq!(ev.failures, 4, "{kind:?}: {ev:?}");
+        }
+    }
+}
