@@ -321,3 +321,82 @@ fn the_commands_take_dxf_parts() {
     let o = run(dir.path(), &["verify", "s.ron", "--part", "slot-2018.dxf"]);
     assert!(o.status.success(), "{}", text(&o.stdout));
 }
+
+/// `--chord-tol` reaches every command that reads a part: a coarser tolerance cuts the
+/// slot's arc into fewer chords, and `verify` reads the part as the plan did (another
+/// tolerance is another part, refused by its geometry hash).
+#[test]
+fn every_command_takes_the_chord_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = root().join("tests/parts/dxf/slot-2018.dxf");
+    std::fs::copy(&src, dir.path().join("slot-2018.dxf")).unwrap();
+    let vertices = |chord: &str| -> u64 {
+        let o = run(
+            dir.path(),
+            &["part", "slot-2018.dxf", "--json", "--chord-tol", chord],
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        j["vertex_count"].as_u64().unwrap()
+    };
+    let (fine, coarse) = (vertices("0.001"), vertices("0.5"));
+    assert!(fine > coarse, "{fine} vs {coarse}");
+    let plan = [
+        "plan",
+        "squeeze",
+        "slot-2018.dxf",
+        "-o",
+        "s.ron",
+        "--chord-tol",
+        "0.5",
+    ];
+    let o = run(dir.path(), &plan);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let verify = |chord: &str| {
+        run(
+            dir.path(),
+            &[
+                "verify",
+                "s.ron",
+                "--part",
+                "slot-2018.dxf",
+                "--chord-tol",
+                chord,
+            ],
+        )
+    };
+    assert_eq!(verify("0.5").status.code(), Some(0));
+    let o = verify("0.001");
+    assert_ne!(o.status.code(), Some(0));
+    assert!(text(&o.stderr).contains("hash"), "{}", text(&o.stderr));
+    for cmd in [
+        vec![
+            "grasp",
+            "slot-2018.dxf",
+            "--opening",
+            "40",
+            "--closure",
+            "1",
+            "--chord-tol",
+            "0.5",
+        ],
+        vec![
+            "align",
+            "slot-2018.dxf",
+            "--orientation",
+            "10",
+            "--chord-tol",
+            "0.5",
+        ],
+    ] {
+        let o = run(dir.path(), &cmd);
+        assert_ne!(o.status.code(), Some(2), "{cmd:?}: {}", text(&o.stderr));
+    }
+    let o = run(dir.path(), &["part", "slot-2018.dxf", "--chord-tol", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("--chord-tol"),
+        "{}",
+        text(&o.stderr)
+    );
+}

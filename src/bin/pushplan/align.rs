@@ -96,6 +96,8 @@ pub struct AlignArgs {
     /// Disk mode: end angle `β` (degrees), at most 360000 in magnitude.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::angle_deg)]
     pub to: Option<f64>,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 fn finite(name: &str, v: f64) -> anyhow::Result<f64> {
@@ -225,7 +227,7 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
     let theta = finite("--orientation", deg)?.to_radians();
     let phi = finite("--push-angle", args.push_angle)?.to_radians();
     let alpha = fence_angle(args.fence_angle, "--fence-angle")?;
-    let part = pushplan::io::load_part_with(path, &tol)?;
+    let part = args.dxf.load(path, &tol)?;
     let psi = psi_facing_fence(theta, phi, alpha);
     let al = align(&part, psi, alpha, &tol).map_err(|e| {
         anyhow::anyhow!(

@@ -60,6 +60,8 @@ pub struct FencesArgs {
     /// fence (SVG) to FILE (`-`: stdout).
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 fn parse_entry(s: &str) -> Result<(f64, f64), String> {
@@ -94,7 +96,7 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
         args.sim_passes
     );
     let tol = Tolerances::default();
-    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let part = args.dxf.load(&args.part, &tol)?;
     let mut belt = Belt::new(args.belt_width);
     belt.min_angle = args.min_angle.to_radians();
     belt.max_angle = args.max_angle.to_radians();

@@ -178,3 +178,27 @@ mod tests {
         assert!(align_samples("-1").unwrap_err().contains("whole number"));
     }
 }
+
+/// The DXF reading options of every command that reads a part file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DxfArgs {
+    /// The chord tolerance of DXF arcs and bulges, in the drawing's units: every chord lies
+    /// within this distance of its arc (RON part files are read as they are).
+    #[arg(long = "chord-tol", value_name = "LEN", default_value_t = pushplan::io::dxf::DEFAULT_CHORD_TOL, value_parser = length, allow_hyphen_values = true)]
+    pub chord_tol: f64,
+}
+
+impl DxfArgs {
+    /// Loads the part file `path` (RON, or DXF with these options).
+    pub fn load(
+        &self,
+        path: &std::path::Path,
+        tol: &pushplan::Tolerances,
+    ) -> Result<pushplan::geometry::Part, pushplan::io::PartFileError> {
+        let opts = pushplan::io::dxf::DxfOptions {
+            chord_tol: self.chord_tol,
+            ..pushplan::io::dxf::DxfOptions::default()
+        };
+        pushplan::io::load_part_opts(path, tol, &opts)
+    }
+}

@@ -86,6 +86,8 @@ pub struct GraspArgs {
         allow_hyphen_values = true
     )]
     pub vertex_tol: f64,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 /// The largest `--closure` and `--speed-ratio`: a closure of 10⁶ already leaves a
@@ -225,7 +227,7 @@ fn verdict_json(v: &Verdict, slant: f64) -> VerdictJson {
 pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
     let tol = Tolerances::default();
-    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let part = args.dxf.load(&args.part, &tol)?;
     let (closure, model_name, value) = match (args.convergence, args.speed_ratio, args.closure) {
         (Some(g), _, _) => (Closure::Convergence(g.to_radians()), "convergence_deg", g),
         (_, Some(r), _) => (Closure::SpeedRatio(r), "speed_ratio", r),

@@ -22,13 +22,15 @@ pub struct PartArgs {
     /// `-` writes it to stdout instead of the table.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 /// Runs the command.
 pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
     let tol = Tolerances::default();
-    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let part = args.dxf.load(&args.part, &tol)?;
     let analysis = PartAnalysis::new(&part, &tol);
     if let Some(svg) = &args.svg {
         let text = pushplan::render::part::part_svg(&part, &analysis, &tol);

@@ -95,6 +95,8 @@ pub struct PlanArgs {
     /// plan whose evidence fails is refused (exit 2). At most 100000.
     #[arg(long, value_name = "N", default_value_t = pushplan::evidence::DEFAULT_RUNS, value_parser = crate::batch::evidence_runs)]
     pub evidence: usize,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 /// Header of written strategy files.
@@ -118,7 +120,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
             "{flag} must be a length of at least 0, got {v}"
         );
     }
-    let part = pushplan::io::load_part_with(&args.part, &tol)?;
+    let part = args.dxf.load(&args.part, &tol)?;
     let mut part_tolerances = pushplan::action::robust::PartTolerances::default_for(&part);
     if let Some(cm) = args.cm_tol {
         part_tolerances.cm = cm;

@@ -35,6 +35,8 @@ pub struct VerifyArgs {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
 }
 
 /// Runs the command.
@@ -57,7 +59,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
             default_part_path(&args.plan, &file.part)
         }
     };
-    let part = pushplan::io::load_part_with(&part_path, &tol)?;
+    let part = args.dxf.load(&part_path, &tol)?;
     let check = match verify_strategy(&file, &part, &tol) {
         Ok(c) => c,
         Err(PlanError::GeometryMismatch { planned, found }) => anyhow::bail!(
