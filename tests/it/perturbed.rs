@@ -5,7 +5,7 @@
 //! from the test's own sampling (`common`), not the crate's, and the replay from
 //! `verify::verify_plan`; every class must end in the claimed orientation.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use proptest::prelude::*;
 use pushplan::action::robust::PartTolerances;
@@ -82,27 +82,58 @@ proptest! {
                         (x + ex, y + ey)
                     })
                     .collect();
-                let f = match kind {
-                    PlanKind::Push => common::push_function(&moved, (cm.x + dx, cm.y + dy)),
-                    PlanKind::Squeeze => common::squeeze_function(&moved),
-                    // The composition of the two, on the moved part as the library builds
-                    // it (the composition itself is checked against the push then the
-                    // squeeze in `push_grasp_plans.rs`).
-                    PlanKind::PushGrasp => {
-                        let pts = moved.iter().map(|&(x, y)| pushplan::Vec2::new(x, y)).collect();
-                        let c = pushplan::Vec2::new(cm.x + dx, cm.y + dy);
-                        pushplan::geometry::Part::new("moved", "mm", pts, Some(c), &tol)
-                            .ok()
-                            .map(|p| pushplan::action::push_grasp::push_grasp_function(&p, &tol))
-                    }
-                };
-                let Some(f) = f else { continue };
+                let c = (cm.x + dx, cm.y + dy);
                 let angles: Vec<f64> = pp
                     .plan
                     .angles()
                     .iter()
                     .map(|&phi| phi + rng.random_range(-0.99..0.99) * angle_tol)
                     .collect();
+                let f = match kind {
+                    PlanKind::Push => common::push_function(&moved, c),
+                    PlanKind::Squeeze => common::squeeze_function(&moved),
+                    // A push-grasp is the push, then the squeeze from where it left the part:
+                    // replayed start by start on the moved part's own two functions (the
+                    // composition may not be a step function of the moved part: a squeeze
+                    // result outside the push steps leading to it).
+                    PlanKind::PushGrasp => {
+                        let (Some(push), Some(squeeze)) =
+                            (common::push_function(&moved, c), common::squeeze_function(&moved))
+                        else {
+                            continue;
+                        };
+                        for k in 0..3600 {
+                            let mut theta = (k as f64 + 0.5) * TAU / 3600.0;
+                            let mut started = true;
+                            for (i, &phi) in angles.iter().enumerate() {
+                                let psi = phi + PI - theta;
+                                let r = push
+                                    .eval(psi, tol.angle)
+                                    .and_then(|r| squeeze.eval(r, tol.angle));
+                                match r {
+                                    Some(r) => theta = phi + PI - r,
+                                    // A start on an unstable equilibrium of the first push.
+                                    None if i == 0 => {
+                                        started = false;
+                                        break;
+                                    }
+                                    None => prop_assert!(
+                                        false,
+                                        "{kind}: start {k} meets a breakpoint at step {i} on {moved:?}"
+                                    ),
+                                }
+                            }
+                            if started {
+                                prop_assert!(
+                                    dist_mod(theta, claimed, period) < slack,
+                                    "{kind}: start {k} ends at {theta}, claimed {claimed} mod {period} (slack {slack})"
+                                );
+                            }
+                        }
+                        continue;
+                    }
+                };
+                let Some(f) = f else { continue };
                 let r = verify_plan(&f, &angles, &tol).expect("replay");
                 prop_assert!(r.failures.is_empty(), "{kind}: {:?} on {moved:?}", r.failures);
                 for &fin in &r.final_orientations {
