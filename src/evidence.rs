@@ -132,21 +132,8 @@ fn support_pair(hull: &[Vec2], psi: f64) -> Vec2 {
 /// The width `w(ψ)` of the hull along `ψ` and its derivative `w′(ψ)`.
 fn width_and_slope(hull: &[Vec2], psi: f64) -> (f64, f64) {
     let (s, c) = psi.sin_cos();
-    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-    let (mut vhi, mut vlo) = (Vec2::zeros(), Vec2::zeros());
-    for v in hull {
-        let h = v.x * c + v.y * s;
-        if h > hi {
-            hi = h;
-            vhi = *v;
-        }
-        if h < lo {
-            lo = h;
-            vlo = *v;
-        }
-    }
-    let d = vhi - vlo;
-    (hi - lo, -d.x * s + d.y * c)
+    let d = support_pair(hull, psi);
+    (d.x * c + d.y * s, -d.x * s + d.y * c)
 }
 
 /// Simulates a squeeze of frictionless parallel jaws both touching a part whose hull (about
@@ -693,16 +680,8 @@ mod tests {
     use super::*;
 
     fn rect() -> Part {
-        let tol = Tolerances::default();
         let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        Part::new(
-            "r",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap()
+        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
     }
 
     #[test]

@@ -333,18 +333,9 @@ impl ActionModel for PushGraspModel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
 
     fn part(v: &[(f64, f64)]) -> Part {
-        let tol = Tolerances::default();
-        Part::new(
-            "p",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &tol,
-        )
-        .unwrap()
+        crate::geometry::polygon::test_part("p", v, &Tolerances::default())
     }
 
     /// For every sampled start, the composed function gives what the push then the squeeze

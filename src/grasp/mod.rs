@@ -637,19 +637,11 @@ pub fn contains(ranges: &[GuaranteedRange], theta: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
     use approx::assert_relative_eq;
 
     fn rect() -> Part {
         let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        Part::new(
-            "r",
-            "mm",
-            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
-            None,
-            &Tolerances::default(),
-        )
-        .unwrap()
+        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
     }
 
     #[test]

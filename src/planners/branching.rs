@@ -118,31 +118,19 @@ impl Outcomes<'_> {
     /// The middles and half-widths of the action classes of state `s` (see the module
     /// docs), wider than twice the table's smallest margin.
     fn classes(&self, s: &[usize]) -> Vec<(f64, f64)> {
-        let t = self.t;
-        let mut c: Vec<f64> = Vec::with_capacity(2 * s.len() * t.per_period);
+        let mut xs = Vec::with_capacity(2 * s.len());
         for &i in s {
             let (lo, hi) = self.ends[i];
-            for x in if lo == hi { vec![lo] } else { vec![lo, hi] } {
-                for &b in &t.breakpoints {
-                    c.push((b - x).rem_euclid(t.period));
-                }
+            xs.push(lo);
+            if hi != lo {
+                xs.push(hi);
             }
         }
-        c.sort_by(f64::total_cmp);
-        c.dedup();
-        let mut out = Vec::with_capacity(c.len());
-        for w in 0..c.len() {
-            let lo = c[w];
-            let hi = if w + 1 < c.len() {
-                c[w + 1]
-            } else {
-                c[0] + t.period
-            };
-            if hi - lo > 2.0 * t.min_margin {
-                out.push((0.5 * (lo + hi), 0.5 * (hi - lo)));
-            }
-        }
-        out
+        self.t
+            .classes_of(&xs)
+            .into_iter()
+            .map(|(lo, hi)| (0.5 * (lo + hi), 0.5 * (hi - lo)))
+            .collect()
     }
 }
 

@@ -481,10 +481,18 @@ impl StepTable {
     /// reference that the tests hold [`StepTable::class_images`] to.
     #[cfg(test)]
     pub fn classes(&self, s: &[usize]) -> Vec<(f64, f64)> {
-        let mut c: Vec<f64> = Vec::with_capacity(s.len() * self.per_period);
-        for &si in s {
+        let xs: Vec<f64> = s.iter().map(|&si| self.results[si]).collect();
+        self.classes_of(&xs)
+    }
+
+    /// The action classes of the orientations `xs` (any angles): the open intervals
+    /// `(lo, hi)` of `δ` (in `[0, 2p)`, `hi − lo > 2 tol`) between consecutive critical
+    /// values `b_j − x` modulo `p`, in increasing order.
+    pub fn classes_of(&self, xs: &[f64]) -> Vec<(f64, f64)> {
+        let mut c: Vec<f64> = Vec::with_capacity(xs.len() * self.per_period);
+        for &x in xs {
             for &bj in &self.breakpoints {
-                c.push((bj - self.results[si]).rem_euclid(self.period));
+                c.push((bj - x).rem_euclid(self.period));
             }
         }
         c.sort_by(f64::total_cmp);

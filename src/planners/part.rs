@@ -416,15 +416,7 @@ fn branch_tolerance_reason(
     if opts.angle_tolerance <= opts.tolerances.angle || !exists(0.0) {
         return reason;
     }
-    let (mut lo, mut hi) = (0.0, opts.angle_tolerance);
-    for _ in 0..TOLERANCE_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if exists(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    let lo = largest_with(0.0, opts.angle_tolerance, exists);
     format!(
         "no plan that orients every branch keeps every step farther than the angle tolerance \
          {:.3}° from a breakpoint; the largest angle tolerance any such plan keeps is {:.4}°",
@@ -436,6 +428,21 @@ fn branch_tolerance_reason(
 /// Bisection steps of [`tolerance_reason`]: the largest workable angle tolerance is found
 /// to `2⁻²⁰` of the requested one (under a millionth of a degree for 0.5°).
 const TOLERANCE_BISECTIONS: usize = 20;
+
+/// The largest tolerance in `[from, to]` for which `exists` (true at `from`, and for every
+/// tolerance below one where it is true), to [`TOLERANCE_BISECTIONS`] halvings.
+fn largest_with(from: f64, to: f64, exists: impl Fn(f64) -> bool) -> f64 {
+    let (mut lo, mut hi) = (from, to);
+    for _ in 0..TOLERANCE_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if exists(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
 
 /// The reason a plan does not exist, saying when the angle tolerance is what prevents it,
 /// and the largest tolerance for which a plan exists (found by bisection: a plan for a
@@ -460,18 +467,7 @@ fn tolerance_reason(
         )
     };
     let requested = opts.angle_tolerance - allowance;
-    let largest = |from: f64, to: f64| {
-        let (mut lo, mut hi) = (from, to);
-        for _ in 0..TOLERANCE_BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            if exists(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
-    };
+    let largest = |from: f64, to: f64| largest_with(from, to, exists);
     if requested <= opts.tolerances.angle || !exists(0.0) {
         if allowance <= 0.0 || !exists(-allowance) {
             return PlanError::Unorientable { reason };

@@ -17,7 +17,7 @@
 
 use std::f64::consts::PI;
 
-use super::recompute::{Recomputed, RecomputedStep};
+use super::recompute::{first_step, worsen, Recomputed};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::Branching;
 use crate::angle;
@@ -42,12 +42,6 @@ fn distance(
     }
 }
 
-fn worsen(worst: &mut Result<f64, String>, d: Result<f64, String>) {
-    if let Ok(w) = worst {
-        *worst = d.map(|d| w.max(d));
-    }
-}
-
 /// Replays the world action angles `angles` (radians) over every branch of the function
 /// with branches `b` of `part` (see the module docs), recomputing each step's margin and
 /// distance (the first step's over the starts at least `start_margin` from a breakpoint).
@@ -65,23 +59,8 @@ pub fn verify_branching(
 ) -> Result<(VerifyReport, Recomputed), PlanError> {
     let f = &b.function;
     super::replay::check_input(f, angles, tol)?;
-    let mut steps: Vec<RecomputedStep> = angles
-        .iter()
-        .map(|_| RecomputedStep {
-            margin: None,
-            guaranteed_distance: Ok(0.0),
-        })
-        .collect();
-    for s in &f.steps {
-        for end in [s.from + start_margin, s.to - start_margin] {
-            if end <= s.from || end >= s.to || (end - s.result).abs() <= tol.angle {
-                continue;
-            }
-            let psi = angle::normalize(end);
-            let d = distance(b, part, psi, psi + (s.result - end), tol);
-            worsen(&mut steps[0].guaranteed_distance, d);
-        }
-    }
+    let d = |psi: f64, result: f64| distance(b, part, psi, result, tol);
+    let mut steps = first_step(f, angles.len(), start_margin, tol, d);
     // The part-frame normals a step's outcome leaves facing the action: (lo, hi) about the
     // step's result.
     let outcome = |i: usize| b.arcs[i].unwrap_or((f.steps[i].result, f.steps[i].result));
@@ -121,9 +100,7 @@ pub fn verify_branching(
             let step = &mut steps[k];
             step.margin = Some(step.margin.map_or(margin, |m| m.min(margin)));
             for x in [x_lo, x_hi] {
-                let psi = angle::normalize(x);
-                let d = distance(b, part, psi, psi + (st.result - x), tol);
-                worsen(&mut step.guaranteed_distance, d);
+                worsen(&mut step.guaranteed_distance, d, x, st.result - x);
             }
             // The new outcome, unwrapped next to ψ.
             let shift = psi_lo - x_lo;

@@ -72,7 +72,7 @@ pub(super) fn direct_distance(
 }
 
 /// The worst of `worst` and the distance from `psi` (any angle) turning by `rotation`.
-fn worsen(
+pub(super) fn worsen(
     worst: &mut Result<f64, String>,
     distance: impl Fn(f64, f64) -> Result<f64, String>,
     psi: f64,
@@ -82,6 +82,41 @@ fn worsen(
         let psi = angle::normalize(psi);
         *worst = distance(psi, psi + rotation).map(|d| w.max(d));
     }
+}
+
+/// One unset entry per step of an `n`-step plan, the first with its distance: the worst
+/// over every start at least `start_margin` from a breakpoint of `f` (the distance grows
+/// from a step's result towards both breakpoints, so the worse of the two covered ends of
+/// each step; an end outside the step, or on its result, covers nothing).
+pub(super) fn first_step(
+    f: &StepFunction,
+    n: usize,
+    start_margin: f64,
+    tol: &Tolerances,
+    distance: impl Fn(f64, f64) -> Result<f64, String>,
+) -> Vec<RecomputedStep> {
+    let mut steps: Vec<RecomputedStep> = (0..n)
+        .map(|_| RecomputedStep {
+            margin: None,
+            guaranteed_distance: Ok(0.0),
+        })
+        .collect();
+    if let Some(first) = steps.first_mut() {
+        for s in &f.steps {
+            for end in [s.from + start_margin, s.to - start_margin] {
+                if end <= s.from || end >= s.to || (end - s.result).abs() <= tol.angle {
+                    continue;
+                }
+                worsen(
+                    &mut first.guaranteed_distance,
+                    &distance,
+                    end,
+                    s.result - end,
+                );
+            }
+        }
+    }
+    steps
 }
 
 /// Recomputes the margins and guaranteed distances of the plan of world action angles
@@ -105,32 +140,13 @@ pub(crate) fn recompute_steps(
     tol: &Tolerances,
 ) -> Recomputed {
     let distance = |psi: f64, result: f64| direct_distance(kind, part, psi, result, tol);
-    let mut steps: Vec<RecomputedStep> = angles
-        .iter()
-        .map(|_| RecomputedStep {
-            margin: None,
-            guaranteed_distance: Ok(0.0),
-        })
-        .collect();
+    let mut steps = first_step(f, angles.len(), start_margin, tol, distance);
     let Some(&phi1) = angles.first() else {
         return Recomputed {
             steps,
             final_normal: None,
         };
     };
-    for s in &f.steps {
-        for end in [s.from + start_margin, s.to - start_margin] {
-            if end <= s.from || end >= s.to || (end - s.result).abs() <= tol.angle {
-                continue;
-            }
-            worsen(
-                &mut steps[0].guaranteed_distance,
-                distance,
-                end,
-                s.result - end,
-            );
-        }
-    }
     let mut final_normal = None;
     'class: for s in &f.steps {
         let mut theta = phi1 + PI - s.result;

@@ -321,14 +321,5 @@ pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
         }
         out.flush()
     })();
-    match printed {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
-        Err(e) => return Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => {}
-    }
-    Ok(if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    crate::output::verdict_exit(printed, ok)
 }

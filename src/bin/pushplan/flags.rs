@@ -202,3 +202,78 @@ impl DxfArgs {
         pushplan::io::load_part_opts(path, tol, &opts)
     }
 }
+
+/// The tolerances a plan or a grasp holds for: the fence or jaw angle error and how far the
+/// part as made may be from its file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ToleranceArgs {
+    /// The error of a fence or jaw angle as set on the machine, in degrees: a plan keeps
+    /// every step after the first farther than DEG from a breakpoint (when no plan does,
+    /// exit 1 with the largest tolerance a plan keeps); a grasp's ranges hold for a jaw up to
+    /// DEG off.
+    #[arg(
+        long = "angle-tol",
+        value_name = "DEG",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
+    pub angle_tol: f64,
+    /// How far the part's real CM may be from the file's, in the part's units. Default:
+    /// 0.001 times the part's circumscribed radius (0.03 mm on a 30 mm part). The result
+    /// holds for every CM within it.
+    #[arg(long = "cm-tol", value_name = "LEN", allow_hyphen_values = true)]
+    pub cm_tol: Option<f64>,
+    /// How far each real vertex may be from the file's, in the part's units. Default 0.
+    #[arg(
+        long = "vertex-tol",
+        value_name = "LEN",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub vertex_tol: f64,
+}
+
+impl ToleranceArgs {
+    /// Refuses an angle tolerance outside `[0°, 45°)` and a negative or non-finite length,
+    /// naming the flag (before the part is read).
+    pub fn check(&self) -> anyhow::Result<()> {
+        anyhow::ensure!(
+            self.angle_tol.is_finite() && (0.0..45.0).contains(&self.angle_tol),
+            "--angle-tol must be at least 0 and below 45 degrees, got {}",
+            self.angle_tol
+        );
+        for (flag, v) in [
+            ("--cm-tol", self.cm_tol.unwrap_or(0.0)),
+            ("--vertex-tol", self.vertex_tol),
+        ] {
+            anyhow::ensure!(
+                v.is_finite() && v >= 0.0,
+                "{flag} must be a length of at least 0, got {v}"
+            );
+        }
+        Ok(())
+    }
+
+    /// The part tolerances for `part` (its default CM tolerance unless `--cm-tol`), each
+    /// below its circumscribed radius.
+    pub fn part_tolerances(
+        &self,
+        part: &pushplan::geometry::Part,
+    ) -> anyhow::Result<pushplan::action::robust::PartTolerances> {
+        let mut t = pushplan::action::robust::PartTolerances::default_for(part);
+        if let Some(cm) = self.cm_tol {
+            t.cm = cm;
+        }
+        t.vertex = self.vertex_tol;
+        for (flag, v) in [("--cm-tol", t.cm), ("--vertex-tol", t.vertex)] {
+            anyhow::ensure!(
+                v < part.radius(),
+                "{flag} {v} {} is not below the part's circumscribed radius {:.4} {}",
+                part.units(),
+                part.radius(),
+                part.units()
+            );
+        }
+        Ok(t)
+    }
+}

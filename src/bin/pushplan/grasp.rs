@@ -64,28 +64,8 @@ pub struct GraspArgs {
     /// stdout instead of the table.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-    /// The error of the jaw's angle as set on the gripper, in degrees: the ranges stated
-    /// hold for a jaw up to DEG off (each range is shrunk by it at both ends).
-    #[arg(
-        long = "angle-tol",
-        value_name = "DEG",
-        default_value_t = 0.5,
-        allow_hyphen_values = true
-    )]
-    pub angle_tol: f64,
-    /// How far the real CM may be from the part file's, in the part's units. Default: 0.001
-    /// times the part's circumscribed radius. The ranges also shrink by how far this moves
-    /// the push function's breakpoints.
-    #[arg(long = "cm-tol", value_name = "LEN", allow_hyphen_values = true)]
-    pub cm_tol: Option<f64>,
-    /// How far the real vertices may be from the part file's, in the part's units.
-    #[arg(
-        long = "vertex-tol",
-        value_name = "LEN",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
-    pub vertex_tol: f64,
+    #[command(flatten)]
+    pub tolerances: crate::flags::ToleranceArgs,
     #[command(flatten)]
     pub dxf: crate::flags::DxfArgs,
 }
@@ -226,6 +206,7 @@ fn verdict_json(v: &Verdict, slant: f64) -> VerdictJson {
 /// Runs the command.
 pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
+    args.tolerances.check()?;
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
     let (closure, model_name, value) = match (args.convergence, args.speed_ratio, args.closure) {
@@ -241,28 +222,11 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     let slant = args.slant.to_radians();
     let model = GraspModel::new(&part, slant, &tol)
         .map_err(|e| anyhow::anyhow!("--slant: {}", crate::output::mechanics_message(&e)))?;
-    anyhow::ensure!(
-        args.angle_tol.is_finite() && (0.0..45.0).contains(&args.angle_tol),
-        "--angle-tol must be at least 0 and below 45 degrees, got {}",
-        args.angle_tol
-    );
-    let mut tols = pushplan::action::robust::PartTolerances::default_for(&part);
-    if let Some(cm) = args.cm_tol {
-        tols.cm = cm;
-    }
-    tols.vertex = args.vertex_tol;
-    for (flag, v) in [("--cm-tol", tols.cm), ("--vertex-tol", tols.vertex)] {
-        anyhow::ensure!(
-            v.is_finite() && v >= 0.0 && v < part.radius(),
-            "{flag} must be at least 0 and below the part's circumscribed radius {:.4} {}, got {v}",
-            part.radius(),
-            part.units()
-        );
-    }
+    let tols = args.tolerances.part_tolerances(&part)?;
     // The ranges hold for a jaw up to the angle tolerance off and for a part as made
     // (breakpoints moved by the allowance).
     let allowance = pushplan::action::robust::angle_allowance(&part, PlanKind::Push, &tols);
-    let shrink = args.angle_tol.to_radians() + allowance;
+    let shrink = args.tolerances.angle_tol.to_radians() + allowance;
     let ranges = pushplan::grasp::eroded(&model.ranges(args.opening, kappa), shrink);
     let verdict = args.orientation.map(|o| {
         let mut v = model.verdict(o.to_radians(), args.opening, kappa);
@@ -311,7 +275,7 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
             kappa,
         },
         slant_deg: args.slant,
-        angle_tolerance_deg: args.angle_tol,
+        angle_tolerance_deg: args.tolerances.angle_tol,
         cm_tolerance: tols.cm,
         vertex_tolerance: tols.vertex,
         jaw_direction_deg: pushplan::grasp::JAW_DIRECTION.to_degrees(),

@@ -195,6 +195,24 @@ pub fn plan_message(e: &PlanError) -> String {
     }
 }
 
+/// The exit status of a check whose report has been printed: 0 when `ok`, 1 when not; a
+/// closed stdout (a broken pipe) is no error, any other write error is.
+pub fn verdict_exit(
+    printed: std::io::Result<()>,
+    ok: bool,
+) -> anyhow::Result<std::process::ExitCode> {
+    match printed {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => return Err(anyhow::Error::new(e).context("writing to stdout")),
+        Ok(()) => {}
+    }
+    Ok(if ok {
+        std::process::ExitCode::SUCCESS
+    } else {
+        std::process::ExitCode::from(1)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -61,30 +61,8 @@ pub struct PlanArgs {
         value_parser = crate::flags::start_margin_deg
     )]
     pub start_margin: f64,
-    /// The error of a fence or jaw angle as set on the machine, in degrees: every step
-    /// after the first keeps every orientation entering it farther than DEG from a
-    /// breakpoint, so a fence set up to DEG off acts the same. When no plan keeps it, exit 1
-    /// with the largest tolerance a plan keeps.
-    #[arg(
-        long = "angle-tol",
-        value_name = "DEG",
-        default_value_t = 0.5,
-        allow_hyphen_values = true
-    )]
-    pub angle_tol: f64,
-    /// How far the part's real CM may be from the file's, in the part's units. Default:
-    /// 0.001 times the part's circumscribed radius (0.03 mm on a 30 mm part). The plan holds
-    /// for every CM within it; a part whose edge stability flips within it is refused.
-    #[arg(long = "cm-tol", value_name = "LEN", allow_hyphen_values = true)]
-    pub cm_tol: Option<f64>,
-    /// How far each real vertex may be from the file's, in the part's units. Default 0.
-    #[arg(
-        long = "vertex-tol",
-        value_name = "LEN",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
-    pub vertex_tol: f64,
+    #[command(flatten)]
+    pub tolerances: crate::flags::ToleranceArgs,
     /// push-grasp only: the jaws' opening at first contact, in the part's units; prints,
     /// step by step, the fastest closure ratio that keeps every orientation entering the
     /// step guaranteed to lie flush before the other jaw touches, and the plan's limit.
@@ -106,38 +84,9 @@ pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan veri
 pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
     let tol = Tolerances::default();
-    anyhow::ensure!(
-        args.angle_tol.is_finite() && (0.0..45.0).contains(&args.angle_tol),
-        "--angle-tol must be at least 0 and below 45 degrees, got {}",
-        args.angle_tol
-    );
-    for (flag, v) in [
-        ("--cm-tol", args.cm_tol.unwrap_or(0.0)),
-        ("--vertex-tol", args.vertex_tol),
-    ] {
-        anyhow::ensure!(
-            v.is_finite() && v >= 0.0,
-            "{flag} must be a length of at least 0, got {v}"
-        );
-    }
+    args.tolerances.check()?;
     let part = args.dxf.load(&args.part, &tol)?;
-    let mut part_tolerances = pushplan::action::robust::PartTolerances::default_for(&part);
-    if let Some(cm) = args.cm_tol {
-        part_tolerances.cm = cm;
-    }
-    part_tolerances.vertex = args.vertex_tol;
-    for (flag, v) in [
-        ("--cm-tol", part_tolerances.cm),
-        ("--vertex-tol", args.vertex_tol),
-    ] {
-        anyhow::ensure!(
-            v < part.radius(),
-            "{flag} {v} {} is not below the part's circumscribed radius {:.4} {}",
-            part.units(),
-            part.radius(),
-            part.units()
-        );
-    }
+    let part_tolerances = args.tolerances.part_tolerances(&part)?;
     let kind = args.kind;
     anyhow::ensure!(
         args.opening.is_none() || kind == PlanKind::PushGrasp,
@@ -149,7 +98,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         final_orientation: args.final_orientation.map(f64::to_radians),
         unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
         start_margin: args.start_margin.to_radians(),
-        angle_tolerance: args.angle_tol.to_radians(),
+        angle_tolerance: args.tolerances.angle_tol.to_radians(),
         part_tolerances: Some(part_tolerances),
         ..PlanOptions::default()
     };

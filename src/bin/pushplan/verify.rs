@@ -104,16 +104,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
             ok,
         )
     };
-    match printed {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
-        Err(e) => return Err(anyhow::Error::new(e).context("writing to stdout")),
-        Ok(()) => {}
-    }
-    Ok(if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    crate::output::verdict_exit(printed, ok)
 }
 
 /// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
