@@ -15,8 +15,9 @@
 //!   any, and only the differences between consecutive actions matter (a fence or a
 //!   gripper that can be set at any angle: the plan is rotated at the end to put the part
 //!   where the caller wants it). [`ActionFrame::Limited`]: absolute windows of world angles,
-//!   optionally alternating between groups (the fences of a conveyor, fixed to the left or
-//!   the right rail, each within an angle range);
+//!   optionally alternating between groups (pushers fixed to two sides, each within an
+//!   angle range; conveyor fences, whose exit turn hands on windows rather than points,
+//!   are planned by [`crate::fences::search`]);
 //! - [`ActionModel::step_distance`]: the guaranteed travel of one action, for a part that
 //!   meets it with normal `ψ` and turns to `r`; it sees the action (its index and world
 //!   angle), so a slanted fence or a closing gripper can cost its own geometry, and it may

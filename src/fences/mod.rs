@@ -30,14 +30,13 @@
 //! travel, equation 3 with the COR locus of the part's circumscribed disk, never the paper's
 //! equation 45 + 48, which is not an upper bound for a slanted fence).
 //!
-//! A fence design is planned by [`crate::planners::plan`] on a [`FenceModel`]: the push
-//! function with [`ActionFrame::Limited`] windows of push angles (one per rail, alternating).
-//! It is not a [`crate::action::PlanKind`] of its own: `PlanKind::model(part, tol)` builds a
-//! model from the part alone while a fence design needs a belt (width, angle limits, entry
-//! lane), and its file states geometry (rails, positions, lengths, exit windows) that a
-//! [`crate::plan::StrategyFile`] has no fields for. Its model reports
-//! [`crate::action::PlanKind::Push`] (the step function is the push function), and its file
-//! is a [`FenceDesign`] (`strategies/NAME.fences.ron`).
+//! A fence design is planned by its own search ([`search`]) over sets of exit windows,
+//! with every fence's own angle. It is not a [`crate::action::PlanKind`]: `PlanKind::model(part,
+//! tol)` builds a model from the part alone while a fence design needs a belt (width, angle
+//! limits, entry lane), its steps carry exit windows rather than points, and its file states
+//! geometry (rails, positions, lengths, exit windows) that a [`crate::plan::StrategyFile`]
+//! has no fields for. Its file is a [`FenceDesign`] (`strategies/NAME.fences.ron`), and
+//! `pushplan batch` plans it beside the plan kinds when given a belt.
 //!
 //! # Leaving the tip: the exit turn
 //!
@@ -75,11 +74,30 @@
 //! ([`FenceDesign`] states the check).
 //!
 //! Each fence therefore hands the next an orientation *window* `[θ, θ + β]` (left) or
-//! `[θ − β, θ]` (right), `θ` the flush orientation; the design is valid only when every
-//! window lies strictly inside one capture interval of the next fence's push function
-//! (the planner tracks each window's centre and asks for margins of half the largest `β`
-//! plus the angle tolerance, [`FenceModel::new`]; [`crate::verify::fences`] replays the windows and reports the smallest
-//! margin).
+//! `[θ − β, θ]` (right), `θ` the flush orientation. Its far end, where the edge is parallel
+//! to the belt, does not depend on the fence's angle; an error `e` of the angle as set
+//! moves the flush end by `e`, so the planner and the replay widen each window by the angle
+//! tolerance `ε` at its flush end. A design is valid only when every window lies inside one
+//! capture interval of the next fence's push function with more than `ε` plus the part
+//! tolerances' angle allowance `λ` ([`crate::action::robust::angle_allowance`]) to spare at
+//! both ends ([`crate::verify::fences`] replays the windows and reports the smallest margin).
+//!
+//! # What alternating fences can orient
+//!
+//! In the part's frame, the fence after a left fence at `β` meets the part's normals
+//! `r + 180° + [β', β' + β]` (`r` the edge the part rested on, `β'` the next fence's angle),
+//! and the fence after a right fence meets `r + 180° − [β' + β, β']`: the next fence always
+//! pushes the part from roughly the other side, within `β' + β` of straight across. Had the
+//! part left each tip flush (no exit turn), the offset would be `β + β' − 180°`, anything in
+//! `(−180°, 0°)` (the flush-exit model of Wiegley, Goldberg, Peshkin & Brokowski 1996, in
+//! which every polygonal part has a fence design); the exit turn takes the previous fence's
+//! angle out of the offset. A part
+//! whose capture intervals are narrow relative to these windows, or whose opposite edges no
+//! capture interval can join (two normals 180° apart never lie in one interval narrower
+//! than 180°), is then refused: the refusal names the fewest edges any sequence leaves it
+//! on. The exit-turn bound is not what is loose: the belt simulation turns parts by up to
+//! 0.996 of it (module docs of [`sim`]). Symmetric parts (the rectangle, the square, the
+//! triangle, the 24-tooth gear with fences below 15°) have designs.
 //!
 //! # Geometry (every orientation, every entry point)
 //!
@@ -110,29 +128,32 @@
 //!
 //! # Planner
 //!
-//! Fewest fences, then shortest belt ([`design`]): for each largest fence angle `b` from
-//! the limit down in steps of [`ANGLE_STEP_DEG`] the planner searches with windows
-//! `[β_min, b]` and margins `b/2 + angle tolerance` (below 45°), lays out the fences and keeps
-//! the best design whose geometry fits. Infeasible requests are [`FenceError::Infeasible`]
-//! with the reason and what would make them fit (the smallest belt width, or the angle
-//! range needed).
+//! Fewest fences, then shortest belt ([`design`], [`search`]): a breadth-first search over
+//! states `(rail, angle, set of resting edges)`, fence angles on a grid of
+//! [`ANGLE_STEP_DEG`] from the smallest to the largest allowed, each layer laid out on the
+//! belt (the shortest way into each state is kept). The search stops at the first layer
+//! with a design that fits, or when a layer reaches no new state (no longer sequence can
+//! help), or at [`MAX_FENCES`]. Infeasible requests are [`FenceError::Infeasible`] with the
+//! reason and what would make them fit (the smallest belt width, or the angle range
+//! needed).
 
 pub mod catalog;
 pub mod exit;
 pub mod file;
+pub mod search;
 pub mod sim;
 
 use std::f64::consts::{PI, TAU};
 
 use serde::{Deserialize, Serialize};
 
-use crate::action::{Action, ActionFrame, ActionLimits, ActionModel, ActionWindow, PlanKind};
+use crate::action::robust::PartTolerances;
+use crate::action::PlanKind;
 use crate::angle;
 use crate::error::{MechanicsError, PlanError};
 use crate::geometry::Part;
-use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::StepFunction;
-use crate::planners::{PlanOptions, DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
+use crate::planners::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
 use crate::Tolerances;
 
 pub use exit::exit_turn_bound;
@@ -147,14 +168,21 @@ pub const DEFAULT_MIN_ANGLE_DEG: f64 = 15.0;
 /// also stall parts on the belt in practice.
 pub const DEFAULT_MAX_ANGLE_DEG: f64 = 45.0;
 
-/// The step (degrees) of the largest fence angles the planner tries.
-pub const ANGLE_STEP_DEG: f64 = 2.5;
+/// The default grid step (degrees) of the fence angles the planner tries: 0.5°, about the
+/// precision a fence bracket is set to by hand (the angle tolerance covers the rest).
+pub const ANGLE_STEP_DEG: f64 = 0.5;
+
+/// The most fences the planner tries before it gives up.
+pub const MAX_FENCES: usize = 12;
+
+/// The most states of one layer of the planner's search.
+pub const MAX_STATES: usize = 200_000;
 
 /// The belt width the catalog (`strategies/`) uses: this many part diameters.
 pub const CATALOG_BELT_DIAMETERS: f64 = 12.0;
 
 /// The rail a fence is fixed to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Side {
     /// `x = 0`.
@@ -365,8 +393,21 @@ pub struct FenceDesign {
     pub max_angle_deg: f64,
     /// The entry lane `(x₀, x₁)`.
     pub entry: (f64, f64),
-    /// The error of a fence angle as set, degrees (kept on top of the exit windows).
+    /// The error of a fence angle as set, degrees: each exit window is widened by it at its
+    /// flush end, and each window keeps more than it plus the angle allowance from every
+    /// breakpoint of the next fence.
     pub angle_tolerance_deg: f64,
+    /// The CM of a part as made lies within this distance of the drawing's.
+    #[serde(default)]
+    pub cm_tolerance: f64,
+    /// Every vertex of a part as made lies within this distance of the drawing's.
+    #[serde(default)]
+    pub vertex_tolerance: f64,
+    /// How far the part tolerances may turn a breakpoint and a stable normal towards each
+    /// other, degrees ([`crate::action::robust::angle_allowance`]): kept on top of the angle
+    /// tolerance by every window.
+    #[serde(default)]
+    pub angle_allowance_deg: f64,
     /// The first fence's distance covers starts at least this far from an unstable
     /// equilibrium, degrees.
     pub start_margin_deg: f64,
@@ -399,106 +440,6 @@ pub struct FenceEvidence {
     pub simulation: sim::SimEvidence,
 }
 
-/// The model of a fence design: the push function of the part, push angles limited to the
-/// two rails' windows (alternating), step distances the exact bound for each fence's face
-/// angle.
-pub struct FenceModel<'p> {
-    part: &'p Part,
-    function: StepFunction,
-    limits: ActionLimits,
-    shift: f64,
-    tol: Tolerances,
-}
-
-impl<'p> FenceModel<'p> {
-    /// The model of `part` with fence angles in `[min_angle, max_angle]` (radians).
-    ///
-    /// # Window centres
-    ///
-    /// A fence's exit window is one-sided: `[θ, θ + β]` after a left fence, `[θ − β, θ]`
-    /// after a right one, inside `[θ, θ + b]` and `[θ − b, θ]` for `b = max_angle`. The
-    /// planner keeps a symmetric margin about the orientation it tracks, so the model
-    /// presents the left rail's push angles shifted by `+b/2` ([`FenceModel::push_angle`]
-    /// undoes it): the planner then tracks the centre of every window (after a left fence
-    /// `φ + b/2 + π − r = θ + b/2`; after a right fence `θ`, which the next, left, fence
-    /// meets at `φ + b/2 + π − θ`, again the centre's `ψ` offset by the same `b/2`), and
-    /// a margin of `b/2` plus the angle tolerance about it holds the whole window.
-    pub fn new(part: &'p Part, min_angle: f64, max_angle: f64, tol: &Tolerances) -> Self {
-        let shift = 0.5 * max_angle;
-        let left = ActionWindow {
-            from: TAU - max_angle + shift,
-            to: TAU - min_angle + shift,
-            group: 0,
-        };
-        let right = ActionWindow {
-            from: PI + min_angle,
-            to: PI + max_angle,
-            group: 1,
-        };
-        Self {
-            part,
-            function: crate::mechanics::push::push_function(part, tol),
-            limits: ActionLimits {
-                windows: vec![left, right],
-                alternate: true,
-            },
-            shift,
-            tol: *tol,
-        }
-    }
-
-    /// The rail and fence angle of a planner's action angle (module docs of
-    /// [`FenceModel::new`]), `None` outside both windows.
-    pub fn push_angle(&self, planner_angle: f64) -> Option<(Side, f64)> {
-        let phi = angle::normalize(planner_angle);
-        if (PI..1.5 * PI).contains(&phi) {
-            Side::of_push_angle(phi)
-        } else {
-            Side::of_push_angle(phi - self.shift)
-        }
-    }
-
-    /// The symmetric margin that holds every exit window: half the largest fence angle.
-    pub fn window_half_width(&self) -> f64 {
-        self.shift
-    }
-}
-
-impl ActionModel for FenceModel<'_> {
-    fn kind(&self) -> PlanKind {
-        PlanKind::Push
-    }
-
-    fn function(&self) -> &StepFunction {
-        &self.function
-    }
-
-    fn frame(&self) -> ActionFrame {
-        ActionFrame::Limited(self.limits.clone())
-    }
-
-    /// # Guarantee
-    ///
-    /// The exact bound of [`guaranteed_advance`] for the fence's face angle: belt travel
-    /// for every support distribution inside the part's circumscribed disk; checked by the
-    /// belt simulation ([`sim`]).
-    fn step_distance(
-        &self,
-        action: &Action,
-        psi_start: f64,
-        _result: f64,
-    ) -> Result<f64, MechanicsError> {
-        let (side, beta) =
-            self.push_angle(action.angle)
-                .ok_or(MechanicsError::InvalidParameter {
-                    name: "fence push angle",
-                    requirement: "on a rail (fence angle strictly between 0 and 90 degrees)",
-                    value: action.angle,
-                })?;
-        Ok(guaranteed_advance(self.part, psi_start, side.alpha(beta), &self.tol)?.exact)
-    }
-}
-
 /// The part's diameter: the largest distance between two hull vertices.
 pub fn diameter(part: &Part) -> f64 {
     let h = part.hull();
@@ -525,6 +466,57 @@ pub struct DesignOptions {
     /// Simulated passes (each a random entry, support and orientation through the whole
     /// design).
     pub sim_passes: usize,
+    /// Grid step of the fence angles tried (radians), default [`ANGLE_STEP_DEG`].
+    pub angle_step: f64,
+    /// The part tolerances (`None`: [`PartTolerances::default_for`] the part).
+    pub part_tolerances: Option<PartTolerances>,
+    /// Most fences tried, default [`MAX_FENCES`].
+    pub max_fences: usize,
+    /// Most states of one layer of the search, default [`MAX_STATES`].
+    pub max_states: usize,
+}
+
+impl DesignOptions {
+    /// The part tolerances for `part`.
+    pub fn part_tolerances_for(&self, part: &Part) -> PartTolerances {
+        self.part_tolerances
+            .unwrap_or_else(|| PartTolerances::default_for(part))
+    }
+
+    /// Checks the fields.
+    ///
+    /// # Errors
+    ///
+    /// [`FenceError::InvalidBelt`] naming the option.
+    pub fn validate(&self) -> Result<(), FenceError> {
+        let bad =
+            |field: &'static str, reason: String| Err(FenceError::InvalidBelt { field, reason });
+        let deg = self.angle_tolerance.to_degrees();
+        if !(deg.is_finite() && (0.0..10.0).contains(&deg)) {
+            return bad(
+                "angle tolerance",
+                format!("must be at least 0 and below 10 degrees, got {deg}"),
+            );
+        }
+        let step = self.angle_step.to_degrees();
+        if !(step.is_finite() && (0.01..=10.0).contains(&step)) {
+            return bad(
+                "angle step",
+                format!("must be between 0.01 and 10 degrees, got {step}"),
+            );
+        }
+        if let Some(pt) = self.part_tolerances {
+            for (field, v) in [("cm tolerance", pt.cm), ("vertex tolerance", pt.vertex)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return bad(field, format!("must be finite and at least 0, got {v}"));
+                }
+            }
+        }
+        if self.max_fences == 0 {
+            return bad("max fences", "must be at least 1".into());
+        }
+        Ok(())
+    }
 }
 
 impl Default for DesignOptions {
@@ -535,6 +527,10 @@ impl Default for DesignOptions {
             start_margin: DEFAULT_START_MARGIN,
             sim_seed: 1,
             sim_passes: sim::DEFAULT_PASSES,
+            angle_step: ANGLE_STEP_DEG.to_radians(),
+            part_tolerances: None,
+            max_fences: MAX_FENCES,
+            max_states: MAX_STATES,
         }
     }
 }
@@ -550,13 +546,88 @@ pub struct PlannedFence {
     pub distance: f64,
 }
 
+/// Where the layout of a sequence of fences stands after some of them (module docs,
+/// *Geometry*): the `x` range the next fence must catch, and where it may start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layout {
+    /// Lowest `x` of the part's points as it reaches the next fence.
+    pub xl: f64,
+    /// Highest `x`.
+    pub xh: f64,
+    /// Where the next fence meets its rail: `D` past the last tip (the belt's length once
+    /// the last fence is placed).
+    pub next_y: f64,
+}
+
+impl Layout {
+    /// Before the first fence: the entry lane, and the first fence at `y = 0`.
+    pub fn start(entry: (f64, f64)) -> Self {
+        Self {
+            xl: entry.0,
+            xh: entry.1,
+            next_y: 0.0,
+        }
+    }
+
+    /// Places fence number `index` (0-based, for messages): the layout after it and the
+    /// fence's `(position, length)`.
+    ///
+    /// # Errors
+    ///
+    /// The reason, when `check` is set and the fence does not leave its tip gap on a belt
+    /// of `width`.
+    pub fn place(
+        &self,
+        index: usize,
+        f: &PlannedFence,
+        width: f64,
+        a: f64,
+        d: f64,
+        check: bool,
+    ) -> Result<(Layout, (f64, f64)), String> {
+        let (sb, cb) = f.beta.sin_cos();
+        let s_first = match f.side {
+            Side::Left => self.xh / sb,
+            Side::Right => (width - self.xl) / sb,
+        };
+        let len = length_needed(s_first, a, f.distance, f.beta);
+        let proj = len * sb;
+        if check && proj + d > width {
+            return Err(format!(
+                "fence {} ({} rail, {:.3}°) needs {:.6} across the belt plus the tip gap {:.6} \
+                 (the part's diameter), more than the width {:.6}",
+                index + 1,
+                f.side.name(),
+                f.beta.to_degrees(),
+                proj,
+                d,
+                width
+            ));
+        }
+        let tip_x = match f.side {
+            Side::Left => proj,
+            Side::Right => width - proj,
+        };
+        let y = self.next_y;
+        let tip_y = y + len * cb;
+        Ok((
+            Layout {
+                xl: (tip_x - d).max(0.0),
+                xh: (tip_x + d).min(width),
+                next_y: tip_y + d,
+            },
+            (y, len),
+        ))
+    }
+}
+
 /// The geometry of a sequence of fences on a belt (module docs, *Geometry*): positions,
 /// lengths and the belt length, or why it does not fit.
 ///
 /// # Errors
 ///
-/// A reason (a string) when the lane is narrower than the part, a fence does not catch
-/// what the previous one hands it, or a fence does not leave its tip gap.
+/// A reason (a string) when the lane is narrower than the part or a fence does not leave
+/// its tip gap.
 pub fn layout(
     fences: &[PlannedFence],
     width: f64,
@@ -570,42 +641,14 @@ pub fn layout(
             entry.0, entry.1
         ));
     }
-    let (mut xl, mut xh) = entry;
-    let mut y = 0.0;
+    let mut at = Layout::start(entry);
     let mut out = Vec::with_capacity(fences.len());
-    let mut last_tip_y = 0.0;
     for (i, f) in fences.iter().enumerate() {
-        let (sb, cb) = f.beta.sin_cos();
-        let s_first = match f.side {
-            Side::Left => xh / sb,
-            Side::Right => (width - xl) / sb,
-        };
-        let len = length_needed(s_first, a, f.distance, f.beta);
-        let proj = len * sb;
-        if proj + d > width {
-            return Err(format!(
-                "fence {} ({} rail, {:.3}°) needs {:.6} across the belt plus the tip gap {:.6} \
-                 (the part's diameter), more than the width {:.6}",
-                i + 1,
-                f.side.name(),
-                f.beta.to_degrees(),
-                proj,
-                d,
-                width
-            ));
-        }
-        let tip_x = match f.side {
-            Side::Left => proj,
-            Side::Right => width - proj,
-        };
-        let tip_y = y + len * cb;
-        out.push((y, len));
-        xl = (tip_x - d).max(0.0);
-        xh = (tip_x + d).min(width);
-        last_tip_y = tip_y;
-        y = tip_y + d;
+        let (next, placed) = at.place(i, f, width, a, d, true)?;
+        out.push(placed);
+        at = next;
     }
-    Ok((out, last_tip_y + d))
+    Ok((out, at.next_y))
 }
 
 /// The length of a fence (module docs): `s_first + 2a + X (cos β + sin β)`, rounded up to a
@@ -655,7 +698,7 @@ pub fn edge_of_normal(part: &Part, normal: f64, tol: f64) -> Option<usize> {
 /// written).
 pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDesign, FenceError> {
     belt.validate()?;
-    let a = part.radius();
+    opts.validate()?;
     let d = diameter(part);
     if belt.entry.1 - belt.entry.0 < d * (1.0 - 1e-12) {
         return Err(FenceError::Infeasible {
@@ -666,55 +709,104 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             ),
         });
     }
-    let knives = crate::action::robust::knife_edges(
-        part,
-        PlanKind::Push,
-        &crate::action::robust::PartTolerances::default_for(part),
-    );
+    let pt = opts.part_tolerances_for(part);
+    let knives = crate::action::robust::knife_edges(part, PlanKind::Push, &pt);
     if !knives.is_empty() {
+        let names: Vec<String> = knives
+            .iter()
+            .map(|k| format!("the edge with normal {:.3}°", k.normal.to_degrees()))
+            .collect();
         return Err(FenceError::Infeasible {
             reason: format!(
-                "the part has {} knife edge(s): an edge whose stability against a fence flips \
-                 within the default part tolerances (0.001 a for the CM), so the part may stop \
-                 there or go on (see `pushplan part`)",
-                knives.len()
+                "the part has {} knife edge(s), {}: an edge whose stability against a fence \
+                 flips within the part tolerances (CM {:.6}, vertices {:.6}), so the part may \
+                 stop there or go on, and no fence design can hold for both (see `pushplan \
+                 part`; smaller --cm-tol / --vertex-tol may settle it)",
+                knives.len(),
+                names.join(", "),
+                pt.cm,
+                pt.vertex
             ),
         });
     }
-    let Search {
-        best,
-        geometry_failures,
-        plan_failure,
-    } = search(part, belt, opts)?;
-    let Some(mut design) = best else {
-        // The smallest width over every plan that failed only for its geometry.
-        let narrowest = geometry_failures
-            .iter()
-            .map(|(fences, reason)| (smallest_width(fences, belt, a, d), reason))
-            .min_by(|x, y| x.0.total_cmp(&y.0));
-        if let Some((w, reason)) = narrowest {
+    let tol = opts.tolerances;
+    let allowance = crate::action::robust::angle_allowance(part, PlanKind::Push, &pt);
+    let f = crate::mechanics::push::push_function(part, &tol);
+    let found = run_search(part, &f, belt, opts, allowance)?;
+    let Some(planned) = found.best else {
+        let lane = if belt.entry == Belt::default_entry(belt.width) {
+            " (with the default lane, the left half of the belt)"
+        } else {
+            " (with the same entry lane)"
+        };
+        if let Some((fences, reason)) = found.misfits.iter().min_by_key(|(f, _)| f.len()) {
+            let what = match smallest_width(part, &f, belt, opts, allowance)? {
+                Some(w) => format!("the smallest belt width that fits a design is {w:.6}{lane}"),
+                None => format!(
+                    "no belt width up to 2²⁰ times this one fits a design{lane}: a fence on the \
+                     other rail must reach past the part where the previous one leaves it and \
+                     still leave a gap as wide as the part at its tip; give a lane away from \
+                     the rails (--entry) or other angles"
+                ),
+            };
             return Err(FenceError::Infeasible {
                 reason: format!(
-                    "{reason}; the smallest belt width that fits a design is {w:.6}{}",
-                    if belt.entry == Belt::default_entry(belt.width) {
-                        " (with the default lane, the left half of the belt)"
-                    } else {
-                        " (with the same entry lane)"
-                    }
+                    "{} fence(s) orient the part but no design fits the belt ({reason}); {what}",
+                    fences.len()
                 ),
             });
         }
+        let closest = match &found.closest {
+            Some((normals, n)) if normals.len() > 1 => {
+                let list: Vec<String> = normals
+                    .iter()
+                    .map(|r| format!("{:.3}°", r.to_degrees()))
+                    .collect();
+                format!(
+                    " (the fewest edges any sequence leaves the part on is {}, normals {}, \
+                     after {n} fence(s))",
+                    normals.len(),
+                    list.join(", ")
+                )
+            }
+            _ => String::new(),
+        };
         return Err(FenceError::Infeasible {
             reason: format!(
                 "no sequence of alternating fences with angles {:.1}°..{:.1}° orients the part: \
-                 {}; {}",
+                 {}{closest}; {}",
                 belt.min_angle.to_degrees(),
                 belt.max_angle.to_degrees(),
-                plan_failure.unwrap_or_else(|| "no plan".into()),
-                wider_ranges(part, belt, opts)
+                found.reason.unwrap_or_else(|| "no plan".into()),
+                wider_ranges(part, &f, belt, opts, allowance)
             ),
         });
     };
+    let sides: Vec<(Side, f64)> = planned.iter().map(|p| (p.side, p.beta)).collect();
+    let provisional = provisional_design(part, belt, &sides, opts, &pt, allowance);
+    let replay = crate::verify::fences::replay(part, &provisional, &tol);
+    if !replay.verified {
+        return Err(FenceError::Plan(PlanError::Unorientable {
+            reason: format!(
+                "the planned fences do not replay: {}",
+                replay.problems.join("; ")
+            ),
+        }));
+    }
+    let replayed: Vec<PlannedFence> = sides
+        .iter()
+        .zip(&replay.fences)
+        .map(|(&(side, beta), r)| PlannedFence {
+            side,
+            beta,
+            distance: r.distance,
+        })
+        .collect();
+    let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|reason| {
+        FenceError::Plan(PlanError::Unorientable {
+            reason: format!("the replayed distances do not fit the planned layout: {reason}"),
+        })
+    })?;
     let evidence = sim::simulate_design(
         part,
         &design,
@@ -745,33 +837,81 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     Ok(design)
 }
 
-/// The smallest belt width (entry lane scaled with it when it is the default) at which
-/// `fences` fit, by bisection.
-fn smallest_width(fences: &[PlannedFence], belt: &Belt, a: f64, d: f64) -> f64 {
-    let fits = |w: f64| {
-        let entry = if belt.entry == Belt::default_entry(belt.width) {
+/// The planner ([`search`]) on `belt`.
+fn run_search(
+    part: &Part,
+    f: &StepFunction,
+    belt: &Belt,
+    opts: &DesignOptions,
+    allowance: f64,
+) -> Result<search::Found, FenceError> {
+    let params = search::SearchParams {
+        min_angle: belt.min_angle,
+        max_angle: belt.max_angle,
+        step: opts.angle_step,
+        angle_tolerance: opts.angle_tolerance,
+        allowance,
+        start_margin: opts.start_margin,
+        max_fences: opts.max_fences,
+        max_states: opts.max_states,
+    };
+    let geometry = search::BeltGeometry {
+        width: belt.width,
+        entry: belt.entry,
+        a: part.radius(),
+        d: diameter(part),
+    };
+    search::search(part, f, &opts.tolerances, params, geometry).map_err(|reason| {
+        FenceError::Plan(PlanError::Unorientable {
+            reason: format!("the exact bound failed: {reason}"),
+        })
+    })
+}
+
+/// The smallest belt width (the entry lane scaled with it when it is the default) at which
+/// the planner finds a design that fits, by bisection between the belt's width (no design)
+/// and the first of its doublings that has one; `None` when no width up to `2²⁰` times the
+/// belt's has one.
+fn smallest_width(
+    part: &Part,
+    f: &StepFunction,
+    belt: &Belt,
+    opts: &DesignOptions,
+    allowance: f64,
+) -> Result<Option<f64>, FenceError> {
+    let on = |w: f64| Belt {
+        width: w,
+        entry: if belt.entry == Belt::default_entry(belt.width) {
             Belt::default_entry(w)
         } else {
             belt.entry
-        };
-        entry.1 <= w && layout(fences, w, entry, a, d).is_ok()
+        },
+        ..*belt
     };
-    let mut hi = belt.width.max(d);
+    let fits = |w: f64| -> Result<bool, FenceError> {
+        let b = on(w);
+        Ok(b.entry.1 <= w && run_search(part, f, &b, opts, allowance)?.best.is_some())
+    };
+    let mut lo = belt.width;
+    let mut hi = 2.0 * belt.width;
     let mut n = 0;
-    while !fits(hi) && n < 60 {
+    while !fits(hi)? {
+        if n == 20 {
+            return Ok(None);
+        }
+        lo = hi;
         hi *= 2.0;
         n += 1;
     }
-    let mut lo = 0.0;
-    for _ in 0..100 {
+    while hi - lo > 1e-7 * hi {
         let mid = 0.5 * (lo + hi);
-        if fits(mid) {
+        if fits(mid)? {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    hi
+    Ok(Some(hi))
 }
 
 /// A design with the fences' rails and angles and nothing else computed yet.
@@ -780,6 +920,8 @@ fn provisional_design(
     belt: &Belt,
     sides: &[(Side, f64)],
     opts: &DesignOptions,
+    pt: &PartTolerances,
+    allowance: f64,
 ) -> FenceDesign {
     FenceDesign {
         kind: "fences".into(),
@@ -791,6 +933,9 @@ fn provisional_design(
         max_angle_deg: belt.max_angle.to_degrees(),
         entry: belt.entry,
         angle_tolerance_deg: opts.angle_tolerance.to_degrees(),
+        cm_tolerance: pt.cm,
+        vertex_tolerance: pt.vertex,
+        angle_allowance_deg: allowance.to_degrees(),
         start_margin_deg: opts.start_margin.to_degrees(),
         part_radius: part.radius(),
         part_diameter: diameter(part),
@@ -856,133 +1001,14 @@ fn complete(
     Ok(design)
 }
 
-/// What [`search`] found.
-struct Search {
-    best: Option<FenceDesign>,
-    geometry_failures: Vec<(Vec<PlannedFence>, String)>,
-    plan_failure: Option<String>,
-}
-
-/// The planner's loop over the largest fence angle (module docs, *Planner*): the best
-/// design that fits (not yet simulated), the plans that failed only for their geometry, and
-/// the reason of the widest windows' failure.
-fn search(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<Search, FenceError> {
-    let tol = opts.tolerances;
-    let mut caps = Vec::new();
-    let mut b = belt.max_angle;
-    let step = ANGLE_STEP_DEG.to_radians();
-    while b >= belt.min_angle - 1e-12 {
-        caps.push(b);
-        b -= step;
-    }
-    if caps.last().is_none_or(|&c| c > belt.min_angle + 1e-12) {
-        caps.push(belt.min_angle);
-    }
-    let mut best: Option<FenceDesign> = None;
-    let mut geometry_failures: Vec<(Vec<PlannedFence>, String)> = Vec::new();
-    let mut plan_failure: Option<String> = None;
-    for &cap in &caps {
-        let margin = 0.5 * cap + opts.angle_tolerance;
-        if margin >= 0.25 * PI {
-            plan_failure.get_or_insert(format!(
-                "fence angles up to {:.1}° hand on exit windows too wide to plan with (the \
-                 margins must stay below 45°)",
-                cap.to_degrees()
-            ));
-            continue;
-        }
-        let model = FenceModel::new(part, belt.min_angle, cap, &tol);
-        let popts = PlanOptions {
-            tolerances: tol,
-            angle_tolerance: margin,
-            start_margin: opts.start_margin,
-            ..PlanOptions::default()
-        };
-        let plan = match crate::planners::plan(&model, &popts) {
-            Ok(p) => p,
-            Err(e @ (PlanError::Unorientable { .. } | PlanError::SearchLimit { .. })) => {
-                // Keep the widest windows' reason.
-                plan_failure.get_or_insert(format!(
-                    "with fence angles up to {:.1}° every exit window is up to that wide and \
-                     the next fence must hold it with {:.2}° to spare on each side of its \
-                     centre: {e}",
-                    cap.to_degrees(),
-                    margin.to_degrees()
-                ));
-                continue;
-            }
-            Err(e) => return Err(e.into()),
-        };
-        let sides: Vec<(Side, f64)> = plan
-            .steps
-            .iter()
-            .map(|s| model.push_angle(s.angle).expect("a window's angle"))
-            .collect();
-        let provisional = provisional_design(part, belt, &sides, opts);
-        let replay = crate::verify::fences::replay(part, &provisional, &tol);
-        if !replay.verified {
-            plan_failure = Some(format!(
-                "the plan for fence angles up to {:.1}° does not replay: {}",
-                cap.to_degrees(),
-                replay.problems.join("; ")
-            ));
-            continue;
-        }
-        // Clean release at every tip, from every edge the fence leaves the part on.
-        let mut release_ok = true;
-        for ((side, beta), r) in sides.iter().zip(&replay.fences) {
-            for w in &r.exit_windows_deg {
-                let theta = w.0.to_radians() + if *side == Side::Left { 0.0 } else { *beta };
-                let normal = angle::normalize(side.push_angle(*beta) + PI - theta);
-                match edge_of_normal(part, normal, 1e-6) {
-                    Some(e) if releases_cleanly(part, e, *side, *beta, tol.angle) => {}
-                    _ => release_ok = false,
-                }
-            }
-        }
-        if !release_ok {
-            plan_failure.get_or_insert(format!(
-                "with fence angles up to {:.1}° the tip would catch the part on the next edge \
-                 (a hull corner wider than 180° minus the fence angle)",
-                cap.to_degrees()
-            ));
-            continue;
-        }
-        let planned: Vec<PlannedFence> = sides
-            .iter()
-            .zip(&replay.fences)
-            .map(|(&(side, beta), r)| PlannedFence {
-                side,
-                beta,
-                distance: r.distance,
-            })
-            .collect();
-        match complete(part, belt, provisional, &replay, &planned) {
-            Ok(design) => {
-                let better = match &best {
-                    None => true,
-                    Some(b) => {
-                        design.fences.len() < b.fences.len()
-                            || (design.fences.len() == b.fences.len()
-                                && design.belt_length < b.belt_length)
-                    }
-                };
-                if better {
-                    best = Some(design);
-                }
-            }
-            Err(reason) => geometry_failures.push((planned, reason)),
-        }
-    }
-    Ok(Search {
-        best,
-        geometry_failures,
-        plan_failure,
-    })
-}
-
 /// Which wider angle ranges would give a design (the belt's width aside), in words.
-fn wider_ranges(part: &Part, belt: &Belt, opts: &DesignOptions) -> String {
+fn wider_ranges(
+    part: &Part,
+    f: &StepFunction,
+    belt: &Belt,
+    opts: &DesignOptions,
+    allowance: f64,
+) -> String {
     let lo0 = belt.min_angle.to_degrees();
     let hi0 = belt.max_angle.to_degrees();
     for (lo, hi) in [(5.0, 45.0), (5.0, 60.0), (2.0, 80.0)] {
@@ -994,11 +1020,11 @@ fn wider_ranges(part: &Part, belt: &Belt, opts: &DesignOptions) -> String {
             max_angle: f64::max(hi, hi0).to_radians(),
             ..*belt
         };
-        if let Ok(s) = search(part, &wider, opts) {
-            if s.best.is_some() || !s.geometry_failures.is_empty() {
+        if let Ok(s) = run_search(part, f, &wider, opts, allowance) {
+            if let Some(n) = s.fewest {
                 return format!(
-                    "with fence angles {:.1}°..{:.1}° a sequence exists (--min-angle {} \
-                     --max-angle {}; it may need a wider belt)",
+                    "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \
+                     (--min-angle {} --max-angle {}; it may need a wider belt)",
                     wider.min_angle.to_degrees(),
                     wider.max_angle.to_degrees(),
                     wider.min_angle.to_degrees(),
@@ -1007,8 +1033,9 @@ fn wider_ranges(part: &Part, belt: &Belt, opts: &DesignOptions) -> String {
             }
         }
     }
-    "no wider range up to 2°..80° gives one either (the exit windows, each as wide as its \
-     fence's angle, do not fit the part's capture intervals)"
+    "no wider range up to 2°..80° gives one either: the exit windows (each as wide as its \
+     fence's angle, since the part may leave the tip anywhere between flush and its edge \
+     parallel to the belt) do not fit the part's capture intervals"
         .into()
 }
 

@@ -35,10 +35,11 @@
 //! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
 //!   a plan of the same (optimal) length.
 //! - For a kind whose angles are limited to windows
-//!   ([`crate::action::ActionFrame::Limited`]: fences on a belt's rails), [`plan`] runs a
-//!   layered search that also tracks where the last action may be (module `limited`:
+//!   ([`crate::action::ActionFrame::Limited`]: pushers fixed within angle ranges), [`plan`]
+//!   runs a layered search that also tracks where the last action may be (module `limited`:
 //!   fewest actions, every angle inside its window, alternation kept); Goldberg's
-//!   algorithm does not apply.
+//!   algorithm does not apply. Conveyor fences, whose steps hand on orientation windows
+//!   rather than points, have a search of their own ([`crate::fences::search`]).
 //! - [`part::plan_part`]: a real part end to end (its kind's model, search cross-checked
 //!   with Goldberg, exact replay).
 //!

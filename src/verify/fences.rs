@@ -1,6 +1,6 @@
 //! Exact replay of a fence design, windows included, and the check of a design file.
 //!
-//! Uses no planner code: the push function ([`crate::mechanics::push::push_function`]),
+//! Uses no planner code ([`crate::fences::search`]): the push function ([`crate::mechanics::push::push_function`]),
 //! [`crate::mechanics::StepFunction::locate`], the exact bound
 //! ([`crate::mechanics::align::guaranteed_advance`]), the belt geometry
 //! ([`crate::fences::layout`]) and the belt simulation ([`crate::fences::sim`]).
@@ -11,9 +11,13 @@
 //! push function over a full turn, each ending at its result `r`, flush at
 //! `θ = φ₁ + π − r`. Leaving the tip the part may turn by up to the fence's exit bound `β`
 //! in the rail's sense, so fence `k + 1` meets the window `[θ, θ + β]` (left rail) or
-//! `[θ − β, θ]` (right), i.e. `ψ` over `φ + π − window`. The whole window must lie inside
-//! one step, farther than the angle tolerance from both its ends (its margin); the part
-//! then rests at `φ + π − r`. The design verifies when no window meets a breakpoint and
+//! `[θ − β, θ]` (right), i.e. `ψ` over `φ + π − window`, widened at its flush end by the
+//! angle tolerance `ε` (a fence set `e` off its angle is flush `e` off `θ`, while the other
+//! end, where the edge is parallel to the belt, does not move). The whole window must lie
+//! inside one step, farther than `ε` plus the part tolerances' angle allowance from both its
+//! ends (its margin; the next fence's own error and the part as made move the breakpoints);
+//! the part then rests at `φ + π − r`, and must leave the tip without the tip catching the
+//! next edge ([`crate::fences::releases_cleanly`]). The design verifies when no window meets a breakpoint and
 //! one final orientation (modulo the period) remains.
 //!
 //! Each fence's guaranteed distance is the worst exact bound over what enters it: the
@@ -66,7 +70,14 @@ pub struct FenceReplayReport {
 pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceReplayReport {
     let f = push_function(part, tol);
     let mut problems = Vec::new();
-    let margin_needed = design.angle_tolerance_deg.to_radians().max(tol.angle);
+    let eps = design.angle_tolerance_deg.to_radians();
+    let pt = crate::action::robust::PartTolerances {
+        cm: design.cm_tolerance,
+        vertex: design.vertex_tolerance,
+    };
+    let allowance =
+        crate::action::robust::angle_allowance(part, crate::action::PlanKind::Push, &pt);
+    let margin_needed = (eps + allowance).max(tol.angle);
     let sm = design.start_margin_deg.to_radians();
     let mut fences = Vec::new();
     // Current orientations (one per class).
@@ -92,9 +103,13 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         } else {
             let (pside, pbeta) = prev.expect("a previous fence");
             for &th in &thetas {
+                // The previous fence was flush at `th`; the part turned by at most its angle
+                // towards the belt's direction, and an error of that fence's angle moves the
+                // flush end by up to `eps` (the other end, the edge parallel to the belt,
+                // stays).
                 let (w0, w1) = match pside {
-                    Side::Left => (th, th + pbeta),
-                    Side::Right => (th - pbeta, th),
+                    Side::Left => (th - eps, th + pbeta),
+                    Side::Right => (th - pbeta, th + eps),
                 };
                 // ψ decreases as θ increases.
                 let (psi_lo, psi_hi) = (phi + PI - w1, phi + PI - w0);
@@ -143,15 +158,40 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
             .iter()
             .map(|&t| {
                 let (a, b) = if sense > 0.0 {
-                    (t, t + beta)
+                    (t - eps, t + beta)
                 } else {
-                    (t - beta, t)
+                    (t - beta, t + eps)
                 };
                 let a0 = angle::normalize(a);
                 (a0.to_degrees(), (a0 + (b - a)).to_degrees())
             })
             .collect();
         windows.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // The part must leave the tip from every edge it rests on, at the fence's angle as
+        // set (up to `eps` more), without the tip catching the next edge.
+        for &t in &next {
+            let normal = angle::normalize(phi + PI - t);
+            match crate::fences::edge_of_normal(part, normal, 1e-6) {
+                Some(e)
+                    if crate::fences::releases_cleanly(
+                        part,
+                        e,
+                        fence.side,
+                        beta + eps,
+                        tol.angle + allowance,
+                    ) => {}
+                Some(_) => problems.push(format!(
+                    "fence {}: the tip would catch the part on the edge after the one with                      normal {:.4}° (its corner is wider than 180° minus the fence angle)",
+                    i + 1,
+                    normal.to_degrees()
+                )),
+                None => problems.push(format!(
+                    "fence {}: no hull edge has the resting normal {:.4}°",
+                    i + 1,
+                    normal.to_degrees()
+                )),
+            }
+        }
         fences.push(FenceReplay {
             exit_windows_deg: windows,
             margin_deg: margin.map(f64::to_degrees),

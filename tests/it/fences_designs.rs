@@ -269,3 +269,70 @@ fn tight_angle_limits_are_refused_with_the_range_needed() {
         .to_string();
     assert!(err.contains("no wider range"), "{err}");
 }
+
+/// A regular polygon of `n` sides and circumradius `r`, turned by `turn`.
+fn regular(n: usize, r: f64, turn: f64) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|k| {
+            let t = turn + k as f64 * std::f64::consts::TAU / n as f64;
+            (r * t.cos(), r * t.sin())
+        })
+        .collect()
+}
+
+/// Parts with symmetry get designs (their congruent edges are one resting class): each
+/// verifies field by field and keeps the limits.
+fn symmetric_part_gets_a_design(v: Vec<(f64, f64)>) -> Result<(), TestCaseError> {
+    let p = part_of(&v).expect("a valid part");
+    let belt = Belt::new(12.0 * diameter(&p));
+    match design(&p, &belt, &quick()) {
+        Ok(d) => {
+            check_limits(&d, &belt);
+            let m = verify_design(&p, &d, &Tolerances::default());
+            prop_assert!(m.is_empty(), "{:?}", m);
+        }
+        Err(e) => prop_assert!(false, "{:?}: {}", v, e),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(crate::proptest_config(8))]
+
+    #[test]
+    fn random_rectangles_get_designs(w in 10.0f64..80.0, ratio in 1.5f64..4.0, turn in 0.0f64..std::f64::consts::TAU) {
+        let h = w / ratio;
+        let (s, c) = turn.sin_cos();
+        let v: Vec<(f64, f64)> = [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)]
+            .iter()
+            .map(|&(x, y)| (c * x - s * y, s * x + c * y))
+            .collect();
+        symmetric_part_gets_a_design(v)?;
+    }
+
+    #[test]
+    fn random_regular_polygons_get_designs(n in 3usize..9, r in 5.0f64..50.0, turn in 0.0f64..std::f64::consts::TAU) {
+        symmetric_part_gets_a_design(regular(n, r, turn))?;
+    }
+}
+
+/// A part that no sequence orients is refused with the fewest edges the fences can leave
+/// it on: the trapezoid keeps its two parallel edges (normals 180° apart, which no capture
+/// interval narrower than 180° can join) apart from the rest, checked here from its push
+/// function.
+#[test]
+fn an_unorientable_part_is_refused_with_what_the_fences_can_do() {
+    let p = load("trapezoid.ron");
+    let err = design(&p, &Belt::new(2000.0), &quick()).unwrap_err();
+    let FenceError::Infeasible { reason } = err else {
+        panic!("{err}")
+    };
+    assert!(
+        reason.contains("fewest edges any sequence leaves the part on is"),
+        "{reason}"
+    );
+    assert!(reason.contains("states already reached"), "{reason}");
+    let f = push_function(&p, &Tolerances::default());
+    let widest = f.steps.iter().map(|s| s.to - s.from).fold(0.0, f64::max);
+    assert!(widest < PI, "every capture interval is narrower than 180°");
+}

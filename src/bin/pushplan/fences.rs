@@ -41,9 +41,11 @@ pub struct FencesArgs {
     /// so parts arriving in that gap could not be caught).
     #[arg(long, value_name = "X0,X1", value_parser = parse_entry, allow_hyphen_values = true)]
     pub entry: Option<(f64, f64)>,
-    /// The error of a fence angle as set, degrees (kept on top of the exit windows).
-    #[arg(long = "angle-tol", value_name = "DEG", default_value_t = 0.5)]
-    pub angle_tol: f64,
+    #[command(flatten)]
+    pub tolerances: crate::flags::ToleranceArgs,
+    /// The grid step of the fence angles the planner tries, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::ANGLE_STEP_DEG)]
+    pub angle_step: f64,
     /// Simulated passes through the design (random supports, entries and orientations).
     #[arg(long, value_name = "N", default_value_t = pushplan::fences::sim::DEFAULT_PASSES)]
     pub sim_passes: usize,
@@ -85,10 +87,16 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
             ("--svg", args.svg.as_deref()),
         ],
     )?;
+    args.tolerances.check()?;
     anyhow::ensure!(
-        args.angle_tol.is_finite() && (0.0..10.0).contains(&args.angle_tol),
-        "--angle-tol must be at least 0 and below 10 degrees, got {}",
-        args.angle_tol
+        args.tolerances.angle_tol < 10.0,
+        "--angle-tol must be below 10 degrees for fences, got {}",
+        args.tolerances.angle_tol
+    );
+    anyhow::ensure!(
+        args.angle_step.is_finite() && (0.01..=10.0).contains(&args.angle_step),
+        "--angle-step must be between 0.01 and 10 degrees, got {}",
+        args.angle_step
     );
     anyhow::ensure!(
         (1..=1_000_000).contains(&args.sim_passes),
@@ -103,8 +111,11 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
     if let Some(e) = args.entry {
         belt.entry = e;
     }
+    let part_tolerances = args.tolerances.part_tolerances(&part)?;
     let opts = DesignOptions {
-        angle_tolerance: args.angle_tol.to_radians(),
+        angle_tolerance: args.tolerances.angle_tol.to_radians(),
+        angle_step: args.angle_step.to_radians(),
+        part_tolerances: Some(part_tolerances),
         sim_seed: args.seed,
         sim_passes: args.sim_passes,
         ..DesignOptions::default()
@@ -164,6 +175,21 @@ fn print(args: &FencesArgs, d: &FenceDesign) -> std::io::Result<()> {
     out.flush()
 }
 
+/// The exit windows of a fence, the first few of them when there are many (a part with a
+/// large symmetry has one per congruent edge).
+fn windows_text(w: &[(f64, f64)]) -> String {
+    const SHOWN: usize = 6;
+    let mut t: Vec<String> = w
+        .iter()
+        .take(SHOWN)
+        .map(|w| format!("{:.2}..{:.2}", w.0, w.1))
+        .collect();
+    if w.len() > SHOWN {
+        t.push(format!("… ({} in all)", w.len()));
+    }
+    t.join(", ")
+}
+
 /// The table of a design (also used by `verify`).
 pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::io::Result<()> {
     let u = &d.units;
@@ -202,11 +228,7 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
             f.length,
             f.guaranteed_distance,
             crate::output::opt_deg(f.margin_deg),
-            f.exit_window_deg
-                .iter()
-                .map(|w| format!("{:.2}..{:.2}", w.0, w.1))
-                .collect::<Vec<_>>()
-                .join(", ")
+            windows_text(&f.exit_window_deg)
         )?;
     }
     writeln!(
@@ -223,6 +245,17 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
             .collect::<Vec<_>>()
             .join(", "),
         d.period_deg
+    )?;
+    writeln!(
+        out,
+        "  tolerances: fence angles ±{}°, CM {} {u}, vertices {} {u} (angle allowance {}°): \
+         each exit window is widened by the angle tolerance at its flush end and keeps more \
+         than {}° from every breakpoint of the next fence",
+        crate::output::deg3(d.angle_tolerance_deg),
+        d.cm_tolerance,
+        d.vertex_tolerance,
+        crate::output::deg3(d.angle_allowance_deg),
+        crate::output::deg3(d.angle_tolerance_deg + d.angle_allowance_deg)
     )?;
     writeln!(
         out,

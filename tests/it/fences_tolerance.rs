@@ -1,0 +1,191 @@
+//! A fence design holds for fences set up to its angle tolerance off, for every exit turn
+//! from none to the whole fence angle, and for parts whose CM lies anywhere within the CM
+//! tolerance: replayed here from a fine grid of initial orientations on each moved part's
+//! own push function, not with the library's replay. A control shows the replay fails once
+//! a fence is set farther off than the design's margin allows.
+
+use std::f64::consts::{PI, TAU};
+
+use pushplan::angle;
+use pushplan::fences::{design, diameter, Belt, DesignOptions, FenceDesign};
+use pushplan::geometry::Part;
+use pushplan::mechanics::push::push_function;
+use pushplan::mechanics::{StepFunction, StepOutcome};
+use pushplan::{Tolerances, Vec2};
+
+use crate::cli_support::part_file;
+
+fn load(name: &str) -> Part {
+    pushplan::io::load_part_with(part_file(name), &Tolerances::default()).unwrap()
+}
+
+/// The part with its CM moved by `shift`.
+fn moved(p: &Part, shift: Vec2) -> Part {
+    let tol = Tolerances::default();
+    Part::new(
+        p.name(),
+        p.units(),
+        p.vertices().to_vec(),
+        Some(p.center_of_mass() + shift),
+        &tol,
+    )
+    .unwrap()
+}
+
+/// The resting normal after the whole design from `theta0`, with fence `i` set `errs[i]`
+/// (radians) off and turned by `turns[i]` (a fraction of its angle as set) at its tip;
+/// `None` when an orientation meets a breakpoint.
+fn run(f: &StepFunction, d: &FenceDesign, errs: &[f64], turns: &[f64], theta0: f64) -> Option<f64> {
+    let tol = Tolerances::default();
+    let mut theta = theta0;
+    let mut r = 0.0;
+    for (i, fence) in d.fences.iter().enumerate() {
+        let beta = fence.angle_deg.to_radians() + errs[i];
+        let phi = fence.side.push_angle(beta);
+        let psi = phi + PI - theta;
+        if let StepOutcome::Breakpoint(_) = f.locate(psi, 1e-9) {
+            return None;
+        }
+        r = f.eval(psi, tol.angle)?;
+        theta = phi + PI - r + fence.side.exit_sense() * turns[i] * beta;
+    }
+    Some(r)
+}
+
+/// Every combination of `values` over `n` places.
+fn combos(values: &[f64], n: usize) -> Vec<Vec<f64>> {
+    let mut out = vec![Vec::new()];
+    for _ in 0..n {
+        out = out
+            .into_iter()
+            .flat_map(|v| {
+                values.iter().map(move |&x| {
+                    let mut w = v.clone();
+                    w.push(x);
+                    w
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// Replays `d` on `p` with the CM moved within the design's CM tolerance, every fence at
+/// its nominal angle or `scale` times the angle tolerance off, every exit turn none, half
+/// or whole. Returns the number of runs and the first that ended on another normal.
+fn replay_moved(p: &Part, d: &FenceDesign, scale: f64) -> (usize, Option<String>) {
+    let tol = Tolerances::default();
+    let n = d.fences.len();
+    let eps = scale * d.angle_tolerance_deg.to_radians();
+    let last = d.fences.last().unwrap();
+    let nominal = angle::normalize(
+        last.push_angle_deg.to_radians() + PI - d.final_orientations_deg[0].to_radians(),
+    );
+    let period = d.period_deg.to_radians();
+    let c = d.cm_tolerance;
+    let shifts = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(c, 0.0),
+        Vec2::new(-c, 0.0),
+        Vec2::new(0.0, c),
+        Vec2::new(0.0, -c),
+    ];
+    let mut runs = 0;
+    for shift in shifts {
+        let q = moved(p, shift);
+        let f = push_function(&q, &tol);
+        for errs in combos(&[-eps, 0.0, eps], n) {
+            for turns in combos(&[0.0, 0.5, 1.0], n) {
+                for k in 0..720 {
+                    let theta0 = (k as f64 + 0.25) * TAU / 720.0;
+                    runs += 1;
+                    let what = match run(&f, d, &errs, &turns, theta0) {
+                        None => Some("met a breakpoint".to_string()),
+                        Some(r) => {
+                            let dd = (r - nominal).rem_euclid(period);
+                            (dd.min(period - dd) > 1e-6)
+                                .then(|| format!("rested on normal {:.4}°", r.to_degrees()))
+                        }
+                    };
+                    if let Some(w) = what {
+                        return (
+                            runs,
+                            Some(format!(
+                                "{}: CM moved by {shift:?}, fence errors {errs:?} rad, turns \
+                                 {turns:?}, start {:.3}°: {w}",
+                                d.part,
+                                theta0.to_degrees()
+                            )),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    (runs, None)
+}
+
+fn designs() -> Vec<(Part, FenceDesign)> {
+    let quick = DesignOptions {
+        sim_passes: 40,
+        ..DesignOptions::default()
+    };
+    let mut out = Vec::new();
+    for name in ["rectangle.ron", "square.ron", "equilateral-triangle.ron"] {
+        let p = load(name);
+        let d = design(&p, &Belt::new(12.0 * diameter(&p)), &quick).unwrap();
+        out.push((p, d));
+    }
+    // The gear: 15° teeth, so only fences below 15° release it cleanly.
+    let g = load("gear-24.ron");
+    let mut belt = Belt::new(12.0 * diameter(&g));
+    belt.entry = (0.0, 3.0 * diameter(&g));
+    belt.min_angle = 2f64.to_radians();
+    belt.max_angle = 14f64.to_radians();
+    let d = design(&g, &belt, &quick).unwrap();
+    out.push((g, d));
+    out
+}
+
+#[test]
+fn designs_hold_within_their_angle_and_cm_tolerances() {
+    for (p, d) in designs() {
+        assert!(d.cm_tolerance > 0.0);
+        let (runs, failure) = replay_moved(&p, &d, 1.0);
+        assert!(failure.is_none(), "{}", failure.unwrap());
+        assert!(runs >= 5 * 720);
+        eprintln!("{}: {} fences, {runs} runs", d.part, d.fences.len());
+    }
+}
+
+/// The control: set one fence after the first far enough off and the design fails, and
+/// not before the angle tolerance it states.
+#[test]
+fn a_fence_set_beyond_the_margin_fails_the_replay() {
+    let (p, d) = designs().swap_remove(0);
+    assert!(d.fences.len() >= 2, "the rectangle needs two fences");
+    let eps = d.angle_tolerance_deg;
+    let mut failed_at = None;
+    for k in 1..=80 {
+        let scale = 1.0 + 0.25 * k as f64;
+        if replay_moved(&p, &d, scale).1.is_some() {
+            failed_at = Some(scale * eps);
+            break;
+        }
+    }
+    let e = failed_at.expect("some fence error breaks the design");
+    eprintln!(
+        "control: failed at {e}°, margin {:?}",
+        d.verification.min_margin_deg
+    );
+    assert!(
+        e > eps,
+        "failed at {e}°, within the stated tolerance {eps}°"
+    );
+    // It breaks no later than the smallest margin plus the tolerance allows.
+    let m = d.verification.min_margin_deg.unwrap();
+    assert!(
+        e <= m + eps + 0.25 * eps + 1e-9,
+        "failed at {e}°, margin {m}°"
+    );
+}
