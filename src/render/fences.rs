@@ -1,7 +1,8 @@
 //! SVG top view of a fence design: the belt and its rails to scale, the fences, and the part
 //! for a few entry orientations at first contact (grey), flush against each fence as it
 //! reaches the tip (blue) and turned by the full exit bound as it leaves (orange); each
-//! fence's exit windows are written beside its tip.
+//! fence is numbered at its tip and described under the belt (rail, angle, position,
+//! length, guaranteed distance, margin and exit windows).
 //!
 //! The positions are constructions, not a simulation: first contact is where the part,
 //! carried along `+y` from the middle of the lane (or of the previous fence's hand-over),
@@ -42,7 +43,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
     let mut s = String::new();
     let (pw, ph) = (
         mx + (y1 - y0) * scale + mx + 40.0,
-        my + w * scale + my + 200.0,
+        my + w * scale + 24.0 + 32.0 * design.fences.len() as f64 + 40.0,
     );
     let _ = (width, height);
     let _ = writeln!(
@@ -145,22 +146,51 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
             r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#000" stroke-width="3"/>"##,
             p.0, p.1, q.0, q.1
         );
-        let label = fence
-            .exit_window_deg
-            .iter()
-            .map(|w| format!("{:.1}°..{:.1}°", w.0, w.1))
-            .collect::<Vec<_>>()
-            .join(", ");
         let _ = writeln!(
             s,
-            r#"<text x="{:.2}" y="{:.2}">fence {} ({}, {:.1}°, L {:.1}); exits at θ in {}</text>"#,
-            q.0 + 4.0,
-            q.1 + if fence.side == Side::Left { 14.0 } else { -6.0 } + 12.0 * i as f64 % 24.0,
+            r#"<text x="{:.2}" y="{:.2}" font-size="13" font-weight="bold">{}</text>"#,
+            q.0 - 4.0,
+            q.1 + if fence.side == Side::Left { -10.0 } else { 22.0 },
+            i + 1
+        );
+        // The windows of one period (the others are congruent).
+        let per = design.period_deg;
+        let one: Vec<&(f64, f64)> = fence
+            .exit_window_deg
+            .iter()
+            .filter(|w| w.0 < per - 1e-9)
+            .collect();
+        let windows: Vec<String> = one
+            .iter()
+            .map(|w| format!("{:.1}°..{:.1}°", w.0, w.1))
+            .collect();
+        let line0 = my + w * scale + 24.0 + 32.0 * i as f64;
+        let _ = writeln!(
+            s,
+            r#"<text x="{mx}" y="{line0:.2}">fence {}: {} rail, {:.2}° to the motion, at {:.1} {u} along the belt, length {:.1} {u}, aligned within {:.1} {u} of belt travel</text>"#,
             i + 1,
             fence.side.name(),
             fence.angle_deg,
+            fence.position,
             fence.length,
-            esc(&label)
+            fence.guaranteed_distance,
+            u = esc(&design.units)
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.2}" y="{:.2}">{}leaves the tip at θ in {}{}</text>"#,
+            mx + 14.0,
+            line0 + 14.0,
+            fence
+                .margin_deg
+                .map(|m| format!("the windows entering it keep {m:.2}° from its breakpoints; "))
+                .unwrap_or_default(),
+            esc(&windows.join(", ")),
+            if per < 360.0 - 1e-9 {
+                format!(" (modulo the part's period {per:.1}°)")
+            } else {
+                String::new()
+            }
         );
         let phi = fence.push_angle_deg.to_radians();
         for (k, th) in thetas.iter_mut().enumerate() {
