@@ -663,6 +663,13 @@ pub fn length_needed(s_first: f64, a: f64, distance: f64, beta: f64) -> f64 {
 /// `edge` without the tip catching the next edge (module docs: the hull's interior angle at
 /// the trailing end `A` below `180° − β`), with `margin` radians to spare.
 pub fn releases_cleanly(part: &Part, edge: usize, side: Side, beta: f64, margin: f64) -> bool {
+    beta + margin < release_limit(part, edge, side)
+}
+
+/// The fence angle (radians) below which the part leaves a fence on `side` from its hull
+/// edge `edge` without the tip catching the next edge: `180°` minus the hull's interior
+/// angle at the edge's trailing end ([`releases_cleanly`]).
+pub fn release_limit(part: &Part, edge: usize, side: Side) -> f64 {
     let h = part.hull();
     let m = h.len();
     // Left rail: the counter-clockwise edge runs from the leading end to the trailing end.
@@ -676,8 +683,7 @@ pub fn releases_cleanly(part: &Part, edge: usize, side: Side, beta: f64, margin:
     let u = prev - p;
     let v = next - p;
     let interior = u.y.atan2(u.x) - v.y.atan2(v.x);
-    let interior = angle::normalize(interior);
-    interior < PI - beta - margin
+    PI - angle::normalize(interior)
 }
 
 /// The hull edge whose outward normal (part frame) is `normal`, if any.

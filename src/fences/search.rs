@@ -347,11 +347,21 @@ pub fn search(
         }
     }
     if first.is_empty() {
-        found.reason = Some(
+        // The steepest fence that releases the part from every edge it may rest on.
+        let margin = tol.angle + p.allowance + p.angle_tolerance;
+        let steepest = ctx
+            .results
+            .iter()
+            .filter_map(|&r| edge_of_normal(part, r, 1e-6))
+            .flat_map(|e| [Side::Left, Side::Right].map(|side| super::release_limit(part, e, side)))
+            .fold(f64::INFINITY, f64::min)
+            - margin;
+        found.reason = Some(format!(
             "at every fence angle of the range the tip would catch the part on the next edge \
-             (a hull corner wider than 180° minus the fence angle)"
-                .into(),
-        );
+             (a hull corner wider than 180° minus the fence angle): only fences below {:.2}° \
+             release it from every edge, with the angle tolerance and the part tolerances",
+            steepest.to_degrees()
+        ));
         return Ok(found);
     }
     preds.push(vec![Vec::new(); first.len()]);

@@ -150,7 +150,11 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
             s,
             r#"<text x="{:.2}" y="{:.2}" font-size="13" font-weight="bold">{}</text>"#,
             q.0 - 4.0,
-            q.1 + if fence.side == Side::Left { -10.0 } else { 22.0 },
+            q.1 + if fence.side == Side::Left {
+                -10.0
+            } else {
+                22.0
+            },
             i + 1
         );
         // The windows of one period (the others are congruent).
