@@ -1,6 +1,7 @@
 //! Fence designs in a catalog: one `NAME.fences.ron` per part of a folder, on a belt
-//! [`CATALOG_BELT_DIAMETERS`] part diameters wide with the default angle limits and lane,
-//! kept current by `pushplan strategies` (and `--check`).
+//! [`CATALOG_BELT_DIAMETERS`] part diameters wide with the default angle limits and lane
+//! (or, when those give no design, fences down to [`CATALOG_SHALLOW_MIN_ANGLE_DEG`]; each
+//! file states the limits it used), kept current by `pushplan strategies` (and `--check`).
 
 use std::path::{Path, PathBuf};
 
@@ -38,6 +39,10 @@ pub struct FenceFile {
     /// Why there is no design, or what failed.
     pub reason: Option<String>,
 }
+
+/// The smallest fence angle the catalog tries, degrees, when the default limits give no
+/// design (a part whose hull corners only shallow fences release, such as a gear).
+pub const CATALOG_SHALLOW_MIN_ANGLE_DEG: f64 = 2.0;
 
 /// The file name of a part's design: `NAME.fences.ron` for part file `NAME.ron`.
 pub fn design_file_name(part_file: &Path) -> String {
@@ -89,14 +94,30 @@ pub fn sync_fence_designs(
                     ));
                 }
                 let belt = catalog_belt(diameter(&part));
-                match design(&part, &belt, &DesignOptions::default()) {
-                    Ok(d) => file::to_ron(&d, header).map_err(|e| (false, e.to_string())),
-                    Err(FenceError::Infeasible { reason }) => Err((
-                        true,
-                        format!("no fence design on a belt {} wide: {reason}", belt.width),
-                    )),
+                let opts = DesignOptions::default();
+                let shallow = Belt {
+                    min_angle: CATALOG_SHALLOW_MIN_ANGLE_DEG.to_radians(),
+                    ..belt
+                };
+                match design(&part, &belt, &opts) {
+                    Ok(d) => Ok(d),
+                    Err(FenceError::Infeasible { reason }) => {
+                        match design(&part, &shallow, &opts) {
+                            Ok(d) => Ok(d),
+                            Err(FenceError::Infeasible { .. }) => Err((
+                                true,
+                                format!(
+                                    "no fence design on a belt {} wide (nor with fences down to \
+                                 {CATALOG_SHALLOW_MIN_ANGLE_DEG}°): {reason}",
+                                    belt.width
+                                ),
+                            )),
+                            Err(e) => Err((false, e.to_string())),
+                        }
+                    }
                     Err(e) => Err((false, e.to_string())),
                 }
+                .and_then(|d| file::to_ron(&d, header).map_err(|e| (false, e.to_string())))
             });
         let existing = std::fs::read_to_string(&path).ok();
         let (state, reason) = match (&planned, &existing) {
