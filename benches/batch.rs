@@ -39,6 +39,7 @@ fn batch(c: &mut Criterion) {
                         out_dir: out.path().to_path_buf(),
                         shard: Shard::ALL,
                         write_report: true,
+                        fences: None,
                     };
                     black_box(run_batch(std::slice::from_ref(&parts), &opts, &|_| {}).unwrap())
                 })

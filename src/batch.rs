@@ -43,6 +43,8 @@ use thiserror::Error as ThisError;
 use crate::catalog::{plan_parts, CatalogFailure, CatalogOptions};
 use crate::plan::PlanKind;
 
+pub mod fences;
+
 /// The extensions of part files, lowercase.
 pub const PART_EXTENSIONS: [&str; 2] = ["ron", "dxf"];
 
@@ -386,6 +388,9 @@ pub struct BatchOptions {
     pub shard: Shard,
     /// Whether to write the JSON report.
     pub write_report: bool,
+    /// Conveyor fence designs for every part too (`NAME.fences.ron`), on this job's belt;
+    /// `None` for none ([`fences`]).
+    pub fences: Option<fences::FenceJob>,
 }
 
 impl BatchOptions {
@@ -409,6 +414,46 @@ impl BatchOptions {
             self.catalog.header.trim_end(),
             self.fingerprint()
         )
+    }
+
+    /// The fingerprint of the fence design files ([`fences::FenceJob::fingerprint`], with
+    /// the options the part files are read with), `None` without fences. Apart from
+    /// [`BatchOptions::fingerprint`], so that adding fences to a run, or changing the belt,
+    /// does not redo the plan files.
+    pub fn fences_fingerprint(&self) -> Option<String> {
+        self.fences.as_ref().map(|job| {
+            job.fingerprint(&format!(
+                "{:?} {:?}",
+                self.catalog.plan.tolerances, self.catalog.dxf
+            ))
+        })
+    }
+
+    /// The fingerprint of the whole run, in the report ([`BatchReport::options`]): the plan
+    /// files' fingerprint, and the fence files' when the run designs fences.
+    pub fn run_fingerprint(&self) -> String {
+        match self.fences_fingerprint() {
+            None => self.fingerprint(),
+            Some(f) => format!("{}+fences-{f}", self.fingerprint()),
+        }
+    }
+
+    fn fences_header(&self) -> Option<(String, String)> {
+        self.fences_fingerprint().map(|f| {
+            (
+                format!("{}\noptions {f}", self.catalog.header.trim_end()),
+                f,
+            )
+        })
+    }
+
+    /// The job names of the run, as in the report: the plan kinds, then `fences`.
+    pub fn kind_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.catalog.kinds.iter().map(|k| k.name().into()).collect();
+        if self.fences.is_some() {
+            v.push(fences::KIND.into());
+        }
+        v
     }
 }
 
@@ -477,9 +522,12 @@ pub struct PlanRecord {
     /// The message (a failure, or why no plan exists).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
-    /// The plan's number of steps (written plans).
+    /// The plan's number of steps (written plans; for fences, the number of fences).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steps: Option<usize>,
+    /// A fence design (written or current): fences, belt length, smallest margin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<fences::FenceStats>,
 }
 
 /// One input of the report.
@@ -531,6 +579,9 @@ pub struct BatchSummary {
     pub unreadable_folders: usize,
     /// Wall-clock seconds (summed over shards when merged).
     pub seconds: f64,
+    /// The fence designs added up, when the run designs fences.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fences: Option<fences::FenceTotals>,
 }
 
 impl BatchSummary {
@@ -550,6 +601,9 @@ impl BatchSummary {
             if let Some(reason) = p.reason {
                 *self.failures.entry(reason.as_str().into()).or_default() += 1;
             }
+            if p.kind == fences::KIND {
+                self.fences.get_or_insert_default().add(&r.name, p);
+            }
         }
     }
 
@@ -568,6 +622,9 @@ impl BatchSummary {
         }
         self.unreadable_folders += o.unreadable_folders;
         self.seconds += o.seconds;
+        if let Some(f) = &o.fences {
+            self.fences.get_or_insert_default().merge(f);
+        }
     }
 
     /// Whether nothing failed.
@@ -591,7 +648,7 @@ pub struct BatchReport {
     pub catalog_digest: String,
     /// The options' fingerprint ([`BatchOptions::fingerprint`]).
     pub options: String,
-    /// The plan kinds asked for.
+    /// The plan kinds asked for, then `fences` when the run designs fences.
     pub kinds: Vec<String>,
     /// The summary.
     pub summary: BatchSummary,
@@ -671,25 +728,35 @@ fn is_current(path: &Path, fingerprint: &str, name: &str, hash: &str, kind: Plan
 fn record_for(
     source: &Path,
     name: &str,
-    kinds: &[PlanKind],
+    opts: &BatchOptions,
     reason: FailureReason,
     message: String,
 ) -> PartRecord {
+    let mut plans: Vec<PlanRecord> = opts
+        .catalog
+        .kinds
+        .iter()
+        .map(|k| PlanRecord {
+            kind: k.name().into(),
+            file: format!("{name}.{}.ron", k.name()),
+            state: PlanState::Failed,
+            reason: Some(reason),
+            message: Some(message.clone()),
+            steps: None,
+            design: None,
+        })
+        .collect();
+    if opts.fences.is_some() {
+        let mut rec = fences::record(name, PlanState::Failed);
+        rec.reason = Some(reason);
+        rec.message = Some(message);
+        plans.push(rec);
+    }
     PartRecord {
         source: source.display().to_string(),
         name: name.to_string(),
         geometry_hash: None,
-        plans: kinds
-            .iter()
-            .map(|k| PlanRecord {
-                kind: k.name().into(),
-                file: format!("{name}.{}.ron", k.name()),
-                state: PlanState::Failed,
-                reason: Some(reason),
-                message: Some(message.clone()),
-                steps: None,
-            })
-            .collect(),
+        plans,
     }
 }
 
@@ -701,6 +768,7 @@ fn plan_input(
     opts: &BatchOptions,
     header: &str,
     fingerprint: &str,
+    fences_header: Option<&(String, String)>,
 ) -> PartRecord {
     let kinds = &opts.catalog.kinds;
     let name = path
@@ -714,17 +782,17 @@ fn plan_input(
             path.display(),
             first.display()
         );
-        return record_for(path, &name, kinds, FailureReason::NameClash, msg);
+        return record_for(path, &name, opts, FailureReason::NameClash, msg);
     }
     if let Err(m) = check_name(&name) {
         let msg = format!("{}: not usable as an output name: {m}", path.display());
-        return record_for(path, &name, kinds, FailureReason::BadName, msg);
+        return record_for(path, &name, opts, FailureReason::BadName, msg);
     }
     let part =
         match crate::io::load_part_opts(path, &opts.catalog.plan.tolerances, &opts.catalog.dxf) {
             Ok(p) => p,
             Err(e) => {
-                return record_for(path, &name, kinds, FailureReason::BadPart, format!("{e:#}"));
+                return record_for(path, &name, opts, FailureReason::BadPart, format!("{e:#}"));
             }
         };
     if part.name() != name {
@@ -733,7 +801,7 @@ fn plan_input(
             path.display(),
             part.name()
         );
-        return record_for(path, &name, kinds, FailureReason::BadName, msg);
+        return record_for(path, &name, opts, FailureReason::BadName, msg);
     }
     let hash = part.geometry_hash();
     let mut plans: Vec<Option<PlanRecord>> = vec![None; kinds.len()];
@@ -748,6 +816,7 @@ fn plan_input(
                 reason: None,
                 message: None,
                 steps: None,
+                design: None,
             });
         } else {
             todo.push(k);
@@ -767,6 +836,7 @@ fn plan_input(
                 reason: None,
                 message: None,
                 steps: None,
+                design: None,
             };
             match entry.outcome {
                 Ok(planned) => match crate::fsutil::write_atomically(&out, planned.text.as_bytes())
@@ -812,11 +882,23 @@ fn plan_input(
             plans[i] = Some(rec);
         }
     }
+    let mut plans: Vec<PlanRecord> = plans.into_iter().flatten().collect();
+    if let (Some(job), Some((fheader, ffingerprint))) = (&opts.fences, fences_header) {
+        plans.push(fences::design_part(
+            &part,
+            &name,
+            &hash,
+            job,
+            &opts.out_dir,
+            fheader,
+            ffingerprint,
+        ));
+    }
     PartRecord {
         source: path.display().to_string(),
         name,
         geometry_hash: Some(hash),
-        plans: plans.into_iter().flatten().collect(),
+        plans,
     }
 }
 
@@ -859,6 +941,7 @@ pub fn run_batch(
     }
     let header = opts.header();
     let fingerprint = opts.fingerprint();
+    let fences_header = opts.fences_header();
     // Records stream to a temporary file in the output folder (removed if the run stops).
     let records = tempfile::Builder::new()
         .prefix(".pushplan-records")
@@ -904,7 +987,14 @@ pub fn run_batch(
         })
         .par_bridge()
         .for_each(|(path, clash)| {
-            let rec = plan_input(&path, clash.as_deref(), opts, &header, &fingerprint);
+            let rec = plan_input(
+                &path,
+                clash.as_deref(),
+                opts,
+                &header,
+                &fingerprint,
+                fences_header.as_ref(),
+            );
             let line = serde_json::to_string(&rec).expect("a record serializes");
             {
                 let mut s = sink.lock().expect("not poisoned");
@@ -941,8 +1031,8 @@ pub fn run_batch(
             shard: opts.shard,
             catalog_files: catalog.files,
             catalog_digest: format!("{:016x}", catalog.digest),
-            options: fingerprint.clone(),
-            kinds: opts.catalog.kinds.iter().map(|k| k.name().into()).collect(),
+            options: opts.run_fingerprint(),
+            kinds: opts.kind_names(),
             summary: summary.clone(),
             unreadable,
             parts: Vec::new(),
@@ -1037,6 +1127,9 @@ pub struct MergedReport {
     pub problems: Vec<String>,
     /// The failed parts' records.
     pub failures: Vec<PartRecord>,
+    /// The parts for which no fence design fits the belt, with the designer's reason
+    /// (sorted by input), when the run designs fences.
+    pub fence_refusals: Vec<(String, String)>,
 }
 
 impl MergedReport {
@@ -1167,6 +1260,12 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
             if p.failed() {
                 m.failures.push(p.clone());
             }
+            for x in &p.plans {
+                if x.kind == fences::KIND && x.state == PlanState::NoPlan {
+                    let why = x.message.clone().unwrap_or_default();
+                    m.fence_refusals.push((p.source.clone(), why));
+                }
+            }
         }
         if r.parts.len() != r.summary.parts {
             m.problems.push(format!(
@@ -1191,6 +1290,7 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
             m.shards
         ));
     }
+    m.fence_refusals.sort();
     if sources.len() != m.catalog_files {
         m.problems.push(format!(
             "the reports list {} distinct parts; the catalog has {}",

@@ -228,8 +228,8 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
     let (out, v) = strategies_json(root(), &["--check"]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
     let s = states(&v);
-    // 12 parts, three kinds.
-    assert_eq!(s.len(), 36);
+    // 12 parts, three kinds, and a fence design file each.
+    assert_eq!(s.len(), 48);
     assert!(
         s.iter()
             .all(|(_, st)| st == "up-to-date" || st == "no-plan"),
@@ -248,6 +248,45 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
         .unwrap()
         .contains("no plan exists"));
     assert!(s.iter().any(|(f, _)| f == "square.push.ron"));
+    // The fence designs are listed too: one written per designable part, a reason for the
+    // others.
+    let fence = |file: &str| {
+        v["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["file"] == file)
+            .unwrap_or_else(|| panic!("{file} not listed"))
+            .clone()
+    };
+    let square = fence("square.fences.ron");
+    assert_eq!(
+        (&square["kind"], &square["state"]),
+        (&"fences".into(), &"up-to-date".into())
+    );
+    let refused = fence("right-triangle-345.fences.ron");
+    assert_eq!(refused["state"], "no-plan");
+    assert!(refused["reason"]
+        .as_str()
+        .unwrap()
+        .contains("no fence design"));
+    assert_eq!(
+        v["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|f| f["kind"] == "fences" && f["state"] == "up-to-date")
+            .count(),
+        std::fs::read_dir(root().join("strategies"))
+            .unwrap()
+            .filter(|e| e
+                .as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".fences.ron"))
+            .count()
+    );
     assert_eq!(v["files"][0]["kind"], "push");
     assert!(v["files"][0]["part_file"]
         .as_str()
@@ -265,6 +304,7 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
         "{s:?}"
     );
     assert!(s.contains(&("square.squeeze.ron".into(), "missing".into())));
+    assert!(s.contains(&("square.fences.ron".into(), "missing".into())));
     assert_eq!(v["orphans"], serde_json::json!(["./gone.push.ron"]));
 
     let (out, v) = strategies_json(dir.path(), &["--out", "."]);
@@ -307,7 +347,8 @@ fn strategies_json_names_the_failure_reason() {
             (
                 "other-name.push-grasp.ron".to_string(),
                 "failed".to_string()
-            )
+            ),
+            ("other-name.fences.ron".to_string(), "failed".to_string())
         ]
     );
     let reason = v["files"][0]["reason"].as_str().unwrap();

@@ -11,6 +11,7 @@ mod common;
 
 mod align_sim;
 mod batch_cli;
+mod batch_fences;
 mod branches;
 mod cli_align;
 mod cli_fences;

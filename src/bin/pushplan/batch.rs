@@ -1,5 +1,13 @@
 //! `pushplan batch PATH... -o OUTDIR [--kinds K,...] [--jobs N] [--shard I/N] [--evidence N]
-//! [--chord-tol LEN] [--json]`: plan a catalog ([`pushplan::batch`]).
+//! [--chord-tol LEN] [--belt-width W [--fence-min-angle DEG] [--fence-max-angle DEG]
+//! [--entry X0,X1] [--fence-sim-passes N]] [--json]`: plan a catalog ([`pushplan::batch`]).
+//!
+//! Kinds: every plan kind, and `fences` (conveyor fence designs, [`pushplan::batch::fences`])
+//! which needs a belt: `--kinds fences` without `--belt-width` is a usage error. Without
+//! `--kinds` the default is every plan kind, plus `fences` when `--belt-width` is given. A
+//! belt flag with `--kinds` that leaves out `fences` is a usage error too, not a warning: a
+//! belt that is silently not used is a mistake a user of a long (cluster) run sees only
+//! when the designs are missing.
 //!
 //! Exit status: 0 every part planned (a part and kind with no plan is a normal outcome), 1
 //! some part failed (see the summary and the report), 2 usage error (bad flag, missing
@@ -10,11 +18,40 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use pushplan::batch::fences::FenceJob;
 use pushplan::batch::{run_batch, BatchOptions, BatchOutcome, BatchProgress, Shard};
 use pushplan::catalog::CatalogOptions;
+use pushplan::fences::{Belt, DesignOptions, FenceError};
 use pushplan::plan::PlanKind;
 
-use crate::output::{kind_parser, warn_line};
+use crate::output::warn_line;
+
+/// A job of `--kinds`: a plan kind, or conveyor fence designs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BatchKind {
+    /// A plan kind (`NAME.KIND.ron`).
+    Plan(PlanKind),
+    /// Fence designs on the belt of `--belt-width` (`NAME.fences.ron`).
+    Fences,
+}
+
+/// The parser of `--kinds`: the plan kinds' names and `fences`.
+fn batch_kind_parser() -> impl clap::builder::TypedValueParser<Value = BatchKind> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let mut values: Vec<PossibleValue> = PlanKind::ALL
+        .map(|k| PossibleValue::new(k.name()).help(k.summary()))
+        .to_vec();
+    values.push(
+        PossibleValue::new(pushplan::batch::fences::KIND)
+            .help("conveyor fence designs (needs --belt-width)"),
+    );
+    PossibleValuesParser::new(values).map(|name| {
+        PlanKind::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .map_or(BatchKind::Fences, BatchKind::Plan)
+    })
+}
 
 /// Plan every part file (`*.ron`, `*.dxf`) of some files and folders (recursively), for
 /// each plan kind, in parallel; write `OUTDIR/NAME.KIND.ron` atomically, skipping plans
@@ -27,9 +64,10 @@ pub struct BatchArgs {
     /// The output folder (created if missing).
     #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
     pub out: PathBuf,
-    /// The plan kinds, comma-separated. Default: every kind.
-    #[arg(long, value_delimiter = ',', value_parser = kind_parser(), value_name = "KIND,...")]
-    pub kinds: Vec<PlanKind>,
+    /// The plan kinds, comma-separated, and `fences` (conveyor fence designs, which need
+    /// --belt-width). Default: every plan kind, plus fences when --belt-width is given.
+    #[arg(long, value_delimiter = ',', value_parser = batch_kind_parser(), value_name = "KIND,...")]
+    pub kinds: Vec<BatchKind>,
     /// Worker threads. Default: one per core.
     #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub jobs: Option<u16>,
@@ -50,6 +88,90 @@ pub struct BatchArgs {
     /// shard) as well; `pushplan report OUTDIR` merges them.
     #[arg(long)]
     pub json: bool,
+    /// Design conveyor fences for every part too (`OUTDIR/NAME.fences.ron`, as `pushplan
+    /// plan fences`), on a belt this wide between its rails, in the parts' units.
+    #[arg(long, value_name = "W", value_parser = crate::flags::length)]
+    pub belt_width: Option<f64>,
+    /// Smallest fence angle to the belt's motion, degrees (default 15; with --belt-width).
+    #[arg(long, value_name = "DEG")]
+    pub fence_min_angle: Option<f64>,
+    /// Largest fence angle to the belt's motion, degrees (default 45; with --belt-width).
+    #[arg(long, value_name = "DEG")]
+    pub fence_max_angle: Option<f64>,
+    /// The lane X0,X1 (from the left rail) every point of an arriving part lies in
+    /// (default: the left half of the belt; with --belt-width).
+    #[arg(long, value_name = "X0,X1", value_parser = crate::fences::parse_entry, allow_hyphen_values = true)]
+    pub entry: Option<(f64, f64)>,
+    /// Simulated passes of each fence design's belt simulation (default: the designer's,
+    /// as `pushplan plan fences --sim-passes`; with --belt-width).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub fence_sim_passes: Option<u32>,
+}
+
+/// The fence job of the flags: `None` when fences are not asked for.
+///
+/// # Errors
+///
+/// A usage error naming the flag: `fences` in `--kinds` without `--belt-width`, a belt flag
+/// without `fences` in `--kinds`, a belt field out of range.
+pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
+    let asked = args.kinds.contains(&BatchKind::Fences);
+    let belt_flags: Vec<&str> = [
+        ("--belt-width", args.belt_width.is_some()),
+        ("--fence-min-angle", args.fence_min_angle.is_some()),
+        ("--fence-max-angle", args.fence_max_angle.is_some()),
+        ("--entry", args.entry.is_some()),
+        ("--fence-sim-passes", args.fence_sim_passes.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(f, given)| given.then_some(f))
+    .collect();
+    let Some(width) = args.belt_width else {
+        anyhow::ensure!(
+            !asked,
+            "--kinds fences needs --belt-width W (the belt's width between its rails, in the \
+             parts' units)"
+        );
+        anyhow::ensure!(
+            belt_flags.is_empty(),
+            "{}: only for fence designs: give --belt-width W too",
+            belt_flags.join(", ")
+        );
+        return Ok(None);
+    };
+    anyhow::ensure!(
+        args.kinds.is_empty() || asked,
+        "{} given but --kinds does not include fences: add fences to --kinds, or leave the \
+         belt flags out",
+        belt_flags.join(", ")
+    );
+    let mut belt = Belt::new(width);
+    if let Some(a) = args.fence_min_angle {
+        belt.min_angle = a.to_radians();
+    }
+    if let Some(a) = args.fence_max_angle {
+        belt.max_angle = a.to_radians();
+    }
+    if let Some(e) = args.entry {
+        belt.entry = e;
+    }
+    if let Err(FenceError::InvalidBelt { field, reason }) = belt.validate() {
+        let flag = match field {
+            "belt width" => "--belt-width",
+            "min angle" => "--fence-min-angle",
+            "max angle" => "--fence-max-angle",
+            _ => "--entry",
+        };
+        anyhow::bail!("{flag}: {field} {reason}");
+    }
+    let defaults = DesignOptions::default();
+    let design = DesignOptions {
+        sim_passes: args
+            .fence_sim_passes
+            .map_or(defaults.sim_passes, |n| n as usize),
+        ..defaults
+    };
+    Ok(Some(FenceJob { belt, design }))
 }
 
 /// `--evidence`: 0 to 100000 runs.
@@ -95,11 +217,14 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     let mut catalog = CatalogOptions::new(HEADER);
     catalog.evidence_runs = args.evidence;
     catalog.dxf.chord_tol = args.chord_tol;
+    let fences = fence_job(args)?;
     if !args.kinds.is_empty() {
         let mut kinds = Vec::new();
         for &k in &args.kinds {
-            if !kinds.contains(&k) {
-                kinds.push(k);
+            if let BatchKind::Plan(k) = k {
+                if !kinds.contains(&k) {
+                    kinds.push(k);
+                }
             }
         }
         catalog.kinds = kinds;
@@ -109,6 +234,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         out_dir: args.out.clone(),
         shard,
         write_report: args.json,
+        fences,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.map_or(0, usize::from))
@@ -159,6 +285,7 @@ fn print_summary(
         opts.out_dir.display()
     )?;
     crate::report::print_table(out, s)?;
+    crate::report::print_fences(out, s)?;
     if let Some(p) = &outcome.report_path {
         writeln!(out, "report: {}", p.display())?;
     }

@@ -64,7 +64,8 @@ pub struct FencesArgs {
     pub dxf: crate::flags::DxfArgs,
 }
 
-fn parse_entry(s: &str) -> Result<(f64, f64), String> {
+/// `--entry X0,X1`: two distances, `X0 < X1`.
+pub fn parse_entry(s: &str) -> Result<(f64, f64), String> {
     let (a, b) = s
         .split_once(',')
         .ok_or_else(|| format!("must be X0,X1, got {s:?}"))?;

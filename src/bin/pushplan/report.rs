@@ -38,6 +38,10 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             "summary": m.summary,
             "problems": m.problems,
             "failures": m.failures,
+            "fence_refusals": m.fence_refusals.iter().map(|(source, reason)| json!({
+                "source": source,
+                "reason": reason,
+            })).collect::<Vec<_>>(),
             "ok": m.ok(),
         });
         serde_json::to_writer_pretty(&mut out, &v).map_err(std::io::Error::from)?;
@@ -54,6 +58,18 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         )
         .context("writing to stdout")?;
         print_table(&mut out, &m.summary).context("writing to stdout")?;
+        print_fences(&mut out, &m.summary).context("writing to stdout")?;
+        for (source, reason) in m.fence_refusals.iter().take(MAX_REFUSALS) {
+            writeln!(out, "fences refused: {source}: {reason}").context("writing to stdout")?;
+        }
+        if m.fence_refusals.len() > MAX_REFUSALS {
+            writeln!(
+                out,
+                "fences refused: ... and {} more (see --json)",
+                m.fence_refusals.len() - MAX_REFUSALS
+            )
+            .context("writing to stdout")?;
+        }
         for r in &m.failures {
             for msg in failure_messages(r) {
                 writeln!(out, "failed: {msg}").context("writing to stdout")?;
@@ -72,6 +88,42 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The refused fence designs listed one by one in the text report; `--json` lists all.
+const MAX_REFUSALS: usize = 20;
+
+/// The fence designs of a run, when it designed fences: how many by their number of fences,
+/// refused parts, the longest belt and the smallest window margin (with their parts).
+pub fn print_fences(out: &mut impl Write, s: &BatchSummary) -> std::io::Result<()> {
+    let Some(f) = &s.fences else { return Ok(()) };
+    let by: Vec<String> = f
+        .by_fence_count
+        .iter()
+        .map(|(n, c)| format!("{c} with {n} fence{}", if *n == 1 { "" } else { "s" }))
+        .collect();
+    writeln!(
+        out,
+        "fence designs: {} designed{}, {} refused (no design fits the belt)",
+        f.designed(),
+        if by.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", by.join(", "))
+        },
+        f.refused
+    )?;
+    if let Some(b) = &f.longest_belt {
+        writeln!(out, "  longest belt: {:.3} ({})", b.value, b.part)?;
+    }
+    if let Some(m) = &f.smallest_margin {
+        writeln!(
+            out,
+            "  smallest window margin: {:.3}° ({})",
+            m.value, m.part
+        )?;
+    }
+    Ok(())
 }
 
 /// A failed part's messages, each once (a part-level failure is recorded for every kind),

@@ -166,7 +166,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if args.json {
-        let v = json_report(args, &entries, &report);
+        let v = json_report(args, &entries, &report, &fence_files);
         serde_json::to_writer_pretty(&mut out, &v)
             .map_err(std::io::Error::from)
             .and_then(|()| writeln!(out))
@@ -228,8 +228,13 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The `--json` report: every entry's file and state, and the orphans.
-fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncReport) -> Value {
-    let files: Vec<Value> = entries
+fn json_report(
+    args: &StrategiesArgs,
+    entries: &[CatalogEntry],
+    report: &SyncReport,
+    fence_files: &[pushplan::catalog::FenceFile],
+) -> Value {
+    let mut files: Vec<Value> = entries
         .iter()
         .map(|e| {
             let path = args.out.join(&e.file_name);
@@ -266,6 +271,7 @@ fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncRep
             })
         })
         .collect();
+    files.extend(fence_files.iter().map(|f| fence_json(args, f)));
     json!({
         "parts": args.parts.display().to_string(),
         "out": args.out.display().to_string(),
@@ -276,6 +282,36 @@ fn json_report(args: &StrategiesArgs, entries: &[CatalogEntry], report: &SyncRep
         "changed": report.changed.len(),
         "failed": report.failed,
         "no_plan": report.no_plan.len(),
+    })
+}
+
+/// A fence design file in the `--json` report: the words of the plan files' states (the
+/// state before the sync with `--check`, what was done without).
+fn fence_json(args: &StrategiesArgs, f: &pushplan::catalog::FenceFile) -> Value {
+    use pushplan::catalog::FenceFileState as S;
+    let (state, was) = match f.state {
+        S::UpToDate => ("up-to-date", None),
+        S::Missing | S::Stale => {
+            let was = if f.state == S::Missing {
+                "missing"
+            } else {
+                "stale"
+            };
+            (if args.check { was } else { "written" }, Some(was))
+        }
+        S::Retracted if args.check => ("retracted", Some("retracted")),
+        S::Retracted => ("removed", Some("retracted")),
+        S::NoDesign => ("no-plan", None),
+        S::Failed => ("failed", None),
+    };
+    json!({
+        "part_file": f.part_file.display().to_string(),
+        "kind": pushplan::batch::fences::KIND,
+        "file": f.path.file_name().map(|n| n.to_string_lossy().into_owned()),
+        "path": f.path.display().to_string(),
+        "state": state,
+        "was": was,
+        "reason": f.reason,
     })
 }
 
