@@ -296,6 +296,7 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("square.push.ron"), "stale").unwrap();
     std::fs::write(dir.path().join("gone.push.ron"), "orphan").unwrap();
+    std::fs::write(dir.path().join("gone.fences.ron"), "orphan").unwrap();
     let (out, v) = strategies_json(dir.path(), &["--out", ".", "--check"]);
     assert_eq!(out.status.code(), Some(1));
     let s = states(&v);
@@ -305,7 +306,10 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
     );
     assert!(s.contains(&("square.squeeze.ron".into(), "missing".into())));
     assert!(s.contains(&("square.fences.ron".into(), "missing".into())));
-    assert_eq!(v["orphans"], serde_json::json!(["./gone.push.ron"]));
+    assert_eq!(
+        v["orphans"],
+        serde_json::json!(["./gone.fences.ron", "./gone.push.ron"])
+    );
 
     let (out, v) = strategies_json(dir.path(), &["--out", "."]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));

@@ -4,10 +4,11 @@
 # Installs slurm-wlm and munge from the distribution's packages when they are missing
 # (apt-get; needs root), starts munged, slurmctld and slurmd with a generated
 # configuration (state, spool, logs and sockets in a temporary folder; ports on the
-# loopback), submits a 4-task array over a generated catalog of 1,000 parts with
-# contrib/slurm/pushplan-batch.sbatch, waits for it (sbatch --wait), merges the shard
-# reports with `pushplan report`, and checks them and the plan files against a one-machine
-# run of the same catalog. Stops the daemons it started, by their process ids, and removes
+# loopback), submits a 4-task array over a generated catalog of 1,000 parts and three of
+# parts/ (which have conveyor fence designs) with contrib/slurm/pushplan-batch.sbatch,
+# every plan kind and fences on a belt 960 wide, waits for it (sbatch --wait), merges the
+# shard reports with `pushplan report`, and checks them and the plan and fence design files
+# against a one-machine run of the same catalog. Stops the daemons it started, by their process ids, and removes
 # the temporary folder. Exits non-zero with a message on any failure; it never skips.
 #
 #   tests/slurm/run.sh            (run by .ci/run after cargo test)
@@ -121,14 +122,16 @@ for _ in $(seq 1 120); do
 done
 [ "$state" = idle ] || fail "the node is not idle after 60 s (state: ${state:-none})"
 
-echo "== generating a catalog of 1000 parts"
+echo "== generating a catalog of 1000 parts, and three of parts/"
 "$root/target/release/examples/catalog" "$tmp/catalog" 1000 42 8 64 >/dev/null
+cp parts/square.ron parts/equilateral-triangle.ron parts/rectangle.ron "$tmp/catalog/"
+belt=(--belt-width 960)
 
 echo "== sbatch --wait --array=0-3"
 t0=$(date +%s)
 PUSHPLAN=$pushplan sbatch --wait --quiet --array=0-3 --cpus-per-task=1 \
     --output="$tmp/log/task-%a.out" --chdir="$tmp" \
-    "$root/contrib/slurm/pushplan-batch.sbatch" "$tmp/catalog" "$tmp/out" \
+    "$root/contrib/slurm/pushplan-batch.sbatch" "$tmp/catalog" "$tmp/out" "${belt[@]}" \
     || { cat "$tmp"/log/task-*.out >&2 || true; fail "the array job failed"; }
 t1=$(date +%s)
 echo "   the array took $((t1 - t0)) s"
@@ -139,16 +142,24 @@ done
 echo "== pushplan report"
 "$pushplan" report "$tmp/out" >"$tmp/merged.txt" || { cat "$tmp/merged.txt" >&2; fail "the merged report is not clean"; }
 grep -q "every part was planned exactly once" "$tmp/merged.txt" || fail "report did not confirm every part once"
-grep -q "^4 report(s) of 4 shard(s): 1000 parts of a catalog of 1000, 0 failed" "$tmp/merged.txt" \
+grep -q "^4 report(s) of 4 shard(s): 1003 parts of a catalog of 1003, 0 failed" "$tmp/merged.txt" \
     || { cat "$tmp/merged.txt" >&2; fail "unexpected merged summary"; }
 
 echo "== one-machine run of the same catalog"
-"$pushplan" batch "$tmp/catalog" -o "$tmp/one" --json >/dev/null || fail "the one-machine run failed"
+"$pushplan" batch "$tmp/catalog" -o "$tmp/one" --json "${belt[@]}" >/dev/null || fail "the one-machine run failed"
 "$pushplan" report "$tmp/one" >"$tmp/one.txt" || fail "the one-machine report is not clean"
 # The tables of plans per kind must agree, and so must every plan file, byte for byte.
-diff <(grep -E '^(kind|push|squeeze) ' "$tmp/merged.txt") <(grep -E '^(kind|push|squeeze) ' "$tmp/one.txt") \
+rows='^(kind |push|squeeze|fences|fence designs:|  longest belt:|  smallest window margin:|fences refused:)'
+diff <(grep -E "$rows" "$tmp/merged.txt") <(grep -E "$rows" "$tmp/one.txt") \
     || fail "the merged summary differs from the one-machine run"
 diff -r -q -x 'report*.json' "$tmp/out" "$tmp/one" || fail "plan files differ between the cluster and one machine"
 n=$(find "$tmp/out" -name '*.ron' | wc -l)
 [ "$n" -gt 1500 ] || fail "only $n plan files"
-echo "slurm test passed: 1000 parts, $n plans over 4 array tasks, identical to one machine"
+nf=$(find "$tmp/out" -name '*.fences.ron' | wc -l)
+[ "$nf" -ge 1 ] || fail "no fence design written"
+grep -q "^fence designs: $nf designed" "$tmp/merged.txt" || { cat "$tmp/merged.txt" >&2; fail "the merged report does not count the $nf fence designs"; }
+for f in "$tmp"/out/*.fences.ron; do
+    stem=$(basename "$f" .fences.ron)
+    "$pushplan" verify "$f" --part "$tmp/catalog/$stem.ron" >/dev/null || fail "$f does not verify"
+done
+echo "slurm test passed: 1003 parts, $n plans ($nf fence designs) over 4 array tasks, identical to one machine"

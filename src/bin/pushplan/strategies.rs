@@ -11,7 +11,9 @@
 //! With `--json` the report is one JSON object on stdout instead: every file with its part
 //! file, kind, state (`missing`, `stale`, `up-to-date`, `written`, `failed`; for a part and
 //! kind with no plan `no-plan`, or `retracted`/`removed` when a file claimed one) and
-//! failure reason, and the orphans.
+//! failure reason, and the orphans. The fence design files (`<part>.fences.ron`, on the
+//! catalog's belt, [`pushplan::fences::catalog`]) are checked and listed the same way, with
+//! kind `fences`; a `*.fences.ron` of no part is an orphan too.
 //!
 //! Exit status: 0 all up to date (or written), 1 stale files with `--check`, 2 a part could
 //! not be planned or a file could not be written.
@@ -114,7 +116,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     };
     let mut out = crate::output::stdout();
     let mut printed: std::io::Result<()> = Ok(());
-    let report = sync_catalog(&entries, &args.out, mode, &mut |f| {
+    let mut report = sync_catalog(&entries, &args.out, mode, &mut |f| {
         if !args.json && printed.is_ok() {
             printed = if f.state == FileState::Retracted {
                 writeln!(out, "removed {} (no plan exists now)", f.path.display())
@@ -127,6 +129,10 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     // Fence designs, one per part, on the catalog's belt.
     let fence_files = pushplan::catalog::sync_fence_designs(&parts, &args.out, !args.check, HEADER)
         .map_err(|(p, e)| anyhow::anyhow!("{}: {e}", p.display()))?;
+    report
+        .orphans
+        .extend(fence_orphans(&args.out, &fence_files));
+    report.orphans.sort();
     let mut fence_stale = Vec::new();
     let mut fence_failed = 0;
     for f in &fence_files {
@@ -283,6 +289,25 @@ fn json_report(
         "failed": report.failed,
         "no_plan": report.no_plan.len(),
     })
+}
+
+/// The fence design files (`*.fences.ron`) of `out` that belong to no part.
+fn fence_orphans(out: &Path, fence_files: &[pushplan::catalog::FenceFile]) -> Vec<PathBuf> {
+    let Ok(rd) = std::fs::read_dir(out) else {
+        return Vec::new();
+    };
+    let expected: std::collections::HashSet<PathBuf> = fence_files
+        .iter()
+        .filter_map(|f| f.path.file_name().map(PathBuf::from))
+        .collect();
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| PathBuf::from(e.file_name()))
+        .filter(|n| n.to_string_lossy().ends_with(".fences.ron") && !expected.contains(n))
+        .map(|n| out.join(n))
+        .collect();
+    v.sort();
+    v
 }
 
 /// A fence design file in the `--json` report: the words of the plan files' states (the
