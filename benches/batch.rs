@@ -1,6 +1,6 @@
 //! Catalog planning costs: `pushplan::batch::run_batch` over synthetic catalogs (push and
-//! squeeze, each plan exactly verified), and the simulated evidence of one plan at the
-//! default number of runs.
+//! squeeze, each plan exactly verified), the simulated evidence of one plan at the
+//! default number of runs, and the fence designs of `parts/` in a batch.
 //!
 //! ```text
 //! cargo bench --bench batch -- --warm-up-time 1 --measurement-time 3 --noplot
@@ -73,5 +73,32 @@ fn evidence(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, batch, evidence);
+/// Fence designs only (no plan kind) for the repository's `parts/` on a belt 960 wide, the
+/// designer's defaults (400 simulated passes a design): three parts get a design, nine are
+/// refused with the reason.
+fn fences(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    let parts = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("parts");
+    let mut catalog = CatalogOptions::new("bench");
+    catalog.kinds = Vec::new();
+    let job = pushplan::batch::fences::FenceJob::new(pushplan::fences::Belt::new(960.0));
+    let mut g = c.benchmark_group("batch");
+    g.sample_size(10);
+    g.bench_function("parts/ (12 parts), fences only, belt 960", |b| {
+        b.iter(|| {
+            let out = tempfile::tempdir_in(dir.path()).unwrap();
+            let opts = BatchOptions {
+                catalog: catalog.clone(),
+                out_dir: out.path().to_path_buf(),
+                shard: Shard::ALL,
+                write_report: true,
+                fences: Some(job.clone()),
+            };
+            black_box(run_batch(std::slice::from_ref(&parts), &opts, &|_| {}).unwrap())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, batch, evidence, fences);
 criterion_main!(benches);

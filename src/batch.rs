@@ -1127,8 +1127,9 @@ pub struct MergedReport {
     pub problems: Vec<String>,
     /// The failed parts' records.
     pub failures: Vec<PartRecord>,
-    /// The parts for which no fence design fits the belt, with the designer's reason
-    /// (sorted by input), when the run designs fences.
+    /// The parts for which no fence design fits the belt, with the designer's reason: the
+    /// first [`FENCE_REFUSALS_KEPT`] by input (the summary's `fences.refused` counts them
+    /// all), when the run designs fences.
     pub fence_refusals: Vec<(String, String)>,
 }
 
@@ -1138,6 +1139,10 @@ impl MergedReport {
         self.problems.is_empty() && self.summary.ok()
     }
 }
+
+/// How many refused fence designs [`merge_reports`] keeps with their reasons (the first by
+/// input), so that a catalog of refused parts does not fill the memory with reasons.
+pub const FENCE_REFUSALS_KEPT: usize = 1000;
 
 /// Whether `name` is `report.json` or `report.I-of-N.json`.
 fn is_report_name(name: &str) -> bool {
@@ -1267,6 +1272,8 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
                 }
             }
         }
+        m.fence_refusals.sort();
+        m.fence_refusals.truncate(FENCE_REFUSALS_KEPT);
         if r.parts.len() != r.summary.parts {
             m.problems.push(format!(
                 "{}: lists {} parts but its summary counts {}",
@@ -1290,7 +1297,6 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
             m.shards
         ));
     }
-    m.fence_refusals.sort();
     if sources.len() != m.catalog_files {
         m.problems.push(format!(
             "the reports list {} distinct parts; the catalog has {}",

@@ -62,11 +62,14 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         for (source, reason) in m.fence_refusals.iter().take(MAX_REFUSALS) {
             writeln!(out, "fences refused: {source}: {reason}").context("writing to stdout")?;
         }
-        if m.fence_refusals.len() > MAX_REFUSALS {
+        let refused = m.summary.fences.as_ref().map_or(0, |f| f.refused);
+        if refused > MAX_REFUSALS {
             writeln!(
                 out,
-                "fences refused: ... and {} more (see --json)",
-                m.fence_refusals.len() - MAX_REFUSALS
+                "fences refused: ... and {} more (see --json, which lists the first {} with \
+                 their reasons)",
+                refused - MAX_REFUSALS,
+                pushplan::batch::FENCE_REFUSALS_KEPT
             )
             .context("writing to stdout")?;
         }
