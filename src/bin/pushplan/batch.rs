@@ -288,6 +288,11 @@ fn print_summary(
     crate::report::print_fences(out, s)?;
     if let Some(p) = &outcome.report_path {
         writeln!(out, "report: {}", p.display())?;
+    } else if s.fences.as_ref().is_some_and(|f| f.refused > 0) {
+        writeln!(
+            out,
+            "  (--json writes OUTDIR/report.json with each refused part's reason)"
+        )?;
     }
     Ok(())
 }
