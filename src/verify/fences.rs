@@ -306,6 +306,32 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         push("fences".into(), "[]".into(), "at least one fence".into());
         return out;
     }
+    for (field, v) in [
+        ("cm_tolerance", design.cm_tolerance),
+        ("vertex_tolerance", design.vertex_tolerance),
+        ("angle_tolerance_deg", design.angle_tolerance_deg),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            push(field.into(), v.to_string(), "finite and at least 0".into());
+            return out;
+        }
+    }
+    let allowance = crate::action::robust::angle_allowance(
+        part,
+        crate::action::PlanKind::Push,
+        &crate::action::robust::PartTolerances {
+            cm: design.cm_tolerance,
+            vertex: design.vertex_tolerance,
+        },
+    )
+    .to_degrees();
+    if !close(design.angle_allowance_deg, allowance, 1.0) {
+        push(
+            "angle_allowance_deg".into(),
+            design.angle_allowance_deg.to_string(),
+            allowance.to_string(),
+        );
+    }
     for (i, f) in design.fences.iter().enumerate() {
         let slack = 1e-9;
         if f.angle_deg < design.min_angle_deg - slack || f.angle_deg > design.max_angle_deg + slack

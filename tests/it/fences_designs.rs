@@ -117,6 +117,15 @@ fn a_changed_field_is_named() {
         m.iter().any(|m| m.field == "fences[1].guaranteed_distance"),
         "{m:?}"
     );
+    let mut e = d.clone();
+    e.angle_allowance_deg += 0.1;
+    let m = verify_design(&p, &e, &tol);
+    assert!(m.iter().any(|m| m.field == "angle_allowance_deg"), "{m:?}");
+    // A larger CM tolerance than the design was planned for moves the breakpoints more
+    // than its margins allow, or at least changes the allowance it states.
+    let mut e = d.clone();
+    e.cm_tolerance *= 100.0;
+    assert!(!verify_design(&p, &e, &tol).is_empty());
     let mut e = d;
     e.fences[1].side = e.fences[0].side;
     assert!(!verify_design(&p, &e, &tol).is_empty());
