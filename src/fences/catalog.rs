@@ -1,5 +1,6 @@
 //! Fence designs in a catalog: one `NAME.fences.ron` per part of a folder, on a belt
-//! [`CATALOG_BELT_DIAMETERS`] part diameters wide with the default angle limits and lane,
+//! [`CATALOG_BELT_DIAMETERS`] part diameters wide with the default angle limits and lane
+//! (less one part diameter next to the left rail, [`catalog_belt`]),
 //! kept current by `pushplan strategies` (and `--check`).
 
 use std::path::{Path, PathBuf};
@@ -49,9 +50,14 @@ pub fn design_file_name(part_file: &Path) -> String {
 }
 
 /// The catalog's belt for a part of diameter `d`: `CATALOG_BELT_DIAMETERS · d` wide,
-/// default limits and lane.
+/// default limits, and the default lane less its first part diameter next to the left rail:
+/// a part entering against the rail meets a left first fence next to its anchor and, turning
+/// against it, can swing a corner through the rail (the belt simulation counts it a failure,
+/// [`crate::fences::sim`]).
 pub fn catalog_belt(d: f64) -> Belt {
-    Belt::new(CATALOG_BELT_DIAMETERS * d)
+    let mut belt = Belt::new(CATALOG_BELT_DIAMETERS * d);
+    belt.entry.0 = belt.entry.0.max(d);
+    belt
 }
 
 /// Designs the fences of every part file (in order) and brings `out_dir` in line: with

@@ -73,6 +73,40 @@ pub fn simulate_exit(
     max_step: f64,
     tol: &Tolerances,
 ) -> Result<ExitSim, MechanicsError> {
+    simulate_exit_observed(
+        hull,
+        support,
+        edge,
+        side,
+        beta,
+        start,
+        max_step,
+        tol,
+        &mut |_, _| {},
+    )
+}
+
+/// [`simulate_exit`], calling `observe(rotation, cm_from_tip)` at the start and after every
+/// step: the part's rotation since the start (radians, counter-clockwise positive, world)
+/// and the CM relative to the tip (belt frame, which differs from the world by a
+/// translation only). The belt simulation ([`super::sim`]) checks the part's geometry
+/// against the rails and the fence with it.
+///
+/// # Errors
+///
+/// As [`simulate_exit`].
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_exit_observed(
+    hull: &[Vec2],
+    support: &Support,
+    edge: usize,
+    side: Side,
+    beta: f64,
+    start: f64,
+    max_step: f64,
+    tol: &Tolerances,
+    observe: &mut dyn FnMut(f64, Vec2),
+) -> Result<ExitSim, MechanicsError> {
     let m = hull.len();
     let (p0, p1) = (hull[edge], hull[(edge + 1) % m]);
     let nu = edge_normal(hull, edge);
@@ -120,7 +154,29 @@ pub fn simulate_exit(
     let down = Vec2::new(0.0, -1.0);
     let budget = 400_000;
     let scale = hull.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    observe(0.0, p - tip);
+    // Where the tip meets the edge's line after turning by `dth` about `r_w` from (p, th):
+    // the tip's advance and the contact's distance from the foot along `dir`.
+    let meet =
+        |p: Vec2, th: f64, tip: Vec2, r_w: Vec2, dth: f64| -> Option<(Vec2, f64, f64, f64)> {
+            let p1 = r_w + rot(p - r_w, dth);
+            let th1 = th + dth;
+            let n_w = rot(nu_v, th1);
+            let q = p1 + rot(p0, th1);
+            let denom = n_w.dot(&down);
+            if denom.abs() <= 1e-15 {
+                return None;
+            }
+            let x = -n_w.dot(&(tip - q)) / denom;
+            let tip1 = tip + down * x;
+            let along1 = (rot(tip1 - p1, -th1) - foot).dot(&dir);
+            Some((p1, th1, x, along1))
+        };
+    let mut left_at_a = false;
     loop {
+        if left_at_a {
+            break;
+        }
         if steps >= budget {
             return Err(MechanicsError::NoConvergence {
                 solver: "exit simulator",
@@ -141,6 +197,10 @@ pub fn simulate_exit(
         let n_in_world = rot(-nu_v, th);
         // Edge parallel to the motion: the tip slides to A without pushing.
         if n_in_world.y.abs() < 1e-9 {
+            let a_world = p + rot(a_pt, th);
+            travel += tip.y - a_world.y;
+            tip.y = a_world.y;
+            observe(th - theta0, p - tip);
             break;
         }
         let torque = cross(tip - p, n_in_world);
@@ -166,20 +226,13 @@ pub fn simulate_exit(
         // a step that would need the tip to move back overshoots the turn the push drives
         // (the edge is close to parallel to the motion): halve it.
         // Far CORs (k small: r_tip = a²/k) move the part a lot per radian: keep every step's
-        // displacement of the CM below 1/200 of the part's size as well.
-        let mut step = max_step.min(0.005 * scale / r_b.norm().max(1e-300));
+        // displacement of the CM below 4 max_step (1/200 at the default 1/800) of the
+        // part's size as well.
+        let mut step = max_step.min(4.0 * max_step * scale / r_b.norm().max(1e-300));
         let mut moved = false;
         while step >= 1e-12 {
             let dth = sense * step;
-            let p1 = r_w + rot(p - r_w, dth);
-            let th1 = th + dth;
-            let n_w = rot(nu_v, th1);
-            let q = p1 + rot(p0, th1);
-            let denom = n_w.dot(&down);
-            if denom.abs() > 1e-15 {
-                let x = -n_w.dot(&(tip - q)) / denom;
-                let tip1 = tip + down * x;
-                let along1 = (rot(tip1 - p1, -th1) - foot).dot(&dir);
+            if let Some((p1, th1, x, along1)) = meet(p, th, tip, r_w, dth) {
                 if along1 < 0.0 {
                     // The turn would carry the contact back past the foot: there the torque
                     // vanishes and the part translates (the COR at infinity, k → 0). Move it
@@ -192,6 +245,36 @@ pub fn simulate_exit(
                     tip += down * dx;
                     travel += dx;
                     moved = true;
+                    break;
+                }
+                if x >= 0.0 && along1 >= len_fa {
+                    // The contact would pass `A` within this step: the tip leaves the part
+                    // at `A`. Bisect the step for the turn at which the contact is at `A`
+                    // (the part does not move once the tip has left it).
+                    let (mut lo, mut hi) = (0.0, step);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        match meet(p, th, tip, r_w, sense * mid) {
+                            Some((_, _, _, a1)) if a1 < len_fa => lo = mid,
+                            _ => hi = mid,
+                        }
+                        if hi - lo <= 1e-15 * step.max(1e-300) {
+                            break;
+                        }
+                    }
+                    if let Some((p2, th2, x2, _)) = meet(p, th, tip, r_w, sense * hi) {
+                        p = p2;
+                        th = th2;
+                        tip += down * x2.max(0.0);
+                        travel += x2.max(0.0);
+                    } else {
+                        p = p1;
+                        th = th1;
+                        tip += down * x;
+                        travel += x;
+                    }
+                    moved = true;
+                    left_at_a = true;
                     break;
                 }
                 if x >= 0.0 {
@@ -211,8 +294,10 @@ pub fn simulate_exit(
             let a_world = p + rot(a_pt, th);
             travel += tip.y - a_world.y;
             tip.y = a_world.y;
+            observe(th - theta0, p - tip);
             break;
         }
+        observe(th - theta0, p - tip);
     }
     let turn = (th - theta0) * side.exit_sense();
     // Released at A? The tip's motion relative to the part, −y in the body frame.

@@ -22,6 +22,7 @@ mod cli_plan;
 mod dxf_parts;
 mod fences_designs;
 mod fences_exit;
+mod fences_sim;
 mod fuzz_bodies;
 mod grasp_props;
 mod grasp_sim;

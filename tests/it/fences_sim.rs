@@ -1,0 +1,174 @@
+//! The belt simulation of fence designs (`pushplan::fences::sim`) on the catalog's designs:
+//! it passes them (in a lane clear of the first fence's anchor rail), fails them when the
+//! geometry is broken (a fence too short, a belt too narrow, parts entering in the corner
+//! of the anchor rail), is deterministic for a seed, and agrees with itself at half the
+//! step sizes.
+
+use pushplan::fences::file;
+use pushplan::fences::sim::{simulate_design, simulate_design_with, SimEvidence, SimSteps};
+use pushplan::fences::FenceDesign;
+use pushplan::geometry::Part;
+use pushplan::Tolerances;
+
+use crate::cli_support::{part_file, root};
+
+fn load(name: &str) -> (Part, FenceDesign) {
+    let tol = Tolerances::default();
+    let part = pushplan::io::load_part_with(part_file(&format!("{name}.ron")), &tol).unwrap();
+    let path = root().join("strategies").join(format!("{name}.fences.ron"));
+    let mut d = file::read(&path).unwrap();
+    // A lane starting one part radius from the left rail: the passes of the full lane that
+    // fail are those entering in the corner of the first fence and its anchor rail
+    // (`parts_entering_at_the_anchor_rail_can_cross_it`).
+    d.entry.0 = d.entry.0.max(d.part_radius);
+    (part, d)
+}
+
+fn run(part: &Part, d: &FenceDesign, seed: u64, passes: usize) -> SimEvidence {
+    simulate_design(part, d, seed, passes, &Tolerances::default()).unwrap()
+}
+
+fn kinds(ev: &SimEvidence) -> Vec<&str> {
+    ev.failure_kinds.keys().map(|k| k.as_str()).collect()
+}
+
+#[test]
+fn the_catalog_designs_pass_in_a_lane_clear_of_the_anchor_rail() {
+    for name in ["rectangle", "square", "equilateral-triangle"] {
+        let (p, d) = load(name);
+        let ev = run(&p, &d, 5, 400);
+        assert_eq!(ev.failures, 0, "{name}: {:?}", ev.failure_kinds);
+        assert!(
+            ev.max_travel_ratio > 0.3 && ev.max_travel_ratio <= 1.0,
+            "{name}: {ev:?}"
+        );
+        assert!(
+            ev.max_exit_turn_ratio > 0.5 && ev.max_exit_turn_ratio < 1.0,
+            "{name}: {ev:?}"
+        );
+        assert!(
+            ev.max_length_ratio > 0.2 && ev.max_length_ratio <= 1.0,
+            "{name}: {ev:?}"
+        );
+        assert_eq!(ev.adversarial_passes, 100, "{name}");
+        assert!(
+            ev.max_exit_turn_ratio_adversarial > 0.0 && ev.max_exit_turn_ratio_adversarial < 1.0,
+            "{name}: {ev:?}"
+        );
+    }
+}
+
+#[test]
+fn a_fence_too_short_fails_with_the_contact_off_the_fence() {
+    let (p, d) = load("rectangle");
+    let ev = run(&p, &d, 2, 400);
+    assert_eq!(ev.failures, 0);
+    // 20% shorter than the most any pass used of it.
+    let mut short = d.clone();
+    short.fences[0].length *= 0.8 * ev.max_length_ratio;
+    let bad = run(&p, &short, 2, 400);
+    assert!(bad.failures > 0, "{bad:?}");
+    assert!(kinds(&bad).contains(&"contact off the fence"), "{bad:?}");
+}
+
+#[test]
+fn a_belt_narrower_than_the_layout_fails_at_a_rail() {
+    let (p, d) = load("rectangle");
+    // The first (left) fence's tip leaves a gap of a part diameter to the right rail: half
+    // of it is too little for the part passing the tip.
+    let f = &d.fences[0];
+    let tip_x = f.length * f.angle_deg.to_radians().sin();
+    let mut narrow = d.clone();
+    narrow.belt_width = tip_x + 0.5 * d.part_diameter;
+    narrow.entry.1 = narrow.entry.1.min(narrow.belt_width);
+    let bad = run(&p, &narrow, 3, 200);
+    assert!(bad.failures > 0, "{bad:?}");
+    let k = kinds(&bad);
+    assert!(
+        k.contains(&"right rail") || k.contains(&"left rail"),
+        "{bad:?}"
+    );
+}
+
+#[test]
+fn parts_entering_at_the_anchor_rail_can_cross_it() {
+    // The design as written, lane from the left rail: a part entering within a few
+    // millimetres of the rail meets the first fence next to its anchor and, turning against
+    // it, swings a corner through the rail (about 1 pass in 300 for the triangle).
+    let tol = Tolerances::default();
+    let p = pushplan::io::load_part_with(part_file("equilateral-triangle.ron"), &tol).unwrap();
+    let mut d = file::read(root().join("strategies/equilateral-triangle.fences.ron")).unwrap();
+    d.entry.0 = 0.0;
+    let ev = run(&p, &d, 1, 2000);
+    assert!(ev.failures > 0, "{ev:?}");
+    assert!(kinds(&ev).contains(&"left rail"), "{ev:?}");
+    assert!(
+        ev.failures <= 40,
+        "{} failures: more than the anchor corner",
+        ev.failures
+    );
+}
+
+#[test]
+fn the_simulation_is_deterministic_for_a_seed() {
+    let (p, d) = load("rectangle");
+    let a = run(&p, &d, 9, 200);
+    let b = run(&p, &d, 9, 200);
+    assert_eq!(a, b);
+    let c = run(&p, &d, 10, 200);
+    assert_ne!(a.max_travel_ratio, c.max_travel_ratio);
+}
+
+#[test]
+fn halving_the_steps_changes_no_stated_digit() {
+    let tol = Tolerances::default();
+    for name in ["rectangle", "equilateral-triangle"] {
+        let (p, d) = load(name);
+        let full = simulate_design_with(&p, &d, 4, 200, &tol, &SimSteps::default()).unwrap();
+        let s = SimSteps::default();
+        let half = SimSteps {
+            align: s.align / 2.0,
+            exit: s.exit / 2.0,
+            slide: s.slide / 2.0,
+        };
+        let fine = simulate_design_with(&p, &d, 4, 200, &tol, &half).unwrap();
+        assert_eq!(full.failures, fine.failures, "{name}");
+        eprintln!(
+            "{name}: travel {:.5} / {:.5}, exit {:.5} / {:.5}, length {:.5} / {:.5}",
+            full.max_travel_ratio,
+            fine.max_travel_ratio,
+            full.max_exit_turn_ratio,
+            fine.max_exit_turn_ratio,
+            full.max_length_ratio,
+            fine.max_length_ratio
+        );
+        for (what, x, y, digits) in [
+            // The alignment's travel converges to about two digits at 1/100 rad: the
+            // triangle's largest ratio 0.5446 at 1/100, 0.5428 at 1/200.
+            ("travel", full.max_travel_ratio, fine.max_travel_ratio, 5e-3),
+            (
+                "exit",
+                full.max_exit_turn_ratio,
+                fine.max_exit_turn_ratio,
+                1e-3,
+            ),
+            ("length", full.max_length_ratio, fine.max_length_ratio, 1e-3),
+        ] {
+            assert!(
+                (x - y).abs() <= digits,
+                "{name} {what}: {x} at the default steps, {y} at half"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_steps_are_refused() {
+    let (p, d) = load("square");
+    let steps = SimSteps {
+        align: 0.0,
+        ..SimSteps::default()
+    };
+    let e = simulate_design_with(&p, &d, 1, 10, &Tolerances::default(), &steps).unwrap_err();
+    assert!(e.to_string().contains("alignment step"), "{e}");
+}
