@@ -1,5 +1,8 @@
 //! Fence design: planning with exact verification (replay with windows, no simulation), and
-//! the belt simulation's evidence (1,000 passes; the CLI's 10,000 scale linearly).
+//! the belt simulation's evidence: 1,000 passes (the CLI's 10,000 scale linearly) of the
+//! rectangle's design (the catalog's 780 mm belt, lane clear of the left rail) and of the
+//! 24-vertex gear's (a 5000 mm belt, fence angles 2°..10°: the only limits that give it a
+//! design).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pushplan::fences::sim::simulate_design;
@@ -26,11 +29,21 @@ fn bench(c: &mut Criterion) {
     c.bench_function("fences/refusal/gear-24 (24 vertices)", |b| {
         b.iter(|| design(&gear, &Belt::new(600.0), &exact).expect_err("no design"))
     });
-    let d = design(&rect, &Belt::new(800.0), &exact).expect("design");
+    let mut belt = Belt::new(780.0);
+    belt.entry.0 = 65.0;
+    let d = design(&rect, &belt, &exact).expect("design");
+    let mut gear_belt = Belt::new(5000.0);
+    gear_belt.min_angle = 2f64.to_radians();
+    gear_belt.max_angle = 10f64.to_radians();
+    gear_belt.entry.0 = 2.0 * pushplan::fences::diameter(&gear);
+    let dg = design(&gear, &gear_belt, &exact).expect("gear design");
     let mut g = c.benchmark_group("fences/simulation");
     g.sample_size(10);
     g.bench_function("rectangle, 1000 passes", |b| {
         b.iter(|| simulate_design(&rect, &d, 1, 1000, &tol).expect("simulation"))
+    });
+    g.bench_function("gear-24, 1000 passes", |b| {
+        b.iter(|| simulate_design(&gear, &dg, 1, 1000, &tol).expect("simulation"))
     });
     g.finish();
 }

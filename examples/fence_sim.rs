@@ -5,10 +5,10 @@
 //! cargo run --release --example fence_sim -- PART.ron DESIGN.fences.ron [PASSES] [SEED] [DIVISOR]
 //! ```
 //!
-//! `PASSES` defaults to 10,000 and `SEED` to the design's recorded seed; `DIVISOR` (default
-//! 1) divides every step size of the simulation (2: the convergence check of the module docs
-//! of `pushplan::fences::sim`). Unlike `pushplan plan fences`, which refuses a design whose
-//! simulation fails, this reports the failures of an existing design.
+//! `PASSES` defaults to 10,000 and `SEED` to the design's recorded seed. `DIVISOR` divides
+//! every step size of the simulation (default one; two is the convergence check of the
+//! module docs of `pushplan::fences::sim`). Unlike `pushplan plan fences`, which refuses a
+//! design whose simulation fails, this reports the failures of an existing design.
 
 use std::process::ExitCode;
 

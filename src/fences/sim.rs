@@ -1,44 +1,91 @@
 //! The belt simulation of a fence design: random supports inside the part (seeded), random
-//! entry orientations and lane positions, through the whole design with its geometry.
+//! entry orientations and lane positions, through the whole design with its geometry, the
+//! part's hull checked against the rails and every fence at every step.
+//!
+//! # What is modelled
 //!
 //! Each pass draws an orientation `θ₀`, a lane position (every point of the part inside the
-//! entry lane) and a support: a uniform tripod inside the part, or (every other pass) a
-//! tripod on the part's corners, the adversarial supports near the rim, which also put
-//! weight near the tip at the exit. Then, fence by fence:
+//! entry lane, uniform) and a support: a uniform tripod inside the part (half the passes),
+//! a tripod on the part's corners (a quarter), or (a quarter, each in turn) an *adversarial*
+//! support concentrated where the tip pushes at the exit: nearly all the weight just inside
+//! one hull vertex, at both ends of one hull edge, or at the CM's foot on one hull edge,
+//! balanced about the CM by two points on the opposite rim. Then, fence by fence, in the
+//! world (fences fixed, the belt carrying the part along `+y`):
 //!
-//! 1. *first contact*: the part, carried along `+y`, touches the fence line; the contact
-//!    must lie on the fence (`0 ≤ s ≤ L`);
-//! 2. *alignment*: the quasi-static simulator ([`crate::mechanics::simulate::simulate_part`])
-//!    in the belt frame, face angle `α`; the edge reached must be the push function's, the
-//!    simulated belt travel is compared with the fence's guaranteed distance, and the
-//!    contact at the end must still be on the fence (CM moved by the simulated displacement
-//!    plus the belt's travel);
-//! 3. *exit*: [`super::exit::simulate_exit`] from the CM's foot at the tip; the turn is
-//!    compared with its bound, must be in the rail's sense, and the tip must not catch the
-//!    next edge;
-//! 4. *hand-over*: the part, as it leaves the tip, must lie upstream of the next fence's line
-//!    and meet it on the fence.
+//! 1. *first contact*: the part, carried along `+y`, touches the fence's line; the contact
+//!    must lie on the fence (`0 ≤ s ≤ L`) and the part must reach it from upstream (not
+//!    behind where it left the previous fence);
+//! 2. *alignment*: the quasi-static simulator stepped in the world frame: each step turns
+//!    the part by at most [`ALIGN_STEP`] about the energy-minimizing COR of the support for
+//!    the contact's force ([`crate::mechanics::support::cor_from`], with the predictor of
+//!    [`crate::mechanics::simulate::simulate`], which it reproduces to rounding: unit test
+//!    `the_belt_stepper_is_the_quasi_static_simulator`), then the belt carries the part
+//!    until it touches the fence again. At every step the contact must lie on the fence;
+//!    the edge reached must be the push function's; the belt travel is compared with the
+//!    fence's guaranteed distance;
+//! 3. *flush*: the CM's foot `F` on the flush edge must lie on the fence (between its
+//!    anchor and its tip: beyond the tip the part would leave before it is aligned, behind
+//!    the anchor it would pivot about it);
+//! 4. *slide*: the part translates along the fence (frictionless: it stays flush while `F`
+//!    has not passed the tip) in steps of at most [`SLIDE_STEP`] part radii (at most
+//!    [`MAX_SLIDE_STEPS`]: the motion is a straight line, so the checks at the steps' ends
+//!    cover it) until the exit's start point is at the tip;
+//! 5. *exit*: [`super::exit::simulate_exit_observed`] from there, every step's position
+//!    checked; the last step is bisected so that the exit ends exactly when the tip leaves
+//!    the part at the edge's trailing end `A` (no slack in the hand-over). The turn is
+//!    compared with its bound ([`exit_turn_bound`], `β`; a turn at or beyond it is a
+//!    failure), must be in the rail's sense, and the tip must not catch the next edge;
+//! 6. *hand-over*: carried along `+y` from where it left the tip, no hull vertex may reach
+//!    the fence it left, and the tip's path relative to the part must miss the part; then
+//!    the next fence's first contact.
 //!
-//! After the last fence the orientation (before the last exit turn) must be the design's
-//! final orientation modulo the period. Counted: failures (must be 0), the largest ratio of
-//! simulated travel to guaranteed (must be ≤ 1), the largest exit turn and its ratio to the
-//! bound (must be ≤ 1). Passes whose first contact is within the start margin of an unstable
+//! At every step of 1–5, every hull vertex must lie on the belt (`0 ≤ x ≤ W`: neither rail
+//! crossed, the anchor rail included) and on the part's side of every fence it lies
+//! along. After the last fence the orientation (before the last exit turn) must be the
+//! design's final orientation modulo the period. Counted: failures (must be 0), by kind
+//! ([`failure_kind`], with the first of each); the largest ratio of simulated travel to
+//! guaranteed (must be ≤ 1); the largest exit turn and its ratio to the bound (must be
+//! < 1), also among the adversarial passes alone; the largest share of a fence's length a
+//! contact used. Passes whose first contact is within the start margin of an unstable
 //! equilibrium are drawn again (the first fence's distance does not cover them).
+//!
+//! # What is not
+//!
+//! Contact with a rail is not simulated, it is a failure: a part touching a rail while on a
+//! fence is pushed by two walls, which the simulator does not model. Fences other than the
+//! one in contact are checked only for crossing, not for a second contact reached between
+//! fences (the layout leaves a part diameter). The belt's friction is the support's
+//! (quasi-static, Coulomb, no inertia); the fences are frictionless.
 //!
 //! # Numbers
 //!
-//! `pushplan plan fences PART --belt-width W --sim-passes 10000` (seed 1) on the designs of
-//! `strategies/`: the rectangle (780 mm belt, 2 fences) 0 failures, travel at most 0.908 of
-//! the guarantee, exit turn at most 33.419° for a 33.440° fence (0.9994 of the bound); the
-//! square (1 fence) 0 failures, 0.921, 0.9988; the equilateral triangle (1 fence) 0 failures,
-//! 0.553, 0.9993. The exit bound is tight: corner supports turn the edge almost all the way
-//! to the belt's direction.
+//! `cargo run --release --example fence_sim -- parts/NAME.ron strategies/NAME.fences.ron`
+//! (10,000 passes, seed 1), on the designs of `strategies/` (the catalog's belt, 12 part
+//! diameters, lane from one part diameter off the left rail to the middle): the rectangle
+//! (780 mm belt, 2 fences) 0 failures, travel at most 0.898 of the guarantee, exit turn at
+//! most 0.9995 of its bound (0.81 for the adversarial supports), at most 0.674 of a fence's
+//! length used; the square (1 fence) 0 failures, 0.896, 0.998 (adversarial 0.62), 0.687;
+//! the equilateral triangle (1 fence) 0 failures, 0.552, 0.9992 (adversarial 0.75), 0.625. The exit bound is tight (corner
+//! tripods turn the edge almost all the way to the belt's direction; the supports
+//! concentrated at the tip turn it less); the fence lengths are conservative by about 1.5×
+//! (the length bound uses the disk of radius `a` and the whole guaranteed travel).
+//!
+//! *The anchor rail.* With the lane starting at the left rail (the planner's default,
+//! `(0, W/2)`), a part entering within a few millimetres of the rail meets a left first
+//! fence next to its anchor and, turning against it, swings a corner through the rail
+//! (by up to 0.08 mm): 14 passes in 10,000 for the rectangle's design, 6 for the square's,
+//! 32 for the triangle's (and 1 each with the contact behind the anchor). A lane starting
+//! one part radius off the rail removes them all; the catalog keeps a diameter
+//! ([`super::catalog::catalog_belt`]).
 //!
 //! # Step sizes
 //!
-//! The alignment runs at 1/100 rad per step and the exit at 1/200 rad with at most 0.005 a
-//! of CM motion per step; the hand-over checks allow 0.01 a for the exit's last step, which
-//! may carry the part past the moment it left the tip.
+//! Alignment [`ALIGN_STEP`] = 1/100 rad, exit [`EXIT_STEP`] = 1/800 rad with at most
+//! `4 · step` part radii of CM motion per exit step, slide [`SLIDE_STEP`] = 0.01 radii.
+//! Halving all three (test `halving_the_steps_changes_no_stated_digit`, 200 passes): the
+//! exit-turn ratios agree to 5 digits (rectangle 0.99535, triangle 0.98170), the length
+//! ratios to 4 (0.60546; 0.54404 → 0.54400), the travel ratios to 2 (rectangle 0.5686 → 0.5677, triangle 0.5446 → 0.5428: the
+//! default step overstates the travel by about 0.3%, on the safe side of the `≤ 1` check).
 
 use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
@@ -69,6 +116,9 @@ pub const EXIT_STEP: f64 = 1.0 / 800.0;
 
 /// Largest CM motion per step of the slide along a fence, in part radii `a`.
 pub const SLIDE_STEP: f64 = 0.01;
+
+/// Most steps of one slide at the default [`SLIDE_STEP`] (twice as many at half of it).
+pub const MAX_SLIDE_STEPS: usize = 200;
 
 /// The step sizes of a belt simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,6 +217,11 @@ fn rot(v: Vec2, th: f64) -> Vec2 {
     Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
+/// `v` turned by the angle whose sine and cosine are `s`, `c`.
+fn rot_sc(v: Vec2, s: f64, c: f64) -> Vec2 {
+    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
 fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
@@ -237,8 +292,9 @@ impl Belt<'_> {
     /// Every hull vertex on the belt (`0 ≤ x ≤ W`) and on the part's side of every fence
     /// it lies along (`0 ≤ s ≤ L`: not through the fence). `stage` names the step.
     fn check(&self, cm: Vec2, th: f64, stage: &dyn Fn() -> String) -> Result<(), String> {
+        let (sn, cs) = th.sin_cos();
         for (j, q) in self.hull.iter().enumerate() {
-            let q = cm + rot(*q, th);
+            let q = cm + rot_sc(*q, sn, cs);
             if q.x < -self.eps {
                 return Err(format!(
                     "{}: hull vertex {j} crosses the left rail (x = {:.6})",
@@ -461,9 +517,9 @@ fn adversarial_supports(poly: &[Vec2], hull: &[Vec2], tol: &Tolerances) -> Vec<S
             out.push(s);
         }
     };
-    for j in 0..m {
-        if inside(poly, hull[j] * shrink) {
-            balanced(vec![hull[j] * shrink], &mut out);
+    for v in hull {
+        if inside(poly, v * shrink) {
+            balanced(vec![v * shrink], &mut out);
         }
     }
     for j in 0..m {
@@ -645,7 +701,11 @@ fn align(
             cm = pc + rot(cm - pc, sense * dth);
             th += sense * dth;
             // The belt carries the part until it touches the fence again.
-            let h = heights(cm, th).into_iter().fold(f64::INFINITY, f64::min);
+            let (sn, cs) = th.sin_cos();
+            let h = hull
+                .iter()
+                .map(|v| line.h(cm + rot_sc(*v, sn, cs)))
+                .fold(f64::INFINITY, f64::min);
             let dt = h / sin_b;
             cm.y += dt;
             travel += dt;
@@ -836,7 +896,11 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), String> {
         if dist < -belt.eps {
             return Err(stage("the exit point is past the tip when flush"));
         }
-        let k_slide = (dist.max(0.0) / (ctx.steps.slide * a)).ceil() as usize;
+        // The slide is a translation along a straight line, so each vertex's `x` and its
+        // place against every fence change linearly: checks at the steps' ends cover it,
+        // and a few hundred steps do on a fence many radii long.
+        let k_slide = ((dist.max(0.0) / (ctx.steps.slide * a)).ceil() as usize)
+            .min((MAX_SLIDE_STEPS as f64 * ctx.steps.slide / SLIDE_STEP).ceil() as usize);
         for _ in 0..k_slide {
             cm += line.t * (dist / k_slide as f64);
             belt.check(cm, theta_end, &|| stage("slide"))?;
