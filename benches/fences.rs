@@ -1,8 +1,8 @@
 //! Fence design: planning with exact verification (replay with windows, no simulation), and
 //! the belt simulation's evidence: 1,000 passes (the CLI's 10,000 scale linearly) of the
 //! rectangle's design (the catalog's 780 mm belt, lane clear of the left rail) and of the
-//! 24-vertex gear's (a 5000 mm belt, fence angles 2°..10°: the only limits that give it a
-//! design).
+//! 24-tooth gear's (96 vertices, 48 on the hull; a 5000 mm belt, fence angles 2°..10°:
+//! limits that give it a design).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pushplan::fences::sim::simulate_design;

@@ -78,6 +78,17 @@
 //! one part radius off the rail removes them all; the catalog keeps a diameter
 //! ([`super::catalog::catalog_belt`]).
 //!
+//! # Speed
+//!
+//! 10,000 passes of the rectangle's design take 3.0 s of CPU (`/usr/bin/time` on the
+//! `fence_sim` example; 2.3 s before the checks at every step, the adversarial supports and
+//! the bisected exit), so about 1.5 s on two idle cores. Criterion (`cargo bench --bench
+//! fences -- --warm-up-time 1 --measurement-time 3 --noplot simulation`, on two cores shared
+//! with other builds, load about 5): 1,000 passes of the rectangle's design 487 ms, of the
+//! 24-tooth gear's 158 ms. The largest rectangle exit turn over 10,000 passes is 0.9995 of
+//! its bound; before, 0.99995, with corner tripods on half the passes instead of a quarter
+//! and the exit's last step carried past the release.
+//!
 //! # Step sizes
 //!
 //! Alignment [`ALIGN_STEP`] = 1/100 rad, exit [`EXIT_STEP`] = 1/800 rad with at most
