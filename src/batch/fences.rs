@@ -203,7 +203,7 @@ fn current_design(
     }
     let d = file::from_ron(&text, &path.display().to_string()).ok()?;
     let same_belt = d.belt_width == belt.width
-        && d.entry == belt.entry
+        && d.entry == belt.lane(d.part_diameter)
         && (d.min_angle_deg - belt.min_angle.to_degrees()).abs() < 1e-9
         && (d.max_angle_deg - belt.max_angle.to_degrees()).abs() < 1e-9;
     (d.kind == KIND && d.part == name && d.part_hash == hash && same_belt).then_some(d)

@@ -54,7 +54,8 @@ pub fn design_file_name(part_file: &Path) -> String {
 }
 
 /// The catalog's belt for a part of diameter `d`: `CATALOG_BELT_DIAMETERS · d` wide,
-/// default limits and lane.
+/// default limits and lane ([`Belt::default_entry`]: from a part diameter off the left rail
+/// to the middle).
 pub fn catalog_belt(d: f64) -> Belt {
     Belt::new(CATALOG_BELT_DIAMETERS * d)
 }

@@ -172,6 +172,18 @@ pub const DEFAULT_MAX_ANGLE_DEG: f64 = 45.0;
 /// precision a fence bracket is set to by hand (the angle tolerance covers the rest).
 pub const ANGLE_STEP_DEG: f64 = 0.5;
 
+/// How far (in part diameters) the first fence must catch the part from its anchor rail:
+/// a part arriving against the rail meets the fence next to its anchor, in the corner
+/// between rail and fence, and turning there can swing a corner through the rail (the belt
+/// simulation found it, [`sim`]: about 0.15% of passes, corners up to 0.08 mm through,
+/// with the lane starting at the rail). Every point of the part lies within `D` of its
+/// contact with the fence, so with the contact starting `D` off the rail the part stays
+/// clear as long as the contact does not slide back towards the anchor by more than its
+/// turn brings it in; that is not proved here, it is checked: the belt simulation tests
+/// every step of every pass against the rails, and found no rail contact with the lane a
+/// radius or more off the rail.
+pub const RAIL_CLEARANCE_DIAMETERS: f64 = 1.0;
+
 /// The most fences the planner tries before it gives up.
 pub const MAX_FENCES: usize = 12;
 
@@ -256,7 +268,8 @@ pub struct Belt {
     /// Largest fence angle (radians).
     pub max_angle: f64,
     /// The lane `(x₀, x₁)` the parts arrive in: every point of every part within it.
-    pub entry: (f64, f64),
+    /// `None`: the default lane for the part ([`Belt::default_entry`]).
+    pub entry: Option<(f64, f64)>,
 }
 
 impl Belt {
@@ -267,15 +280,24 @@ impl Belt {
             width,
             min_angle: DEFAULT_MIN_ANGLE_DEG.to_radians(),
             max_angle: DEFAULT_MAX_ANGLE_DEG.to_radians(),
-            entry: Self::default_entry(width),
+            entry: None,
         }
     }
 
-    /// The default lane: the left half of the belt, `(0, W/2)`. Not the whole belt: a fence
-    /// leaves a gap at its tip for the part to pass, so no first fence catches a part that
-    /// arrives in that gap; a feeder puts parts in a lane (a guide upstream).
-    pub fn default_entry(width: f64) -> (f64, f64) {
-        (0.0, 0.5 * width)
+    /// The default lane for a part of diameter `d`: from `d` off the left rail to the
+    /// middle of the belt, `(D, W/2)`. Not the whole belt: a fence leaves a gap at its tip
+    /// for the part to pass, so no first fence catches a part that arrives in that gap (a
+    /// feeder puts parts in a lane, with a guide upstream); and not from the rail itself:
+    /// the first fence must catch the part at least `D` from its anchor rail
+    /// ([`RAIL_CLEARANCE_DIAMETERS`]).
+    pub fn default_entry(width: f64, d: f64) -> (f64, f64) {
+        (RAIL_CLEARANCE_DIAMETERS * d, 0.5 * width)
+    }
+
+    /// The lane for a part of diameter `d`: the given one or the default.
+    pub fn lane(&self, d: f64) -> (f64, f64) {
+        self.entry
+            .unwrap_or_else(|| Self::default_entry(self.width, d))
     }
 
     /// Checks the fields: finite positive width, `0 < min ≤ max < 90°`, a lane inside the
@@ -306,7 +328,9 @@ impl Belt {
                 format!("must be at least the min angle ({lo}°) and below 89°, got {hi}°"),
             );
         }
-        let (x0, x1) = self.entry;
+        let Some((x0, x1)) = self.entry else {
+            return Ok(());
+        };
         if !(x0.is_finite() && x1.is_finite() && 0.0 <= x0 && x0 < x1 && x1 <= self.width) {
             return bad(
                 "entry",
@@ -706,15 +730,6 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     belt.validate()?;
     opts.validate()?;
     let d = diameter(part);
-    if belt.entry.1 - belt.entry.0 < d * (1.0 - 1e-12) {
-        return Err(FenceError::Infeasible {
-            reason: format!(
-                "the part's diameter {d:.6} is wider than the entry lane {}..{} (every \
-                 orientation must fit): give a lane at least {d:.6} wide",
-                belt.entry.0, belt.entry.1
-            ),
-        });
-    }
     let pt = opts.part_tolerances_for(part);
     let knives = crate::action::robust::knife_edges(part, PlanKind::Push, &pt);
     if !knives.is_empty() {
@@ -738,15 +753,45 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     let tol = opts.tolerances;
     let allowance = crate::action::robust::angle_allowance(part, PlanKind::Push, &pt);
     let f = crate::mechanics::push::push_function(part, &tol);
+    let lane = belt.lane(d);
+    if lane.1 - lane.0 < d * (1.0 - 1e-12) {
+        let what = if belt.entry.is_none() {
+            // The default lane grows with the belt.
+            match smallest_width(part, &f, belt, opts, allowance)? {
+                Some(w) => format!(
+                    "the default lane runs from a part diameter off the left rail to the middle \
+                     of the belt; the smallest belt width that fits a design is {w:.6}"
+                ),
+                None => "the default lane runs from a part diameter off the left rail to the \
+                         middle of the belt, and no belt width up to 2²⁰ times this one fits a \
+                         design"
+                    .into(),
+            }
+        } else {
+            format!("give a lane at least {d:.6} wide")
+        };
+        return Err(FenceError::Infeasible {
+            reason: format!(
+                "the part's diameter {d:.6} is wider than the entry lane {}..{} (every \
+                 orientation must fit): {what}",
+                lane.0, lane.1
+            ),
+        });
+    }
+    let given = belt;
+    let belt = &Belt {
+        entry: Some(lane),
+        ..*given
+    };
     let found = run_search(part, &f, belt, opts, allowance)?;
     let Some(planned) = found.best else {
-        let lane = if belt.entry == Belt::default_entry(belt.width) {
-            " (with the default lane, the left half of the belt)"
+        let lane = if given.entry.is_none() {
+            " (with the default lane, from a part diameter off the left rail to the middle)"
         } else {
             " (with the same entry lane)"
         };
         if let Some((fences, reason)) = found.misfits.iter().min_by_key(|(f, _)| f.len()) {
-            let what = match smallest_width(part, &f, belt, opts, allowance)? {
+            let what = match smallest_width(part, &f, given, opts, allowance)? {
                 Some(w) => format!("the smallest belt width that fits a design is {w:.6}{lane}"),
                 None => format!(
                     "no belt width up to 2²⁰ times this one fits a design{lane}: a fence on the \
@@ -863,7 +908,7 @@ fn run_search(
     };
     let geometry = search::BeltGeometry {
         width: belt.width,
-        entry: belt.entry,
+        entry: belt.lane(diameter(part)),
         a: part.radius(),
         d: diameter(part),
     };
@@ -885,18 +930,17 @@ fn smallest_width(
     opts: &DesignOptions,
     allowance: f64,
 ) -> Result<Option<f64>, FenceError> {
-    let on = |w: f64| Belt {
-        width: w,
-        entry: if belt.entry == Belt::default_entry(belt.width) {
-            Belt::default_entry(w)
-        } else {
-            belt.entry
-        },
-        ..*belt
-    };
+    let d = diameter(part);
     let fits = |w: f64| -> Result<bool, FenceError> {
-        let b = on(w);
-        Ok(b.entry.1 <= w && run_search(part, f, &b, opts, allowance)?.best.is_some())
+        let b = Belt { width: w, ..*belt };
+        let lane = b.lane(d);
+        let b = Belt {
+            entry: Some(lane),
+            ..b
+        };
+        Ok(lane.1 <= w
+            && lane.1 - lane.0 >= d
+            && run_search(part, f, &b, opts, allowance)?.best.is_some())
     };
     let mut lo = belt.width;
     let mut hi = 2.0 * belt.width;
@@ -937,7 +981,7 @@ fn provisional_design(
         belt_width: belt.width,
         min_angle_deg: belt.min_angle.to_degrees(),
         max_angle_deg: belt.max_angle.to_degrees(),
-        entry: belt.entry,
+        entry: belt.lane(diameter(part)),
         angle_tolerance_deg: opts.angle_tolerance.to_degrees(),
         cm_tolerance: pt.cm,
         vertex_tolerance: pt.vertex,
@@ -982,7 +1026,7 @@ fn complete(
     let (geom, belt_length) = layout(
         planned,
         belt.width,
-        belt.entry,
+        belt.lane(diameter(part)),
         part.radius(),
         diameter(part),
     )?;
@@ -1077,7 +1121,7 @@ mod tests {
     fn belt_fields_are_checked_by_name() {
         let mut b = Belt::new(100.0);
         assert!(b.validate().is_ok());
-        b.entry = (60.0, 40.0);
+        b.entry = Some((60.0, 40.0));
         assert!(matches!(
             b.validate(),
             Err(FenceError::InvalidBelt { field: "entry", .. })

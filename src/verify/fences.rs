@@ -296,7 +296,7 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         width: design.belt_width,
         min_angle: design.min_angle_deg.to_radians(),
         max_angle: design.max_angle_deg.to_radians(),
-        entry: design.entry,
+        entry: Some(design.entry),
     };
     if let Err(e) = belt.validate() {
         push("belt".into(), format!("{:?}", design.entry), e.to_string());

@@ -154,7 +154,7 @@ fn a_narrow_belt_is_refused_with_the_smallest_width_that_works() {
 fn a_lane_narrower_than_the_part_is_refused() {
     let p = load("rectangle.ron");
     let mut belt = Belt::new(800.0);
-    belt.entry = (0.0, 40.0);
+    belt.entry = Some((0.0, 40.0));
     let err = design(&p, &belt, &quick()).unwrap_err();
     assert!(err.to_string().contains("entry lane"), "{err}");
 }

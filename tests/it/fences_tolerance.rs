@@ -139,7 +139,7 @@ fn designs() -> Vec<(Part, FenceDesign)> {
     // The gear: 15° teeth, so only fences below 15° release it cleanly.
     let g = load("gear-24.ron");
     let mut belt = Belt::new(12.0 * diameter(&g));
-    belt.entry = (0.0, 3.0 * diameter(&g));
+    belt.entry = Some((diameter(&g), 4.0 * diameter(&g)));
     belt.min_angle = 2f64.to_radians();
     belt.max_angle = 14f64.to_radians();
     let d = design(&g, &belt, &quick).unwrap();

@@ -153,7 +153,7 @@ pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
         belt.max_angle = a.to_radians();
     }
     if let Some(e) = args.entry {
-        belt.entry = e;
+        belt.entry = Some(e);
     }
     if let Err(FenceError::InvalidBelt { field, reason }) = belt.validate() {
         let flag = match field {

@@ -110,7 +110,7 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
     belt.min_angle = args.min_angle.to_radians();
     belt.max_angle = args.max_angle.to_radians();
     if let Some(e) = args.entry {
-        belt.entry = e;
+        belt.entry = Some(e);
     }
     let part_tolerances = args.tolerances.part_tolerances(&part)?;
     let opts = DesignOptions {
