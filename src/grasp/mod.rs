@@ -478,7 +478,7 @@ impl<'p> GraspModel<'p> {
                 let mut end = RangeEnd::UnstableEquilibrium;
                 for &k in &self.knives {
                     let off = angle::normalize(dir * (k - r));
-                    let cut = off - 2.0 * self.knife_margin;
+                    let cut = off - self.knife_margin;
                     if off < len + self.knife_margin && cut < limit {
                         limit = cut.max(0.0);
                         end = RangeEnd::KnifeEdge;
