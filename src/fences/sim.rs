@@ -61,22 +61,25 @@
 //!
 //! `cargo run --release --example fence_sim -- parts/NAME.ron strategies/NAME.fences.ron`
 //! (10,000 passes, seed 1), on the designs of `strategies/` (the catalog's belt, 12 part
-//! diameters, lane from one part diameter off the left rail to the middle): the rectangle
-//! (780 mm belt, 2 fences) 0 failures, travel at most 0.898 of the guarantee, exit turn at
-//! most 0.9995 of its bound (0.81 for the adversarial supports), at most 0.674 of a fence's
-//! length used; the square (1 fence) 0 failures, 0.896, 0.998 (adversarial 0.62), 0.687;
-//! the equilateral triangle (1 fence) 0 failures, 0.552, 0.9992 (adversarial 0.75), 0.625. The exit bound is tight (corner
-//! tripods turn the edge almost all the way to the belt's direction; the supports
-//! concentrated at the tip turn it less); the fence lengths are conservative by about 1.5×
-//! (the length bound uses the disk of radius `a` and the whole guaranteed travel).
+//! diameters, the default lane from one part diameter off the left rail to the middle):
+//! the rectangle (780 mm belt, 2 fences) 0 failures, travel at most 0.913 of the guarantee,
+//! exit turn at most 0.9995 of its bound (0.83 for the adversarial supports), at most 0.69
+//! of a fence's length used; the square (1 fence) 0 failures, 0.851, 0.9996 (adversarial
+//! 0.71), 0.69; the equilateral triangle (1 fence) 0 failures, 0.546, 0.9999 (adversarial
+//! 0.81), 0.59; the 24-tooth gear (2 fences at 2° and 2.5°) 0 failures, 0.931, 0.70
+//! (adversarial 0.003), 0.82. The exit bound is tight for long edges (corner tripods turn
+//! the edge almost all the way to the belt's direction; the supports concentrated at the
+//! tip turn it less) and looser for the gear's short tooth tops, which the tip crosses
+//! before the part has turned all the way; the fence lengths are conservative by 1.2× to
+//! 1.7× (the length bound uses the disk of radius `a` and the whole guaranteed travel).
 //!
-//! *The anchor rail.* With the lane starting at the left rail (the planner's default,
-//! `(0, W/2)`), a part entering within a few millimetres of the rail meets a left first
+//! *The anchor rail.* With the lane starting at the left rail (the planner's default
+//! before it kept a clearance, `(0, W/2)`), a part entering within a few millimetres of the rail meets a left first
 //! fence next to its anchor and, turning against it, swings a corner through the rail
 //! (by up to 0.08 mm): 14 passes in 10,000 for the rectangle's design, 6 for the square's,
 //! 32 for the triangle's (and 1 each with the contact behind the anchor). A lane starting
-//! one part radius off the rail removes them all; the catalog keeps a diameter
-//! ([`super::catalog::catalog_belt`]).
+//! one part radius off the rail removes them all; the default lane keeps a diameter
+//! ([`super::RAIL_CLEARANCE_DIAMETERS`]).
 //!
 //! # Speed
 //!

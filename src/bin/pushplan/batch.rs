@@ -99,7 +99,8 @@ pub struct BatchArgs {
     #[arg(long, value_name = "DEG")]
     pub fence_max_angle: Option<f64>,
     /// The lane X0,X1 (from the left rail) every point of an arriving part lies in
-    /// (default: the left half of the belt; with --belt-width).
+    /// (default: from a part diameter off the left rail to the middle of the belt; with
+    /// --belt-width).
     #[arg(long, value_name = "X0,X1", value_parser = crate::fences::parse_entry, allow_hyphen_values = true)]
     pub entry: Option<(f64, f64)>,
     /// Simulated passes of each fence design's belt simulation (default: the designer's,

@@ -37,8 +37,9 @@ pub struct FencesArgs {
     #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::DEFAULT_MAX_ANGLE_DEG)]
     pub max_angle: f64,
     /// The lane X0,X1 (across the belt, from the left rail) every point of an arriving part
-    /// lies in. Default: the left half of the belt, 0,W/2 (a fence leaves a gap at its tip,
-    /// so parts arriving in that gap could not be caught).
+    /// lies in. Default: from a part diameter off the left rail to the middle of the belt,
+    /// D,W/2 (a fence leaves a gap at its tip, so parts arriving in that gap could not be
+    /// caught; a part arriving against the rail is pinched between it and the first fence).
     #[arg(long, value_name = "X0,X1", value_parser = parse_entry, allow_hyphen_values = true)]
     pub entry: Option<(f64, f64)>,
     #[command(flatten)]
