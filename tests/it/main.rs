@@ -23,6 +23,7 @@ mod cli_plan;
 mod dxf_parts;
 mod fences_designs;
 mod fences_exit;
+mod fences_optimal;
 mod fences_sim;
 mod fences_tolerance;
 mod fuzz_bodies;
