@@ -432,6 +432,12 @@ pub struct FenceDesign {
     /// tolerance by every window.
     #[serde(default)]
     pub angle_allowance_deg: f64,
+    /// For a part symmetric only to within its tolerances, how far (degrees) its copies
+    /// differ: the design orients it modulo that symmetry (`period_deg`), every margin
+    /// keeping this difference too, and the final orientations are one to within it.
+    /// `0` for a part with no such near symmetry.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub symmetry_slack_deg: f64,
     /// The first fence's distance covers starts at least this far from an unstable
     /// equilibrium, degrees.
     pub start_margin_deg: f64,
@@ -449,6 +455,10 @@ pub struct FenceDesign {
     pub period_deg: f64,
     /// The evidence: exact replay and belt simulation.
     pub verification: FenceEvidence,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// What the design was checked by.
@@ -753,11 +763,24 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     let tol = opts.tolerances;
     let allowance = crate::action::robust::angle_allowance(part, PlanKind::Push, &pt);
     let f = crate::mechanics::push::push_function(part, &tol);
+    // A part symmetric only to within its tolerances is planned on its symmetrized push
+    // function, every margin also keeping the difference ignored (as `plan` does,
+    // [`crate::planners::part`]); the replay runs on the part's own function.
+    let (f, slack) = match f.near_symmetry(opts.angle_tolerance + allowance) {
+        Some((g, off)) if off > tol.angle => {
+            // Keep the largest difference between the part's breakpoints and results and
+            // the averaged ones (the copies' differences may add up along the part).
+            let dev = deviation(&f, &g).max(off);
+            (g, dev)
+        }
+        _ => (f, 0.0),
+    };
+    let plan_allowance = allowance + slack;
     let lane = belt.lane(d);
     if lane.1 - lane.0 < d * (1.0 - 1e-12) {
         let what = if belt.entry.is_none() {
             // The default lane grows with the belt.
-            match smallest_width(part, &f, belt, opts, allowance)? {
+            match smallest_width(part, &f, belt, opts, plan_allowance, slack)? {
                 Some(w) => format!(
                     "the default lane runs from a part diameter off the left rail to the middle \
                      of the belt; the smallest belt width that fits a design is {w:.6}"
@@ -783,7 +806,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         entry: Some(lane),
         ..*given
     };
-    let found = run_search(part, &f, belt, opts, allowance)?;
+    let found = run_search(part, &f, belt, opts, plan_allowance, slack)?;
     let Some(planned) = found.best else {
         let lane = if given.entry.is_none() {
             " (with the default lane, from a part diameter off the left rail to the middle)"
@@ -791,7 +814,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             " (with the same entry lane)"
         };
         if let Some((fences, reason)) = found.misfits.iter().min_by_key(|(f, _)| f.len()) {
-            let what = match smallest_width(part, &f, given, opts, allowance)? {
+            let what = match smallest_width(part, &f, given, opts, plan_allowance, slack)? {
                 Some(w) => format!("the smallest belt width that fits a design is {w:.6}{lane}"),
                 None => format!(
                     "no belt width up to 2²⁰ times this one fits a design{lane}: a fence on the \
@@ -829,13 +852,14 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
                 belt.min_angle.to_degrees(),
                 belt.max_angle.to_degrees(),
                 found.reason.unwrap_or_else(|| "no plan".into()),
-                wider_ranges(part, &f, belt, opts, allowance)
+                wider_ranges(part, &f, belt, opts, plan_allowance, slack)
             ),
         });
     };
     let sides: Vec<(Side, f64)> = planned.iter().map(|p| (p.side, p.beta)).collect();
-    let provisional = provisional_design(part, belt, &sides, opts, &pt, allowance);
+    let mut provisional = provisional_design(part, belt, &sides, opts, &pt, allowance);
     let replay = crate::verify::fences::replay(part, &provisional, &tol);
+    provisional.symmetry_slack_deg = replay.symmetry_slack_deg;
     if !replay.verified {
         return Err(FenceError::Plan(PlanError::Unorientable {
             reason: format!(
@@ -888,6 +912,31 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     Ok(design)
 }
 
+/// The largest difference (radians) between the breakpoints of `f` and `g`, and between
+/// their results, each sorted around the circle (two functions with the same number of
+/// steps).
+fn deviation(f: &StepFunction, g: &StepFunction) -> f64 {
+    let sorted = |h: &StepFunction, key: fn(&crate::mechanics::Step) -> f64| {
+        let mut v: Vec<f64> = h.steps.iter().map(|s| angle::normalize(key(s))).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let mut worst: f64 = 0.0;
+    for key in [
+        (|s: &crate::mechanics::Step| s.from) as fn(&crate::mechanics::Step) -> f64,
+        |s: &crate::mechanics::Step| s.result,
+    ] {
+        let (a, b) = (sorted(f, key), sorted(g, key));
+        if a.len() != b.len() {
+            return f64::INFINITY;
+        }
+        for (x, y) in a.iter().zip(&b) {
+            worst = worst.max(angle::diff(*x, *y).abs());
+        }
+    }
+    worst
+}
+
 /// The planner ([`search`]) on `belt`.
 fn run_search(
     part: &Part,
@@ -895,6 +944,7 @@ fn run_search(
     belt: &Belt,
     opts: &DesignOptions,
     allowance: f64,
+    slack: f64,
 ) -> Result<search::Found, FenceError> {
     let params = search::SearchParams {
         min_angle: belt.min_angle,
@@ -905,6 +955,7 @@ fn run_search(
         start_margin: opts.start_margin,
         max_fences: opts.max_fences,
         max_states: opts.max_states,
+        normal_match: 1e-6 + slack,
     };
     let geometry = search::BeltGeometry {
         width: belt.width,
@@ -929,6 +980,7 @@ fn smallest_width(
     belt: &Belt,
     opts: &DesignOptions,
     allowance: f64,
+    slack: f64,
 ) -> Result<Option<f64>, FenceError> {
     let d = diameter(part);
     let fits = |w: f64| -> Result<bool, FenceError> {
@@ -940,7 +992,9 @@ fn smallest_width(
         };
         Ok(lane.1 <= w
             && lane.1 - lane.0 >= d
-            && run_search(part, f, &b, opts, allowance)?.best.is_some())
+            && run_search(part, f, &b, opts, allowance, slack)?
+                .best
+                .is_some())
     };
     let mut lo = belt.width;
     let mut hi = 2.0 * belt.width;
@@ -986,6 +1040,7 @@ fn provisional_design(
         cm_tolerance: pt.cm,
         vertex_tolerance: pt.vertex,
         angle_allowance_deg: allowance.to_degrees(),
+        symmetry_slack_deg: 0.0,
         start_margin_deg: opts.start_margin.to_degrees(),
         part_radius: part.radius(),
         part_diameter: diameter(part),
@@ -1058,6 +1113,7 @@ fn wider_ranges(
     belt: &Belt,
     opts: &DesignOptions,
     allowance: f64,
+    slack: f64,
 ) -> String {
     let lo0 = belt.min_angle.to_degrees();
     let hi0 = belt.max_angle.to_degrees();
@@ -1070,7 +1126,7 @@ fn wider_ranges(
             max_angle: f64::max(hi, hi0).to_radians(),
             ..*belt
         };
-        if let Ok(s) = run_search(part, f, &wider, opts, allowance) {
+        if let Ok(s) = run_search(part, f, &wider, opts, allowance, slack) {
             if let Some(n) = s.fewest {
                 return format!(
                     "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \

@@ -73,6 +73,9 @@ pub struct SearchParams {
     pub max_fences: usize,
     /// Most states of one layer.
     pub max_states: usize,
+    /// How far (radians) a result of the push function may be from its hull edge's normal:
+    /// a near-symmetric part's averaged function moves them by up to its symmetry slack.
+    pub normal_match: f64,
 }
 
 /// The belt the layout is checked on.
@@ -209,7 +212,7 @@ impl<'a> Ctx<'a> {
                 .map(|&b| {
                     results
                         .iter()
-                        .map(|&r| match edge_of_normal(part, r, 1e-6) {
+                        .map(|&r| match edge_of_normal(part, r, p.normal_match) {
                             Some(e) => {
                                 releases_cleanly(part, e, side, b + p.angle_tolerance, margin)
                             }
@@ -352,7 +355,7 @@ pub fn search(
         let steepest = ctx
             .results
             .iter()
-            .filter_map(|&r| edge_of_normal(part, r, 1e-6))
+            .filter_map(|&r| edge_of_normal(part, r, p.normal_match))
             .flat_map(|e| [Side::Left, Side::Right].map(|side| super::release_limit(part, e, side)))
             .fold(f64::INFINITY, f64::min)
             - margin;

@@ -980,8 +980,10 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), String> {
                 .first()
                 .map(|d| d.to_radians())
                 .unwrap_or(0.0);
+            // A near-symmetric part's finals are one to within the stated slack.
+            let within = 1e-6 + design.symmetry_slack_deg.to_radians();
             let d = (theta_end - fin).rem_euclid(per);
-            if d.min(per - d) > 1e-6 {
+            if d.min(per - d) > within {
                 return Err(format!(
                     "ended at {:.4}°, the design says {:.4}° modulo {:.4}°",
                     angle::normalize(theta_end).to_degrees(),

@@ -208,6 +208,27 @@ impl StepFunction {
                     });
                 }
             }
+            // The averaged first breakpoint may fall just below 0 (or the last at 2π): turn
+            // the list by a whole turn so that it starts in [0, 2π) again.
+            if steps[0].from < 0.0 {
+                let s0 = steps.remove(0);
+                steps.push(Step {
+                    from: s0.from + TAU,
+                    to: 0.0,
+                    result: s0.result + TAU,
+                });
+            }
+            if steps[n - 1].from >= TAU {
+                let last = steps.pop().expect("n > 0");
+                steps.insert(
+                    0,
+                    Step {
+                        from: last.from - TAU,
+                        to: 0.0,
+                        result: last.result - TAU,
+                    },
+                );
+            }
             for i in 0..n {
                 steps[i].to = if i + 1 < n {
                     steps[i + 1].from
@@ -228,6 +249,38 @@ impl StepFunction {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// A near symmetry whose averaged first breakpoint falls just below 0 is still found
+    /// (the steps turned by a whole turn), and the function is valid.
+    #[test]
+    fn near_symmetry_with_a_first_breakpoint_just_below_zero() {
+        let e = 1e-7;
+        let steps = vec![
+            Step {
+                from: 0.0,
+                to: PI - e,
+                result: 1.0,
+            },
+            Step {
+                from: PI - e,
+                to: TAU,
+                result: 1.0 + PI + e,
+            },
+        ];
+        let f = StepFunction { steps, period: TAU };
+        // The copies' breakpoints average to −e/2.
+        let (g, off) = f.near_symmetry(1e-5).expect("a near symmetry");
+        assert!((g.period - PI).abs() < 1e-15);
+        assert!((off - e).abs() < 1e-12);
+        assert!(
+            g.check_invariants(1e-12).is_ok(),
+            "{:?}",
+            g.check_invariants(1e-12)
+        );
+        assert!((0.0..TAU).contains(&g.steps[0].from));
+        assert!((g.steps[0].from - (PI - 0.5 * e)).abs() < 1e-12);
+        assert!((g.steps[1].from - (TAU - 0.5 * e)).abs() < 1e-12);
+    }
 
     fn two_steps() -> StepFunction {
         StepFunction {

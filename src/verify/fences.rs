@@ -59,8 +59,10 @@ pub struct FenceReplayReport {
     pub classes_checked: usize,
     /// Final orientations modulo the period, degrees.
     pub final_orientations_deg: Vec<f64>,
-    /// The push function's period, degrees.
+    /// The push function's period, degrees (the larger period of a near-symmetric part).
     pub period_deg: f64,
+    /// How far the copies of a near-symmetric part differ, degrees (`0` otherwise).
+    pub symmetry_slack_deg: f64,
     /// The smallest margin over the fences after the first.
     pub min_margin_deg: Option<f64>,
 }
@@ -200,12 +202,32 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         thetas = next;
         prev = Some((fence.side, beta));
     }
-    let p = f.period;
+    // A part symmetric only to within its tolerances counts as symmetric: its finals are
+    // one modulo the larger period when they spread over no more than the near symmetry's
+    // own tolerance; the spread is stated (`symmetry_slack_deg`).
+    let near = f
+        .near_symmetry(eps + allowance)
+        .filter(|(_, off)| *off > tol.angle);
+    let p = near.as_ref().map_or(f.period, |(g, _)| g.period);
     let mut finals: Vec<f64> = thetas.iter().map(|t| t.rem_euclid(p)).collect();
     finals.sort_by(f64::total_cmp);
     finals.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
     if finals.len() > 1 && (p - finals.last().expect("nonempty") + finals[0]).abs() <= 1e-9 {
         finals.pop();
+    }
+    let mut slack = 0.0;
+    if near.is_some() && finals.len() > 1 {
+        // The circular spread: the full period less the largest gap between finals.
+        let mut gap: f64 = p - finals.last().expect("nonempty") + finals[0];
+        for w in finals.windows(2) {
+            gap = gap.max(w[1] - w[0]);
+        }
+        let spread = p - gap;
+        if spread <= eps + allowance {
+            slack = spread;
+            let first = finals[0];
+            finals = vec![first];
+        }
     }
     if finals.len() != 1 {
         problems.push(format!(
@@ -230,6 +252,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         fences,
         final_orientations_deg,
         period_deg: p.to_degrees(),
+        symmetry_slack_deg: slack.to_degrees(),
         min_margin_deg,
     }
 }
@@ -457,6 +480,13 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             "final_orientations_deg".into(),
             format!("{:?}", design.final_orientations_deg),
             format!("{:?}", r.final_orientations_deg),
+        );
+    }
+    if !close(design.symmetry_slack_deg, r.symmetry_slack_deg, 1.0) {
+        push(
+            "symmetry_slack_deg".into(),
+            design.symmetry_slack_deg.to_string(),
+            r.symmetry_slack_deg.to_string(),
         );
     }
     if !close(design.period_deg, r.period_deg, 1.0) {

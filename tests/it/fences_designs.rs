@@ -345,3 +345,45 @@ fn an_unorientable_part_is_refused_with_what_the_fences_can_do() {
     let widest = f.steps.iter().map(|s| s.to - s.from).fold(0.0, f64::max);
     assert!(widest < PI, "every capture interval is narrower than 180°");
 }
+
+/// A part symmetric only to within its tolerances (the 60 × 25 mm rectangle with one
+/// vertex moved by 1 µm) is designed modulo the near symmetry: the design states how far
+/// the copies' finals differ, verifies field by field, and a stated difference changed is
+/// named; the exact rectangle states none.
+#[test]
+fn a_near_symmetric_part_is_designed_modulo_its_near_symmetry() {
+    let tol = Tolerances::default();
+    let exact = load("rectangle.ron");
+    let v: Vec<Vec2> = exact
+        .vertices()
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if i == 1 {
+                p + Vec2::new(0.0, 0.001)
+            } else {
+                *p
+            }
+        })
+        .collect();
+    let p = Part::new("rectangle-near", "mm", v, None, &tol).unwrap();
+    assert!(
+        push_function(&p, &tol).period > 1.5 * PI,
+        "the moved vertex breaks the exact symmetry"
+    );
+    let belt = Belt::new(12.0 * diameter(&p));
+    let d = design(&p, &belt, &quick()).unwrap();
+    assert!(
+        d.symmetry_slack_deg > 0.0 && d.symmetry_slack_deg < 0.01,
+        "{d:?}"
+    );
+    assert!((d.period_deg - 180.0).abs() < 1e-9);
+    let m = verify_design(&p, &d, &tol);
+    assert!(m.is_empty(), "{m:?}");
+    let mut e = d.clone();
+    e.symmetry_slack_deg *= 2.0;
+    let m = verify_design(&p, &e, &tol);
+    assert!(m.iter().any(|m| m.field == "symmetry_slack_deg"), "{m:?}");
+    let n = design(&exact, &belt, &quick()).unwrap();
+    assert_eq!(n.symmetry_slack_deg, 0.0);
+}

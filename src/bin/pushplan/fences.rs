@@ -248,6 +248,14 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
             .join(", "),
         d.period_deg
     )?;
+    if d.symmetry_slack_deg > 0.0 {
+        writeln!(
+            out,
+            "  near-symmetric: the part's copies differ by up to {:.3e}°, so it is oriented \
+             modulo {:.3}° to within that (every margin keeps it too)",
+            d.symmetry_slack_deg, d.period_deg
+        )?;
+    }
     writeln!(
         out,
         "  tolerances: fence angles ±{}°, CM {} {u}, vertices {} {u} (angle allowance {}°): \
