@@ -1139,10 +1139,21 @@ fn wider_ranges(
             }
         }
     }
-    "no wider range up to 2°..80° gives one either: the exit windows (each as wide as its \
-     fence's angle, since the part may leave the tip anywhere between flush and its edge \
-     parallel to the belt) do not fit the part's capture intervals"
-        .into()
+    let widest = Belt {
+        min_angle: 2f64.to_radians(),
+        max_angle: 80f64.to_radians(),
+        ..*belt
+    };
+    if run_search(part, f, &widest, opts, allowance, slack).is_ok_and(|s| s.caught) {
+        "no wider range up to 2°..80° gives one either: at every such angle the tip would \
+         catch the part"
+            .into()
+    } else {
+        "no wider range up to 2°..80° gives one either: the exit windows (each as wide as its \
+         fence's angle, since the part may leave the tip anywhere between flush and its edge \
+         parallel to the belt) do not fit the part's capture intervals"
+            .into()
+    }
 }
 
 #[cfg(test)]

@@ -105,6 +105,8 @@ pub struct Found {
     pub reason: Option<String>,
     /// States expanded in all.
     pub states: usize,
+    /// At every fence angle of the range the tip would catch the part on some edge.
+    pub caught: bool,
     /// The fewest resting edges any sequence leaves the part on, with their outward
     /// normals (part frame, radians, one per class modulo the period) and the number of
     /// fences that reaches them.
@@ -359,12 +361,24 @@ pub fn search(
             .flat_map(|e| [Side::Left, Side::Right].map(|side| super::release_limit(part, e, side)))
             .fold(f64::INFINITY, f64::min)
             - margin;
-        found.reason = Some(format!(
-            "at every fence angle of the range the tip would catch the part on the next edge \
-             (a hull corner wider than 180° minus the fence angle): only fences below {:.2}° \
-             release it from every edge, with the angle tolerance and the part tolerances",
-            steepest.to_degrees()
-        ));
+        found.caught = true;
+        found.reason = Some(if steepest > 0.0 {
+            format!(
+                "at every fence angle of the range the tip would catch the part on the next \
+                 edge (a hull corner wider than 180° minus the fence angle): only fences below \
+                 {:.2}° release it from every edge, with the angle tolerance and the part \
+                 tolerances",
+                steepest.to_degrees()
+            )
+        } else {
+            format!(
+                "no fence angle releases the part from every edge: a hull corner next to a \
+                 resting edge is within {:.3}° of straight, less than the angle tolerance and \
+                 the part tolerances ({:.3}°), so the tip would catch the next edge",
+                (steepest + margin).to_degrees(),
+                margin.to_degrees()
+            )
+        });
         return Ok(found);
     }
     preds.push(vec![Vec::new(); first.len()]);
