@@ -767,12 +767,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     // function, every margin also keeping the difference ignored (as `plan` does,
     // [`crate::planners::part`]); the replay runs on the part's own function.
     let (f, slack) = match f.near_symmetry(opts.angle_tolerance + allowance) {
-        Some((g, off)) if off > tol.angle => {
-            // Keep the largest difference between the part's breakpoints and results and
-            // the averaged ones (the copies' differences may add up along the part).
-            let dev = deviation(&f, &g).max(off);
-            (g, dev)
-        }
+        Some((g, off)) if off > tol.angle => (g, off),
         _ => (f, 0.0),
     };
     let plan_allowance = allowance + slack;
@@ -910,31 +905,6 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     }
     design.verification.simulation = evidence;
     Ok(design)
-}
-
-/// The largest difference (radians) between the breakpoints of `f` and `g`, and between
-/// their results, each sorted around the circle (two functions with the same number of
-/// steps).
-fn deviation(f: &StepFunction, g: &StepFunction) -> f64 {
-    let sorted = |h: &StepFunction, key: fn(&crate::mechanics::Step) -> f64| {
-        let mut v: Vec<f64> = h.steps.iter().map(|s| angle::normalize(key(s))).collect();
-        v.sort_by(f64::total_cmp);
-        v
-    };
-    let mut worst: f64 = 0.0;
-    for key in [
-        (|s: &crate::mechanics::Step| s.from) as fn(&crate::mechanics::Step) -> f64,
-        |s: &crate::mechanics::Step| s.result,
-    ] {
-        let (a, b) = (sorted(f, key), sorted(g, key));
-        if a.len() != b.len() {
-            return f64::INFINITY;
-        }
-        for (x, y) in a.iter().zip(&b) {
-            worst = worst.max(angle::diff(*x, *y).abs());
-        }
-    }
-    worst
 }
 
 /// The planner ([`search`]) on `belt`.

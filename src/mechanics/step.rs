@@ -147,10 +147,52 @@ impl StepFunction {
 }
 
 impl StepFunction {
+    /// The largest difference (radians, around the circle) between the breakpoints of this
+    /// function and those of `other`, and between their results, each sorted around the
+    /// circle; infinite when their numbers of steps differ.
+    pub fn distance_to(&self, other: &StepFunction) -> f64 {
+        if self.steps.len() != other.steps.len() {
+            return f64::INFINITY;
+        }
+        let sorted = |h: &StepFunction, from: bool| {
+            let mut v: Vec<f64> = h
+                .steps
+                .iter()
+                .map(|s| angle::normalize(if from { s.from } else { s.result }))
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let n = self.steps.len();
+        let mut worst: f64 = 0.0;
+        for from in [true, false] {
+            let (a, b) = (sorted(self, from), sorted(other, from));
+            if n == 0 {
+                continue;
+            }
+            // Pair them around the circle: `b` turned so that its nearest to `a[0]` comes
+            // first (a breakpoint just past 0 sorts last in one and first in the other).
+            let shift = (0..n)
+                .min_by(|&i, &j| {
+                    angle::diff(a[0], b[i])
+                        .abs()
+                        .total_cmp(&angle::diff(a[0], b[j]).abs())
+                })
+                .unwrap_or(0);
+            for (i, x) in a.iter().enumerate() {
+                worst = worst.max(angle::diff(*x, b[(i + shift) % n]).abs());
+            }
+        }
+        worst
+    }
+
     /// The function with the larger symmetry it has to within `slack` (radians), if any:
     /// the largest `k' > k` periods per turn (a multiple of this function's `k`, dividing its
     /// number of steps) whose copies' breakpoints and results differ from a turn of `2π/k'`
-    /// by at most `slack`, each step averaged over its copies, and that largest difference.
+    /// by at most `slack`, each step averaged over its copies, and how far apart the two
+    /// functions are: the larger of that difference between copies and the largest
+    /// difference between a breakpoint or result of this function and the averaged one
+    /// (the copies' differences may add up along the part, so the second may be larger).
     ///
     /// A part drawn a micron off a symmetry has a function of period `2π`, whose halves no
     /// tolerance-bound plan can tell apart: planned on the symmetrized function, it is
@@ -239,7 +281,9 @@ impl StepFunction {
             if !(0.0..TAU).contains(&steps[0].from) {
                 continue;
             }
-            best = Some((StepFunction { steps, period: p }, off));
+            let g = StepFunction { steps, period: p };
+            let apart = off.max(self.distance_to(&g));
+            best = Some((g, apart));
         }
         best
     }
@@ -249,6 +293,66 @@ impl StepFunction {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// The distance between two functions pairs their breakpoints around the circle, also
+    /// when one of them sorts first in one function and last in the other.
+    #[test]
+    fn distance_to_pairs_breakpoints_across_zero() {
+        let f = StepFunction {
+            steps: vec![
+                Step {
+                    from: 1e-4,
+                    to: PI,
+                    result: 1.0,
+                },
+                Step {
+                    from: PI,
+                    to: TAU + 1e-4,
+                    result: 4.0,
+                },
+            ],
+            period: TAU,
+        };
+        let g = StepFunction {
+            steps: vec![
+                Step {
+                    from: 0.5,
+                    to: PI + 2e-4,
+                    result: 1.0 + 3e-4,
+                },
+                Step {
+                    from: PI + 2e-4,
+                    to: TAU - 1e-4 + 0.0,
+                    result: 4.0,
+                },
+            ],
+            period: TAU,
+        };
+        // Breakpoints {1e-4, π} against {0.5, π + 2e-4}: 0.5 off; results 3e-4 off.
+        assert!((f.distance_to(&g) - (0.5 - 1e-4)).abs() < 1e-12);
+        let h = StepFunction {
+            steps: vec![
+                Step {
+                    from: PI - 1e-4,
+                    to: TAU - 2e-4,
+                    result: 4.0,
+                },
+                Step {
+                    from: TAU - 2e-4,
+                    to: TAU + PI - 1e-4,
+                    result: 1.0,
+                },
+            ],
+            period: TAU,
+        };
+        // {1e-4, π} against {π − 1e-4, 2π − 2e-4}: 3e-4 and 1e-4 apart once paired.
+        assert!(
+            (f.distance_to(&h) - 3e-4).abs() < 1e-12,
+            "{}",
+            f.distance_to(&h)
+        );
+        assert_eq!(f.distance_to(&f), 0.0);
+    }
 
     /// A near symmetry whose averaged first breakpoint falls just below 0 is still found
     /// (the steps turned by a whole turn), and the function is valid.
