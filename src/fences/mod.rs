@@ -770,12 +770,18 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         Some((g, off)) if off > tol.angle => (g, off),
         _ => (f, 0.0),
     };
-    let plan_allowance = allowance + slack;
+    let planner = Planner {
+        part,
+        f: &f,
+        opts,
+        allowance: allowance + slack,
+        slack,
+    };
     let lane = belt.lane(d);
     if lane.1 - lane.0 < d * (1.0 - 1e-12) {
         let what = if belt.entry.is_none() {
             // The default lane grows with the belt.
-            match smallest_width(part, &f, belt, opts, plan_allowance, slack)? {
+            match planner.smallest_width(belt)? {
                 Some(w) => format!(
                     "the default lane runs from a part diameter off the left rail to the middle \
                      of the belt; the smallest belt width that fits a design is {w:.6}"
@@ -801,7 +807,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         entry: Some(lane),
         ..*given
     };
-    let found = run_search(part, &f, belt, opts, plan_allowance, slack)?;
+    let found = planner.search(belt)?;
     let Some(planned) = found.best else {
         let lane = if given.entry.is_none() {
             " (with the default lane, from a part diameter off the left rail to the middle)"
@@ -809,7 +815,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             " (with the same entry lane)"
         };
         if let Some((fences, reason)) = found.misfits.iter().min_by_key(|(f, _)| f.len()) {
-            let what = match smallest_width(part, &f, given, opts, plan_allowance, slack)? {
+            let what = match planner.smallest_width(given)? {
                 Some(w) => format!("the smallest belt width that fits a design is {w:.6}{lane}"),
                 None => format!(
                     "no belt width up to 2²⁰ times this one fits a design{lane}: a fence on the \
@@ -847,7 +853,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
                 belt.min_angle.to_degrees(),
                 belt.max_angle.to_degrees(),
                 found.reason.unwrap_or_else(|| "no plan".into()),
-                wider_ranges(part, &f, belt, opts, plan_allowance, slack)
+                planner.wider_ranges(belt)
             ),
         });
     };
@@ -907,85 +913,130 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     Ok(design)
 }
 
-/// The planner ([`search`]) on `belt`.
-fn run_search(
-    part: &Part,
-    f: &StepFunction,
-    belt: &Belt,
-    opts: &DesignOptions,
+/// What the planner's searches for one part share: the push function planned on (the
+/// part's own, or its symmetrized one for a near-symmetric part), the options, the angle
+/// allowance every margin keeps and the symmetry slack.
+struct Planner<'a> {
+    part: &'a Part,
+    f: &'a StepFunction,
+    opts: &'a DesignOptions,
     allowance: f64,
     slack: f64,
-) -> Result<search::Found, FenceError> {
-    let params = search::SearchParams {
-        min_angle: belt.min_angle,
-        max_angle: belt.max_angle,
-        step: opts.angle_step,
-        angle_tolerance: opts.angle_tolerance,
-        allowance,
-        start_margin: opts.start_margin,
-        max_fences: opts.max_fences,
-        max_states: opts.max_states,
-        normal_match: 1e-6 + slack,
-    };
-    let geometry = search::BeltGeometry {
-        width: belt.width,
-        entry: belt.lane(diameter(part)),
-        a: part.radius(),
-        d: diameter(part),
-    };
-    search::search(part, f, &opts.tolerances, params, geometry).map_err(|reason| {
-        FenceError::Plan(PlanError::Unorientable {
-            reason: format!("the exact bound failed: {reason}"),
-        })
-    })
 }
 
-/// The smallest belt width (the entry lane scaled with it when it is the default) at which
-/// the planner finds a design that fits, by bisection between the belt's width (no design)
-/// and the first of its doublings that has one; `None` when no width up to `2²⁰` times the
-/// belt's has one.
-fn smallest_width(
-    part: &Part,
-    f: &StepFunction,
-    belt: &Belt,
-    opts: &DesignOptions,
-    allowance: f64,
-    slack: f64,
-) -> Result<Option<f64>, FenceError> {
-    let d = diameter(part);
-    let fits = |w: f64| -> Result<bool, FenceError> {
-        let b = Belt { width: w, ..*belt };
-        let lane = b.lane(d);
-        let b = Belt {
-            entry: Some(lane),
-            ..b
+impl Planner<'_> {
+    /// The search ([`search`]) on `belt`.
+    fn search(&self, belt: &Belt) -> Result<search::Found, FenceError> {
+        let (part, opts) = (self.part, self.opts);
+        let params = search::SearchParams {
+            min_angle: belt.min_angle,
+            max_angle: belt.max_angle,
+            step: opts.angle_step,
+            angle_tolerance: opts.angle_tolerance,
+            allowance: self.allowance,
+            start_margin: opts.start_margin,
+            max_fences: opts.max_fences,
+            max_states: opts.max_states,
+            normal_match: 1e-6 + self.slack,
         };
-        Ok(lane.1 <= w
-            && lane.1 - lane.0 >= d
-            && run_search(part, f, &b, opts, allowance, slack)?
-                .best
-                .is_some())
-    };
-    let mut lo = belt.width;
-    let mut hi = 2.0 * belt.width;
-    let mut n = 0;
-    while !fits(hi)? {
-        if n == 20 {
-            return Ok(None);
-        }
-        lo = hi;
-        hi *= 2.0;
-        n += 1;
+        let geometry = search::BeltGeometry {
+            width: belt.width,
+            entry: belt.lane(diameter(part)),
+            a: part.radius(),
+            d: diameter(part),
+        };
+        search::search(part, self.f, &opts.tolerances, params, geometry).map_err(|reason| {
+            FenceError::Plan(PlanError::Unorientable {
+                reason: format!("the exact bound failed: {reason}"),
+            })
+        })
     }
-    while hi - lo > 1e-7 * hi {
-        let mid = 0.5 * (lo + hi);
-        if fits(mid)? {
-            hi = mid;
+
+    /// The smallest belt width (the entry lane scaled with it when it is the default) at
+    /// which the search finds a design that fits, by bisection between the belt's width (no
+    /// design) and the first of its doublings that has one; `None` when no width up to
+    /// `2²⁰` times the belt's has one.
+    fn smallest_width(&self, belt: &Belt) -> Result<Option<f64>, FenceError> {
+        let d = diameter(self.part);
+        let fits = |w: f64| -> Result<bool, FenceError> {
+            let b = Belt { width: w, ..*belt };
+            let lane = b.lane(d);
+            Ok(lane.1 <= w && lane.1 - lane.0 >= d && self.search(&b)?.best.is_some())
+        };
+        let mut lo = belt.width;
+        let mut hi = 2.0 * belt.width;
+        let mut n = 0;
+        while !fits(hi)? {
+            if n == 20 {
+                return Ok(None);
+            }
+            lo = hi;
+            hi *= 2.0;
+            n += 1;
+        }
+        while hi - lo > 1e-7 * hi {
+            let mid = 0.5 * (lo + hi);
+            if fits(mid)? {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(Some(hi))
+    }
+
+    /// Which wider angle ranges would give a design (the belt's width aside), in words.
+    fn wider_ranges(&self, belt: &Belt) -> String {
+        let lo0 = belt.min_angle.to_degrees();
+        let hi0 = belt.max_angle.to_degrees();
+        let widest = Belt {
+            min_angle: 2f64.to_radians(),
+            max_angle: 80f64.to_radians(),
+            ..*belt
+        };
+        // The search on the widest range, when the loop below makes it.
+        let mut widest_found: Option<search::Found> = None;
+        for (lo, hi) in [(5.0, 45.0), (5.0, 60.0), (2.0, 80.0)] {
+            if lo >= lo0 - 1e-9 && hi <= hi0 + 1e-9 {
+                continue;
+            }
+            let wider = Belt {
+                min_angle: f64::min(lo, lo0).to_radians(),
+                max_angle: f64::max(hi, hi0).to_radians(),
+                ..*belt
+            };
+            let Ok(s) = self.search(&wider) else {
+                continue;
+            };
+            if let Some(n) = s.fewest {
+                return format!(
+                    "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \
+                     (--min-angle {} --max-angle {}; it may need a wider belt)",
+                    wider.min_angle.to_degrees(),
+                    wider.max_angle.to_degrees(),
+                    wider.min_angle.to_degrees(),
+                    wider.max_angle.to_degrees()
+                );
+            }
+            if wider == widest {
+                widest_found = Some(s);
+            }
+        }
+        let caught = match widest_found {
+            Some(s) => s.caught,
+            None => self.search(&widest).is_ok_and(|s| s.caught),
+        };
+        if caught {
+            "no wider range up to 2°..80° gives one either: at every such angle the tip would \
+             catch the part"
+                .into()
         } else {
-            lo = mid;
+            "no wider range up to 2°..80° gives one either: the exit windows (each as wide as \
+             its fence's angle, since the part may leave the tip anywhere between flush and its \
+             edge parallel to the belt) do not fit the part's capture intervals"
+                .into()
         }
     }
-    Ok(Some(hi))
 }
 
 /// A design with the fences' rails and angles and nothing else computed yet.
@@ -1074,56 +1125,6 @@ fn complete(
     design.verification.classes_checked = replay.classes_checked;
     design.verification.min_margin_deg = replay.min_margin_deg;
     Ok(design)
-}
-
-/// Which wider angle ranges would give a design (the belt's width aside), in words.
-fn wider_ranges(
-    part: &Part,
-    f: &StepFunction,
-    belt: &Belt,
-    opts: &DesignOptions,
-    allowance: f64,
-    slack: f64,
-) -> String {
-    let lo0 = belt.min_angle.to_degrees();
-    let hi0 = belt.max_angle.to_degrees();
-    for (lo, hi) in [(5.0, 45.0), (5.0, 60.0), (2.0, 80.0)] {
-        if lo >= lo0 - 1e-9 && hi <= hi0 + 1e-9 {
-            continue;
-        }
-        let wider = Belt {
-            min_angle: f64::min(lo, lo0).to_radians(),
-            max_angle: f64::max(hi, hi0).to_radians(),
-            ..*belt
-        };
-        if let Ok(s) = run_search(part, f, &wider, opts, allowance, slack) {
-            if let Some(n) = s.fewest {
-                return format!(
-                    "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \
-                     (--min-angle {} --max-angle {}; it may need a wider belt)",
-                    wider.min_angle.to_degrees(),
-                    wider.max_angle.to_degrees(),
-                    wider.min_angle.to_degrees(),
-                    wider.max_angle.to_degrees()
-                );
-            }
-        }
-    }
-    let widest = Belt {
-        min_angle: 2f64.to_radians(),
-        max_angle: 80f64.to_radians(),
-        ..*belt
-    };
-    if run_search(part, f, &widest, opts, allowance, slack).is_ok_and(|s| s.caught) {
-        "no wider range up to 2°..80° gives one either: at every such angle the tip would \
-         catch the part"
-            .into()
-    } else {
-        "no wider range up to 2°..80° gives one either: the exit windows (each as wide as its \
-         fence's angle, since the part may leave the tip anywhere between flush and its edge \
-         parallel to the belt) do not fit the part's capture intervals"
-            .into()
-    }
 }
 
 #[cfg(test)]

@@ -329,11 +329,7 @@ pub fn search(
     belt: BeltGeometry,
 ) -> Result<Found, String> {
     let ctx = Ctx::new(part, f, tol, p);
-    let all: Vec<u32> = {
-        let mut v: Vec<u32> = (0..ctx.results.len() as u32).collect();
-        v.sort_unstable();
-        v
-    };
+    let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
     let mut found = Found::default();
     // Layers of states; for each state of a layer, the indices of its predecessors in the
     // layer before.

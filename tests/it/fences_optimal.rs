@@ -160,9 +160,9 @@ fn agrees(p: &Part, belt: &Belt) -> Result<(), TestCaseError> {
             }
         }
         Err(FenceError::Infeasible { reason }) => {
-            // Refused for the belt's geometry or for the part: in both cases no short
-            // sequence may orient it unless the refusal is about the belt.
-            if !reason.contains("do not fit") && !reason.contains("no design fits") {
+            // Refused for the part, not for the belt's geometry: then no short sequence
+            // orients it.
+            if !reason.contains("no design fits") {
                 prop_assert!(
                     brute.is_none(),
                     "refused ({}) but {:?} fences orient it",
