@@ -772,6 +772,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     };
     let planner = Planner {
         part,
+        diameter: d,
         f: &f,
         opts,
         allowance: allowance + slack,
@@ -918,6 +919,8 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
 /// allowance every margin keeps and the symmetry slack.
 struct Planner<'a> {
     part: &'a Part,
+    /// The part's diameter ([`diameter`]), computed once.
+    diameter: f64,
     f: &'a StepFunction,
     opts: &'a DesignOptions,
     allowance: f64,
@@ -941,9 +944,9 @@ impl Planner<'_> {
         };
         let geometry = search::BeltGeometry {
             width: belt.width,
-            entry: belt.lane(diameter(part)),
+            entry: belt.lane(self.diameter),
             a: part.radius(),
-            d: diameter(part),
+            d: self.diameter,
         };
         search::search(part, self.f, &opts.tolerances, params, geometry).map_err(|reason| {
             FenceError::Plan(PlanError::Unorientable {
@@ -957,7 +960,7 @@ impl Planner<'_> {
     /// design) and the first of its doublings that has one; `None` when no width up to
     /// `2²⁰` times the belt's has one.
     fn smallest_width(&self, belt: &Belt) -> Result<Option<f64>, FenceError> {
-        let d = diameter(self.part);
+        let d = self.diameter;
         let fits = |w: f64| -> Result<bool, FenceError> {
             let b = Belt { width: w, ..*belt };
             let lane = b.lane(d);
