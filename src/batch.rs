@@ -544,6 +544,21 @@ pub struct PartRecord {
     pub plans: Vec<PlanRecord>,
 }
 
+impl PlanRecord {
+    /// A record of `kind` for `file` in `state`, with no reason, message, steps or design.
+    pub fn new(kind: impl Into<String>, file: impl Into<String>, state: PlanState) -> Self {
+        PlanRecord {
+            kind: kind.into(),
+            file: file.into(),
+            state,
+            reason: None,
+            message: None,
+            steps: None,
+            design: None,
+        }
+    }
+}
+
 impl PartRecord {
     /// Whether any of its plans failed.
     pub fn failed(&self) -> bool {
@@ -737,13 +752,13 @@ fn record_for(
         .kinds
         .iter()
         .map(|k| PlanRecord {
-            kind: k.name().into(),
-            file: format!("{name}.{}.ron", k.name()),
-            state: PlanState::Failed,
             reason: Some(reason),
             message: Some(message.clone()),
-            steps: None,
-            design: None,
+            ..PlanRecord::new(
+                k.name(),
+                format!("{name}.{}.ron", k.name()),
+                PlanState::Failed,
+            )
         })
         .collect();
     if opts.fences.is_some() {
@@ -809,15 +824,7 @@ fn plan_input(
     for (i, &k) in kinds.iter().enumerate() {
         let file = format!("{name}.{}.ron", k.name());
         if is_current(&opts.out_dir.join(&file), fingerprint, &name, &hash, k) {
-            plans[i] = Some(PlanRecord {
-                kind: k.name().into(),
-                file,
-                state: PlanState::Current,
-                reason: None,
-                message: None,
-                steps: None,
-                design: None,
-            });
+            plans[i] = Some(PlanRecord::new(k.name(), file, PlanState::Current));
         } else {
             todo.push(k);
         }
@@ -829,15 +836,11 @@ fn plan_input(
         for entry in plan_parts(&[path.to_path_buf()], &copts, &|_| {}) {
             let i = kinds.iter().position(|&k| k == entry.kind).unwrap_or(0);
             let out = opts.out_dir.join(&entry.file_name);
-            let mut rec = PlanRecord {
-                kind: entry.kind.name().into(),
-                file: entry.file_name.clone(),
-                state: PlanState::Failed,
-                reason: None,
-                message: None,
-                steps: None,
-                design: None,
-            };
+            let mut rec = PlanRecord::new(
+                entry.kind.name(),
+                entry.file_name.clone(),
+                PlanState::Failed,
+            );
             match entry.outcome {
                 Ok(planned) => match crate::fsutil::write_atomically(&out, planned.text.as_bytes())
                 {

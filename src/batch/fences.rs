@@ -175,15 +175,7 @@ pub fn file_name(name: &str) -> String {
 
 /// A record of the fence job without a design (yet).
 pub fn record(name: &str, state: PlanState) -> PlanRecord {
-    PlanRecord {
-        kind: KIND.into(),
-        file: file_name(name),
-        state,
-        reason: None,
-        message: None,
-        steps: None,
-        design: None,
-    }
+    PlanRecord::new(KIND, file_name(name), state)
 }
 
 /// The design in `path` if it is current: its header states `fingerprint` (a line
