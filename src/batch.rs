@@ -714,24 +714,20 @@ fn check_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether a generated file's `text` states `fingerprint` in its header: a line
+/// `// options FINGERPRINT`.
+pub(crate) fn states_fingerprint(text: &str, fingerprint: &str) -> bool {
+    let want = format!("// options {fingerprint}");
+    text.lines().any(|l| l.trim_end() == want)
+}
+
 /// Whether `path` holds a current plan: its header states `fingerprint`, and it is a
 /// strategy file of `kind` for part `name` with geometry hash `hash`.
 fn is_current(path: &Path, fingerprint: &str, name: &str, hash: &str, kind: PlanKind) -> bool {
-    let Ok(file) = std::fs::File::open(path) else {
+    let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
-    let mut header_ok = false;
-    let reader = std::io::BufReader::new(file);
-    let mut text = String::new();
-    for line in reader.lines() {
-        let Ok(line) = line else { return false };
-        if line.starts_with("// ") && line.trim_end() == format!("// options {fingerprint}") {
-            header_ok = true;
-        }
-        text.push_str(&line);
-        text.push('\n');
-    }
-    if !header_ok {
+    if !states_fingerprint(&text, fingerprint) {
         return false;
     }
     match ron::from_str::<crate::plan::StrategyFile>(&text) {

@@ -189,8 +189,7 @@ fn current_design(
     belt: &Belt,
 ) -> Option<FenceDesign> {
     let text = std::fs::read_to_string(path).ok()?;
-    let want = format!("// options {fingerprint}");
-    if !text.lines().any(|l| l.trim_end() == want) {
+    if !crate::batch::states_fingerprint(&text, fingerprint) {
         return None;
     }
     let d = file::from_ron(&text, &path.display().to_string()).ok()?;
