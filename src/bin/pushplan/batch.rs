@@ -175,15 +175,16 @@ pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
     Ok(Some(FenceJob { belt, design }))
 }
 
-/// `--evidence`: 0 to 100000 runs.
+/// `--evidence`: 0 to [`pushplan::evidence::MAX_RUNS`] runs.
 pub fn evidence_runs(s: &str) -> Result<usize, String> {
     let v: usize = s
         .trim()
         .parse()
         .map_err(|_| format!("not a whole number >= 0: {s:?}"))?;
-    if v > 100_000 {
+    let max = pushplan::evidence::MAX_RUNS;
+    if v > max {
         return Err(format!(
-            "must be at most 100000 (about 100 s per plan at the ceiling), got {s}"
+            "must be at most {max} (about 100 s per plan at the ceiling), got {s}"
         ));
     }
     Ok(v)
