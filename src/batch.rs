@@ -544,6 +544,21 @@ pub struct PartRecord {
     pub plans: Vec<PlanRecord>,
 }
 
+impl PlanRecord {
+    /// A record of `kind` for `file` in `state`, with no reason, message, steps or design.
+    pub fn new(kind: impl Into<String>, file: impl Into<String>, state: PlanState) -> Self {
+        PlanRecord {
+            kind: kind.into(),
+            file: file.into(),
+            state,
+            reason: None,
+            message: None,
+            steps: None,
+            design: None,
+        }
+    }
+}
+
 impl PartRecord {
     /// Whether any of its plans failed.
     pub fn failed(&self) -> bool {
@@ -699,24 +714,20 @@ fn check_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether a generated file's `text` states `fingerprint` in its header: a line
+/// `// options FINGERPRINT`.
+pub(crate) fn states_fingerprint(text: &str, fingerprint: &str) -> bool {
+    let want = format!("// options {fingerprint}");
+    text.lines().any(|l| l.trim_end() == want)
+}
+
 /// Whether `path` holds a current plan: its header states `fingerprint`, and it is a
 /// strategy file of `kind` for part `name` with geometry hash `hash`.
 fn is_current(path: &Path, fingerprint: &str, name: &str, hash: &str, kind: PlanKind) -> bool {
-    let Ok(file) = std::fs::File::open(path) else {
+    let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
-    let mut header_ok = false;
-    let reader = std::io::BufReader::new(file);
-    let mut text = String::new();
-    for line in reader.lines() {
-        let Ok(line) = line else { return false };
-        if line.starts_with("// ") && line.trim_end() == format!("// options {fingerprint}") {
-            header_ok = true;
-        }
-        text.push_str(&line);
-        text.push('\n');
-    }
-    if !header_ok {
+    if !states_fingerprint(&text, fingerprint) {
         return false;
     }
     match ron::from_str::<crate::plan::StrategyFile>(&text) {
@@ -737,13 +748,13 @@ fn record_for(
         .kinds
         .iter()
         .map(|k| PlanRecord {
-            kind: k.name().into(),
-            file: format!("{name}.{}.ron", k.name()),
-            state: PlanState::Failed,
             reason: Some(reason),
             message: Some(message.clone()),
-            steps: None,
-            design: None,
+            ..PlanRecord::new(
+                k.name(),
+                format!("{name}.{}.ron", k.name()),
+                PlanState::Failed,
+            )
         })
         .collect();
     if opts.fences.is_some() {
@@ -809,15 +820,7 @@ fn plan_input(
     for (i, &k) in kinds.iter().enumerate() {
         let file = format!("{name}.{}.ron", k.name());
         if is_current(&opts.out_dir.join(&file), fingerprint, &name, &hash, k) {
-            plans[i] = Some(PlanRecord {
-                kind: k.name().into(),
-                file,
-                state: PlanState::Current,
-                reason: None,
-                message: None,
-                steps: None,
-                design: None,
-            });
+            plans[i] = Some(PlanRecord::new(k.name(), file, PlanState::Current));
         } else {
             todo.push(k);
         }
@@ -829,15 +832,11 @@ fn plan_input(
         for entry in plan_parts(&[path.to_path_buf()], &copts, &|_| {}) {
             let i = kinds.iter().position(|&k| k == entry.kind).unwrap_or(0);
             let out = opts.out_dir.join(&entry.file_name);
-            let mut rec = PlanRecord {
-                kind: entry.kind.name().into(),
-                file: entry.file_name.clone(),
-                state: PlanState::Failed,
-                reason: None,
-                message: None,
-                steps: None,
-                design: None,
-            };
+            let mut rec = PlanRecord::new(
+                entry.kind.name(),
+                entry.file_name.clone(),
+                PlanState::Failed,
+            );
             match entry.outcome {
                 Ok(planned) => match crate::fsutil::write_atomically(&out, planned.text.as_bytes())
                 {
