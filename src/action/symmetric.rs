@@ -11,10 +11,10 @@
 //! the difference on top of its margin, and the replay is on the part's own function,
 //! its final orientations taken modulo the smaller period.
 
+use super::push_grasp::unwrapped_result;
 use super::{Action, ActionFrame, ActionModel, PlanKind};
-use crate::angle;
 use crate::error::MechanicsError;
-use crate::mechanics::{StepFunction, StepOutcome};
+use crate::mechanics::StepFunction;
 
 /// The action model of a kind on the symmetrized function: steps are located on
 /// `symmetrized`, and costed by `inner` from the part's own result (see the module docs).
@@ -55,15 +55,9 @@ impl ActionModel for SymmetrizedModel<'_> {
         psi_start: f64,
         _result: f64,
     ) -> Result<f64, MechanicsError> {
-        let f = self.inner.function();
-        match f.locate(psi_start, self.angle_tol) {
-            StepOutcome::Inside(i) => {
-                let st = f.steps[i];
-                let x = st.from + angle::normalize(psi_start - st.from);
-                self.inner
-                    .step_distance(action, psi_start, psi_start + (st.result - x))
-            }
-            StepOutcome::Breakpoint(_) => Err(MechanicsError::InvalidParameter {
+        match unwrapped_result(self.inner.function(), psi_start, self.angle_tol) {
+            Some(result) => self.inner.step_distance(action, psi_start, result),
+            None => Err(MechanicsError::InvalidParameter {
                 name: "orientation",
                 requirement: "away from an unstable equilibrium of the part's own function",
                 value: psi_start,

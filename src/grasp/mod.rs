@@ -116,6 +116,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
+use crate::action::push_grasp::unwrapped_result;
 use crate::action::PlanKind;
 use crate::error::MechanicsError;
 use crate::geometry::{Part, PiecewiseSinusoid};
@@ -383,14 +384,7 @@ impl<'p> GraspModel<'p> {
 
     /// The stable normal reached from `psi` (unwrapped next to it), `None` at a breakpoint.
     fn result_of(&self, psi: f64) -> Option<f64> {
-        match self.push.locate(psi, self.tol.angle) {
-            StepOutcome::Inside(i) => {
-                let s = &self.push.steps[i];
-                let x = s.from + angle::normalize(psi - s.from);
-                Some(psi + (s.result - x))
-            }
-            StepOutcome::Breakpoint(_) => None,
-        }
+        unwrapped_result(&self.push, psi, self.tol.angle)
     }
 
     /// The verdict for a start with part-frame normal `psi` facing the pushing jaw.
