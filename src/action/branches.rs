@@ -262,9 +262,7 @@ impl Branching {
             inner: self.kind.model(part, tol),
         }
     }
-}
 
-impl Branching {
     /// The far end of the arc outcome of the knife edge with normal `result` (radians,
     /// unwrapped next to it): the surely stable normal the part may go on to.
     pub fn arc_end(&self, result: f64) -> Option<f64> {
