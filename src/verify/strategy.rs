@@ -172,30 +172,31 @@ pub fn verify_strategy(
             .map_err(|reason| PlanError::Unorientable { reason })?,
         None => None,
     };
-    let mut symmetry_slack = None;
-    let (report, recomputed) = match &branching {
-        Some(b) => verify_branching(b, part, &angles, plan.start_margin, tol)?,
+    // How far the breakpoints and normals move within the stated tolerances.
+    let allowance = stated_tols.map_or(0.0, |t| angle_allowance(part, file.kind, &t));
+    let (report, recomputed, symmetry_slack) = match &branching {
+        Some(b) => {
+            let (report, recomputed) = verify_branching(b, part, &angles, plan.start_margin, tol)?;
+            (report, recomputed, None)
+        }
         None => {
             let f = file.kind.function(part, tol);
             // A part symmetric to within the tolerances is oriented modulo the smaller
             // period, up to the difference between its function's copies.
             let within = match file.symmetry_slack_deg {
                 Some(_) => {
-                    let slack = stated_tols.map_or(0.0, |t| angle_allowance(part, file.kind, &t))
-                        + plan.angle_tolerance;
-                    f.near_symmetry(slack)
+                    f.near_symmetry(allowance + plan.angle_tolerance)
                         .filter(|(g, _)| (g.period - plan.period).abs() <= tol.angle)
                         .map(|(_, off)| off)
                 }
                 None => None,
             };
-            symmetry_slack = within;
             let report = match within {
                 Some(off) => verify_plan_modulo(&f, &angles, tol, plan.period, off)?,
                 None => verify_plan(&f, &angles, tol)?,
             };
             let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
-            (report, recomputed)
+            (report, recomputed, within)
         }
     };
     let knife_normals: Vec<f64> = branching
@@ -208,6 +209,7 @@ pub fn verify_strategy(
         report: &report,
         recomputed: &recomputed,
         knife_normals: &knife_normals,
+        allowance,
         symmetry_slack: symmetry_slack.map(f64::to_degrees),
         out: Vec::new(),
     }
@@ -261,6 +263,9 @@ struct Comparison<'a> {
     recomputed: &'a Recomputed,
     /// The knife edges' normals within the stated tolerances (degrees).
     knife_normals: &'a [f64],
+    /// How far the breakpoints and normals move within the stated part tolerances
+    /// (radians; `0` when the file states none).
+    allowance: f64,
     /// The difference between the copies of the part's function that a plan modulo a
     /// smaller period ignores (degrees), recomputed.
     symmetry_slack: Option<f64>,
@@ -338,14 +343,7 @@ impl Comparison<'_> {
     /// within them ([`crate::action::robust`]).
     fn tolerances(&mut self) {
         let file = self.file;
-        let tols = match (file.cm_tolerance, file.vertex_tolerance) {
-            (Some(cm), Some(vertex)) => Some(PartTolerances { cm, vertex }),
-            _ => None,
-        };
-        let allowance = match tols {
-            Some(t) => angle_allowance(self.part, file.kind, &t),
-            None => 0.0,
-        };
+        let allowance = self.allowance;
         // The knife edges within the tolerances are the plan's branches.
         let knives = self.knife_normals.to_vec();
         self.angles(
