@@ -115,8 +115,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
 use crate::action::push_grasp::unwrapped_result;
+use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
 use crate::action::PlanKind;
 use crate::error::MechanicsError;
 use crate::geometry::{Part, PiecewiseSinusoid};

@@ -184,11 +184,10 @@ pub fn verify_strategy(
             // A part symmetric to within the tolerances is oriented modulo the smaller
             // period, up to the difference between its function's copies.
             let within = match file.symmetry_slack_deg {
-                Some(_) => {
-                    f.near_symmetry(allowance + plan.angle_tolerance)
-                        .filter(|(g, _)| (g.period - plan.period).abs() <= tol.angle)
-                        .map(|(_, off)| off)
-                }
+                Some(_) => f
+                    .near_symmetry(allowance + plan.angle_tolerance)
+                    .filter(|(g, _)| (g.period - plan.period).abs() <= tol.angle)
+                    .map(|(_, off)| off),
                 None => None,
             };
             let report = match within {
