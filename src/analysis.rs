@@ -5,14 +5,14 @@
 
 use serde::Serialize;
 
+use crate::action::kind::PlanKind;
 use crate::action::robust::{knife_edges, KnifeEdge, PartTolerances};
-use crate::action::PlanKind;
 use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
 use crate::geometry::{radius, Part, SqueezeStable, StableEdge};
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::StepFunction;
+use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
-use crate::Tolerances;
 
 /// The derived mechanics of one part (radians, part frame).
 #[derive(Debug, Clone, PartialEq)]

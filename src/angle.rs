@@ -39,8 +39,8 @@ pub fn diff(a: f64, b: f64) -> f64 {
 }
 
 /// The unit vector at angle `theta` (the paper's notation: `α⃗ = (cos α, sin α)`).
-pub fn unit(theta: f64) -> crate::Vec2 {
-    crate::Vec2::new(theta.cos(), theta.sin())
+pub fn unit(theta: f64) -> crate::math::Vec2 {
+    crate::math::Vec2::new(theta.cos(), theta.sin())
 }
 
 #[cfg(test)]

@@ -20,6 +20,7 @@ use rayon::prelude::*;
 use thiserror::Error as ThisError;
 
 use crate::geometry::Part;
+use crate::plan::error::PlanError;
 use crate::plan::{PlanKind, StrategyFile};
 use crate::planners::part::{plan_part, PartPlan};
 use crate::planners::PlanOptions;
@@ -359,7 +360,7 @@ fn plan_file(
         path: path.to_path_buf(),
         kind,
         message: e.to_string(),
-        unorientable: matches!(e, crate::Error::Plan(crate::PlanError::Unorientable { .. })),
+        unorientable: matches!(e, PlanError::Unorientable { .. }),
     })?;
     if !plan.report.is_verified() {
         return Err(CatalogFailure::NotVerified {

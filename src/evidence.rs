@@ -48,15 +48,18 @@ use std::f64::consts::PI;
 
 use rand::Rng;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
+use crate::angle;
 use crate::geometry::Part;
+use crate::math::Vec2;
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
 use crate::mechanics::support::{corner_tripods, Support, SupportSampler};
 use crate::mechanics::StepFunction;
+pub use crate::plan::evidence::Evidence;
+use crate::plan::evidence::RATIO_DECIMALS;
 use crate::plan::{Plan, PlanKind};
-use crate::{angle, Tolerances, Vec2};
+use crate::tol::Tolerances;
 
 /// The default number of simulated runs per plan (`--evidence`), chosen from the measured
 /// cost (module docs, README): enough to meet each support family four times and to start
@@ -66,48 +69,11 @@ pub const DEFAULT_RUNS: usize = 16;
 /// How far (radians) a simulated final orientation may lie from the plan's.
 pub const FINAL_ORIENTATION_TOLERANCE: f64 = 1e-6;
 
-/// Decimal places of [`Evidence::max_ratio`] in files.
-const RATIO_DECIMALS: i32 = 6;
-
-/// The evidence stored with a plan (module docs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Evidence {
-    /// Simulated runs of the whole plan.
-    pub runs: usize,
-    /// The seed of the runs' random streams.
-    pub seed: u64,
-    /// Random tripods (push runs).
-    pub tripods: usize,
-    /// Random k-point supports (push runs).
-    pub k_point_supports: usize,
-    /// Tripods and k-point supports on the polygon's corners (push runs).
-    pub rim_supports: usize,
-    /// Simulated steps (pushes or squeezes) in all.
-    pub simulated_steps: usize,
-    /// Runs that failed (must be 0).
-    pub failures: usize,
-    /// The largest simulated travel over the guaranteed one (must be at most 1), rounded to
-    /// 6 decimals; 0 when no step has a finite guaranteed distance.
-    pub max_ratio: f64,
-    /// The first failed run's description, when any failed.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub first_failure: Option<String>,
-}
-
-impl Evidence {
-    /// Whether the evidence supports the plan: no failure and no ratio above 1 (up to the
-    /// simulator's step tolerance).
-    pub fn holds(&self) -> bool {
-        self.failures == 0 && self.max_ratio <= 1.0 + STEP_TOLERANCE
-    }
-}
-
 /// The seed of a part's plan of `kind` when none is given: a stable hash of the geometry
 /// hash and the kind, so that a plan's evidence is reproducible and files are byte-stable.
 pub fn default_seed(part: &Part, kind: PlanKind) -> u64 {
     let text = format!("{}:{}", part.geometry_hash(), kind.name());
-    crate::batch::stable_hash(text.as_bytes())
+    crate::hash::stable_hash(text.as_bytes())
 }
 
 /// `v₊ − v₋` for the support vertices `v₊`, `v₋` of the hull in directions `±u(ψ)`.

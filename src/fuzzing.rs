@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 /// A RON part file's text ([`crate::io::parse_part`]); the bytes need not be UTF-8.
 pub fn ron_part(data: &[u8]) {
@@ -46,7 +46,9 @@ pub fn verify_strategy(data: &[u8]) {
     let part = crate::geometry::Part::new(
         file.part.clone(),
         "mm",
-        v.iter().map(|&(x, y)| crate::Vec2::new(x, y)).collect(),
+        v.iter()
+            .map(|&(x, y)| crate::math::Vec2::new(x, y))
+            .collect(),
         None,
         &tol,
     );

@@ -26,7 +26,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error as ThisError;
 
 use crate::geometry::{GeometryError, Part};
-use crate::{Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 /// The RON form of a part file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

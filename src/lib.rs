@@ -45,7 +45,9 @@ pub mod fsutil;
 pub mod fuzzing;
 pub mod geometry;
 pub mod grasp;
+pub mod hash;
 pub mod io;
+pub mod math;
 pub mod mechanics;
 pub mod plan;
 pub mod planners;
@@ -54,8 +56,7 @@ pub mod strategy;
 pub mod tol;
 pub mod verify;
 
-pub use error::{Error, PlanError, Result};
+pub use error::{Error, Result};
+pub use math::Vec2;
+pub use plan::error::PlanError;
 pub use tol::Tolerances;
-
-/// The 2-D vector type used throughout the crate.
-pub type Vec2 = nalgebra::Vector2<f64>;

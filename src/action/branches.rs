@@ -48,12 +48,12 @@
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use super::robust::{knife_edges, PartTolerances};
-use super::{Action, ActionModel, PlanKind};
+use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
-use crate::error::MechanicsError;
 use crate::geometry::Part;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{Step, StepFunction};
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 /// How far past a knife edge (in angle tolerances, [`Tolerances::angle`]) the breakpoint
 /// that splits a step at it is put (see the module docs).
@@ -364,7 +364,7 @@ impl ActionModel for BranchModel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
+    use crate::math::Vec2;
 
     fn part(v: &[(f64, f64)], cm: Option<(f64, f64)>) -> Part {
         let v = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();

@@ -1,5 +1,5 @@
-//! Guaranteed distances of push and squeeze steps: what [`super::PushModel`] and
-//! [`super::SqueezeModel`] give as [`super::ActionModel::step_distance`].
+//! Guaranteed distances of push and squeeze steps: what [`super::push::PushModel`] and
+//! [`super::squeeze::SqueezeModel`] give as [`super::model::ActionModel::step_distance`].
 //!
 //! A step distance `d(ψ_start, result)` is the distance the fence (or the jaws) must
 //! travel so that a part meeting it with part-frame normal `ψ_start` has certainly turned
@@ -46,11 +46,11 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::error::MechanicsError;
 use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
 use crate::mechanics::align::{exact_advance, AdvanceTable};
-use crate::Tolerances;
+use crate::mechanics::error::MechanicsError;
+use crate::tol::Tolerances;
 
 /// The support height `ρ(ψ) = max_v ⟨v, (cos ψ, sin ψ)⟩` of the hull about the CM: the
 /// radius function at `ψ`, evaluated exactly (any `ψ`, not only `[0, 2π)`).
@@ -181,7 +181,7 @@ pub fn push_step_distance(
     psi_start: f64,
     result: f64,
     tol: &Tolerances,
-) -> Result<f64, crate::Error> {
+) -> Result<f64, MechanicsError> {
     let psi = crate::angle::normalize(psi_start);
     let walked = exact_advance(part, psi, FRAC_PI_2, tol)?;
     Ok(reaching(walked, result, tol))
@@ -239,8 +239,7 @@ impl<'p> PushStepDistances<'p> {
     ///
     /// # Errors
     ///
-    /// As [`push_step_distance`] (a [`MechanicsError`], which converts into
-    /// [`crate::Error`]; the small error type keeps this hot call cheap).
+    /// As [`push_step_distance`].
     pub fn get(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         let looked_up = self.table.exact_advance(psi_start)?;
         Ok(reaching(looked_up, result, &self.tol))
@@ -250,7 +249,7 @@ impl<'p> PushStepDistances<'p> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec2;
+    use crate::math::Vec2;
     use std::f64::consts::FRAC_PI_2;
 
     fn rect() -> Part {

@@ -2,11 +2,11 @@
 //! [`PushStepDistances`] for a fence face perpendicular to its motion.
 
 use super::distance::PushStepDistances;
-use super::{FunctionModel, PlanKind, StepDistances};
-use crate::error::MechanicsError;
+use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::Part;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 /// Pushes with a straight frictionless fence at any world angle.
 pub type PushModel<'p> = FunctionModel<PushStepDistances<'p>>;

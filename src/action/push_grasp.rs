@@ -45,13 +45,14 @@
 //! of the two phases is checked by simulation in `tests/it/grasp_sim.rs`.
 
 use super::distance::{push_step_distance, width, PushStepDistances};
-use super::{Action, ActionModel, PlanKind};
-use crate::error::MechanicsError;
+use super::{kind::PlanKind, model::Action, model::ActionModel};
+use crate::angle;
 use crate::geometry::Part;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::{detect_period, push_function};
 use crate::mechanics::squeeze::squeeze_function;
 use crate::mechanics::step::{Step, StepFunction, StepOutcome};
-use crate::{angle, Tolerances};
+use crate::tol::Tolerances;
 
 /// The result of `f` for `psi` (any angle), unwrapped next to `psi`; `None` at a
 /// breakpoint (within `angle_tol`).
@@ -208,13 +209,7 @@ impl PushGraspModel<'_> {
             return Err(unstable(psi_start));
         };
         let push = if self.direct {
-            push_step_distance(self.part, psi_start, r1, &self.tol).map_err(|e| match e {
-                crate::Error::Mechanics(m) => m,
-                other => MechanicsError::NoConvergence {
-                    solver: "push distance",
-                    reason: other.to_string(),
-                },
-            })?
+            push_step_distance(self.part, psi_start, r1, &self.tol)?
         } else {
             self.push.get(psi_start, r1)?
         };

@@ -34,12 +34,12 @@
 
 use std::f64::consts::PI;
 
-use super::PlanKind;
+use super::kind::PlanKind;
 use crate::angle;
 use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
+use crate::math::Vec2;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
-use crate::Vec2;
 
 /// Default CM tolerance, relative to the part's circumscribed radius `a`: `10⁻³ · a`
 /// (0.03 mm on a 30 mm part), the CM shift of a uniform part whose outline is cut within
@@ -155,7 +155,7 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
     let hull = part.hull();
     // The other jaw's contacts are found by the support lookup, not a pass over the hull.
     let support = SupportIndex::new(hull);
-    let near = part.length_tolerance(&crate::Tolerances::default());
+    let near = part.length_tolerance(&crate::tol::Tolerances::default());
     let mut out = Vec::new();
     for (k, &(pa, pb, e, len)) in edges(part).iter().enumerate() {
         let n = Vec2::new(e.y, -e.x);
@@ -258,7 +258,7 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Tolerances;
+    use crate::tol::Tolerances;
 
     fn part(v: &[(f64, f64)], cm: Option<(f64, f64)>) -> Part {
         let v = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();

@@ -2,11 +2,11 @@
 //! [`SqueezeStepDistances`].
 
 use super::distance::SqueezeStepDistances;
-use super::{FunctionModel, PlanKind, StepDistances};
-use crate::error::MechanicsError;
+use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::Part;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::squeeze::squeeze_function;
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 /// Squeezes with frictionless parallel jaws at any world angle.
 pub type SqueezeModel<'p> = FunctionModel<SqueezeStepDistances<'p>>;

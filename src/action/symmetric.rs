@@ -12,8 +12,8 @@
 //! its final orientations taken modulo the smaller period.
 
 use super::push_grasp::unwrapped_result;
-use super::{Action, ActionFrame, ActionModel, PlanKind};
-use crate::error::MechanicsError;
+use super::{kind::PlanKind, model::Action, model::ActionFrame, model::ActionModel};
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::StepFunction;
 
 /// The action model of a kind on the symmetrized function: steps are located on
@@ -26,7 +26,7 @@ pub struct SymmetrizedModel<'a> {
 
 impl<'a> SymmetrizedModel<'a> {
     /// `inner` planned on `symmetrized` (which must have the same steps up to a difference
-    /// smaller than every action's margin); `angle_tol` as [`crate::Tolerances::angle`].
+    /// smaller than every action's margin); `angle_tol` as [`crate::tol::Tolerances::angle`].
     pub fn new(inner: &'a dyn ActionModel, symmetrized: StepFunction, angle_tol: f64) -> Self {
         Self {
             inner,

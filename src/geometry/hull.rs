@@ -54,7 +54,8 @@
 //! Duplicate points are kept once (the first index); fewer than 3 non-collinear points give
 //! a hull with fewer than 3 vertices.
 
-use crate::{Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 /// Turn direction of three points, with a degenerate case (within tolerance).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -11,7 +11,9 @@
 //! COR-locus bounds use.
 
 use crate::geometry::{hull, radius, symmetry, validate, GeometryError, PiecewiseSinusoid};
-use crate::{Tolerances, Vec2};
+use crate::hash::StableHasher;
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 /// A validated part.
 ///
@@ -196,13 +198,10 @@ impl Part {
                 p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
             })
             .unwrap_or(0);
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut h = StableHasher::new();
         let mut feed = |x: f64| {
             let x = if x == 0.0 { 0.0 } else { x }; // -0.0 → 0.0
-            for b in x.to_bits().to_le_bytes() {
-                h ^= u64::from(b);
-                h = h.wrapping_mul(0x0000_0100_0000_01b3);
-            }
+            h.write(&x.to_bits().to_le_bytes());
         };
         for k in 0..n {
             let i = if ccw {
@@ -222,7 +221,7 @@ impl Part {
             feed(f64::INFINITY);
             feed(f64::INFINITY);
         }
-        format!("{h:016x}")
+        format!("{:016x}", h.finish())
     }
 }
 

@@ -42,7 +42,8 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use crate::angle;
-use crate::{Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 /// One piece `p·u(ψ) = |p| cos(ψ − arg p)` on `[from, to]`.
 #[derive(Debug, Clone, Copy, PartialEq)]

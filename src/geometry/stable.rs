@@ -25,8 +25,8 @@ use std::f64::consts::TAU;
 
 use crate::angle;
 use crate::geometry::{CriticalPoint, Extremum, Part, PiecewiseSinusoid};
+use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
-use crate::Tolerances;
 
 /// A push-stable hull edge.
 #[derive(Debug, Clone, Copy, PartialEq)]

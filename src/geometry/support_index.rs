@@ -11,7 +11,7 @@
 use std::f64::consts::TAU;
 
 use crate::geometry::hull::edge_normal;
-use crate::Vec2;
+use crate::math::Vec2;
 
 /// The normal cones of a counter-clockwise hull, for support-vertex lookups (module docs).
 #[derive(Debug, Clone)]

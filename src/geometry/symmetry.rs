@@ -7,7 +7,7 @@
 //! sampling is involved. Only the hull and CM matter to pushing and squeezing, so a
 //! non-convex part's pockets do not count.
 
-use crate::Vec2;
+use crate::math::Vec2;
 
 /// The largest `k` such that rotating `hull` (about the origin, the CM) by `2π/k` maps it
 /// onto itself with every vertex within `eps_len`. At least 1.

@@ -36,8 +36,9 @@
 use crate::geometry::hull::{bbox_diagonal, convex_hull, orientation, Orientation};
 use crate::geometry::polygon::signed_area_and_centroid;
 use crate::geometry::GeometryError;
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 use crate::tol::{MAX_PART_SIZE, MIN_AREA_RATIO, MIN_PART_SIZE};
-use crate::{Tolerances, Vec2};
 
 /// Every problem of the polygon `vertices` with optional CM (default: the area centroid).
 /// An empty list means the part is valid.

@@ -3,7 +3,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::error::MechanicsError;
+use crate::mechanics::error::MechanicsError;
 
 /// How fast the other jaw closes on the part while the pushing jaw pushes it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -115,15 +115,16 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
+use crate::action::kind::PlanKind;
 use crate::action::push_grasp::unwrapped_result;
 use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
-use crate::action::PlanKind;
-use crate::error::MechanicsError;
+use crate::angle;
 use crate::geometry::{Part, PiecewiseSinusoid};
 use crate::mechanics::align::exact_advance;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
 use crate::mechanics::step::{StepFunction, StepOutcome};
-use crate::{angle, Tolerances};
+use crate::tol::Tolerances;
 
 mod closure;
 mod plan;

@@ -14,10 +14,10 @@ use std::f64::consts::PI;
 use super::{critical_convergence, GraspModel, Verdict};
 use crate::action::push_grasp::push_grasp_function;
 use crate::angle;
-use crate::error::MechanicsError;
 use crate::geometry::Part;
+use crate::mechanics::error::MechanicsError;
 use crate::plan::Plan;
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 /// The closure limit of one step.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -56,7 +56,7 @@ pub fn plan_closure_limits(
     opening: f64,
     tol: &Tolerances,
 ) -> Result<PlanLimits, MechanicsError> {
-    if plan.kind != crate::action::PlanKind::PushGrasp {
+    if plan.kind != crate::action::kind::PlanKind::PushGrasp {
         return Err(MechanicsError::InvalidParameter {
             name: "plan kind",
             requirement: "push-grasp",

@@ -12,12 +12,13 @@ use std::f64::consts::PI;
 use rayon::prelude::*;
 use thiserror::Error as ThisError;
 
-use crate::error::MechanicsError;
+use crate::math::Vec2;
 use crate::mechanics::distance::DiskFence;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::simulate::{simulate_disk, simulate_part, SimOptions, Simulation};
 use crate::mechanics::support::{corner_tripods, diametral_dipod, Support, SupportSampler};
-use crate::{Tolerances, Vec2};
+use crate::tol::Tolerances;
 
 /// Simulation steps per radian of rotation at most, and per rotation at least: the step is
 /// `min(rotation, 1) / 400` (see [`simulation_step`]).

@@ -40,10 +40,12 @@
 //! choice of a start, then Newton iterations, each a saddle-free step, a line search, the
 //! convergence test and, when the iterate stalls at a kink, the escape from it.
 
-use crate::error::MechanicsError;
+use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::locus::{rotation_of, Rotation};
 use crate::mechanics::support::Support;
-use crate::{angle, tol, Tolerances, Vec2};
+use crate::tol::Tolerances;
+use crate::{angle, tol};
 
 /// How the energy-minimizing COR was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

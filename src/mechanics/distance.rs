@@ -27,7 +27,7 @@
 //! radius `a`), equation 48 adds `0.0015 a`, and the equation-3 integral gives `1.0994 a`.
 //! Which is right is settled by simulation in the alignment tests.
 
-use crate::error::MechanicsError;
+use crate::mechanics::error::MechanicsError;
 
 /// The paper's disk-and-fence geometry of section 6.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -31,6 +31,7 @@
 //! | 48 | additional advance from the tip's curvature | [`distance::paper_eq48`], [`align::AdvanceBound::paper_eq45_48`] |
 
 pub mod cor;
+pub mod error;
 pub mod locus;
 pub mod sample;
 pub mod simulate;

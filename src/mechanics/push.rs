@@ -40,8 +40,8 @@ use std::f64::consts::{PI, TAU};
 use crate::angle;
 use crate::geometry::{CriticalPoint, Extremum, Part};
 use crate::mechanics::step::{Step, StepFunction};
+use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
-use crate::Tolerances;
 
 /// The push function of `part` (see the module docs for the convention).
 ///

@@ -17,10 +17,12 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use crate::error::MechanicsError;
+use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::locus::{LocusBoundary, PushGeometry};
 use crate::mechanics::support::{cor_from, CorKind, Support, SupportSampler};
-use crate::{tol, Tolerances, Vec2};
+use crate::tol;
+use crate::tol::Tolerances;
 
 /// Samples per chunk (one RNG stream each).
 pub const CHUNK: usize = 4096;

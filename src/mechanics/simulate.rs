@@ -56,10 +56,12 @@
 //! the disk bounds the polygon's locus with room to spare. The rectangle at 20° from flush,
 //! whose corners lie on the circumscribed disk, reaches 0.966 with corner supports.
 
-use crate::error::MechanicsError;
+use crate::math::Vec2;
 use crate::mechanics::distance::DiskFence;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::support::{cor_from, Support};
-use crate::{angle, tol, Tolerances, Vec2};
+use crate::tol::Tolerances;
+use crate::{angle, tol};
 use std::f64::consts::FRAC_PI_2;
 
 /// Relative change of the advance allowed when the step is halved (from 1/200 of the

@@ -20,8 +20,8 @@
 use crate::geometry::Part;
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::step::StepFunction;
+use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
-use crate::Tolerances;
 
 /// The squeeze function of `part` (see the module docs for the convention).
 ///

@@ -14,9 +14,11 @@
 
 use rand::Rng;
 
-use crate::error::MechanicsError;
+use crate::angle;
+use crate::math::Vec2;
 pub use crate::mechanics::cor::{cor, cor_from, CorKind, CorSolution};
-use crate::{angle, Tolerances, Vec2};
+use crate::mechanics::error::MechanicsError;
+use crate::tol::Tolerances;
 
 /// A finite support distribution: weighted points, weights normalized to sum 1, centroid at
 /// the origin (the CM).

@@ -21,9 +21,9 @@ use std::collections::BTreeMap;
 
 use super::{check_symmetry, Move, PlanOptions, StepCosts, StepTable};
 use crate::action::branches::Branching;
-use crate::action::{Action, ActionFrame, ActionModel};
+use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
 use crate::angle;
-use crate::error::PlanError;
+use crate::plan::error::PlanError;
 use crate::plan::Plan;
 
 /// The ends of one outcome, in table coordinates: `(lo, hi)`, equal for a point.

@@ -5,8 +5,8 @@ use std::cell::RefCell;
 
 use rustc_hash::FxHashMap;
 
-use crate::action::{Action, ActionFrame, ActionModel};
-use crate::error::PlanError;
+use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
+use crate::plan::error::PlanError;
 
 /// A model's [`ActionModel::step_distance`], checked (`≥ 0` or `+∞`) and memoized.
 ///

@@ -30,9 +30,9 @@
 //! for pruning.
 
 use super::{Move, PlanOptions, StepCosts, StepTable};
-use crate::action::{Action, ActionFrame, ActionModel};
-use crate::error::PlanError;
+use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
 use crate::mechanics::StepFunction;
+use crate::plan::error::PlanError;
 use crate::plan::Plan;
 
 /// One of Goldberg's intervals: the union of steps `first..=last` (unwrapped indices).

@@ -1,5 +1,5 @@
 //! Planning with limited action angles: absolute windows of world angles, optionally
-//! alternating between groups (see [`crate::action::ActionLimits`]).
+//! alternating between groups (see [`crate::action::model::ActionLimits`]).
 //!
 //! # Method
 //!
@@ -39,9 +39,9 @@ use std::f64::consts::PI;
 use rustc_hash::FxHashMap;
 
 use super::{PlanOptions, Scratch, StepCosts, StepTable};
-use crate::action::{Action, ActionLimits, PlanKind};
+use crate::action::{kind::PlanKind, model::Action, model::ActionLimits};
 use crate::angle;
-use crate::error::PlanError;
+use crate::plan::error::PlanError;
 use crate::plan::{Plan, PlanStep};
 
 /// Intervals of world angles `(from, to)`.
@@ -343,7 +343,7 @@ fn assemble(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::{ActionModel, ActionWindow, FunctionModel};
+    use crate::action::{model::ActionModel, model::ActionWindow, model::FunctionModel};
     use crate::geometry::Part;
     use crate::planners::plan;
     use crate::tol::Tolerances;

@@ -3,7 +3,7 @@
 //! # Model
 //!
 //! A plan is a sequence of actions at world angles `φ₁, φ₂, …` (see [`crate::plan`] for the
-//! conventions). For a kind with free angles ([`crate::action::ActionFrame::Free`]: push,
+//! conventions). For a kind with free angles ([`crate::action::model::ActionFrame::Free`]: push,
 //! squeeze) only the differences `δ = φ_{k+1} − φ_k` matter: if the part rests with
 //! part-frame normal `r` facing the last action, the next action meets it at
 //! `ψ = r + δ` and leaves it at `f(ψ)`, where `f` is the push or squeeze function.
@@ -25,7 +25,7 @@
 //! - [`plan`]: graph search ([`search`]) over states with petgraph's A*: fewest actions
 //!   first, then least total guaranteed distance. Each step's distance is the worst over
 //!   the orientations entering it, `max_{s∈S} d(s + δ, f(s + δ))`, from the model's
-//!   [`crate::action::ActionModel::step_distance`] `d(ψ_start, result)`, kept by its
+//!   [`crate::action::model::ActionModel::step_distance`] `d(ψ_start, result)`, kept by its
 //!   arguments so that no step is costed twice (for the first step, the worst over every start at least
 //!   [`PlanOptions::start_margin`] from a breakpoint, at the covered ends of each step;
 //!   `+∞` counts as an unbounded step, which the search avoids first). By default the search is
@@ -35,7 +35,7 @@
 //! - [`goldberg::plan_goldberg`]: Goldberg's greedy interval algorithm (1993), which yields
 //!   a plan of the same (optimal) length.
 //! - For a kind whose angles are limited to windows
-//!   ([`crate::action::ActionFrame::Limited`]: pushers fixed within angle ranges), [`plan`]
+//!   ([`crate::action::model::ActionFrame::Limited`]: pushers fixed within angle ranges), [`plan`]
 //!   runs a layered search that also tracks where the last action may be (module `limited`:
 //!   fewest actions, every angle inside its window, alternation kept); Goldberg's
 //!   algorithm does not apply. Conveyor fences, whose steps hand on orientation windows
@@ -52,10 +52,10 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::action::{Action, ActionFrame, ActionModel};
+use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
 use crate::angle;
-use crate::error::PlanError;
 use crate::mechanics::StepFunction;
+use crate::plan::error::PlanError;
 use crate::plan::{Plan, PlanKind, PlanStep};
 use crate::tol::Tolerances;
 
@@ -969,7 +969,7 @@ fn rem_period(x: f64, p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::FunctionModel;
+    use crate::action::model::FunctionModel;
     use crate::mechanics::Step;
 
     /// `plan` on the function `f` costed by `d`.

@@ -11,10 +11,10 @@
 use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
 use crate::action::symmetric::SymmetrizedModel;
-use crate::action::{ActionModel, PlanKind};
-use crate::error::PlanError;
+use crate::action::{kind::PlanKind, model::ActionModel};
 use crate::geometry::Part;
 use crate::mechanics::StepFunction;
+use crate::plan::error::PlanError;
 use crate::plan::{Plan, StrategyFile};
 use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
@@ -70,7 +70,7 @@ impl PartPlan {
 ///
 /// # Errors
 ///
-/// - [`PlanError::Unorientable`] (as [`crate::Error::Plan`]) with the reason when no plan
+/// - [`PlanError::Unorientable`] with the reason when no plan
 ///   meets the request (e.g. a unique orientation modulo 360° for a symmetric part);
 /// - [`PlanError::Distance`] when a step distance of the kind fails;
 /// - the other [`PlanError`]s of the planners and of [`verify_plan`].
@@ -87,11 +87,7 @@ impl PartPlan {
 /// assert_eq!(pp.plan.steps.len(), 2);
 /// assert!(pp.report.is_verified());
 /// ```
-pub fn plan_part(
-    part: &Part,
-    kind: PlanKind,
-    opts: &PlanOptions,
-) -> Result<PartPlan, crate::Error> {
+pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<PartPlan, PlanError> {
     let tols = opts
         .part_tolerances
         .unwrap_or_else(|| PartTolerances::default_for(part));
@@ -130,7 +126,7 @@ pub fn plan_part(
     let model = kind.model(part, &opts.tolerances);
     let mut pp = match plan_with_allowance(model.as_ref(), opts, allowance) {
         Ok(pp) => pp,
-        Err(crate::Error::Plan(PlanError::Unorientable { reason })) => {
+        Err(PlanError::Unorientable { reason }) => {
             match plan_near_symmetric(part, model.as_ref(), opts, allowance)? {
                 Some(pp) => pp,
                 None => return Err(PlanError::Unorientable { reason }.into()),
@@ -154,7 +150,7 @@ fn plan_near_symmetric(
     model: &dyn ActionModel,
     opts: &PlanOptions,
     allowance: f64,
-) -> Result<Option<PartPlan>, crate::Error> {
+) -> Result<Option<PartPlan>, PlanError> {
     let own = model.function();
     let slack = opts.angle_tolerance + allowance;
     let Some((symmetrized, off)) = own.near_symmetry(slack) else {
@@ -167,7 +163,7 @@ fn plan_near_symmetric(
     let sym = SymmetrizedModel::new(model, symmetrized, opts.tolerances.angle);
     let mut pp = match plan_with_allowance(&sym, opts, allowance + off) {
         Ok(pp) => pp,
-        Err(crate::Error::Plan(PlanError::Unorientable { .. })) => return Ok(None),
+        Err(PlanError::Unorientable { .. }) => return Ok(None),
         Err(e) => return Err(e),
     };
     // The replay that counts: on the part's own function, modulo the smaller period.
@@ -215,8 +211,8 @@ fn plan_branches(
     tols: &PartTolerances,
     knives: &[KnifeEdge],
     allowance: f64,
-) -> Result<PartPlan, crate::Error> {
-    let refuse = |why: String| -> crate::Error {
+) -> Result<PartPlan, PlanError> {
+    let refuse = |why: String| -> PlanError {
         PlanError::Unorientable {
             reason: format!("{}; {why}", knife_reason(part, kind, tols, knives)),
         }
@@ -267,7 +263,7 @@ fn knife_reason(
 ) -> String {
     let u = part.units();
     let n = part.hull().len();
-    let exact = part.length_tolerance(&crate::Tolerances::default());
+    let exact = part.length_tolerance(&crate::tol::Tolerances::default());
     let describe = |k: &KnifeEdge| {
         let (what, tolerance, room) = match kind {
             PlanKind::Push => ("the CM's foot", "CM", k.room),
@@ -312,8 +308,8 @@ fn knife_reason(
         let flattest = knives
             .iter()
             .map(|k| {
-                let h =
-                    part.hull()[k.hull_edge].dot(&crate::Vec2::new(k.normal.cos(), k.normal.sin()));
+                let h = part.hull()[k.hull_edge]
+                    .dot(&crate::math::Vec2::new(k.normal.cos(), k.normal.sin()));
                 (h.hypot(k.offset.max(0.0)) - h).max(0.0)
             })
             .fold(0.0f64, f64::max);
@@ -340,7 +336,7 @@ fn knife_reason(
 /// # Errors
 ///
 /// As [`plan_part`].
-pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPlan, crate::Error> {
+pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPlan, PlanError> {
     plan_with_allowance(model, opts, 0.0)
 }
 
@@ -351,7 +347,7 @@ fn plan_with_allowance(
     model: &dyn ActionModel,
     opts: &PlanOptions,
     allowance: f64,
-) -> Result<PartPlan, crate::Error> {
+) -> Result<PartPlan, PlanError> {
     // One set of kept step distances for both planners (Goldberg's algorithm repeats many
     // of the search's steps).
     let costs = StepCosts::new(model);

@@ -33,8 +33,8 @@ use petgraph::graph::{DiGraph, NodeIndex};
 
 use super::goldberg::{remaining, widths, Interval};
 use super::{Move, PlanOptions, Scratch, StepCosts, StepTable};
-use crate::action::Action;
-use crate::error::PlanError;
+use crate::action::model::Action;
+use crate::plan::error::PlanError;
 
 /// Lexicographic cost of a path: fewest actions first, then fewest steps without a finite
 /// guaranteed distance, then least total finite distance.

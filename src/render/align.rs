@@ -5,8 +5,8 @@
 
 use std::fmt::Write as _;
 
+use crate::math::Vec2;
 use crate::tol::PLOT_EXTENT_FLOOR;
-use crate::Vec2;
 
 /// At most this many simulated curves are drawn.
 pub(crate) const MAX_CURVES: usize = 2000;

@@ -12,9 +12,11 @@
 
 use std::fmt::Write;
 
+use crate::angle;
 use crate::fences::{FenceDesign, Side};
 use crate::geometry::Part;
-use crate::{angle, Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 fn rot(v: Vec2, th: f64) -> Vec2 {
     let (s, c) = th.sin_cos();

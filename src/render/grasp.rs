@@ -10,8 +10,9 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write;
 
+use crate::angle;
 use crate::grasp::{theta_of, GraspModel, GuaranteedRange, Verdict};
-use crate::{angle, Vec2};
+use crate::math::Vec2;
 
 const W: f64 = 1000.0;
 const H: f64 = 440.0;

@@ -5,9 +5,11 @@
 
 use std::fmt::Write as _;
 
+use crate::angle;
+use crate::math::Vec2;
 use crate::mechanics::locus::{LocusBoundary, PushGeometry};
+use crate::tol::Tolerances;
 use crate::tol::TICK_AT_ZERO;
-use crate::{angle, Tolerances, Vec2};
 
 /// At most this many sampled CORs are drawn (the rest would only grow the file).
 pub const MAX_DOTS: usize = 20_000;

@@ -13,7 +13,7 @@ use crate::analysis::PartAnalysis;
 use crate::angle;
 use crate::geometry::{Part, PiecewiseSinusoid};
 use crate::mechanics::StepFunction;
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
 const W: f64 = 1000.0;
 const H: f64 = 480.0;

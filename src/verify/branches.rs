@@ -21,9 +21,9 @@ use super::recompute::{first_step, worsen, Recomputed};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::Branching;
 use crate::angle;
-use crate::error::PlanError;
 use crate::geometry::Part;
 use crate::mechanics::StepOutcome;
+use crate::plan::error::PlanError;
 use crate::tol::Tolerances;
 
 /// The direct distance of a step of `b`'s kind from `psi` to `result`.

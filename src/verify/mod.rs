@@ -2,7 +2,7 @@
 //! file against its part.
 //!
 //! Independent of the planners: it composes the kind's step function
-//! ([`crate::action::PlanKind::function`]) directly with
+//! ([`crate::action::kind::PlanKind::function`]) directly with
 //! [`crate::mechanics::StepFunction::locate`], with none of the planners' state tables,
 //! search or distance tables.
 //!
@@ -55,7 +55,7 @@ pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue
 #[cfg(test)]
 mod test_parts {
     use crate::geometry::Part;
-    use crate::Tolerances;
+    use crate::tol::Tolerances;
 
     /// The 60 × 25 rectangle of the unit tests.
     pub(super) fn rect() -> Part {

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use crate::angle;
-use crate::error::PlanError;
 use crate::mechanics::{StepFunction, StepOutcome};
+use crate::plan::error::PlanError;
 use crate::plan::VerificationEvidence;
 use crate::tol::Tolerances;
 

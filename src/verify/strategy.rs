@@ -10,8 +10,8 @@ use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, PartTolerances};
-use crate::error::PlanError;
 use crate::geometry::Part;
+use crate::plan::error::PlanError;
 use crate::plan::StrategyFile;
 use crate::tol::{
     Tolerances, STATED_ANGLE_TOLERANCE_DEG, STATED_DISTANCE_FLOOR, STATED_DISTANCE_RELATIVE,
@@ -452,7 +452,7 @@ impl Comparison<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::PlanKind;
+    use crate::action::kind::PlanKind;
     use crate::planners::{part::plan_part, PlanOptions};
     use crate::verify::test_parts::rect;
 

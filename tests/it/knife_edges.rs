@@ -11,7 +11,7 @@ use pushplan::action::PlanKind;
 use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
-use pushplan::{Error, PlanError, Tolerances, Vec2};
+use pushplan::{PlanError, Tolerances, Vec2};
 
 use crate::cli_support::{part_file, root, run, text};
 
@@ -23,7 +23,7 @@ fn part(v: &[(f64, f64)], cm: Option<(f64, f64)>) -> Part {
 
 fn refusal(p: &Part, kind: PlanKind, opts: &PlanOptions) -> String {
     match plan_part(p, kind, opts) {
-        Err(e @ Error::Plan(PlanError::Unorientable { .. })) => e.to_string(),
+        Err(e @ PlanError::Unorientable { .. }) => e.to_string(),
         Ok(pp) => panic!("planned: {:?}", pp.plan),
         Err(e) => panic!("{e}"),
     }

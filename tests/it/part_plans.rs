@@ -168,9 +168,7 @@ fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {
         let pp = match plan_part(&p, kind, &combinatorial()) {
             Ok(pp) => pp,
             // A push-grasp whose squeeze leaves the push steps that lead to it.
-            Err(pushplan::Error::Plan(pushplan::PlanError::Unorientable { reason }))
-                if kind == PlanKind::PushGrasp =>
-            {
+            Err(pushplan::PlanError::Unorientable { reason }) if kind == PlanKind::PushGrasp => {
                 prop_assert!(reason.contains("outside that range"), "{reason}");
                 continue;
             }

@@ -14,7 +14,7 @@ use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
 use pushplan::verify::verify_plan;
-use pushplan::{Error, PlanError, Tolerances, Vec2};
+use pushplan::{PlanError, Tolerances, Vec2};
 use rand::{Rng, SeedableRng};
 
 use crate::common;
@@ -60,7 +60,7 @@ proptest! {
         for kind in PlanKind::ALL {
             let pp = match plan_part(&part, kind, &opts) {
                 Ok(pp) => pp,
-                Err(Error::Plan(PlanError::Unorientable { .. })) => continue,
+                Err(PlanError::Unorientable { .. }) => continue,
                 Err(e) => return Err(TestCaseError::fail(format!("{kind}: {e}"))),
             };
             let claimed = pp.plan.final_orientations[0];

@@ -9,7 +9,7 @@ use pushplan::geometry::Part;
 use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
 use pushplan::verify::{verify_plan, verify_plan_modulo};
-use pushplan::{Error, PlanError, Tolerances, Vec2};
+use pushplan::{PlanError, Tolerances, Vec2};
 
 use crate::cli_support::{run, text};
 
@@ -27,7 +27,7 @@ fn with_tolerance(deg: f64) -> PlanOptions {
 }
 
 /// The replay's smallest margin of a plan for `p`, or the planner's refusal.
-fn replayed_margin(p: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Option<f64>, Error> {
+fn replayed_margin(p: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Option<f64>, PlanError> {
     let pp = plan_part(p, kind, opts)?;
     let f = kind.function(p, &Tolerances::default());
     let tol = Tolerances::default();
@@ -42,7 +42,7 @@ fn replayed_margin(p: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Optio
 }
 
 /// The largest angle tolerance (degrees) a refusal states.
-fn stated_largest(e: &Error) -> f64 {
+fn stated_largest(e: &PlanError) -> f64 {
     let msg = e.to_string();
     let at = msg
         .find("the largest angle tolerance any plan keeps is ")
@@ -65,7 +65,7 @@ fn every_example_plan_keeps_its_margin_above_the_default_tolerance() {
             match replayed_margin(&p, kind, &opts) {
                 Ok(Some(m)) => assert!(m > tol, "{} {kind}: margin {m} <= {tol}", p.name()),
                 Ok(None) => {}
-                Err(Error::Plan(PlanError::Unorientable { .. })) => {}
+                Err(PlanError::Unorientable { .. }) => {}
                 Err(e) => panic!("{} {kind}: {e}", p.name()),
             }
         }
@@ -93,10 +93,7 @@ fn issue_9_a_rectangle_moved_by_a_micron_is_refused_with_the_largest_workable_to
     // With the default CM tolerance the breakpoints alone may move by more than any plan's
     // margin.
     let e = plan_part(&p, PlanKind::Push, &unique(PlanOptions::default())).unwrap_err();
-    assert!(
-        matches!(e, Error::Plan(PlanError::Unorientable { .. })),
-        "{e}"
-    );
+    assert!(matches!(e, PlanError::Unorientable { .. }), "{e}");
     assert!(e.to_string().contains("CM and vertex tolerances"), "{e}");
     // On an exact part, the fence angle alone.
     let e = plan_part(&p, PlanKind::Push, &unique(with_tolerance(0.5))).unwrap_err();
@@ -112,7 +109,7 @@ fn issue_9_a_rectangle_moved_by_a_micron_is_refused_with_the_largest_workable_to
     let above = 1.1 * largest;
     assert!(matches!(
         plan_part(&p, PlanKind::Push, &unique(with_tolerance(above))),
-        Err(Error::Plan(PlanError::Unorientable { .. }))
+        Err(PlanError::Unorientable { .. })
     ));
 }
 
@@ -286,7 +283,7 @@ proptest! {
             match replayed_margin(&p, kind, &with_tolerance(deg)) {
                 Ok(Some(m)) => prop_assert!(m.to_degrees() > deg, "{kind}: {} <= {deg}", m.to_degrees()),
                 Ok(None) => {}
-                Err(e @ Error::Plan(PlanError::Unorientable { .. })) => {
+                Err(e @ PlanError::Unorientable { .. }) => {
                     if e.to_string().contains("largest angle tolerance") {
                         let largest = stated_largest(&e);
                         prop_assert!(largest < deg);

@@ -104,7 +104,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
     };
     let pp = match plan_part(&part, kind, &opts) {
         Ok(pp) => pp,
-        Err(pushplan::Error::Plan(PlanError::Unorientable { reason })) => {
+        Err(PlanError::Unorientable { reason }) => {
             crate::output::warn_line(format_args!(
                 "{}: no {} plan exists: {reason}",
                 args.part.display(),
@@ -114,7 +114,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         }
         Err(e) => {
             return Err(crate::output::in_degrees(
-                e,
+                e.into(),
                 format_args!(
                     "planning {} with --start-margin {}°",
                     args.part.display(),

@@ -7,8 +7,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::closed_form::eq30_cos;
 use super::{LocusShape, Polar, PushGeometry};
-use crate::error::MechanicsError;
-use crate::{angle, tol, Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
+use crate::tol::Tolerances;
+use crate::{angle, tol};
 
 impl PushGeometry {
     /// The boundary of the quotient locus `{q_r}` for the COR `r`, as `n` vectors `q` based

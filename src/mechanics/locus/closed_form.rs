@@ -2,7 +2,9 @@
 //! disk crossing (equation 32) and the inner branch inside the disk (equation 30).
 
 use super::PushGeometry;
-use crate::{angle, Tolerances, Vec2};
+use crate::angle;
+use crate::math::Vec2;
+use crate::tol::Tolerances;
 
 impl PushGeometry {
     /// `r_min = a k / (2a + k)` (equation 31), the smallest distance from the CM to the

@@ -120,8 +120,10 @@ pub use polyline::{Containment, LocusBoundary};
 
 use std::f64::consts::FRAC_1_SQRT_2;
 
-use crate::error::MechanicsError;
-use crate::{angle, Tolerances, Vec2};
+use crate::angle;
+use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
+use crate::tol::Tolerances;
 
 /// The sense in which the pushed part turns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]

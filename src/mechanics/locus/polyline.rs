@@ -6,8 +6,10 @@ use std::f64::consts::PI;
 
 use super::boundary::HalfParam;
 use super::{Polar, PushGeometry, SlowestRotation};
-use crate::error::MechanicsError;
-use crate::{tol, Tolerances, Vec2};
+use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
+use crate::tol;
+use crate::tol::Tolerances;
 
 impl PushGeometry {
     /// The COR-locus boundary as a closed polyline of `n` points (rounded up to even),

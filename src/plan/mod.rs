@@ -14,9 +14,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::PlanError;
+use crate::plan::error::PlanError;
 
-pub use crate::action::PlanKind;
+pub mod error;
+pub mod evidence;
+
+pub use crate::action::kind::PlanKind;
 
 /// One action of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -261,7 +264,7 @@ pub struct StrategyFile {
     /// in files written without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[serde(serialize_with = "ser_inner", deserialize_with = "de_inner")]
-    pub evidence: Option<crate::evidence::Evidence>,
+    pub evidence: Option<evidence::Evidence>,
 }
 
 impl StrategyFile {
