@@ -2,9 +2,10 @@
 //! CORs on two threads.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use pushplan::mechanics::cor::cor;
 use pushplan::mechanics::locus::PushGeometry;
 use pushplan::mechanics::sample::{chunk_rng, sample_cors, SupportKind};
-use pushplan::mechanics::support::{cor, SupportSampler};
+use pushplan::mechanics::support::SupportSampler;
 use pushplan::{Tolerances, Vec2};
 use std::hint::black_box;
 

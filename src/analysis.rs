@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::action::kind::PlanKind;
 use crate::action::robust::{knife_edges, KnifeEdge, PartTolerances};
 use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
-use crate::geometry::{radius, Part, SqueezeStable, StableEdge};
+use crate::geometry::{polygon::Part, radius, stable::SqueezeStable, stable::StableEdge};
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;

@@ -19,11 +19,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 use thiserror::Error as ThisError;
 
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::plan::error::PlanError;
 use crate::plan::{PlanKind, StrategyFile};
+use crate::planners::options::PlanOptions;
 use crate::planners::part::{plan_part, PartPlan};
-use crate::planners::PlanOptions;
 use crate::strategy::{round_for_file, to_ron};
 
 /// What to plan for each part of a catalog, and the header of the files.

@@ -20,7 +20,7 @@ pub enum Error {
     AlignSim(#[from] crate::mechanics::align_stats::AlignSimError),
     /// Invalid part geometry.
     #[error(transparent)]
-    Geometry(#[from] crate::geometry::GeometryError),
+    Geometry(#[from] crate::geometry::error::GeometryError),
     /// A bad part file.
     #[error(transparent)]
     PartFile(#[from] crate::io::PartFileError),

@@ -50,7 +50,7 @@ use rand::Rng;
 use rayon::prelude::*;
 
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
@@ -689,7 +689,7 @@ mod tests {
         let pp = crate::planners::part::plan_part(
             &p,
             PlanKind::Push,
-            &crate::planners::PlanOptions::default(),
+            &crate::planners::options::PlanOptions::default(),
         )
         .unwrap();
         let a = compute(&p, &pp.plan, 12, 7, &tol);
@@ -720,13 +720,13 @@ mod tests {
             &tol,
         )
         .unwrap();
-        let opts = crate::planners::PlanOptions {
+        let opts = crate::planners::options::PlanOptions {
             angle_tolerance: 0.0005f64.to_radians(),
             part_tolerances: Some(crate::action::robust::PartTolerances {
                 cm: 0.0,
                 vertex: 0.0,
             }),
-            ..crate::planners::PlanOptions::default()
+            ..crate::planners::options::PlanOptions::default()
         };
         let pp = crate::planners::part::plan_part(&p, PlanKind::Push, &opts).unwrap();
         let ev = compute(&p, &pp.plan, 8, default_seed(&p, PlanKind::Push), &tol);
@@ -744,7 +744,7 @@ mod tests {
             let pp = crate::planners::part::plan_part(
                 &p,
                 kind,
-                &crate::planners::PlanOptions::default(),
+                &crate::planners::options::PlanOptions::default(),
             )
             .unwrap();
             let mut plan = pp.plan.clone();

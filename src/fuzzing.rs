@@ -43,7 +43,7 @@ pub fn verify_strategy(data: &[u8]) {
     };
     let tol = Tolerances::default();
     let v = [(0.0, 0.0), (40.0, 0.0), (40.0, 20.0), (0.0, 20.0)];
-    let part = crate::geometry::Part::new(
+    let part = crate::geometry::polygon::Part::new(
         file.part.clone(),
         "mm",
         v.iter()

@@ -25,7 +25,7 @@ pub mod dxf;
 use serde::{Deserialize, Serialize};
 use thiserror::Error as ThisError;
 
-use crate::geometry::{GeometryError, Part};
+use crate::geometry::{error::GeometryError, polygon::Part};
 use crate::math::Vec2;
 use crate::tol::Tolerances;
 

@@ -50,7 +50,7 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use super::robust::{knife_edges, PartTolerances};
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{Step, StepFunction};
 use crate::tol::Tolerances;

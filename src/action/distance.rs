@@ -37,7 +37,7 @@
 //! contact vertex, so it holds for every support distribution; the quasi-static simulator
 //! checks it (`tests/it/align_sim.rs`). The bound grows without limit as the start approaches an
 //! unstable equilibrium (a vertex pointing straight at the fence), which is why the first
-//! action of a plan is costed over starts at least [`crate::planners::PlanOptions::start_margin`] from
+//! action of a plan is costed over starts at least [`crate::planners::options::PlanOptions::start_margin`] from
 //! every breakpoint.
 //!
 //! The drop of the radius function, `ρ(ψ_start) − ρ(result)`, is a lower bound on the same
@@ -46,8 +46,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+use crate::geometry::polygon::Part;
 use crate::geometry::support_index::SupportIndex;
-use crate::geometry::Part;
 use crate::mechanics::align::{exact_advance, AdvanceTable};
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;

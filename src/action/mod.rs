@@ -78,7 +78,7 @@ pub use push::{push_model, PushModel};
 pub use push_grasp::{push_grasp_model, PushGraspModel};
 pub use squeeze::{squeeze_model, SqueezeModel};
 
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
 

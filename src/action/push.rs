@@ -3,7 +3,7 @@
 
 use super::distance::PushStepDistances;
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
 use crate::tol::Tolerances;

@@ -47,7 +47,7 @@
 use super::distance::{push_step_distance, width, PushStepDistances};
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::{detect_period, push_function};
 use crate::mechanics::squeeze::squeeze_function;

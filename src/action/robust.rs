@@ -36,8 +36,8 @@ use std::f64::consts::PI;
 
 use super::kind::PlanKind;
 use crate::angle;
+use crate::geometry::polygon::Part;
 use crate::geometry::support_index::SupportIndex;
-use crate::geometry::Part;
 use crate::math::Vec2;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
 

@@ -3,7 +3,7 @@
 
 use super::distance::SqueezeStepDistances;
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::squeeze::squeeze_function;
 use crate::tol::Tolerances;

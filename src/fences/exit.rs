@@ -8,7 +8,7 @@
 //!
 //! [`simulate_exit`] checks it without that argument: the tip is a point pusher moving along
 //! `−y` in the belt frame; each step turns the part by a small angle about the
-//! energy-minimizing COR of the support ([`crate::mechanics::support::cor_from`], the same
+//! energy-minimizing COR of the support ([`crate::mechanics::cor::cor_from`], the same
 //! solver as the alignment simulator), in the sense of the contact force's torque about the
 //! CM, then advances the tip until it touches the edge again (geometry only, no lever-arm
 //! formula). It stops when the tip passes the edge's trailing end `A` and reports the turn,
@@ -18,7 +18,8 @@
 use crate::error::MechanicsError;
 use crate::fences::Side;
 use crate::geometry::hull::edge_normal;
-use crate::mechanics::support::{cor_from, Support};
+use crate::mechanics::cor::cor_from;
+use crate::mechanics::support::Support;
 use crate::{angle, Tolerances, Vec2};
 
 /// The bound on the exit turn of a fence at angle `beta` (radians): `β` (module docs).

@@ -17,7 +17,7 @@
 //!    behind where it left the previous fence);
 //! 2. *alignment*: the quasi-static simulator stepped in the world frame: each step turns
 //!    the part by at most [`ALIGN_STEP`] about the energy-minimizing COR of the support for
-//!    the contact's force ([`crate::mechanics::support::cor_from`], with the predictor of
+//!    the contact's force ([`crate::mechanics::cor::cor_from`], with the predictor of
 //!    [`crate::mechanics::simulate::simulate`], which it reproduces to rounding: unit test
 //!    `the_belt_stepper_is_the_quasi_static_simulator`), then the belt carries the part
 //!    until it touches the fence again. At every step the contact must lie on the fence;
@@ -112,9 +112,10 @@ use crate::fences::exit::{exit_turn_bound, simulate_exit_observed};
 use crate::fences::{edge_of_normal, FenceDesign, Side};
 use crate::geometry::hull::edge_normal;
 use crate::geometry::Part;
+use crate::mechanics::cor::cor_from;
 use crate::mechanics::push::push_function;
 use crate::mechanics::sample::chunk_rng;
-use crate::mechanics::support::{cor_from, Support, SupportSampler};
+use crate::mechanics::support::{Support, SupportSampler};
 use crate::mechanics::StepOutcome;
 use crate::{angle, Tolerances, Vec2};
 use rand::Rng;

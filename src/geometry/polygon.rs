@@ -10,7 +10,9 @@
 //! `a = max |vᵢ − CM|` over hull vertices is the radius of the disk about the CM that the
 //! COR-locus bounds use.
 
-use crate::geometry::{hull, radius, symmetry, validate, GeometryError, PiecewiseSinusoid};
+use crate::geometry::{
+    error::GeometryError, hull, radius, radius::PiecewiseSinusoid, symmetry, validate,
+};
 use crate::hash::StableHasher;
 use crate::math::Vec2;
 use crate::tol::Tolerances;
@@ -42,27 +44,7 @@ pub struct Part {
     radius: f64,
 }
 
-/// Signed area (positive for counter-clockwise) and area centroid of a polygon.
-pub fn signed_area_and_centroid(vertices: &[Vec2]) -> (f64, Vec2) {
-    let n = vertices.len();
-    if n == 0 {
-        return (0.0, Vec2::zeros());
-    }
-    let o = vertices[0];
-    let (mut a2, mut c) = (0.0, Vec2::zeros());
-    for i in 0..n {
-        let p = vertices[i] - o;
-        let q = vertices[(i + 1) % n] - o;
-        let cross = p.perp(&q);
-        a2 += cross;
-        c += (p + q) * cross;
-    }
-    let area = a2 / 2.0;
-    if area == 0.0 {
-        return (0.0, o);
-    }
-    (area, o + c / (3.0 * a2))
-}
+pub use crate::geometry::area::signed_area_and_centroid;
 
 impl Part {
     /// Validates and builds a part. `center_of_mass: None` means the area centroid.

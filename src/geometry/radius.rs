@@ -248,7 +248,7 @@ impl PiecewiseSinusoid {
 }
 
 /// The radius function of a hull given about the CM, counter-clockwise (as
-/// [`crate::geometry::Part::hull`]).
+/// [`crate::geometry::polygon::Part::hull`]).
 ///
 /// # Examples
 ///

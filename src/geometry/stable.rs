@@ -24,7 +24,9 @@
 use std::f64::consts::TAU;
 
 use crate::angle;
-use crate::geometry::{CriticalPoint, Extremum, Part, PiecewiseSinusoid};
+use crate::geometry::{
+    polygon::Part, radius::CriticalPoint, radius::Extremum, radius::PiecewiseSinusoid,
+};
 use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
 

@@ -33,9 +33,9 @@
 //! A polygon that touches itself at a repeated vertex reports the repetition and the
 //! touching edges. Nothing here panics, whatever the input.
 
+use crate::geometry::area::signed_area_and_centroid;
+use crate::geometry::error::GeometryError;
 use crate::geometry::hull::{bbox_diagonal, convex_hull, orientation, Orientation};
-use crate::geometry::polygon::signed_area_and_centroid;
-use crate::geometry::GeometryError;
 use crate::math::Vec2;
 use crate::tol::Tolerances;
 use crate::tol::{MAX_PART_SIZE, MIN_AREA_RATIO, MIN_PART_SIZE};
@@ -58,7 +58,7 @@ pub fn validate(vertices: &[Vec2], cm: Option<Vec2>, tol: &Tolerances) -> Vec<Ge
 }
 
 /// [`validate`], also returning the convex hull's indices when it was computed (so that
-/// [`crate::geometry::Part::new`] need not compute it again).
+/// [`crate::geometry::polygon::Part::new`] need not compute it again).
 pub(crate) fn validate_with_hull(
     vertices: &[Vec2],
     cm: Option<Vec2>,

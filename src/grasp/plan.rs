@@ -11,10 +11,11 @@
 
 use std::f64::consts::PI;
 
-use super::{critical_convergence, GraspModel, Verdict};
+use super::closure::critical_convergence;
+use super::model::{GraspModel, Verdict};
 use crate::action::push_grasp::push_grasp_function;
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::plan::Plan;
 use crate::tol::Tolerances;

@@ -94,7 +94,8 @@ impl CorSolution {
 /// # Examples
 ///
 /// ```
-/// use pushplan::mechanics::support::{cor, CorKind, Support};
+/// use pushplan::mechanics::cor::{cor, CorKind};
+/// use pushplan::mechanics::support::Support;
 /// use pushplan::{Tolerances, Vec2};
 /// let tol = Tolerances::default();
 /// // All the weight at the CM: the part turns about its CM.

@@ -10,7 +10,7 @@
 //! straight at the fence: unstable), and each step's `result` is the local minimum it
 //! descends to: the part-frame outward normal of a push-stable edge
 //! ([`crate::geometry::stable`]). Steps are built by `steps_from_critical` from
-//! [`crate::geometry::PiecewiseSinusoid::critical_points`], so no sampling is involved.
+//! [`crate::geometry::radius::PiecewiseSinusoid::critical_points`], so no sampling is involved.
 //!
 //! In the world, a part at orientation `θ` (counter-clockwise rotation of the part frame)
 //! pushed by a fence moving along world direction `φ` has
@@ -38,7 +38,7 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::angle;
-use crate::geometry::{CriticalPoint, Extremum, Part};
+use crate::geometry::{polygon::Part, radius::CriticalPoint, radius::Extremum};
 use crate::mechanics::step::{Step, StepFunction};
 use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
@@ -75,7 +75,7 @@ pub fn world_result(f: &StepFunction, theta: f64, phi: f64, tol: &Tolerances) ->
 
 /// Builds the step function whose breakpoints are the maxima of `crit` and whose results
 /// are the minima (`crit` alternating, in angle order, as
-/// [`crate::geometry::PiecewiseSinusoid::critical_points`] returns), with the period from
+/// [`crate::geometry::radius::PiecewiseSinusoid::critical_points`] returns), with the period from
 /// [`detect_period`].
 pub(crate) fn steps_from_critical(crit: &[CriticalPoint], tol: &Tolerances) -> StepFunction {
     let n = crit.len();

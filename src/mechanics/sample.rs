@@ -18,9 +18,10 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use crate::math::Vec2;
+use crate::mechanics::cor::{cor_from, CorKind};
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::locus::{LocusBoundary, PushGeometry};
-use crate::mechanics::support::{cor_from, CorKind, Support, SupportSampler};
+use crate::mechanics::support::{Support, SupportSampler};
 use crate::tol;
 use crate::tol::Tolerances;
 

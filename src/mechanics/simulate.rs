@@ -9,7 +9,7 @@
 //! orientation `Θ`, the fence offset `d` and the contact vertex. Each step:
 //!
 //! 1. the COR of the support for the current contact and face (the energy minimum of
-//!    equation 8, [`crate::mechanics::support::cor_from`], warm-started), computed in the
+//!    equation 8, [`crate::mechanics::cor::cor_from`], warm-started), computed in the
 //!    body frame (edge angle `α − Θ`; the energy is rotation invariant) and extrapolated to the
 //!    middle of the step from the previous step's COR (Adams–Bashforth 2; a contact switch
 //!    restarts it), which makes the scheme second order in the step;
@@ -57,9 +57,10 @@
 //! whose corners lie on the circumscribed disk, reaches 0.966 with corner supports.
 
 use crate::math::Vec2;
+use crate::mechanics::cor::cor_from;
 use crate::mechanics::distance::DiskFence;
 use crate::mechanics::error::MechanicsError;
-use crate::mechanics::support::{cor_from, Support};
+use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::{angle, tol};
 use std::f64::consts::FRAC_PI_2;

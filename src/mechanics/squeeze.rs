@@ -17,7 +17,7 @@
 //! - the period divides π;
 //! - the function agrees with a numerical descent of the brute-force width.
 
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::step::StepFunction;
 use crate::tol::Tolerances;

@@ -16,7 +16,6 @@ use rand::Rng;
 
 use crate::angle;
 use crate::math::Vec2;
-pub use crate::mechanics::cor::{cor, cor_from, CorKind, CorSolution};
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;
 

@@ -58,7 +58,7 @@ pub enum PlanError {
     /// A planning option is out of its range.
     #[error("option `{option}`: {reason}")]
     InvalidOption {
-        /// The option's name, as in [`crate::planners::PlanOptions`].
+        /// The option's name, as in [`crate::planners::options::PlanOptions`].
         option: &'static str,
         /// What it must be.
         reason: String,

@@ -52,10 +52,10 @@ pub struct Plan {
     pub period: f64,
     /// The first step's guaranteed distance covers the initial orientations at least this
     /// far (radians) from an unstable equilibrium (see
-    /// [`crate::planners::PlanOptions::start_margin`]).
+    /// [`crate::planners::options::PlanOptions::start_margin`]).
     pub start_margin: f64,
     /// Every action after the first keeps every orientation entering it farther than this
-    /// (radians) from a breakpoint (see [`crate::planners::PlanOptions::angle_tolerance`]).
+    /// (radians) from a breakpoint (see [`crate::planners::options::PlanOptions::angle_tolerance`]).
     pub angle_tolerance: f64,
     /// The part tolerances the plan holds for (set by
     /// [`crate::planners::part::plan_part`]; `None` for a bare step function).

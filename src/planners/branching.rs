@@ -14,12 +14,14 @@
 //! The search is breadth-first by layers (fewest actions), keeping the least total distance
 //! into each state (then, among the goals of the first layer that holds one, the least). It
 //! is exact; it is not pruned by Goldberg's bound, which assumes point outcomes, and stops
-//! with [`PlanError::SearchLimit`] past [`super::PlanOptions::max_states`] states. Parts
+//! with [`PlanError::SearchLimit`] past [`super::options::PlanOptions::max_states`] states. Parts
 //! with knife edges are few, and their states shrink within a few actions.
 
 use std::collections::BTreeMap;
 
-use super::{check_symmetry, Move, PlanOptions, StepCosts, StepTable};
+use super::{
+    costs::StepCosts, options::PlanOptions, table::check_symmetry, table::Move, table::StepTable,
+};
 use crate::action::branches::Branching;
 use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
 use crate::angle;
@@ -141,16 +143,16 @@ impl Outcomes<'_> {
 /// # Errors
 ///
 /// - [`PlanError::Unorientable`] when no plan orients every branch (with the reason), or the
-///   request cannot be met (see [`super::plan`]);
+///   request cannot be met (see [`super::dispatch::plan`]);
 /// - [`PlanError::SearchLimit`] past `opts.max_states` states;
 /// - [`PlanError::InvalidOption`], [`PlanError::InvalidFunction`], and the distance errors
-///   of [`super::plan`].
+///   of [`super::dispatch::plan`].
 pub fn plan_branching(
     branching: &Branching,
     model: &dyn ActionModel,
     opts: &PlanOptions,
 ) -> Result<Plan, PlanError> {
-    super::check_options(opts)?;
+    super::options::check_options(opts)?;
     if !matches!(model.frame(), ActionFrame::Free) {
         return Err(PlanError::Unorientable {
             reason: "set-valued outcomes are planned for free action angles only".into(),

@@ -29,7 +29,7 @@
 //! least `W_j`, so its image has extent at least `W_{j−1}`. The search uses this bound
 //! for pruning.
 
-use super::{Move, PlanOptions, StepCosts, StepTable};
+use super::{costs::StepCosts, options::PlanOptions, table::Move, table::StepTable};
 use crate::action::{model::Action, model::ActionFrame, model::ActionModel};
 use crate::mechanics::StepFunction;
 use crate::plan::error::PlanError;
@@ -141,11 +141,11 @@ pub(crate) fn remaining(ws: &[Interval], tol: f64, len: usize, e: f64) -> usize 
 ///
 /// `opts.final_normal` is ignored (the algorithm does not choose the final normal) and
 /// `opts.interval_pruning`/`max_states` do not apply; the rest is as in
-/// [`super::plan`].
+/// [`super::dispatch::plan`].
 ///
 /// # Errors
 ///
-/// As [`super::plan`].
+/// As [`super::dispatch::plan`].
 pub fn plan_goldberg(model: &dyn ActionModel, opts: &PlanOptions) -> Result<Plan, PlanError> {
     plan_goldberg_with(model, &StepCosts::new(model), opts)
 }
@@ -165,9 +165,9 @@ pub(crate) fn plan_goldberg_with(
             ),
         });
     }
-    super::check_options(opts)?;
+    super::options::check_options(opts)?;
     let t = StepTable::new(model.function(), &opts.tolerances)?.with_margin(opts.angle_tolerance);
-    super::check_symmetry(&t, opts)?;
+    super::table::check_symmetry(&t, opts)?;
     let ws = widths(&t)?;
     let mut moves = vec![Move {
         delta: 0.0,

@@ -38,7 +38,7 @@ use std::f64::consts::PI;
 
 use rustc_hash::FxHashMap;
 
-use super::{PlanOptions, Scratch, StepCosts, StepTable};
+use super::{classes::Scratch, costs::StepCosts, options::PlanOptions, table::StepTable};
 use crate::action::{kind::PlanKind, model::Action, model::ActionLimits};
 use crate::angle;
 use crate::plan::error::PlanError;
@@ -344,8 +344,8 @@ fn assemble(
 mod tests {
     use super::*;
     use crate::action::{model::ActionModel, model::ActionWindow, model::FunctionModel};
-    use crate::geometry::Part;
-    use crate::planners::plan;
+    use crate::geometry::polygon::Part;
+    use crate::planners::dispatch::plan;
     use crate::tol::Tolerances;
     use crate::verify::verify_plan;
     use std::f64::consts::TAU;

@@ -2,8 +2,8 @@
 //! and the guaranteed step distances), the search cross-checked with Goldberg's algorithm,
 //! and an exact replay with [`crate::verify::verify_plan`].
 //!
-//! [`plan_part`] runs the graph search ([`super::plan`]) and Goldberg's interval algorithm
-//! ([`super::plan_goldberg`]) on the same function and reports both lengths (they must be
+//! [`plan_part`] runs the graph search ([`super::dispatch::plan`]) and Goldberg's interval algorithm
+//! ([`super::goldberg::plan_goldberg`]) on the same function and reports both lengths (they must be
 //! equal, both being optimal); when the search stops at its state limit, Goldberg's plan is
 //! used instead. The plan is then replayed; callers must check
 //! [`PartPlan::report`]`.is_verified()` before writing it anywhere.
@@ -12,13 +12,13 @@ use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
 use crate::action::symmetric::SymmetrizedModel;
 use crate::action::{kind::PlanKind, model::ActionModel};
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::StepFunction;
 use crate::plan::error::PlanError;
 use crate::plan::{Plan, StrategyFile};
 use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
-use crate::planners::{plan_with, PlanOptions, StepCosts};
+use crate::planners::{costs::StepCosts, dispatch::plan_with, options::PlanOptions};
 use crate::verify::{
     recompute_steps, verify_branching, verify_plan, verify_plan_modulo, VerifyReport,
 };

@@ -8,12 +8,12 @@
 //! of least cost in lexicographic order: fewest actions, then least total guaranteed
 //! distance.
 //!
-//! With [`super::PlanOptions::interval_pruning`], a state is generated only when its depth
+//! With [`super::options::PlanOptions::interval_pruning`], a state is generated only when its depth
 //! plus the exact remaining length from Goldberg's widths does not exceed the bound (the
 //! optimal length, one more when a final normal is asked for and the bound fails), and the
 //! remaining length is the A* estimate. The bound is exact, so every generated state lies
 //! on a shortest plan and the graph is layered by depth; when a layer holds more than
-//! [`super::PlanOptions::beam_width`] states, only the cheapest (least distance so far)
+//! [`super::options::PlanOptions::beam_width`] states, only the cheapest (least distance so far)
 //! are expanded. The plan is then still shortest, and least-distance among the expanded
 //! states (exactly least-distance when no layer was cut). Without pruning, generation stops after the first
 //! layer holding a goal, and the estimate is zero.
@@ -32,7 +32,9 @@ use std::ops::Add;
 use petgraph::graph::{DiGraph, NodeIndex};
 
 use super::goldberg::{remaining, widths, Interval};
-use super::{Move, PlanOptions, Scratch, StepCosts, StepTable};
+use super::{
+    classes::Scratch, costs::StepCosts, options::PlanOptions, table::Move, table::StepTable,
+};
 use crate::action::model::Action;
 use crate::plan::error::PlanError;
 

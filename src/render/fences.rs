@@ -14,7 +14,7 @@ use std::fmt::Write;
 
 use crate::angle;
 use crate::fences::{FenceDesign, Side};
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::tol::Tolerances;
 

@@ -11,7 +11,7 @@ use std::fmt::Write;
 
 use crate::analysis::PartAnalysis;
 use crate::angle;
-use crate::geometry::{Part, PiecewiseSinusoid};
+use crate::geometry::{polygon::Part, radius::PiecewiseSinusoid};
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
 

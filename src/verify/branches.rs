@@ -21,7 +21,7 @@ use super::recompute::{first_step, worsen, Recomputed};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::Branching;
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::StepOutcome;
 use crate::plan::error::PlanError;
 use crate::tol::Tolerances;

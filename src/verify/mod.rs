@@ -54,7 +54,7 @@ pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue
 
 #[cfg(test)]
 mod test_parts {
-    use crate::geometry::Part;
+    use crate::geometry::polygon::Part;
     use crate::tol::Tolerances;
 
     /// The 60 × 25 rectangle of the unit tests.

@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 use crate::action::distance::{push_step_distance, squeeze_step_distance};
 use crate::action::kind::PlanKind;
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
 

@@ -10,7 +10,7 @@ use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
 use crate::action::robust::{angle_allowance, PartTolerances};
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::plan::error::PlanError;
 use crate::plan::StrategyFile;
 use crate::tol::{
@@ -453,7 +453,7 @@ impl Comparison<'_> {
 mod tests {
     use super::*;
     use crate::action::kind::PlanKind;
-    use crate::planners::{part::plan_part, PlanOptions};
+    use crate::planners::{options::PlanOptions, part::plan_part};
     use crate::verify::test_parts::rect;
 
     #[test]

@@ -5,8 +5,9 @@
 use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
+use pushplan::mechanics::cor::{cor, CorKind};
 use pushplan::mechanics::locus::{LocusShape, PushGeometry, Rotation};
-use pushplan::mechanics::support::{cor, diametral_dipod, CorKind};
+use pushplan::mechanics::support::diametral_dipod;
 use pushplan::{angle, Tolerances, Vec2};
 
 fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {

@@ -9,9 +9,10 @@
 use std::f64::consts::PI;
 
 use proptest::prelude::*;
+use pushplan::mechanics::cor::{cor, cor_from, CorKind};
 use pushplan::mechanics::locus::{LocusShape, PushGeometry};
 use pushplan::mechanics::sample::{chunk_rng, sample_cors, SupportKind};
-use pushplan::mechanics::support::{cor, cor_from, CorKind, Support, SupportSampler};
+use pushplan::mechanics::support::{Support, SupportSampler};
 use pushplan::{angle, Tolerances, Vec2};
 
 fn geometry(a: f64, k_over_a: f64, offset: f64, alpha: f64) -> PushGeometry {

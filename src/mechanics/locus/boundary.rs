@@ -6,7 +6,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::closed_form::eq30_cos;
-use super::{LocusShape, Polar, PushGeometry};
+use super::push_geometry::{LocusShape, Polar, PushGeometry};
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;

@@ -1,7 +1,7 @@
 //! The closed forms of section 5: `r_min`, `r_tip`, the radii of curvature at both, the
 //! disk crossing (equation 32) and the inner branch inside the disk (equation 30).
 
-use super::PushGeometry;
+use super::push_geometry::PushGeometry;
 use crate::angle;
 use crate::math::Vec2;
 use crate::tol::Tolerances;

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use super::boundary::HalfParam;
-use super::{Polar, PushGeometry, SlowestRotation};
+use super::push_geometry::{Polar, PushGeometry, SlowestRotation};
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
 use crate::tol;
