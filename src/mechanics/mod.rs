@@ -44,3 +44,4 @@ pub mod align_stats;
 pub mod distance;
 pub mod push;
 pub mod squeeze;
+pub mod squeeze_sim;
