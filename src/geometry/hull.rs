@@ -14,8 +14,9 @@
 //! polygons, random star-shaped non-convex ones, rectangles with extra points on their edges,
 //! polygons with near-duplicate vertices (offset by `1e-12`) and integer grids (exact
 //! duplicates and exactly collinear points). It does not give the same hull vertices in the
-//! same order, for four reasons (the test `parry_hull_differs_in_start_and_collinear_points`
-//! shows each):
+//! same order, for four reasons (each was shown by a test that called parry 0.25; it was
+//! dropped with the dev-dependency, which cost about 200 s of CPU in every fresh test build,
+//! and [`convex_hull`] is now checked against a brute-force definition instead):
 //!
 //! * **Start vertex.** parry starts at the first surviving facet of its quickhull, often
 //!   its initial support point along `+x` (the first vertex of largest `x`), not at the
@@ -189,34 +190,83 @@ mod tests {
         assert_eq!(h, vec![0, 4, 2, 1]);
     }
 
-    /// parry2d's convex hull differs from [`convex_hull`] (module docs): start vertex,
-    /// exactly collinear points, absolute tolerance. If this test fails, parry changed and
-    /// the comparison in the module docs is worth redoing.
+    /// The hull against a brute-force definition on integer points (exact arithmetic): a
+    /// point is a hull vertex iff it lies in no closed triangle and on no segment of other
+    /// distinct points; the hull lists each such point once (its first index),
+    /// counter-clockwise from the lexicographically smallest.
     #[test]
-    fn parry_hull_differs_in_start_and_collinear_points() {
-        use parry2d_f64::na::Point2;
-        use parry2d_f64::transformation::convex_hull_idx;
-        let both = |pts: &[(f64, f64)]| {
-            let ours: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
-            let theirs: Vec<Point2<f64>> = pts.iter().map(|&(x, y)| Point2::new(x, y)).collect();
-            (
-                convex_hull(&ours, &Tolerances::default()),
-                convex_hull_idx(&theirs),
-            )
+    fn hull_matches_brute_force_extreme_points_on_integer_grids() {
+        use rand::{Rng, SeedableRng};
+        let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp(&(b - o));
+        // A closed triangle of positive area (a degenerate one is covered by its segments).
+        let in_triangle = |p: Vec2, a: Vec2, b: Vec2, c: Vec2| {
+            if cross(a, b, c) == 0.0 {
+                return false;
+            }
+            let (d1, d2, d3) = (cross(a, b, p), cross(b, c, p), cross(c, a, p));
+            let neg = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
+            let pos = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
+            !(neg && pos)
         };
-        // Start vertex: the lexicographically smallest here, parry's first surviving facet.
-        let square = [(1.0, 1.0), (0.0, 1.0), (0.0, 0.0), (1.0, 0.0)];
-        assert_eq!(both(&square), (vec![2, 3, 0, 1], vec![0, 1, 2, 3]));
-        // An exactly collinear point, (0, 1) on the edge (0, 2)–(0, 0), kept by parry.
-        let collinear = [(0.0, 1.0), (0.0, 0.0), (2.0, 0.0), (0.0, 2.0)];
-        assert_eq!(both(&collinear), (vec![1, 2, 3], vec![2, 3, 0, 1]));
-        // 1e-12 off an edge: collinear under the relative area tolerance, a vertex for parry.
-        let near = [(0.0, 0.0), (5.0, -1e-12), (10.0, 0.0), (5.0, 5.0)];
-        assert_eq!(both(&near), (vec![0, 2, 3], vec![2, 3, 0, 1]));
-        // Fewer than two distinct points: returned here, a panic in parry.
-        let same = [Vec2::new(1.0, 1.0), Vec2::new(1.0, 1.0)];
-        assert_eq!(convex_hull(&same, &Tolerances::default()), vec![0]);
-        let same_p = [Point2::new(1.0, 1.0), Point2::new(1.0, 1.0)];
-        assert!(std::panic::catch_unwind(|| convex_hull_idx(&same_p)).is_err());
+        let on_segment =
+            |p: Vec2, a: Vec2, b: Vec2| cross(a, b, p) == 0.0 && (p - a).dot(&(p - b)) <= 0.0;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        for _ in 0..400 {
+            let n = rng.random_range(3..12);
+            let pts: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.random_range(0..6) as f64, rng.random_range(0..6) as f64))
+                .collect();
+            // Distinct points, each at its first index.
+            let firsts: Vec<usize> = (0..n).filter(|&i| !pts[..i].contains(&pts[i])).collect();
+            let others = |i: usize| firsts.iter().copied().filter(move |&j| j != i);
+            let extreme: Vec<usize> = firsts
+                .iter()
+                .copied()
+                .filter(|&i| {
+                    let o: Vec<usize> = others(i).collect();
+                    let p = pts[i];
+                    let mut inside = false;
+                    for (x, &a) in o.iter().enumerate() {
+                        for (y, &b) in o.iter().enumerate().skip(x + 1) {
+                            inside |= on_segment(p, pts[a], pts[b]);
+                            for &c in &o[y + 1..] {
+                                inside |= in_triangle(p, pts[a], pts[b], pts[c]);
+                            }
+                        }
+                    }
+                    !inside
+                })
+                .collect();
+            let h = convex_hull(&pts, &Tolerances::default());
+            let mut got = h.clone();
+            got.sort_unstable();
+            if extreme.len() < 3 {
+                // All collinear: the hull degenerates to at most two points.
+                assert!(h.len() <= 2, "{pts:?}: {h:?}");
+                continue;
+            }
+            assert_eq!(got, extreme, "{pts:?}");
+            let start = *extreme
+                .iter()
+                .min_by(|&&i, &&j| {
+                    pts[i]
+                        .x
+                        .total_cmp(&pts[j].x)
+                        .then(pts[i].y.total_cmp(&pts[j].y))
+                })
+                .unwrap();
+            assert_eq!(h[0], start, "{pts:?}");
+            for k in 0..h.len() {
+                let (a, b, c) = (
+                    pts[h[k]],
+                    pts[h[(k + 1) % h.len()]],
+                    pts[h[(k + 2) % h.len()]],
+                );
+                assert!(
+                    cross(a, b, c) > 0.0,
+                    "not a counter-clockwise turn: {pts:?} {h:?}"
+                );
+            }
+        }
     }
 }
