@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::action::kind::PlanKind;
-use crate::action::robust::{knife_edges, KnifeEdge, PartTolerances};
+use crate::action::robust::{KnifeEdge, PartTolerances};
 use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
 use crate::geometry::{polygon::Part, radius, stable::SqueezeStable, stable::StableEdge};
 use crate::mechanics::push::steps_from_critical;
@@ -58,8 +58,8 @@ impl PartAnalysis {
         let crit_w = w.critical_points(tol.angle, depth);
         let tolerances = PartTolerances::default_for(part);
         PartAnalysis {
-            push_knife_edges: knife_edges(part, PlanKind::Push, &tolerances),
-            squeeze_knife_edges: knife_edges(part, PlanKind::Squeeze, &tolerances),
+            push_knife_edges: PlanKind::Push.knife_edges(part, &tolerances),
+            squeeze_knife_edges: PlanKind::Squeeze.knife_edges(part, &tolerances),
             tolerances,
             symmetry_order: part.symmetry_order(tol),
             stable_edges: push_stable_edges_from(part, &rho, &crit_rho),

@@ -49,12 +49,12 @@ use std::f64::consts::PI;
 use rand::Rng;
 use rayon::prelude::*;
 
+use crate::action::capabilities::StepInput;
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::mechanics::sample::chunk_rng;
-use crate::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
-use crate::mechanics::squeeze_sim::simulate_squeeze;
+use crate::mechanics::simulate::STEP_TOLERANCE;
 use crate::mechanics::support::{corner_tripods, Support, SupportSampler};
 use crate::mechanics::StepFunction;
 pub use crate::plan::evidence::Evidence;
@@ -138,24 +138,6 @@ fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     d.min(p - d)
 }
 
-/// The simulator's options for a push from `psi`: the default step (1/400 rad), or half
-/// the distance from `psi` to the nearest breakpoint when that is smaller, down to
-/// [`MIN_SIM_STEP`]. Near an unstable equilibrium the rotation starts arbitrarily slowly and
-/// a fixed step overshoots the advance badly: a 60 × 25 rectangle pushed from 6·10⁻⁶ rad
-/// off its diagonal advances 256 mm with steps of 1/400 rad, 52.9 with 1/4000, 37.2 with
-/// 1/40000 and 36.7 with 1/400000 (the converged figure, far under the bound of 385 mm).
-fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
-    let delta = function
-        .breakpoints()
-        .map(|b| dist_mod(psi, b, 2.0 * PI))
-        .fold(f64::INFINITY, f64::min);
-    let default = SimOptions::default();
-    SimOptions {
-        max_step: (0.5 * delta).clamp(MIN_SIM_STEP, default.max_step),
-        ..default
-    }
-}
-
 /// The turn (radians, positive) at which a push from `psi` turning by `rotation` (the
 /// simulator's sign: the normal facing the fence goes from `psi` to `psi − rotation`) meets
 /// the first knife normal strictly inside its turn, if any.
@@ -199,9 +181,7 @@ fn trace_at(trace: &[(f64, f64)], turn: f64, budget: f64) -> (f64, f64) {
     (reach, at)
 }
 
-/// The smallest simulator step near a breakpoint (radians; module docs), which bounds the cost of
-/// a push from a start within round-off of a breakpoint.
-pub const MIN_SIM_STEP: f64 = 2e-6;
+pub use crate::mechanics::simulate::MIN_SIM_STEP;
 
 #[allow(clippy::too_many_arguments)]
 fn run_once(
@@ -238,16 +218,14 @@ fn run_once(
         return out;
     };
     // 2. The support (pushes).
-    let support = match (plan.kind, sampler) {
-        (PlanKind::Push | PlanKind::PushGrasp, Some(s)) => {
-            match draw_support(s, corners, r % 4, &mut rng, &mut out) {
-                Ok(s) => Some(s),
-                Err(m) => {
-                    fail(&mut out, m);
-                    return out;
-                }
+    let support = match (plan.kind.mechanics().samples_supports(), sampler) {
+        (true, Some(s)) => match draw_support(s, corners, r % 4, &mut rng, &mut out) {
+            Ok(s) => Some(s),
+            Err(m) => {
+                fail(&mut out, m);
+                return out;
             }
-        }
+        },
         _ => None,
     };
     // 3. The steps. World orientation θ with ψ = φ + π − θ.
@@ -255,25 +233,31 @@ fn run_once(
     let mut theta = plan.steps[0].angle + PI - psi0;
     for (i, step) in plan.steps.iter().enumerate() {
         let psi = angle::normalize(step.angle + PI - theta);
-        let (travel, rotation) = match (plan.kind, &support) {
-            (PlanKind::Push, Some(sup)) => {
-                let mut sim = push_step_options(function, psi);
-                sim.record = !plan.knife_normals.is_empty();
-                let s = match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
-                    Ok(s) => s,
-                    Err(e) => {
-                        fail(&mut out, format!("step {i}: the simulation failed: {e}"));
-                        return out;
-                    }
-                };
+        let input = StepInput {
+            part,
+            support: support.as_ref(),
+            psi,
+            function,
+            push_function,
+            record: !plan.knife_normals.is_empty(),
+            tol,
+        };
+        let s = match plan.kind.mechanics().simulate_step(&input) {
+            Ok(s) => s,
+            Err(why) => {
+                fail(&mut out, format!("step {i}: {why}"));
+                return out;
+            }
+        };
+        let (travel, rotation) = match &s.trace {
+            // A push past a knife edge (a branch, see `crate::action::branches`): the fence
+            // stops at the guaranteed travel, by which the part must have reached the edge;
+            // it may still be turning, and the next push starts wherever it then is.
+            Some(trace) => {
                 let g = step.guaranteed_distance;
                 match knife_crossed(&plan.knife_normals, psi, s.rotation) {
-                    // A push past a knife edge (a branch, see `crate::action::branches`):
-                    // the fence stops at the guaranteed travel, by which the part must
-                    // have reached the edge; it may still be turning, and the next push
-                    // starts wherever it then is.
-                    Some(turn) if s.advance > g * (1.0 + STEP_TOLERANCE) + slack => {
-                        let (reach, at_g) = trace_at(&s.trace, turn, g * (1.0 + STEP_TOLERANCE));
+                    Some(turn) if s.travel > g * (1.0 + STEP_TOLERANCE) + slack => {
+                        let (reach, at_g) = trace_at(trace, turn, g * (1.0 + STEP_TOLERANCE));
                         if reach > g * (1.0 + STEP_TOLERANCE) + slack {
                             fail(
                                 &mut out,
@@ -286,50 +270,10 @@ fn run_once(
                         }
                         (reach, s.rotation.signum() * at_g)
                     }
-                    _ => (s.advance, s.rotation),
+                    _ => (s.travel, s.rotation),
                 }
             }
-            // A push-grasp: the pushing jaw pushes the part flush (the quasi-static push),
-            // then the jaws squeeze it from there (the width alone).
-            (PlanKind::PushGrasp, Some(sup)) => {
-                let sim = push_step_options(push_function, psi);
-                let pushed = match simulate_part(part.hull(), sup, psi, PI / 2.0, &sim, tol) {
-                    Ok(s) => s,
-                    Err(e) => {
-                        fail(&mut out, format!("step {i}: the push failed: {e}"));
-                        return out;
-                    }
-                };
-                let after = angle::normalize(psi - pushed.rotation);
-                match simulate_squeeze(part.hull(), after) {
-                    Some((closure, dpsi)) => (pushed.advance + closure, pushed.rotation - dpsi),
-                    None => {
-                        fail(
-                            &mut out,
-                            format!("step {i}: the squeeze found no stable width"),
-                        );
-                        return out;
-                    }
-                }
-            }
-            (PlanKind::Squeeze, _) => match simulate_squeeze(part.hull(), psi) {
-                Some((closure, dpsi)) => (closure, -dpsi),
-                None => {
-                    fail(
-                        &mut out,
-                        format!("step {i}: the squeeze found no stable width"),
-                    );
-                    return out;
-                }
-            },
-            #[allow(unreachable_patterns)]
-            _ => {
-                fail(
-                    &mut out,
-                    format!("no simulator for {} plans", plan.kind.name()),
-                );
-                return out;
-            }
+            None => (s.travel, s.rotation),
         };
         out.steps += 1;
         let g = step.guaranteed_distance;
@@ -395,8 +339,9 @@ pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerance
     let cm = part.center_of_mass();
     let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
     let push_function = PlanKind::Push.function(part, tol);
-    let sampler = match plan.kind {
-        PlanKind::Push | PlanKind::PushGrasp => match SupportSampler::polygon(&polygon, tol) {
+    let samples = plan.kind.mechanics().samples_supports();
+    let sampler = match samples {
+        true => match SupportSampler::polygon(&polygon, tol) {
             Ok(s) => Some(s),
             Err(e) => {
                 return Evidence {
@@ -414,9 +359,9 @@ pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerance
         },
         _ => None,
     };
-    let corners = match plan.kind {
-        PlanKind::Push | PlanKind::PushGrasp => corner_tripods(part.hull(), 64),
-        _ => Vec::new(),
+    let corners = match samples {
+        true => corner_tripods(part.hull(), 64),
+        false => Vec::new(),
     };
     let outcomes: Vec<RunOutcome> = (0..runs)
         .into_par_iter()
@@ -519,38 +464,6 @@ mod tests {
     }
 
     #[test]
-    fn a_squeeze_of_a_rectangle_turns_to_its_narrow_width() {
-        let p = rect();
-        // 10° off the long side facing the jaw: turns back to ψ = 90° (width 25).
-        let psi = (90.0f64 + 10.0).to_radians();
-        let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
-        let w0 = 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
-        assert!((closure - (w0 - 25.0)).abs() < 1e-9, "{closure}");
-        assert!((dpsi + 10f64.to_radians()).abs() < 1e-9, "{dpsi}");
-        // A start on a flush edge (a width minimum, within round-off) stays there, on
-        // either side of the event.
-        for psi in [
-            PI / 2.0,
-            PI / 2.0 + 1e-12,
-            PI / 2.0 - 1e-12,
-            0.0,
-            3.0 * PI / 2.0,
-        ] {
-            let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
-            assert!(
-                closure.abs() < 1e-9 && dpsi.abs() < 1e-9,
-                "{psi}: {closure} {dpsi}"
-            );
-        }
-        // At a width maximum (the diagonal) the squeeze is balanced either way: no answer
-        // is forced; just off it, each side goes to its own minimum.
-        let diag = (25.0f64).atan2(60.0);
-        let (_, a) = simulate_squeeze(p.hull(), diag - 1e-3).unwrap();
-        let (_, b) = simulate_squeeze(p.hull(), diag + 1e-3).unwrap();
-        assert!(a < 0.0 && b > 0.0, "{a} {b}");
-    }
-
-    #[test]
     fn evidence_is_reproducible_and_independent_of_threads() {
         let p = rect();
         let tol = Tolerances::default();
@@ -600,7 +513,7 @@ mod tests {
         let ev = compute(&p, &pp.plan, 8, default_seed(&p, PlanKind::Push), &tol);
         assert!(ev.holds(), "{ev:?}");
         let f = PlanKind::Push.function(&p, &tol);
-        let near = push_step_options(&f, 22.620201f64.to_radians());
+        let near = crate::mechanics::simulate::push_step_options(&f, 22.620201f64.to_radians());
         assert!(near.max_step < 1e-5, "{near:?}");
     }
 

@@ -45,9 +45,9 @@
 //! The planners ([`crate::planners::branching`]) search over sets of outcomes (points and
 //! arcs); verification ([`crate::verify::verify_branching`]) replays every branch.
 
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::TAU;
 
-use super::robust::{knife_edges, PartTolerances};
+use super::robust::PartTolerances;
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
 use crate::geometry::polygon::Part;
@@ -93,18 +93,12 @@ impl Branching {
         tols: &PartTolerances,
         tol: &Tolerances,
     ) -> Result<Option<Self>, String> {
-        let knives = knife_edges(part, kind, tols);
+        let knives = kind.knife_edges(part, tols);
         if knives.is_empty() {
             return Ok(None);
         }
-        if kind == PlanKind::PushGrasp {
-            // A push-grasp's function composes the push and the squeeze functions: a knife
-            // edge of either would branch inside one step, which the arcs here do not
-            // describe.
-            return Err(
-                "set-valued outcomes are planned for pushes and squeezes, not for push-grasps"
-                    .into(),
-            );
+        if let Some(why) = kind.mechanics().refuses_branches() {
+            return Err(why.into());
         }
         let f = kind.function(part, tol);
         let eps = SPLIT_OFFSET * tol.angle;
@@ -303,21 +297,13 @@ impl Branching {
         result: f64,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        match self.kind {
-            PlanKind::Push => Ok(crate::mechanics::align::exact_advance_until(
-                part, psi_start, FRAC_PI_2, result, tol,
-            )?
-            .unwrap_or(f64::INFINITY)),
-            PlanKind::Squeeze => {
-                let end = self.arc_end(result).unwrap_or(result);
-                Ok(super::distance::squeeze_step_distance(part, psi_start, end))
-            }
-            PlanKind::PushGrasp => Err(MechanicsError::InvalidParameter {
-                name: "plan kind",
-                requirement: "a push or a squeeze (push-grasps have no branches)",
-                value: f64::NAN,
-            }),
-        }
+        self.kind.mechanics().branch_step_distance(
+            part,
+            psi_start,
+            result,
+            self.arc_end(result),
+            tol,
+        )
     }
 }
 

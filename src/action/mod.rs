@@ -25,7 +25,12 @@
 //!   [`crate::plan::error::PlanError::Distance`]).
 //!
 //! [`PlanKind`] is the one list of kinds: its variant is the tag in strategy files, and
-//! [`PlanKind::model`] builds the model of a part. Every `match` on it lives in this file.
+//! [`PlanKind::mechanics`], [`PlanKind::model`] and [`PlanKind::function`] (in this file)
+//! wire it to the kind's own file. Everything else a kind does is a method of its
+//! [`capabilities::KindMechanics`] implementation, in that file: its names, its knife edges
+//! and angle allowance within the part's tolerances, the direct distance that verification
+//! recomputes, the distance of a step onto a knife edge, and its simulated step for the
+//! evidence.
 //!
 //! # Why a trait, and an enum beside it
 //!
@@ -33,34 +38,36 @@
 //! closure rate, precomputed distance tables), and the planners must not know them: a trait
 //! object keeps the search, Goldberg's algorithm and the replay closed to new kinds. The
 //! files, though, need a closed set of tags that deserializes without knowing any part, so
-//! the tag is an exhaustive enum, matched in one place ([`PlanKind::model`],
-//! [`PlanKind::name`], [`PlanKind::angle_key`]): a new variant that is not wired fails to
-//! compile there instead of silently doing the wrong thing somewhere else.
+//! the tag is an exhaustive enum, matched in one place (the three methods above): a new
+//! variant that is not wired fails to compile there instead of silently doing the wrong
+//! thing somewhere else.
 //!
 //! # Adding a kind
 //!
-//! 1. Write `src/action/<kind>.rs` with a type implementing [`ActionModel`]: build its step
-//!    function from the part (a monotone step function with a period; see
-//!    [`StepFunction`]), say its [`ActionFrame`], and give its fallible
-//!    [`ActionModel::step_distance`] with a `# Guarantee` section saying why the distance
-//!    holds for every support distribution, and which simulation checks it. A kind with
-//!    free angles whose distance depends only on `(ψ_start, result)` needs only a
-//!    [`StepDistances`] table and a [`FunctionModel`] (as `push.rs` and `squeeze.rs`).
-//! 2. Add the variant to [`PlanKind`], to [`PlanKind::ALL`], and its arms to the `match`es
-//!    of this file: the name, the angle key of its steps in strategy files
-//!    (`<name>_angle_deg`), the one-line summary (command-line help), the words that say
-//!    what its distances measure, and the constructors in [`PlanKind::model`] and
-//!    [`PlanKind::function`]. The compiler lists every arm that is missing.
+//! 1. Write `src/action/<kind>.rs` (as `src/action/push.rs`, `src/action/squeeze.rs` and
+//!    `src/action/push_grasp.rs` are written) with
+//!    - a type implementing [`ActionModel`]: its step function from the part (a monotone
+//!      step function with a period; see [`StepFunction`]), its [`ActionFrame`], and its
+//!      fallible [`ActionModel::step_distance`] with a `# Guarantee` section saying why the
+//!      distance holds for every support distribution, and which simulation checks it. A
+//!      kind with free angles whose distance depends only on `(ψ_start, result)` needs only
+//!      a [`StepDistances`] table and a [`FunctionModel`] (as `push.rs` and `squeeze.rs`);
+//!    - a unit type implementing [`capabilities::KindMechanics`] (as `PushKind`,
+//!      `SqueezeKind`, `PushGraspKind`).
+//! 2. Add the variant to [`PlanKind`] and [`PlanKind::ALL`] in `src/action/kind.rs`, and its
+//!    arms to the three `match`es of `src/action/mod.rs`. The compiler lists every arm that
+//!    is missing.
 //! 3. Nothing else: [`crate::planners::part::plan_part`] plans it, [`crate::verify`]
-//!    replays it, [`crate::plan::StrategyFile`] writes and reads it, and `pushplan
-//!    strategies` and the command line list it through [`PlanKind::ALL`]. Add its
-//!    strategies to `strategies/` (`pushplan strategies`) and tests that simulate its
-//!    guarantees.
+//!    replays it and recomputes its distances, [`crate::evidence`] simulates it,
+//!    [`crate::plan::StrategyFile`] writes and reads it, and `pushplan strategies` and the
+//!    command line list it through [`PlanKind::ALL`]. Add its strategies to `strategies/`
+//!    (`pushplan strategies`) and tests that simulate its guarantees.
 //!
 //! [`FunctionModel`] is a model made of a step function and a distance closure, for
 //! functions that do not come from a part (tests, benches, other programs).
 
 pub mod branches;
+pub mod capabilities;
 pub mod distance;
 pub(crate) mod kind;
 pub(crate) mod model;
@@ -81,9 +88,55 @@ pub use squeeze::{squeeze_model, SqueezeModel};
 use crate::geometry::polygon::Part;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
+use capabilities::KindMechanics;
+use robust::{KnifeEdge, PartTolerances};
 
-/// The constructors of each kind: the one place that wires a [`PlanKind`] to its model.
+/// The one place that wires a [`PlanKind`] to its file: its capabilities, its model and its
+/// step function.
 impl PlanKind {
+    /// The kind's capabilities (names, robustness, direct and branch distances, simulated
+    /// step), implemented in the kind's own file.
+    pub fn mechanics(self) -> &'static dyn KindMechanics {
+        match self {
+            PlanKind::Push => &push::PushKind,
+            PlanKind::Squeeze => &squeeze::SqueezeKind,
+            PlanKind::PushGrasp => &push_grasp::PushGraspKind,
+        }
+    }
+
+    /// The kind's name in file names, the command line and messages: `push`, `squeeze`,
+    /// `push-grasp` (its tag in strategy files is `push_grasp`, a RON identifier).
+    pub fn name(self) -> &'static str {
+        self.mechanics().name()
+    }
+
+    /// The key of a step's angle in strategy files: `push_angle_deg`, `squeeze_angle_deg`.
+    pub fn angle_key(self) -> &'static str {
+        self.mechanics().angle_key()
+    }
+
+    /// What the kind's actions are, in a few words (command-line help).
+    pub fn summary(self) -> &'static str {
+        self.mechanics().summary()
+    }
+
+    /// What the kind's guaranteed distances measure, in words.
+    pub fn distance_meaning(self) -> &'static str {
+        self.mechanics().distance_meaning()
+    }
+
+    /// The hull edges of `part` whose stability for this kind can flip within `tols`
+    /// ([`KindMechanics::knife_edges`]).
+    pub fn knife_edges(self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {
+        self.mechanics().knife_edges(part, tols)
+    }
+
+    /// How far this kind's breakpoints and stable normals of `part` can move within
+    /// `tols` ([`KindMechanics::angle_allowance`]).
+    pub fn angle_allowance(self, part: &Part, tols: &PartTolerances) -> f64 {
+        self.mechanics().angle_allowance(part, tols)
+    }
+
     /// The action model of `part` for this kind.
     ///
     /// # Examples

@@ -1,11 +1,19 @@
 //! Fence pushes: the push function and the exact COR-locus bound of
 //! [`PushStepDistances`] for a fence face perpendicular to its motion.
 
-use super::distance::PushStepDistances;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
+use super::distance::{push_step_distance, PushStepDistances};
+use super::robust::{
+    breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
+};
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::exact_advance_until;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
+use crate::mechanics::simulate::{push_step_options, simulate_part};
 use crate::tol::Tolerances;
 
 /// Pushes with a straight frictionless fence at any world angle.
@@ -31,5 +39,90 @@ pub fn push_model<'p>(part: &'p Part, tol: &Tolerances) -> PushModel<'p> {
 impl StepDistances for PushStepDistances<'_> {
     fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         self.get(psi_start, result)
+    }
+}
+
+/// The capabilities of fence pushes ([`KindMechanics`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PushKind;
+
+impl KindMechanics for PushKind {
+    fn name(&self) -> &'static str {
+        "push"
+    }
+
+    fn angle_key(&self) -> &'static str {
+        "push_angle_deg"
+    }
+
+    fn summary(&self) -> &'static str {
+        "Fence pushes"
+    }
+
+    fn distance_meaning(&self) -> &'static str {
+        "fence advance, exact COR-locus bound for any support distribution"
+    }
+
+    fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {
+        edge_knives(part, EdgeContact::CenterOfMass, tols)
+    }
+
+    fn angle_allowance(&self, part: &Part, tols: &PartTolerances) -> f64 {
+        breakpoint_allowance(part, Breakpoints::FromCenterOfMass, tols)
+    }
+
+    fn knife_words(&self) -> KnifeWords {
+        KnifeWords {
+            what: "the CM's foot",
+            tolerance: "CM",
+            room_factor: 1.0,
+        }
+    }
+
+    fn direct_distance(
+        &self,
+        part: &Part,
+        psi: f64,
+        result: f64,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        push_step_distance(part, psi, result, tol)
+    }
+
+    fn branch_step_distance(
+        &self,
+        part: &Part,
+        psi_start: f64,
+        result: f64,
+        _arc_end: Option<f64>,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        Ok(exact_advance_until(part, psi_start, FRAC_PI_2, result, tol)?.unwrap_or(f64::INFINITY))
+    }
+
+    fn samples_supports(&self) -> bool {
+        true
+    }
+
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+        let support = input
+            .support
+            .ok_or_else(|| "a push needs a support distribution".to_string())?;
+        let mut sim = push_step_options(input.function, input.psi);
+        sim.record = input.record;
+        let s = simulate_part(
+            input.part.hull(),
+            support,
+            input.psi,
+            PI / 2.0,
+            &sim,
+            input.tol,
+        )
+        .map_err(|e| format!("the simulation failed: {e}"))?;
+        Ok(SimulatedStep {
+            travel: s.advance,
+            rotation: s.rotation,
+            trace: Some(s.trace),
+        })
     }
 }

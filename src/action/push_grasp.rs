@@ -44,13 +44,21 @@
 //! `tests/it/plan_distances.rs`); the closure phase is the squeeze distance; the ordering
 //! of the two phases is checked by simulation in `tests/it/grasp_sim.rs`.
 
+use std::f64::consts::PI;
+
+use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{push_step_distance, width, PushStepDistances};
+use super::push::PushKind;
+use super::robust::{KnifeEdge, PartTolerances};
+use super::squeeze::SqueezeKind;
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::{detect_period, push_function};
+use crate::mechanics::simulate::{push_step_options, simulate_part};
 use crate::mechanics::squeeze::squeeze_function;
+use crate::mechanics::squeeze_sim::simulate_squeeze;
 use crate::mechanics::step::{Step, StepFunction, StepOutcome};
 use crate::tol::Tolerances;
 
@@ -322,6 +330,119 @@ impl ActionModel for PushGraspModel<'_> {
         result: f64,
     ) -> Result<f64, MechanicsError> {
         self.guaranteed(psi_start, result)
+    }
+}
+
+/// The capabilities of push-grasps ([`KindMechanics`]): a push, then a squeeze from where
+/// it left the part, so each capability combines the push's and the squeeze's.
+#[derive(Debug, Clone, Copy)]
+pub struct PushGraspKind;
+
+impl KindMechanics for PushGraspKind {
+    fn name(&self) -> &'static str {
+        "push-grasp"
+    }
+
+    fn angle_key(&self) -> &'static str {
+        "push_grasp_angle_deg"
+    }
+
+    fn summary(&self) -> &'static str {
+        "Push-grasps: one jaw pushes the part flush, then the jaws squeeze"
+    }
+
+    fn distance_meaning(&self) -> &'static str {
+        "pushing jaw's normal push until flush (exact COR-locus bound) plus the jaw \
+         closure once both jaws touch"
+    }
+
+    fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {
+        // A push, then a squeeze from where it left the part: either may meet a knife edge.
+        let mut out = PushKind.knife_edges(part, tols);
+        out.extend(SqueezeKind.knife_edges(part, tols));
+        out
+    }
+
+    fn angle_allowance(&self, part: &Part, tols: &PartTolerances) -> f64 {
+        // Its breakpoints are the push function's; the push's results meet the squeeze
+        // function's breakpoints.
+        PushKind
+            .angle_allowance(part, tols)
+            .max(SqueezeKind.angle_allowance(part, tols))
+    }
+
+    fn knife_words(&self) -> KnifeWords {
+        KnifeWords {
+            what: "the CM's foot (push) or the other jaw's contact (squeeze)",
+            tolerance: "CM or vertex",
+            room_factor: 0.5,
+        }
+    }
+
+    fn direct_distance(
+        &self,
+        part: &Part,
+        psi: f64,
+        result: f64,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        push_grasp_step_distance(part, psi, result, tol)
+    }
+
+    fn unrepresentable(&self, part: &Part, tol: &Tolerances) -> Option<String> {
+        unrepresentable(part, tol)
+    }
+
+    fn refuses_branches(&self) -> Option<&'static str> {
+        // Its function composes the push and the squeeze functions: a knife edge of either
+        // would branch inside one step, which the arcs of a branching do not describe.
+        Some("set-valued outcomes are planned for pushes and squeezes, not for push-grasps")
+    }
+
+    fn branch_step_distance(
+        &self,
+        _part: &Part,
+        _psi_start: f64,
+        _result: f64,
+        _arc_end: Option<f64>,
+        _tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        Err(MechanicsError::InvalidParameter {
+            name: "plan kind",
+            requirement: "a push or a squeeze (push-grasps have no branches)",
+            value: f64::NAN,
+        })
+    }
+
+    fn samples_supports(&self) -> bool {
+        true
+    }
+
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+        // The pushing jaw pushes the part flush (the quasi-static push), then the jaws
+        // squeeze it from there (the width alone).
+        let support = input
+            .support
+            .ok_or_else(|| "a push-grasp needs a support distribution".to_string())?;
+        let sim = push_step_options(input.push_function, input.psi);
+        let pushed = simulate_part(
+            input.part.hull(),
+            support,
+            input.psi,
+            PI / 2.0,
+            &sim,
+            input.tol,
+        )
+        .map_err(|e| format!("the push failed: {e}"))?;
+        let after = angle::normalize(input.psi - pushed.rotation);
+        match simulate_squeeze(input.part.hull(), after) {
+            Some((closure, dpsi)) => Ok(SimulatedStep {
+                travel: pushed.advance + closure,
+                rotation: pushed.rotation - dpsi,
+                trace: None,
+            }),
+            None => Err("the squeeze found no stable width".into()),
+        }
     }
 }
 

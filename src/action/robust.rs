@@ -12,7 +12,7 @@
 //! - **Stable normals** (edge normals) turn by at most `asin(2δ_v/|e|)` for an edge of
 //!   length `|e|`; the CM does not move them.
 //!
-//! [`angle_allowance`] is the largest breakpoint turn plus the largest normal turn over the
+//! [`breakpoint_allowance`] is the largest breakpoint turn plus the largest normal turn over the
 //! part (a resting normal and a breakpoint may turn towards each other), added to the fence
 //! or jaw angle tolerance: a plan whose every step keeps that margin to every breakpoint
 //! acts the same on every part within the tolerances, provided no edge changes its
@@ -23,7 +23,7 @@
 //!   asin(2δ_v/|e|)` of the edge's end (push; `h` the edge's distance from the CM: turning
 //!   the edge slides the foot), or where the two jaws' contacts overlap by less than `2δ_v +
 //!   w tan asin(2δ_v/|e|)` (squeeze, `w` the width): the part may stop on that edge or go on. Such an edge is a *knife edge*
-//!   ([`knife_edges`]); so is a stable edge whose well is shallower than
+//!   ([`edge_knives`]); so is a stable edge whose well is shallower than
 //!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
 //!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
 //!   of such wells). A plan through a knife edge would hold for one side only, so
@@ -34,7 +34,6 @@
 
 use std::f64::consts::PI;
 
-use super::kind::PlanKind;
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::geometry::support_index::SupportIndex;
@@ -141,15 +140,29 @@ fn contacts_below(
     (lo, hi, low)
 }
 
-/// The hull edges of `part` whose stability for `kind` can flip within `tols`, or whose
-/// well is too shallow to count (see the module docs).
-pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<KnifeEdge> {
-    if kind == PlanKind::PushGrasp {
-        // A push, then a squeeze from where it left the part: either may meet a knife edge.
-        let mut out = knife_edges(part, PlanKind::Push, tols);
-        out.extend(knife_edges(part, PlanKind::Squeeze, tols));
-        return out;
-    }
+/// What holds a part on a hull edge, whose place along the edge decides the edge's
+/// stability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeContact {
+    /// The CM's foot on the edge (a fence push).
+    CenterOfMass,
+    /// The other jaw's contacts, projected onto the edge (a squeeze).
+    OtherJaw,
+}
+
+/// Which pairs of points the breakpoints of a step function are directions between.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Breakpoints {
+    /// The directions of the hull vertices from the CM (the push function).
+    FromCenterOfMass,
+    /// The directions between antipodal vertex pairs (the squeeze function).
+    BetweenVertices,
+}
+
+/// The hull edges of `part` whose stability under `contact` can flip within `tols`, or
+/// whose well is too shallow to count (see the module docs): what a kind's
+/// [`super::capabilities::KindMechanics::knife_edges`] is made of.
+pub fn edge_knives(part: &Part, contact: EdgeContact, tols: &PartTolerances) -> Vec<KnifeEdge> {
     let a = part.radius();
     let min_depth = MIN_WELL_DEPTH_RATIO * a;
     let hull = part.hull();
@@ -159,15 +172,15 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
     let mut out = Vec::new();
     for (k, &(pa, pb, e, len)) in edges(part).iter().enumerate() {
         let n = Vec2::new(e.y, -e.x);
-        let (offset, height, slack) = match kind {
+        let (offset, height, slack) = match contact {
             // The CM (the origin) has its foot at −pa·e from A and pb·e from B.
-            PlanKind::Push => {
+            EdgeContact::CenterOfMass => {
                 let offset = (-pa.dot(&e)).min(pb.dot(&e));
                 (offset, pa.dot(&n), tols.cm + 2.0 * tols.vertex)
             }
             // The other jaw touches the hull's lowest points along −n; their projections
             // onto the edge must overlap the edge.
-            PlanKind::Squeeze | PlanKind::PushGrasp => {
+            EdgeContact::OtherJaw => {
                 let (lo, hi, low) = contacts_below(hull, &support, pa, e, n, near);
                 let offset = if hi - lo <= near {
                     (lo).min(len - lo)
@@ -193,12 +206,14 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
             let room = if shallow {
                 0.0
             } else {
-                match kind {
+                match contact {
                     // The CM tolerance that would settle it, the vertices' share kept.
-                    PlanKind::Push => (offset.abs() - 2.0 * tols.vertex - slide).max(0.0),
+                    EdgeContact::CenterOfMass => {
+                        (offset.abs() - 2.0 * tols.vertex - slide).max(0.0)
+                    }
                     // Twice the vertex tolerance that would settle it: |offset| = 2δ_v (1 +
                     // height/|e|) to first order.
-                    PlanKind::Squeeze | PlanKind::PushGrasp => offset.abs() / (1.0 + height / len),
+                    EdgeContact::OtherJaw => offset.abs() / (1.0 + height / len),
                 }
             };
             out.push(KnifeEdge {
@@ -212,18 +227,10 @@ pub fn knife_edges(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Vec<Kn
     out
 }
 
-/// The largest angle (radians) by which a breakpoint or a stable normal of `kind`'s
-/// function of `part` can move within `tols` (see the module docs).
-pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f64 {
-    if kind == PlanKind::PushGrasp {
-        // Its breakpoints are the push function's; the push's results meet the squeeze
-        // function's breakpoints.
-        return angle_allowance(part, PlanKind::Push, tols).max(angle_allowance(
-            part,
-            PlanKind::Squeeze,
-            tols,
-        ));
-    }
+/// The largest angle (radians) by which a breakpoint of the given kind or a stable normal
+/// of `part` can move within `tols` (see the module docs): what a kind's
+/// [`super::capabilities::KindMechanics::angle_allowance`] is made of.
+pub fn breakpoint_allowance(part: &Part, breakpoints: Breakpoints, tols: &PartTolerances) -> f64 {
     let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
     // The stable normals' largest turn, then the breakpoints': an orientation resting on a
     // normal meets the next action at `r + δ`, so its distance to a breakpoint shrinks by
@@ -236,13 +243,13 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
     }
     let mut worst = 0.0f64;
     let h = part.hull();
-    match kind {
-        PlanKind::Push => {
+    match breakpoints {
+        Breakpoints::FromCenterOfMass => {
             for v in h {
                 worst = worst.max(turn(tols.cm + tols.vertex, v.norm()));
             }
         }
-        PlanKind::Squeeze | PlanKind::PushGrasp => {
+        Breakpoints::BetweenVertices => {
             if tols.vertex > 0.0 {
                 for (i, v) in h.iter().enumerate() {
                     for w in &h[i + 1..] {
@@ -258,6 +265,7 @@ pub fn angle_allowance(part: &Part, kind: PlanKind, tols: &PartTolerances) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::action::kind::PlanKind;
     use crate::tol::Tolerances;
 
     fn part(v: &[(f64, f64)], cm: Option<(f64, f64)>) -> Part {
@@ -311,7 +319,7 @@ mod tests {
         let p = part(&RECT, None);
         let t = PartTolerances::default_for(&p);
         for kind in PlanKind::ALL {
-            assert!(knife_edges(&p, kind, &t).is_empty(), "{kind}");
+            assert!(kind.knife_edges(&p, &t).is_empty(), "{kind}");
         }
     }
 
@@ -320,14 +328,14 @@ mod tests {
         // The CM 0.001 mm inside the end x = 60 of the bottom edge.
         let p = part(&RECT, Some((59.999, 12.5)));
         let t = PartTolerances::default_for(&p);
-        let k = knife_edges(&p, PlanKind::Push, &t);
+        let k = PlanKind::Push.knife_edges(&p, &t);
         assert!(
             k.iter()
                 .any(|e| e.hull_edge == 0 && (e.offset - 0.001).abs() < 1e-9),
             "{k:?}"
         );
         // The squeeze function does not depend on the CM.
-        assert!(knife_edges(&p, PlanKind::Squeeze, &t).is_empty());
+        assert!(PlanKind::Squeeze.knife_edges(&p, &t).is_empty());
     }
 
     #[test]
@@ -342,10 +350,10 @@ mod tests {
             cm: 0.5,
             vertex: 0.0,
         };
-        let k = knife_edges(&p, PlanKind::Push, &near);
+        let k = PlanKind::Push.knife_edges(&p, &near);
         assert_eq!(k.len(), 2, "{k:?}");
         assert!(k.iter().all(|e| (e.room - 1.0).abs() < 1e-9));
-        assert!(knife_edges(&p, PlanKind::Push, &far).is_empty());
+        assert!(PlanKind::Push.knife_edges(&p, &far).is_empty());
     }
 
     #[test]
@@ -357,18 +365,18 @@ mod tests {
         };
         let nearest = 30f64.hypot(12.5);
         let want = (0.1 / nearest).asin();
-        assert!((angle_allowance(&p, PlanKind::Push, &t) - want).abs() < 1e-15);
-        assert_eq!(angle_allowance(&p, PlanKind::Squeeze, &t), 0.0);
+        assert!((PlanKind::Push.angle_allowance(&p, &t) - want).abs() < 1e-15);
+        assert_eq!(PlanKind::Squeeze.angle_allowance(&p, &t), 0.0);
         // Vertices off by 0.1: the breakpoints' turn plus the short edges' normals' turn.
         let t = PartTolerances {
             cm: 0.0,
             vertex: 0.1,
         };
         let want = (0.1 / nearest).asin() + (0.2f64 / 25.0).asin();
-        assert!((angle_allowance(&p, PlanKind::Push, &t) - want).abs() < 1e-15);
+        assert!((PlanKind::Push.angle_allowance(&p, &t) - want).abs() < 1e-15);
         // The nearest vertex pair (a short edge's ends) and the short edges' normals.
         let want = 2.0 * (0.2f64 / 25.0).asin();
-        let got = angle_allowance(&p, PlanKind::Squeeze, &t);
+        let got = PlanKind::Squeeze.angle_allowance(&p, &t);
         assert!((got - want).abs() < 1e-15, "{got} vs {want}");
     }
 }

@@ -1,11 +1,16 @@
 //! Parallel-jaw squeezes: the squeeze function and the jaw closure of
 //! [`SqueezeStepDistances`].
 
-use super::distance::SqueezeStepDistances;
+use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
+use super::distance::{squeeze_step_distance, SqueezeStepDistances};
+use super::robust::{
+    breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
+};
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::squeeze::squeeze_function;
+use crate::mechanics::squeeze_sim::simulate_squeeze;
 use crate::tol::Tolerances;
 
 /// Squeezes with frictionless parallel jaws at any world angle.
@@ -29,5 +34,83 @@ pub fn squeeze_model<'p>(part: &'p Part, tol: &Tolerances) -> SqueezeModel<'p> {
 impl StepDistances for SqueezeStepDistances<'_> {
     fn step_distance(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         Ok(self.get(psi_start, result))
+    }
+}
+
+/// The capabilities of parallel-jaw squeezes ([`KindMechanics`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SqueezeKind;
+
+impl KindMechanics for SqueezeKind {
+    fn name(&self) -> &'static str {
+        "squeeze"
+    }
+
+    fn angle_key(&self) -> &'static str {
+        "squeeze_angle_deg"
+    }
+
+    fn summary(&self) -> &'static str {
+        "Frictionless parallel-jaw squeezes"
+    }
+
+    fn distance_meaning(&self) -> &'static str {
+        "jaw closure once both jaws touch (exact for frictionless jaws)"
+    }
+
+    fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {
+        edge_knives(part, EdgeContact::OtherJaw, tols)
+    }
+
+    fn angle_allowance(&self, part: &Part, tols: &PartTolerances) -> f64 {
+        breakpoint_allowance(part, Breakpoints::BetweenVertices, tols)
+    }
+
+    fn knife_words(&self) -> KnifeWords {
+        KnifeWords {
+            what: "the other jaw's contact",
+            tolerance: "vertex",
+            room_factor: 0.5,
+        }
+    }
+
+    fn direct_distance(
+        &self,
+        part: &Part,
+        psi: f64,
+        result: f64,
+        _tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        Ok(squeeze_step_distance(part, psi, result))
+    }
+
+    fn branch_step_distance(
+        &self,
+        part: &Part,
+        psi_start: f64,
+        result: f64,
+        arc_end: Option<f64>,
+        _tol: &Tolerances,
+    ) -> Result<f64, MechanicsError> {
+        Ok(squeeze_step_distance(
+            part,
+            psi_start,
+            arc_end.unwrap_or(result),
+        ))
+    }
+
+    fn samples_supports(&self) -> bool {
+        false
+    }
+
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+        match simulate_squeeze(input.part.hull(), input.psi) {
+            Some((closure, dpsi)) => Ok(SimulatedStep {
+                travel: closure,
+                rotation: -dpsi,
+                trace: None,
+            }),
+            None => Err("the squeeze found no stable width".into()),
+        }
     }
 }

@@ -741,7 +741,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     opts.validate()?;
     let d = diameter(part);
     let pt = opts.part_tolerances_for(part);
-    let knives = crate::action::robust::knife_edges(part, PlanKind::Push, &pt);
+    let knives = PlanKind::Push.knife_edges(part, &pt);
     if !knives.is_empty() {
         let names: Vec<String> = knives
             .iter()
@@ -761,7 +761,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         });
     }
     let tol = opts.tolerances;
-    let allowance = crate::action::robust::angle_allowance(part, PlanKind::Push, &pt);
+    let allowance = PlanKind::Push.angle_allowance(part, &pt);
     let f = crate::mechanics::push::push_function(part, &tol);
     // A part symmetric only to within its tolerances is planned on its symmetrized push
     // function, every margin also keeping the difference ignored (as `plan` does,

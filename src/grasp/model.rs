@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use super::closure::critical_convergence;
 use crate::action::kind::PlanKind;
 use crate::action::push_grasp::unwrapped_result;
-use crate::action::robust::{angle_allowance, knife_edges, PartTolerances};
+use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::geometry::{polygon::Part, radius::PiecewiseSinusoid};
 use crate::mechanics::align::exact_advance;
@@ -184,8 +184,9 @@ impl<'p> GraspModel<'p> {
         }
         peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
         let tols = PartTolerances::default_for(part);
-        let knife_margin = tol.angle + angle_allowance(part, PlanKind::Push, &tols);
-        let knives = knife_edges(part, PlanKind::Push, &tols)
+        let knife_margin = tol.angle + PlanKind::Push.angle_allowance(part, &tols);
+        let knives = PlanKind::Push
+            .knife_edges(part, &tols)
             .iter()
             .map(|k| angle::normalize(k.normal))
             .collect();

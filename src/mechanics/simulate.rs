@@ -60,10 +60,11 @@ use crate::math::Vec2;
 use crate::mechanics::cor::cor_from;
 use crate::mechanics::distance::DiskFence;
 use crate::mechanics::error::MechanicsError;
+use crate::mechanics::step::StepFunction;
 use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::{angle, tol};
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Relative change of the advance allowed when the step is halved (from 1/200 of the
 /// rotation), checked by the tests ([`tol::SIMULATION_STEP`]).
@@ -408,6 +409,31 @@ pub fn simulate_disk(
         opts,
         tol,
     )
+}
+
+/// The smallest simulator step near a breakpoint (radians; see [`crate::evidence`]), which bounds the cost of
+/// a push from a start within round-off of a breakpoint.
+pub const MIN_SIM_STEP: f64 = 2e-6;
+
+/// The simulator's options for a push from `psi`: the default step (1/400 rad), or half
+/// the distance from `psi` to the nearest breakpoint when that is smaller, down to
+/// [`MIN_SIM_STEP`]. Near an unstable equilibrium the rotation starts arbitrarily slowly and
+/// a fixed step overshoots the advance badly: a 60 × 25 rectangle pushed from 6·10⁻⁶ rad
+/// off its diagonal advances 256 mm with steps of 1/400 rad, 52.9 with 1/4000, 37.2 with
+/// 1/40000 and 36.7 with 1/400000 (the converged figure, far under the bound of 385 mm).
+pub fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
+    let delta = function
+        .breakpoints()
+        .map(|b| {
+            let d = (psi - b).rem_euclid(2.0 * PI);
+            d.min(2.0 * PI - d)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let default = SimOptions::default();
+    SimOptions {
+        max_step: (0.5 * delta).clamp(MIN_SIM_STEP, default.max_step),
+        ..default
+    }
 }
 
 #[cfg(test)]

@@ -138,3 +138,46 @@ pub fn simulate_squeeze(hull: &[Vec2], psi: f64) -> Option<(f64, f64)> {
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tol::Tolerances;
+
+    fn rect() -> crate::geometry::polygon::Part {
+        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
+    }
+
+    #[test]
+    fn a_squeeze_of_a_rectangle_turns_to_its_narrow_width() {
+        let p = rect();
+        // 10° off the long side facing the jaw: turns back to ψ = 90° (width 25).
+        let psi = (90.0f64 + 10.0).to_radians();
+        let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
+        let w0 = 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
+        assert!((closure - (w0 - 25.0)).abs() < 1e-9, "{closure}");
+        assert!((dpsi + 10f64.to_radians()).abs() < 1e-9, "{dpsi}");
+        // A start on a flush edge (a width minimum, within round-off) stays there, on
+        // either side of the event.
+        for psi in [
+            PI / 2.0,
+            PI / 2.0 + 1e-12,
+            PI / 2.0 - 1e-12,
+            0.0,
+            3.0 * PI / 2.0,
+        ] {
+            let (closure, dpsi) = simulate_squeeze(p.hull(), psi).unwrap();
+            assert!(
+                closure.abs() < 1e-9 && dpsi.abs() < 1e-9,
+                "{psi}: {closure} {dpsi}"
+            );
+        }
+        // At a width maximum (the diagonal) the squeeze is balanced either way: no answer
+        // is forced; just off it, each side goes to its own minimum.
+        let diag = (25.0f64).atan2(60.0);
+        let (_, a) = simulate_squeeze(p.hull(), diag - 1e-3).unwrap();
+        let (_, b) = simulate_squeeze(p.hull(), diag + 1e-3).unwrap();
+        assert!(a < 0.0 && b > 0.0, "{a} {b}");
+    }
+}

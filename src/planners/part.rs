@@ -9,7 +9,7 @@
 //! [`PartPlan::report`]`.is_verified()` before writing it anywhere.
 
 use crate::action::branches::Branching;
-use crate::action::robust::{angle_allowance, knife_edges, KnifeEdge, PartTolerances};
+use crate::action::robust::{KnifeEdge, PartTolerances};
 use crate::action::symmetric::SymmetrizedModel;
 use crate::action::{kind::PlanKind, model::ActionModel};
 use crate::geometry::polygon::Part;
@@ -91,21 +91,19 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
     let tols = opts
         .part_tolerances
         .unwrap_or_else(|| PartTolerances::default_for(part));
-    let knives = knife_edges(part, kind, &tols);
+    let knives = kind.knife_edges(part, &tols);
     if !knives.is_empty() && nearly_round(part, &knives) {
         return Err(PlanError::Unorientable {
             reason: knife_reason(part, kind, &tols, &knives),
         }
         .into());
     }
-    if kind == PlanKind::PushGrasp {
-        if let Some(reason) = crate::action::push_grasp::unrepresentable(part, &opts.tolerances) {
-            return Err(PlanError::Unorientable { reason }.into());
-        }
+    if let Some(reason) = kind.mechanics().unrepresentable(part, &opts.tolerances) {
+        return Err(PlanError::Unorientable { reason }.into());
     }
     // Every breakpoint and stable normal may move by the allowance on a part within the
     // tolerances: the steps keep it on top of the fence or jaw angle tolerance.
-    let allowance = angle_allowance(part, kind, &tols);
+    let allowance = kind.angle_allowance(part, &tols);
     if opts.angle_tolerance + allowance >= 0.25 * std::f64::consts::PI {
         return Err(PlanError::Unorientable {
             reason: format!(
@@ -265,15 +263,8 @@ fn knife_reason(
     let n = part.hull().len();
     let exact = part.length_tolerance(&crate::tol::Tolerances::default());
     let describe = |k: &KnifeEdge| {
-        let (what, tolerance, room) = match kind {
-            PlanKind::Push => ("the CM's foot", "CM", k.room),
-            PlanKind::Squeeze => ("the other jaw's contact", "vertex", 0.5 * k.room),
-            PlanKind::PushGrasp => (
-                "the CM's foot (push) or the other jaw's contact (squeeze)",
-                "CM or vertex",
-                0.5 * k.room,
-            ),
-        };
+        let words = kind.mechanics().knife_words();
+        let (what, tolerance, room) = (words.what, words.tolerance, words.room_factor * k.room);
         let at = if k.offset.abs() <= exact {
             format!(
                 "{what} lies exactly at its end (a neutral equilibrium: the part may balance \

@@ -77,8 +77,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         cm: design.cm_tolerance,
         vertex: design.vertex_tolerance,
     };
-    let allowance =
-        crate::action::robust::angle_allowance(part, crate::action::PlanKind::Push, &pt);
+    let allowance = crate::action::PlanKind::Push.angle_allowance(part, &pt);
     let margin_needed = (eps + allowance).max(tol.angle);
     let sm = design.start_margin_deg.to_radians();
     let mut fences = Vec::new();
@@ -339,15 +338,15 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             return out;
         }
     }
-    let allowance = crate::action::robust::angle_allowance(
-        part,
-        crate::action::PlanKind::Push,
-        &crate::action::robust::PartTolerances {
-            cm: design.cm_tolerance,
-            vertex: design.vertex_tolerance,
-        },
-    )
-    .to_degrees();
+    let allowance = crate::action::PlanKind::Push
+        .angle_allowance(
+            part,
+            &crate::action::robust::PartTolerances {
+                cm: design.cm_tolerance,
+                vertex: design.vertex_tolerance,
+            },
+        )
+        .to_degrees();
     if !close(design.angle_allowance_deg, allowance, 1.0) {
         push(
             "angle_allowance_deg".into(),

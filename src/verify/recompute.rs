@@ -9,7 +9,6 @@
 
 use std::f64::consts::PI;
 
-use crate::action::distance::{push_step_distance, squeeze_step_distance};
 use crate::action::kind::PlanKind;
 use crate::angle;
 use crate::geometry::polygon::Part;
@@ -60,14 +59,7 @@ pub(super) fn direct_distance(
     result: f64,
     tol: &Tolerances,
 ) -> Result<f64, String> {
-    let d = match kind {
-        PlanKind::Push => push_step_distance(part, psi, result, tol).map_err(|e| e.to_string()),
-        PlanKind::Squeeze => Ok(squeeze_step_distance(part, psi, result)),
-        PlanKind::PushGrasp => {
-            crate::action::push_grasp::push_grasp_step_distance(part, psi, result, tol)
-                .map_err(|e| e.to_string())
-        }
-    };
+    let d = kind.mechanics().direct_distance(part, psi, result, tol);
     d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
 }
 

@@ -9,7 +9,7 @@ use super::branches::verify_branching;
 use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
-use crate::action::robust::{angle_allowance, PartTolerances};
+use crate::action::robust::PartTolerances;
 use crate::geometry::polygon::Part;
 use crate::plan::error::PlanError;
 use crate::plan::StrategyFile;
@@ -173,7 +173,7 @@ pub fn verify_strategy(
         None => None,
     };
     // How far the breakpoints and normals move within the stated tolerances.
-    let allowance = stated_tols.map_or(0.0, |t| angle_allowance(part, file.kind, &t));
+    let allowance = stated_tols.map_or(0.0, |t| file.kind.angle_allowance(part, &t));
     let (report, recomputed, symmetry_slack) = match &branching {
         Some(b) => {
             let (report, recomputed) = verify_branching(b, part, &angles, plan.start_margin, tol)?;

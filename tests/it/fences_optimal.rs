@@ -9,7 +9,7 @@
 use std::f64::consts::PI;
 
 use proptest::prelude::*;
-use pushplan::action::robust::{angle_allowance, PartTolerances};
+use pushplan::action::robust::PartTolerances;
 use pushplan::action::PlanKind;
 use pushplan::angle;
 use pushplan::fences::{
@@ -36,7 +36,7 @@ impl<'a> Check<'a> {
     fn new(part: &'a Part, belt: &Belt) -> Self {
         let tol = Tolerances::default();
         let opts = DesignOptions::default();
-        let lambda = angle_allowance(part, PlanKind::Push, &PartTolerances::default_for(part));
+        let lambda = PlanKind::Push.angle_allowance(part, &PartTolerances::default_for(part));
         let eps = opts.angle_tolerance;
         let step = ANGLE_STEP_DEG.to_radians();
         let mut betas = Vec::new();

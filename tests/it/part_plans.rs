@@ -147,7 +147,7 @@ fn knife_edged(p: &pushplan::geometry::Part, kind: PlanKind) -> bool {
         cm: 0.0,
         vertex: 0.0,
     };
-    !pushplan::action::robust::knife_edges(p, kind, &none).is_empty()
+    !kind.knife_edges(p, &none).is_empty()
 }
 
 fn check(v: Vec<Vec2>) -> Result<(), TestCaseError> {

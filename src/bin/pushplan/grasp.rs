@@ -225,7 +225,7 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     let tols = args.tolerances.part_tolerances(&part)?;
     // The ranges hold for a jaw up to the angle tolerance off and for a part as made
     // (breakpoints moved by the allowance).
-    let allowance = pushplan::action::robust::angle_allowance(&part, PlanKind::Push, &tols);
+    let allowance = PlanKind::Push.angle_allowance(&part, &tols);
     let shrink = args.tolerances.angle_tol.to_radians() + allowance;
     let ranges = pushplan::grasp::eroded(&model.ranges(args.opening, kappa), shrink);
     let verdict = args.orientation.map(|o| {

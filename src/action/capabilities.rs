@@ -1,0 +1,140 @@
+//! What a plan kind gives beyond its action model ([`super::model::ActionModel`]): its
+//! names, its robustness to the part's tolerances (knife edges and the angle allowance),
+//! the direct distance that verification recomputes, the distance of a step onto a knife
+//! edge, and one step of the Monte-Carlo evidence. Each kind's file implements
+//! [`KindMechanics`]; [`super::kind::PlanKind::mechanics`] is the one list that names them.
+
+use crate::geometry::polygon::Part;
+use crate::mechanics::error::MechanicsError;
+use crate::mechanics::support::Support;
+use crate::mechanics::StepFunction;
+use crate::tol::Tolerances;
+
+use super::robust::{KnifeEdge, PartTolerances};
+
+/// How a knife-edge refusal names what sits at the edge's end (see
+/// [`KindMechanics::knife_words`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnifeWords {
+    /// What lies near the edge's end: "the CM's foot", "the other jaw's contact".
+    pub what: &'static str,
+    /// Which tolerance would settle it: "CM", "vertex".
+    pub tolerance: &'static str,
+    /// That tolerance, per unit of the knife edge's [`KnifeEdge::room`].
+    pub room_factor: f64,
+}
+
+/// What one simulated step of the evidence sees ([`KindMechanics::simulate_step`]).
+#[derive(Debug, Clone, Copy)]
+pub struct StepInput<'a> {
+    /// The part.
+    pub part: &'a Part,
+    /// The run's support distribution, for a kind that samples one
+    /// ([`KindMechanics::samples_supports`]).
+    pub support: Option<&'a Support>,
+    /// The part-frame normal facing the action when it starts (radians).
+    pub psi: f64,
+    /// The kind's step function of the part.
+    pub function: &'a StepFunction,
+    /// The part's push function (for kinds that push first).
+    pub push_function: &'a StepFunction,
+    /// Whether to record the trace of the rotation against the travel.
+    pub record: bool,
+    /// The numeric tolerances.
+    pub tol: &'a Tolerances,
+}
+
+/// One simulated step: the travel of the fence or jaws, and the turn of the normal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulatedStep {
+    /// The travel (part units).
+    pub travel: f64,
+    /// The rotation, in the simulator's sign: the normal facing the action goes from `ψ` to
+    /// `ψ − rotation`.
+    pub rotation: f64,
+    /// `(|rotation|, travel)` samples of a quasi-static push, when the kind's step is one
+    /// (a push may be stopped where it meets a knife edge); `None` for a step whose travel
+    /// does not depend on the support (a squeeze).
+    pub trace: Option<Vec<(f64, f64)>>,
+}
+
+/// The capabilities of one plan kind (module docs). Implemented by a unit type in the
+/// kind's own file.
+pub trait KindMechanics: Sync {
+    /// The kind's name in file names, the command line and messages (`push`, `squeeze`,
+    /// `push-grasp`).
+    fn name(&self) -> &'static str;
+
+    /// The key of a step's angle in strategy files (`push_angle_deg`).
+    fn angle_key(&self) -> &'static str;
+
+    /// What the kind's actions are, in a few words (command-line help).
+    fn summary(&self) -> &'static str;
+
+    /// What the kind's guaranteed distances measure, in words.
+    fn distance_meaning(&self) -> &'static str;
+
+    /// The hull edges of `part` whose stability for this kind can flip within `tols`, or
+    /// whose well is too shallow to count ([`crate::action::robust`]).
+    fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge>;
+
+    /// The largest angle (radians) by which a breakpoint or a stable normal of this
+    /// kind's function of `part` can move within `tols` ([`crate::action::robust`]).
+    fn angle_allowance(&self, part: &Part, tols: &PartTolerances) -> f64;
+
+    /// How a refusal names a knife edge of this kind.
+    fn knife_words(&self) -> KnifeWords;
+
+    /// The guaranteed distance of a step from `psi` to `result` computed directly from the
+    /// part's geometry (no table), which verification recomputes every stated distance
+    /// with.
+    ///
+    /// # Errors
+    ///
+    /// The kind's distance failed (a start at an unstable equilibrium).
+    fn direct_distance(
+        &self,
+        part: &Part,
+        psi: f64,
+        result: f64,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError>;
+
+    /// Why this kind's step function cannot represent `part`, if it cannot (a push-grasp
+    /// whose push and squeeze functions do not compose into a step function).
+    fn unrepresentable(&self, _part: &Part, _tol: &Tolerances) -> Option<String> {
+        None
+    }
+
+    /// `Some(why)` when plans of this kind cannot have set-valued outcomes
+    /// ([`crate::action::branches`]).
+    fn refuses_branches(&self) -> Option<&'static str> {
+        None
+    }
+
+    /// The guaranteed distance of a step from `psi_start` that ends on the knife-edge
+    /// branch `result`; `arc_end` is where the arc of that branch ends, when it is one.
+    ///
+    /// # Errors
+    ///
+    /// The kind's distance failed, or the kind has no branches.
+    fn branch_step_distance(
+        &self,
+        part: &Part,
+        psi_start: f64,
+        result: f64,
+        arc_end: Option<f64>,
+        tol: &Tolerances,
+    ) -> Result<f64, MechanicsError>;
+
+    /// Whether a simulated step needs a support distribution (a push does; the width alone
+    /// decides a squeeze).
+    fn samples_supports(&self) -> bool;
+
+    /// Simulates one step of the evidence ([`crate::evidence`]).
+    ///
+    /// # Errors
+    ///
+    /// Why the simulation could not finish, in words.
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String>;
+}
