@@ -12,12 +12,16 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use pushplan::batch::{run_batch, write_synthetic_catalog, BatchOptions, Shard};
+use pushplan::batch::{run_batch, BatchOptions, Shard};
 use pushplan::catalog::CatalogOptions;
 use pushplan::evidence::{compute, default_seed, DEFAULT_RUNS};
 use pushplan::plan::PlanKind;
 use pushplan::planners::part::plan_part;
 use pushplan::planners::PlanOptions;
+
+#[path = "../tests/it/synthetic.rs"]
+mod synthetic;
+use synthetic::write_synthetic_catalog;
 
 fn batch(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
@@ -52,7 +56,7 @@ fn batch(c: &mut Criterion) {
 fn evidence(c: &mut Criterion) {
     let tol = pushplan::Tolerances::default();
     let part = pushplan::io::parse_part(
-        &pushplan::batch::synthetic_part("p", 3, 32).to_ron_string(),
+        &synthetic::synthetic_part("p", 3, 32).to_ron_string(),
         "p.ron",
     )
     .unwrap();

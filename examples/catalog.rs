@@ -5,10 +5,13 @@
 //! ```
 //!
 //! Part `i` is `DIR/part-<i>.ron`, a random star-shaped polygon
-//! ([`pushplan::batch::synthetic_part`]) of 8 to 64 vertices by default; the same
+//! (`synthetic_part` of `tests/it/synthetic.rs`) of 8 to 64 vertices by default; the same
 //! arguments always give the same files.
 
 use std::process::ExitCode;
+
+#[path = "../tests/it/synthetic.rs"]
+mod synthetic;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -34,7 +37,7 @@ fn main() -> ExitCode {
                 "need 3 <= MIN_VERTICES <= MAX_VERTICES, got {lo} and {hi}"
             ));
         }
-        pushplan::batch::write_synthetic_catalog(dir.as_ref(), count as usize, seed, lo..=hi)
+        synthetic::write_synthetic_catalog(dir.as_ref(), count as usize, seed, lo..=hi)
             .map(|p| p.len())
             .map_err(|e| format!("{dir}: {e}"))
     };

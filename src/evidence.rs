@@ -107,7 +107,7 @@ impl Evidence {
 /// hash and the kind, so that a plan's evidence is reproducible and files are byte-stable.
 pub fn default_seed(part: &Part, kind: PlanKind) -> u64 {
     let text = format!("{}:{}", part.geometry_hash(), kind.name());
-    crate::batch::stable_hash(text.as_bytes())
+    crate::batch::hash::stable_hash(text.as_bytes())
 }
 
 /// `v₊ − v₋` for the support vertices `v₊`, `v₋` of the hull in directions `±u(ψ)`.

@@ -6,9 +6,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use pushplan::batch::{write_synthetic_catalog, BatchReport};
+use pushplan::batch::BatchReport;
 
 use crate::cli_support::{root, run, text};
+use crate::synthetic::write_synthetic_catalog;
 
 fn batch(dir: &Path, args: &[&str]) -> std::process::Output {
     let mut a = vec!["batch"];

@@ -42,6 +42,7 @@ mod planners;
 mod push_grasp_plans;
 mod step_distance_tables;
 mod strategies;
+mod synthetic;
 mod tolerances;
 mod verify_fields;
 

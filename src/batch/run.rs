@@ -1,0 +1,422 @@
+//! The run of a batch: every part of a shard planned in parallel, streamed to the report.
+
+use std::collections::HashMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::batch::error::BatchError;
+use crate::batch::fences::job::{design_part, record};
+use crate::batch::hash::{stable_hash, states_fingerprint, stem_bytes};
+use crate::batch::options::BatchOptions;
+use crate::batch::record::{FailureReason, PartRecord, PlanRecord, PlanState};
+use crate::batch::report::{BatchReport, BatchSummary, REPORT_FORMAT};
+use crate::batch::walk::{scan, WalkItem, Walker};
+use crate::catalog::{plan_parts, CatalogFailure};
+use crate::plan::PlanKind;
+
+/// Progress of [`run_batch`], once per part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BatchProgress {
+    /// Parts done so far.
+    pub done: usize,
+    /// Parts in the shard.
+    pub total: usize,
+}
+
+/// The outcome of [`run_batch`].
+#[derive(Debug, Clone)]
+pub struct BatchOutcome {
+    /// The summary.
+    pub summary: BatchSummary,
+    /// The report's path, when written.
+    pub report_path: Option<PathBuf>,
+    /// The failed parts' records (for messages), in the order they finished.
+    pub failures: Vec<PartRecord>,
+}
+
+/// Checks that a part name is one file-name component that stays inside the output folder:
+/// not empty, no `/`, `\` or NUL, not starting with `.`, at most 200 bytes.
+fn check_name(name: &str) -> Result<(), String> {
+    if name.is_empty() {
+        return Err("the name is empty".into());
+    }
+    if name.contains(['/', '\\', '\0']) {
+        return Err(format!("{name:?} contains a path separator or NUL"));
+    }
+    if name.starts_with('.') {
+        return Err(format!("{name:?} starts with `.`"));
+    }
+    if name.len() > 200 {
+        return Err(format!(
+            "the name is {} bytes long (at most 200)",
+            name.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Whether `path` holds a current plan: its header states `fingerprint`, and it is a
+/// strategy file of `kind` for part `name` with geometry hash `hash`.
+fn is_current(path: &Path, fingerprint: &str, name: &str, hash: &str, kind: PlanKind) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    if !states_fingerprint(&text, fingerprint) {
+        return false;
+    }
+    match ron::from_str::<crate::plan::StrategyFile>(&text) {
+        Ok(f) => f.part == name && f.geometry_hash == hash && f.kind == kind,
+        Err(_) => false,
+    }
+}
+
+fn record_for(
+    source: &Path,
+    name: &str,
+    opts: &BatchOptions,
+    reason: FailureReason,
+    message: String,
+) -> PartRecord {
+    let mut plans: Vec<PlanRecord> = opts
+        .catalog
+        .kinds
+        .iter()
+        .map(|k| PlanRecord {
+            reason: Some(reason),
+            message: Some(message.clone()),
+            ..PlanRecord::new(
+                k.name(),
+                format!("{name}.{}.ron", k.name()),
+                PlanState::Failed,
+            )
+        })
+        .collect();
+    if opts.fences.is_some() {
+        let mut rec = record(name, PlanState::Failed);
+        rec.reason = Some(reason);
+        rec.message = Some(message);
+        plans.push(rec);
+    }
+    PartRecord {
+        source: source.display().to_string(),
+        name: name.to_string(),
+        geometry_hash: None,
+        plans,
+    }
+}
+
+/// Plans one input: loads it, skips current plans, plans the rest with
+/// [`plan_parts`] and writes them.
+fn plan_input(
+    path: &Path,
+    clash_with: Option<&Path>,
+    opts: &BatchOptions,
+    header: &str,
+    fingerprint: &str,
+    fences_header: Option<&(String, String)>,
+) -> PartRecord {
+    let kinds = &opts.catalog.kinds;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if let Some(first) = clash_with {
+        let msg = format!(
+            "{}: the name {name:?} is also the name of {} (an earlier input): its plans \
+             would overwrite that one's; rename one of them",
+            path.display(),
+            first.display()
+        );
+        return record_for(path, &name, opts, FailureReason::NameClash, msg);
+    }
+    if let Err(m) = check_name(&name) {
+        let msg = format!("{}: not usable as an output name: {m}", path.display());
+        return record_for(path, &name, opts, FailureReason::BadName, msg);
+    }
+    let part =
+        match crate::io::load_part_opts(path, &opts.catalog.plan.tolerances, &opts.catalog.dxf) {
+            Ok(p) => p,
+            Err(e) => {
+                return record_for(path, &name, opts, FailureReason::BadPart, format!("{e:#}"));
+            }
+        };
+    if part.name() != name {
+        let msg = format!(
+            "{}: field `name`: the part's name {:?} differs from the file name {name:?}",
+            path.display(),
+            part.name()
+        );
+        return record_for(path, &name, opts, FailureReason::BadName, msg);
+    }
+    let hash = part.geometry_hash();
+    let mut plans: Vec<Option<PlanRecord>> = vec![None; kinds.len()];
+    let mut todo = Vec::new();
+    for (i, &k) in kinds.iter().enumerate() {
+        let file = format!("{name}.{}.ron", k.name());
+        if is_current(&opts.out_dir.join(&file), fingerprint, &name, &hash, k) {
+            plans[i] = Some(PlanRecord::new(k.name(), file, PlanState::Current));
+        } else {
+            todo.push(k);
+        }
+    }
+    if !todo.is_empty() {
+        let mut copts = opts.catalog.clone();
+        copts.kinds = todo;
+        copts.header = header.to_string();
+        for entry in plan_parts(&[path.to_path_buf()], &copts, &|_| {}) {
+            let i = kinds.iter().position(|&k| k == entry.kind).unwrap_or(0);
+            let out = opts.out_dir.join(&entry.file_name);
+            let mut rec = PlanRecord::new(
+                entry.kind.name(),
+                entry.file_name.clone(),
+                PlanState::Failed,
+            );
+            match entry.outcome {
+                Ok(planned) => match crate::fsutil::write_atomically(&out, planned.text.as_bytes())
+                {
+                    Ok(()) => {
+                        rec.state = PlanState::Written;
+                        rec.steps = Some(planned.file.steps.len());
+                    }
+                    Err(e) => {
+                        rec.reason = Some(FailureReason::Write);
+                        rec.message = Some(format!("writing {}: {e}", out.display()));
+                    }
+                },
+                Err(
+                    f @ CatalogFailure::Plan {
+                        unorientable: true, ..
+                    },
+                ) => {
+                    rec.state = PlanState::NoPlan;
+                    rec.message = Some(f.to_string());
+                    // No file may claim a plan that does not exist.
+                    if out.is_file() {
+                        if let Err(e) = std::fs::remove_file(&out) {
+                            rec.state = PlanState::Failed;
+                            rec.reason = Some(FailureReason::Write);
+                            rec.message =
+                                Some(format!("{f}; removing the stale {}: {e}", out.display()));
+                        }
+                    }
+                }
+                Err(f) => {
+                    rec.reason = Some(match f {
+                        CatalogFailure::BadPart { .. } => FailureReason::BadPart,
+                        CatalogFailure::NameMismatch { .. } => FailureReason::BadName,
+                        CatalogFailure::Plan { .. } => FailureReason::Planner,
+                        CatalogFailure::NotVerified { .. } => FailureReason::NotVerified,
+                        CatalogFailure::Evidence { .. } => FailureReason::Evidence,
+                        CatalogFailure::Render { .. } => FailureReason::Write,
+                    });
+                    rec.message = Some(f.to_string());
+                }
+            }
+            plans[i] = Some(rec);
+        }
+    }
+    let mut plans: Vec<PlanRecord> = plans.into_iter().flatten().collect();
+    if let (Some(job), Some((fheader, ffingerprint))) = (&opts.fences, fences_header) {
+        plans.push(design_part(
+            &part,
+            &name,
+            &hash,
+            job,
+            &opts.out_dir,
+            fheader,
+            ffingerprint,
+        ));
+    }
+    PartRecord {
+        source: path.display().to_string(),
+        name,
+        geometry_hash: Some(hash),
+        plans,
+    }
+}
+
+/// Plans the shard `opts.shard` of the catalog under `inputs`: a first pass ([`scan`]),
+/// then every part of the shard in parallel, streamed (each part's record goes to a
+/// temporary file as it finishes; memory does not grow with the catalog beyond the clash
+/// check). `progress` is called once per part, from the planning threads.
+///
+/// # Errors
+///
+/// [`BatchError`] for a missing input, a catalog without part files, an output folder that
+/// cannot be created, or a report that cannot be written. A part's own failure is in its
+/// record.
+pub fn run_batch(
+    inputs: &[PathBuf],
+    opts: &BatchOptions,
+    progress: &(dyn Fn(BatchProgress) + Sync),
+) -> Result<BatchOutcome, BatchError> {
+    let start = Instant::now();
+    let catalog = scan(Walker::new(inputs)?, opts.shard);
+    if catalog.files == 0 {
+        return Err(BatchError::NoParts {
+            paths: inputs
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    let out_err = |path: &Path, e: std::io::Error| BatchError::Output {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    std::fs::create_dir_all(&opts.out_dir).map_err(|e| out_err(&opts.out_dir, e))?;
+    if !opts.out_dir.is_dir() {
+        return Err(BatchError::Output {
+            path: opts.out_dir.clone(),
+            message: "not a folder".into(),
+        });
+    }
+    let header = opts.header();
+    let fingerprint = opts.fingerprint();
+    let fences_header = opts.fences_header();
+    // Records stream to a temporary file in the output folder (removed if the run stops).
+    let records = tempfile::Builder::new()
+        .prefix(".pushplan-records")
+        .tempfile_in(&opts.out_dir)
+        .map_err(|e| out_err(&opts.out_dir, e))?;
+    let sink = Mutex::new((
+        std::io::BufWriter::new(
+            records
+                .as_file()
+                .try_clone()
+                .map_err(|e| out_err(&opts.out_dir, e))?,
+        ),
+        BatchSummary::default(),
+        Vec::<PartRecord>::new(),
+        None::<std::io::Error>,
+    ));
+    let unreadable = Mutex::new(Vec::<(String, String)>::new());
+    let done = AtomicUsize::new(0);
+    let mut first_of_clash: HashMap<u64, PathBuf> = HashMap::new();
+    let walker = Walker::new(inputs)?;
+    walker
+        .enumerate()
+        .filter_map(|(i, item)| match item {
+            WalkItem::Part(path) => {
+                let h = stable_hash(stem_bytes(&path));
+                let clash = match catalog.clashes.get(&h) {
+                    Some(&first) if first == i => {
+                        first_of_clash.insert(h, path.clone());
+                        None
+                    }
+                    Some(_) => first_of_clash.get(&h).cloned(),
+                    None => None,
+                };
+                opts.shard.contains(&path).then_some((path, clash))
+            }
+            WalkItem::Unreadable { path, message } => {
+                unreadable
+                    .lock()
+                    .expect("not poisoned")
+                    .push((path.display().to_string(), message));
+                None
+            }
+        })
+        .par_bridge()
+        .for_each(|(path, clash)| {
+            let rec = plan_input(
+                &path,
+                clash.as_deref(),
+                opts,
+                &header,
+                &fingerprint,
+                fences_header.as_ref(),
+            );
+            let line = serde_json::to_string(&rec).expect("a record serializes");
+            {
+                let mut s = sink.lock().expect("not poisoned");
+                s.1.add(&rec);
+                if s.3.is_none() {
+                    if let Err(e) = writeln!(s.0, "{line}") {
+                        s.3 = Some(e);
+                    }
+                }
+                if rec.failed() {
+                    s.2.push(rec);
+                }
+            }
+            progress(BatchProgress {
+                done: done.fetch_add(1, Ordering::Relaxed) + 1,
+                total: catalog.shard_files,
+            });
+        });
+    let (mut writer, mut summary, failures, err) = sink.into_inner().expect("not poisoned");
+    let unreadable = unreadable.into_inner().expect("not poisoned");
+    if let Some(e) = err {
+        return Err(out_err(records.path(), e));
+    }
+    writer.flush().map_err(|e| out_err(records.path(), e))?;
+    drop(writer);
+    summary.unreadable_folders = unreadable.len();
+    summary.seconds = start.elapsed().as_secs_f64();
+    let mut report_path = None;
+    if opts.write_report {
+        let path = opts.out_dir.join(opts.shard.report_name());
+        let head = BatchReport {
+            format: REPORT_FORMAT,
+            version: env!("CARGO_PKG_VERSION").into(),
+            shard: opts.shard,
+            catalog_files: catalog.files,
+            catalog_digest: format!("{:016x}", catalog.digest),
+            options: opts.run_fingerprint(),
+            kinds: opts.kind_names(),
+            summary: summary.clone(),
+            unreadable,
+            parts: Vec::new(),
+        };
+        write_report(&path, &head, records.path()).map_err(|e| out_err(&path, e))?;
+        report_path = Some(path);
+    }
+    Ok(BatchOutcome {
+        summary,
+        report_path,
+        failures,
+    })
+}
+
+/// Writes `head` with its `parts` taken from the JSON lines of `records`, streamed, to
+/// `path` atomically.
+fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".pushplan")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    {
+        let mut w = std::io::BufWriter::new(tmp.as_file_mut());
+        let text = serde_json::to_string_pretty(head).map_err(std::io::Error::from)?;
+        // `"parts": []` is the last field: open it and stream the records in.
+        let cut = text
+            .rfind("\"parts\": []")
+            .ok_or_else(|| std::io::Error::other("report layout"))?;
+        w.write_all(&text.as_bytes()[..cut])?;
+        w.write_all(b"\"parts\": [")?;
+        let r = std::io::BufReader::new(std::fs::File::open(records)?);
+        let mut first = true;
+        for line in r.lines() {
+            let line = line?;
+            if line.is_empty() {
+                continue;
+            }
+            w.write_all(if first { b"\n    " } else { b",\n    " })?;
+            w.write_all(line.as_bytes())?;
+            first = false;
+        }
+        w.write_all(b"\n  ]\n}\n")?;
+        w.flush()?;
+    }
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
