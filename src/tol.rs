@@ -213,3 +213,17 @@ pub const MAX_PART_SIZE: f64 = 1e50;
 /// starts it covers are no longer told from the breakpoint in f64 (a start `10⁻¹⁵` rad from
 /// a breakpoint is the breakpoint), so no honest finite distance can be stated.
 pub const MIN_START_MARGIN: f64 = 1e-6;
+
+// Default planning options (also the fence designer's).
+
+/// Default angle tolerance of a fence or jaw as set (radians): 0.5°, a fence or jaw set with
+/// an ordinary protractor or indexing plate (a fixture is set to a fraction of a degree,
+/// never to a thousandth). The default of `PlanOptions::angle_tolerance` and of
+/// `fences::DesignOptions::angle_tolerance`.
+pub const DEFAULT_ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// Default start margin of a plan's first step (radians): 1° (0.01745 rad), well inside any
+/// real part's orientation uncertainty, and where the bound for a push is still finite and
+/// moderate. The default of `PlanOptions::start_margin` and of
+/// `fences::DesignOptions::start_margin`.
+pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;

@@ -5,9 +5,12 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::fences::{
-    design, diameter, file, Belt, DesignOptions, FenceError, CATALOG_BELT_DIAMETERS,
-};
+use crate::fences::belt::Belt;
+use crate::fences::error::FenceError;
+use crate::fences::file;
+use crate::fences::options::DesignOptions;
+use crate::fences::part::diameter;
+use crate::fences::planner::design;
 use crate::Tolerances;
 
 /// What became of one part.
@@ -39,6 +42,9 @@ pub struct FenceFile {
     /// Why there is no design, or what failed.
     pub reason: Option<String>,
 }
+
+/// The belt width the catalog (`strategies/`) uses: this many part diameters.
+pub const CATALOG_BELT_DIAMETERS: f64 = 12.0;
 
 /// The smallest fence angle the catalog tries, degrees, when the default limits give no
 /// design (a part whose hull corners only shallow fences release, such as a gear).

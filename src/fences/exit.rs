@@ -16,7 +16,7 @@
 //! catch the next edge).
 
 use crate::error::MechanicsError;
-use crate::fences::Side;
+use crate::fences::belt::Side;
 use crate::geometry::hull::edge_normal;
 use crate::mechanics::support::{cor_from, Support};
 use crate::{angle, Tolerances, Vec2};

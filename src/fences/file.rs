@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::fences::FenceDesign;
+use crate::fences::design::FenceDesign;
 
 /// Errors of design files.
 #[derive(Debug, thiserror::Error)]

@@ -52,7 +52,9 @@ use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::Tolerances;
 
-use super::{edge_of_normal, releases_cleanly, Layout, PlannedFence, Side};
+use crate::fences::belt::Side;
+use crate::fences::layout::{layout, Layout, PlannedFence};
+use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
 
 /// What the search needs to know.
 #[derive(Debug, Clone, Copy)]
@@ -354,7 +356,7 @@ pub fn search(
             .results
             .iter()
             .filter_map(|&r| edge_of_normal(part, r, p.normal_match))
-            .flat_map(|e| [Side::Left, Side::Right].map(|side| super::release_limit(part, e, side)))
+            .flat_map(|e| [Side::Left, Side::Right].map(|side| release_limit(part, e, side)))
             .fold(f64::INFINITY, f64::min)
             - margin;
         found.caught = true;
@@ -598,7 +600,7 @@ fn cheapest(
         .into_iter()
         .filter_map(|side| best_of(&forward(false, Some(side))))
         .map(|w| {
-            let reason = super::layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
+            let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
                 .err()
                 .unwrap_or_else(|| "the design does not fit the belt".into());
             (w.fences, reason)

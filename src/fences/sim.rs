@@ -79,7 +79,7 @@
 //! (by up to 0.08 mm): 14 passes in 10,000 for the rectangle's design, 6 for the square's,
 //! 32 for the triangle's (and 1 each with the contact behind the anchor). A lane starting
 //! one part radius off the rail removes them all; the default lane keeps a diameter
-//! ([`super::RAIL_CLEARANCE_DIAMETERS`]).
+//! ([`crate::fences::RAIL_CLEARANCE_DIAMETERS`]).
 //!
 //! # Speed
 //!
@@ -108,8 +108,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::MechanicsError;
+use crate::fences::belt::Side;
+use crate::fences::design::FenceDesign;
 use crate::fences::exit::{exit_turn_bound, simulate_exit_observed};
-use crate::fences::{edge_of_normal, FenceDesign, Side};
+use crate::fences::part::edge_of_normal;
 use crate::geometry::hull::edge_normal;
 use crate::geometry::Part;
 use crate::mechanics::push::push_function;

@@ -1,0 +1,101 @@
+//! The fence designer's options: [`DesignOptions`].
+
+use crate::action::robust::PartTolerances;
+use crate::fences::error::FenceError;
+use crate::fences::sim::DEFAULT_PASSES;
+use crate::geometry::Part;
+use crate::tol::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
+use crate::Tolerances;
+
+/// The default grid step (degrees) of the fence angles the planner tries: 0.5°, about the
+/// precision a fence bracket is set to by hand (the angle tolerance covers the rest).
+pub const ANGLE_STEP_DEG: f64 = 0.5;
+
+/// The most fences the planner tries before it gives up.
+pub const MAX_FENCES: usize = 12;
+
+/// The most states of one layer of the planner's search.
+pub const MAX_STATES: usize = 200_000;
+
+/// Options of [`design`](crate::fences::design).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignOptions {
+    /// Numerical tolerances.
+    pub tolerances: Tolerances,
+    /// The error of a fence angle as set (radians), default 0.5°.
+    pub angle_tolerance: f64,
+    /// Start margin of the first fence (radians), default 1°.
+    pub start_margin: f64,
+    /// Seed and number of passes of the belt simulation.
+    pub sim_seed: u64,
+    /// Simulated passes (each a random entry, support and orientation through the whole
+    /// design).
+    pub sim_passes: usize,
+    /// Grid step of the fence angles tried (radians), default [`ANGLE_STEP_DEG`].
+    pub angle_step: f64,
+    /// The part tolerances (`None`: [`PartTolerances::default_for`] the part).
+    pub part_tolerances: Option<PartTolerances>,
+    /// Most fences tried, default [`MAX_FENCES`].
+    pub max_fences: usize,
+    /// Most states of one layer of the search, default [`MAX_STATES`].
+    pub max_states: usize,
+}
+
+impl DesignOptions {
+    /// The part tolerances for `part`.
+    pub fn part_tolerances_for(&self, part: &Part) -> PartTolerances {
+        self.part_tolerances
+            .unwrap_or_else(|| PartTolerances::default_for(part))
+    }
+
+    /// Checks the fields.
+    ///
+    /// # Errors
+    ///
+    /// [`FenceError::InvalidBelt`] naming the option.
+    pub fn validate(&self) -> Result<(), FenceError> {
+        let bad =
+            |field: &'static str, reason: String| Err(FenceError::InvalidBelt { field, reason });
+        let deg = self.angle_tolerance.to_degrees();
+        if !(deg.is_finite() && (0.0..10.0).contains(&deg)) {
+            return bad(
+                "angle tolerance",
+                format!("must be at least 0 and below 10 degrees, got {deg}"),
+            );
+        }
+        let step = self.angle_step.to_degrees();
+        if !(step.is_finite() && (0.01..=10.0).contains(&step)) {
+            return bad(
+                "angle step",
+                format!("must be between 0.01 and 10 degrees, got {step}"),
+            );
+        }
+        if let Some(pt) = self.part_tolerances {
+            for (field, v) in [("cm tolerance", pt.cm), ("vertex tolerance", pt.vertex)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return bad(field, format!("must be finite and at least 0, got {v}"));
+                }
+            }
+        }
+        if self.max_fences == 0 {
+            return bad("max fences", "must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        Self {
+            tolerances: Tolerances::default(),
+            angle_tolerance: DEFAULT_ANGLE_TOLERANCE,
+            start_margin: DEFAULT_START_MARGIN,
+            sim_seed: 1,
+            sim_passes: DEFAULT_PASSES,
+            angle_step: ANGLE_STEP_DEG.to_radians(),
+            part_tolerances: None,
+            max_fences: MAX_FENCES,
+            max_states: MAX_STATES,
+        }
+    }
+}
