@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fences::belt::Side;
-use crate::fences::sim::SimEvidence;
+use crate::fences::sim::evidence::SimEvidence;
 
 /// One fence of a design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

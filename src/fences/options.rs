@@ -2,7 +2,7 @@
 
 use crate::action::robust::PartTolerances;
 use crate::fences::error::FenceError;
-use crate::fences::sim::DEFAULT_PASSES;
+use crate::fences::sim::evidence::DEFAULT_PASSES;
 use crate::geometry::Part;
 use crate::tol::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
 use crate::Tolerances;

@@ -12,7 +12,8 @@ use crate::fences::options::DesignOptions;
 use crate::fences::part::diameter;
 use crate::fences::replay::{replay, FenceReplayReport};
 use crate::fences::search;
-use crate::fences::sim::{simulate_design, SimEvidence};
+use crate::fences::sim::evidence::SimEvidence;
+use crate::fences::sim::simulate_design;
 use crate::geometry::Part;
 use crate::mechanics::StepFunction;
 

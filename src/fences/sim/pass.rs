@@ -1,0 +1,321 @@
+//! One pass of the simulation: a random support, orientation and lane position through
+//! the whole design.
+
+use std::f64::consts::{PI, TAU};
+
+use rand::Rng;
+
+use crate::fences::belt::Side;
+use crate::fences::design::FenceDesign;
+use crate::fences::exit::{exit_turn_bound, simulate_exit_observed};
+use crate::fences::part::edge_of_normal;
+use crate::fences::sim::align::align;
+use crate::fences::sim::failure::{SimFailure, Step};
+use crate::fences::sim::steps::{SimSteps, MAX_SLIDE_STEPS, SLIDE_STEP};
+use crate::fences::sim::world::{rot, Belt};
+use crate::geometry::hull::edge_normal;
+use crate::geometry::Part;
+use crate::mechanics::sample::chunk_rng;
+use crate::mechanics::support::{Support, SupportSampler};
+use crate::mechanics::StepOutcome;
+use crate::{angle, Tolerances, Vec2};
+
+pub(super) struct Pass {
+    /// The failure's message (with the pass) and kind.
+    pub(super) failure: Option<(String, &'static str)>,
+    pub(super) adversarial: bool,
+    pub(super) travel_ratio: f64,
+    pub(super) length_ratio: f64,
+    pub(super) exit_turn: f64,
+    pub(super) exit_ratio: f64,
+}
+
+pub(super) struct Ctx<'a> {
+    pub(super) part: &'a Part,
+    pub(super) design: &'a FenceDesign,
+    pub(super) sampler: &'a SupportSampler,
+    pub(super) tripods: bool,
+    pub(super) adversarial: &'a [Support],
+    pub(super) f: &'a crate::mechanics::StepFunction,
+    pub(super) seed: u64,
+    pub(super) tol: &'a Tolerances,
+    pub(super) steps: &'a SimSteps,
+    pub(super) belt: &'a Belt<'a>,
+}
+
+pub(super) fn one_pass(ctx: &Ctx, pass: usize) -> Pass {
+    let mut out = Pass {
+        failure: None,
+        adversarial: false,
+        travel_ratio: 0.0,
+        length_ratio: 0.0,
+        exit_turn: 0.0,
+        exit_ratio: 0.0,
+    };
+    match run_pass(ctx, pass, &mut out) {
+        Ok(()) => {}
+        Err(why) => out.failure = Some((format!("pass {pass}: {why}"), why.kind())),
+    }
+    out
+}
+
+fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
+    let (part, design, tol, f, belt) = (ctx.part, ctx.design, ctx.tol, ctx.f, ctx.belt);
+    let mut rng = chunk_rng(ctx.seed, pass);
+    let hull = part.hull();
+    let m = hull.len();
+    let a = part.radius();
+    // Supports: uniform tripods (half the passes), corner supports (a quarter), adversarial
+    // supports near the rim (a quarter, each in turn).
+    let support = match pass % 4 {
+        3 if !ctx.adversarial.is_empty() => {
+            out.adversarial = true;
+            Ok(ctx.adversarial[(pass / 4) % ctx.adversarial.len()].clone())
+        }
+        1 | 3 if ctx.tripods => ctx.sampler.corner_tripod(&mut rng),
+        1 | 3 => ctx
+            .sampler
+            .corner_k_point(&mut rng, 4)
+            .or_else(|_| ctx.sampler.k_point(&mut rng, 6)),
+        _ => ctx.sampler.tripod(&mut rng),
+    }
+    .map_err(SimFailure::Sampler)?;
+    let sm = design.start_margin_deg.to_radians();
+    let first = &design.fences[0];
+    let phi1 = first.push_angle_deg.to_radians();
+    // Draw θ₀ until the first contact is at least the start margin from a breakpoint.
+    let mut theta = 0.0;
+    for _ in 0..1000 {
+        theta = rng.random_range(0.0..TAU);
+        let psi = phi1 + PI - theta;
+        let near = f
+            .breakpoints()
+            .any(|b| angle::diff(psi, b).abs() < sm.max(tol.angle));
+        if !near {
+            break;
+        }
+    }
+    // Lane position: every point of the part inside the lane.
+    let (minx, maxx) = hull
+        .iter()
+        .map(|h| rot(*h, theta).x)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    let (x0, x1) = design.entry;
+    let lo = x0 - minx;
+    let hi = x1 - maxx;
+    if hi < lo {
+        return Err(SimFailure::Lane {
+            theta_deg: theta.to_degrees(),
+        });
+    }
+    let mut cm_x = if hi > lo {
+        rng.random_range(lo..=hi)
+    } else {
+        lo
+    };
+    // The part's lowest y does not matter: it moves along +y until it touches.
+    let mut cm_y_floor = f64::NEG_INFINITY;
+    let n = design.fences.len();
+    for i in 0..n {
+        let fence = &design.fences[i];
+        let line = belt.lines[i];
+        let beta = fence.angle_deg.to_radians();
+        let phi = fence.push_angle_deg.to_radians();
+        let at = |failure: SimFailure| SimFailure::at(i, failure);
+        // First contact: slide the part along +y until min n·(q − anchor) = 0.
+        let heights: Vec<f64> = hull.iter().map(|h| line.n.dot(&rot(*h, theta))).collect();
+        let (j, mh) = heights
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |(bj, bh), (j, &h)| if h < bh { (j, h) } else { (bj, bh) },
+            );
+        // n·(cm − anchor) = −mh with cm = (cm_x, y): n.x (cm_x − ax) + n.y (y − ay) = −mh.
+        let y = line.anchor.y + (-mh - line.n.x * (cm_x - line.anchor.x)) / line.n.y;
+        if y < cm_y_floor - belt.eps {
+            return Err(at(SimFailure::Upstream {
+                floor: cm_y_floor,
+                y,
+            }));
+        }
+        let cm = Vec2::new(cm_x, y);
+        let s_first = line.s(cm + rot(hull[j], theta));
+        if !(s_first >= -belt.eps && s_first <= line.len + belt.eps) {
+            return Err(at(SimFailure::MissesFence {
+                along: s_first,
+                len: line.len,
+            }));
+        }
+        belt.check(cm, theta, i, Step::FirstContact)?;
+        // Alignment.
+        let psi = angle::normalize(phi + PI - theta);
+        let expected = match f.locate(psi, tol.angle) {
+            StepOutcome::Inside(k) => angle::normalize(f.steps[k].result),
+            StepOutcome::Breakpoint(_) => return Err(at(SimFailure::Breakpoint)),
+        };
+        let al = align(belt, i, &support, cm, theta, ctx.steps.align, tol)?;
+        let theta_end = al.theta;
+        let psi_end = angle::normalize(phi + PI - theta_end);
+        if angle::diff(psi_end, expected).abs() > 1e-6 {
+            return Err(at(SimFailure::WrongNormal {
+                got_deg: psi_end.to_degrees(),
+                want_deg: expected.to_degrees(),
+            }));
+        }
+        if fence.guaranteed_distance > 0.0 {
+            out.travel_ratio = out.travel_ratio.max(al.travel / fence.guaranteed_distance);
+        } else if al.travel > 1e-9 * a {
+            return Err(at(SimFailure::TravelWithoutGuarantee { travel: al.travel }));
+        }
+        // Flush: the CM's foot F on the fence, between its anchor and its tip.
+        let edge = edge_of_normal(part, expected, 1e-6)
+            .ok_or_else(|| at(SimFailure::NoEdge { normal: expected }))?;
+        let nu_v = angle::unit(edge_normal(hull, edge));
+        let (p0, p1) = (hull[edge], hull[(edge + 1) % m]);
+        let foot = nu_v * nu_v.dot(&p0);
+        let a_pt = match fence.side {
+            Side::Left => p1,
+            Side::Right => p0,
+        };
+        let len_fa = (a_pt - foot).norm();
+        let dir = (a_pt - foot) / len_fa;
+        let mut cm = al.cm;
+        let s_foot = line.s(cm + rot(foot, theta_end));
+        out.length_ratio = out
+            .length_ratio
+            .max(s_first.max(al.max_s).max(s_foot) / line.len);
+        if s_foot > line.len + belt.eps {
+            return Err(at(SimFailure::FootPastTip {
+                along: s_foot,
+                len: line.len,
+            }));
+        }
+        if s_foot < -belt.eps {
+            return Err(at(SimFailure::FootBehindAnchor { along: s_foot }));
+        }
+        // Slide: the part translates along the fence until the exit's start point (a
+        // fraction `start` of the way from F to the trailing end A) is at the tip.
+        let start = if pass % 3 == 0 {
+            1e-4
+        } else {
+            rng.random_range(1e-4..1e-2)
+        };
+        let c0 = foot + dir * (start * len_fa);
+        let dist = line.len - line.s(cm + rot(c0, theta_end));
+        if dist < -belt.eps {
+            return Err(at(SimFailure::ExitPointPastTip));
+        }
+        // The slide is a translation along a straight line, so each vertex's `x` and its
+        // place against every fence change linearly: checks at the steps' ends cover it,
+        // and a few hundred steps do on a fence many radii long.
+        let k_slide = ((dist.max(0.0) / (ctx.steps.slide * a)).ceil() as usize)
+            .min((MAX_SLIDE_STEPS as f64 * ctx.steps.slide / SLIDE_STEP).ceil() as usize);
+        for _ in 0..k_slide {
+            cm += line.t * (dist / k_slide as f64);
+            belt.check(cm, theta_end, i, Step::Slide)?;
+        }
+        // Exit, the part's geometry checked at every step.
+        let tip = line.anchor + line.t * line.len;
+        let mut exit_err: Option<SimFailure> = None;
+        let mut first_step = true;
+        let ex = simulate_exit_observed(
+            hull,
+            &support,
+            edge,
+            fence.side,
+            beta,
+            start,
+            ctx.steps.exit,
+            tol,
+            &mut |turned, rel| {
+                if exit_err.is_some() {
+                    return;
+                }
+                let c = tip + rel;
+                let th = theta_end + turned;
+                if std::mem::take(&mut first_step) && (c - cm).norm() > 1e-6 * a {
+                    exit_err = Some(at(SimFailure::ExitStartGap {
+                        gap: (c - cm).norm(),
+                    }));
+                    return;
+                }
+                if let Err(e) = belt.check(c, th, i, Step::Exit) {
+                    exit_err = Some(e);
+                }
+            },
+        )
+        .map_err(|e| at(SimFailure::ExitSimulator(e)))?;
+        if let Some(e) = exit_err {
+            return Err(e);
+        }
+        let bound = exit_turn_bound(beta);
+        if ex.turn < -1e-9 {
+            return Err(at(SimFailure::ExitAgainstSense {
+                turn_deg: ex.turn.to_degrees(),
+            }));
+        }
+        if ex.caught {
+            return Err(at(SimFailure::TipCatches));
+        }
+        out.exit_turn = out.exit_turn.max(ex.turn);
+        out.exit_ratio = out.exit_ratio.max(ex.turn / bound);
+        if ex.turn >= bound {
+            return Err(at(SimFailure::ExitBeyondBound {
+                turn_deg: ex.turn.to_degrees(),
+                bound_deg: bound.to_degrees(),
+            }));
+        }
+        if i + 1 == n {
+            let per = design.period_deg.to_radians();
+            let fin = design
+                .final_orientations_deg
+                .first()
+                .map(|d| d.to_radians())
+                .unwrap_or(0.0);
+            // A near-symmetric part's finals are one to within the stated slack.
+            let within = 1e-6 + design.symmetry_slack_deg.to_radians();
+            let d = (theta_end - fin).rem_euclid(per);
+            if d.min(per - d) > within {
+                return Err(SimFailure::FinalOrientation {
+                    got_deg: angle::normalize(theta_end).to_degrees(),
+                    want_deg: fin.to_degrees(),
+                    period_deg: design.period_deg,
+                });
+            }
+            break;
+        }
+        // Hand-over: the part as it leaves the tip, carried along +y to the next fence. It
+        // must not meet this fence again on the way: no hull vertex reaches the fence's
+        // segment, and the tip's path relative to the part (−y from the tip) misses the
+        // part.
+        theta = theta_end + ex.turn * fence.side.exit_sense();
+        let cm_free = tip + ex.cm_from_tip;
+        let world = belt.world(cm_free, theta);
+        let (sb, cb) = beta.sin_cos();
+        for (j, q) in world.iter().enumerate() {
+            let (s, h) = (line.s(*q), line.h(*q));
+            let s_hit = s + h * cb / sb;
+            if h >= -belt.eps && s_hit >= belt.eps && s_hit < line.len - 1e3 * belt.eps {
+                return Err(at(SimFailure::MetAgain {
+                    vertex: j,
+                    along: s_hit,
+                }));
+            }
+        }
+        for k in 0..m {
+            let (u, v) = (world[k], world[(k + 1) % m]);
+            if (u.x - tip.x) * (v.x - tip.x) < 0.0 {
+                let y = u.y + (tip.x - u.x) / (v.x - u.x) * (v.y - u.y);
+                if y < tip.y - 1e3 * belt.eps {
+                    return Err(at(SimFailure::TipMeetsEdge { edge: k }));
+                }
+            }
+        }
+        cm_x = cm_free.x;
+        cm_y_floor = cm_free.y;
+    }
+    Ok(())
+}
