@@ -16,11 +16,13 @@
 //! never decides a case differently from it. The tests hold the table to the walk at
 //! random starts and next to every edge normal and vertex direction.
 
-use super::{check_alpha, check_psi, exact_advance};
-use super::{edge_normal, piece_integral, slope, t_of};
 use crate::error::MechanicsError;
+use crate::geometry::hull::edge_normal;
 use crate::geometry::support_index::SupportIndex;
 use crate::geometry::Part;
+use crate::mechanics::align::bound::exact_advance;
+use crate::mechanics::align::frame::{check_alpha, check_psi};
+use crate::mechanics::align::walk::{piece_integral, slope, t_of};
 use crate::mechanics::locus::Rotation;
 use crate::tol::ADVANCE_TABLE_GUARD;
 use crate::{angle, Tolerances};
