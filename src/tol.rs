@@ -227,3 +227,102 @@ pub const DEFAULT_ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// moderate. The default of `PlanOptions::start_margin` and of
 /// `fences::DesignOptions::start_margin`.
 pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;
+
+// Fence design and the belt simulation (`fences`).
+
+/// Slack (degrees) of comparisons of fence angles with their limits: a design file's
+/// limits against a belt's, a fence's angle against the file's limits, one range of
+/// fence angles inside another. The values went through a decimal round trip.
+pub const FENCE_ANGLE_LIMIT_SLACK_DEG: f64 = 1e-9;
+
+/// Relative shortfall of an entry lane below the part's diameter that still counts as a
+/// fit: `lane ≥ D (1 − 1e-12)`.
+pub const LANE_FIT_RELATIVE: f64 = 1e-12;
+
+/// A fence's length is rounded up to a multiple of this many part radii, so that a file's
+/// rounded value still covers it.
+pub const FENCE_LENGTH_QUANTUM: f64 = 1e-9;
+
+/// Radians within which a resting normal or an orientation matches the push function's
+/// or a hull edge's (the search's, the replay's and the belt simulation's matches, on top
+/// of a near-symmetric part's slack).
+pub const FENCE_NORMAL_MATCH: f64 = 1e-6;
+
+/// Relative width at which the bisection for the smallest belt width that fits a design
+/// stops.
+pub const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-7;
+
+/// Radians within which two orientations (or results, modulo the period) of a fence design
+/// are one.
+pub const FENCE_ORIENTATION_DEDUP: f64 = 1e-9;
+
+/// Radians below the largest fence angle at which the angle grid's last point counts as
+/// the largest angle itself (otherwise the largest is added).
+pub const FENCE_ANGLE_GRID_END: f64 = 1e-12;
+
+/// The belt simulation's length tolerance, in part radii: positions within it of a rail,
+/// a fence or its ends count as on them, and a belt travel or a support's mean within it
+/// counts as zero.
+pub const BELT_SIM_LENGTH: f64 = 1e-9;
+
+/// How far beyond a fence's line (in [`BELT_SIM_LENGTH`]s) a hull vertex must be to count
+/// as through it, and how far short of the tip a vertex or the tip's path may meet the
+/// fence or the part after the exit.
+pub const BELT_SIM_CROSSING_FACTOR: f64 = 1e3;
+
+/// Where the simulated exit starts, as a fraction of the way from the CM's foot to the
+/// flush edge's trailing end: every third pass at the smallest, [`EXIT_START_FRACTION_MIN`],
+/// the others uniform up to [`EXIT_START_FRACTION_MAX`].
+pub const EXIT_START_FRACTION_MIN: f64 = 1e-4;
+
+/// The largest start fraction of a simulated exit ([`EXIT_START_FRACTION_MIN`]).
+pub const EXIT_START_FRACTION_MAX: f64 = 1e-2;
+
+/// Part radii by which the simulated exit may start away from where the slide ends.
+pub const EXIT_START_GAP: f64 = 1e-6;
+
+/// Radians of exit turn against the rail's sense that the belt simulation lets pass as
+/// round-off.
+pub const EXIT_TURN_SENSE_SLACK: f64 = 1e-9;
+
+/// Magnitudes below which a quantity is not divided by (a determinant, a cross product, a
+/// COR's distance): far below anything a valid part gives (its size is at least
+/// [`MIN_PART_SIZE`]), just above the subnormal range (below `2.2e-308`).
+pub const DIVISION_FLOOR: f64 = 1e-300;
+
+/// How far inside the part's rim the adversarial supports of the belt simulation sit, as a
+/// fraction of the distance from the CM.
+pub const SUPPORT_RIM_INSET: f64 = 1e-3;
+
+/// The exit simulator's tip meets the edge's line only when the edge's normal has more than
+/// this component along the tip's motion.
+pub const EXIT_MEET_DENOMINATOR: f64 = 1e-15;
+
+/// An edge whose normal has less than this component along the belt's motion is parallel
+/// to it: at the exit the tip slides to the trailing end without pushing.
+pub const EXIT_PARALLEL_EDGE: f64 = 1e-9;
+
+/// A torque about the CM below this many length tolerances times the part's size counts as
+/// zero at the exit (the contact at the CM's foot).
+pub const EXIT_TORQUE_FACTOR: f64 = 1e-3;
+
+/// Part sizes by which the exit simulator nudges the contact off the CM's foot.
+pub const EXIT_FOOT_NUDGE: f64 = 1e-9;
+
+/// Smallest rotation step (radians) of the exit simulator before it gives up halving.
+pub const EXIT_MIN_STEP: f64 = 1e-12;
+
+/// Relative width (of the step) at which the exit simulator's bisection for the release
+/// stops.
+pub const EXIT_BISECTION_RELATIVE: f64 = 1e-15;
+
+/// Relative tolerance with which the check of a design file compares a stated field with
+/// its recomputed value (lengths scaled by the part's radius, angles by a degree).
+pub const DESIGN_FIELD_RELATIVE: f64 = 1e-6;
+
+/// Absolute floor of that comparison, in the same scale ([`DESIGN_FIELD_RELATIVE`]).
+pub const DESIGN_FIELD_FLOOR: f64 = 1e-9;
+
+/// Radians within which a design file's stated push angle matches its fence's rail and
+/// angle.
+pub const DESIGN_PUSH_ANGLE_MATCH: f64 = 1e-8;

@@ -19,6 +19,10 @@ use crate::error::MechanicsError;
 use crate::fences::belt::Side;
 use crate::geometry::hull::edge_normal;
 use crate::mechanics::support::{cor_from, Support};
+use crate::tol::{
+    DIVISION_FLOOR, EXIT_BISECTION_RELATIVE, EXIT_FOOT_NUDGE, EXIT_MEET_DENOMINATOR, EXIT_MIN_STEP,
+    EXIT_PARALLEL_EDGE, EXIT_TORQUE_FACTOR,
+};
 use crate::{angle, Tolerances, Vec2};
 
 /// The bound on the exit turn of a fence at angle `beta` (radians): `β` (module docs).
@@ -164,7 +168,7 @@ pub fn simulate_exit_observed(
             let n_w = rot(nu_v, th1);
             let q = p1 + rot(p0, th1);
             let denom = n_w.dot(&down);
-            if denom.abs() <= 1e-15 {
+            if denom.abs() <= EXIT_MEET_DENOMINATOR {
                 return None;
             }
             let x = -n_w.dot(&(tip - q)) / denom;
@@ -196,7 +200,7 @@ pub fn simulate_exit_observed(
         }
         let n_in_world = rot(-nu_v, th);
         // Edge parallel to the motion: the tip slides to A without pushing.
-        if n_in_world.y.abs() < 1e-9 {
+        if n_in_world.y.abs() < EXIT_PARALLEL_EDGE {
             let a_world = p + rot(a_pt, th);
             travel += tip.y - a_world.y;
             tip.y = a_world.y;
@@ -204,9 +208,9 @@ pub fn simulate_exit_observed(
             break;
         }
         let torque = cross(tip - p, n_in_world);
-        if torque.abs() <= tol.length * scale * 1e-3 {
+        if torque.abs() <= tol.length * scale * EXIT_TORQUE_FACTOR {
             // At the foot: nudge the contact towards A by sliding.
-            let slide = 1e-9 * scale;
+            let slide = EXIT_FOOT_NUDGE * scale;
             let shift = rot(dir, th) * slide;
             p -= shift;
             continue;
@@ -228,9 +232,9 @@ pub fn simulate_exit_observed(
         // Far CORs (k small: r_tip = a²/k) move the part a lot per radian: keep every step's
         // displacement of the CM below 4 max_step (1/200 at the default 1/800) of the
         // part's size as well.
-        let mut step = max_step.min(4.0 * max_step * scale / r_b.norm().max(1e-300));
+        let mut step = max_step.min(4.0 * max_step * scale / r_b.norm().max(DIVISION_FLOOR));
         let mut moved = false;
-        while step >= 1e-12 {
+        while step >= EXIT_MIN_STEP {
             let dth = sense * step;
             if let Some((p1, th1, x, along1)) = meet(p, th, tip, r_w, dth) {
                 if along1 < 0.0 {
@@ -258,7 +262,7 @@ pub fn simulate_exit_observed(
                             Some((_, _, _, a1)) if a1 < len_fa => lo = mid,
                             _ => hi = mid,
                         }
-                        if hi - lo <= 1e-15 * step.max(1e-300) {
+                        if hi - lo <= EXIT_BISECTION_RELATIVE * step.max(DIVISION_FLOOR) {
                             break;
                         }
                     }

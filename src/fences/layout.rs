@@ -2,6 +2,7 @@
 //! ([`layout`]; `docs/fences.md`, *Geometry*).
 
 use crate::fences::belt::Side;
+use crate::tol::{FENCE_LENGTH_QUANTUM, LANE_FIT_RELATIVE};
 
 /// One fence as planned, before its geometry.
 #[derive(Debug, Clone, Copy)]
@@ -103,7 +104,7 @@ pub fn layout(
     a: f64,
     d: f64,
 ) -> Result<(Vec<(f64, f64)>, f64), String> {
-    if entry.1 - entry.0 < d * (1.0 - 1e-12) {
+    if entry.1 - entry.0 < d * (1.0 - LANE_FIT_RELATIVE) {
         return Err(format!(
             "the part (diameter {d:.6}) does not fit the entry lane {:.6}..{:.6}",
             entry.0, entry.1
@@ -123,6 +124,6 @@ pub fn layout(
 /// multiple of `1e-9 a` (so that a file's rounded value still covers it).
 pub fn length_needed(s_first: f64, a: f64, distance: f64, beta: f64) -> f64 {
     let l = s_first + 2.0 * a + distance * (beta.cos() + beta.sin());
-    let q = 1e-9 * a;
+    let q = FENCE_LENGTH_QUANTUM * a;
     (l / q).ceil() * q
 }

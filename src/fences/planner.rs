@@ -16,6 +16,10 @@ use crate::fences::sim::evidence::SimEvidence;
 use crate::fences::sim::simulate_design;
 use crate::geometry::Part;
 use crate::mechanics::StepFunction;
+use crate::tol::{
+    BELT_WIDTH_BISECTION_RELATIVE, FENCE_ANGLE_LIMIT_SLACK_DEG, FENCE_NORMAL_MATCH,
+    LANE_FIT_RELATIVE,
+};
 
 /// Designs the fences for `part` on `belt`: fewest fences, then shortest belt, verified by
 /// exact replay and by the belt simulation before it is returned.
@@ -69,7 +73,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         slack,
     };
     let lane = belt.lane(d);
-    if lane.1 - lane.0 < d * (1.0 - 1e-12) {
+    if lane.1 - lane.0 < d * (1.0 - LANE_FIT_RELATIVE) {
         let what = if belt.entry.is_none() {
             // The default lane grows with the belt.
             match planner.smallest_width(belt)? {
@@ -230,7 +234,7 @@ impl Planner<'_> {
             start_margin: opts.start_margin,
             max_fences: opts.max_fences,
             max_states: opts.max_states,
-            normal_match: 1e-6 + self.slack,
+            normal_match: FENCE_NORMAL_MATCH + self.slack,
         };
         let geometry = search::BeltGeometry {
             width: belt.width,
@@ -267,7 +271,7 @@ impl Planner<'_> {
             hi *= 2.0;
             n += 1;
         }
-        while hi - lo > 1e-7 * hi {
+        while hi - lo > BELT_WIDTH_BISECTION_RELATIVE * hi {
             let mid = 0.5 * (lo + hi);
             if fits(mid)? {
                 hi = mid;
@@ -290,7 +294,7 @@ impl Planner<'_> {
         // The search on the widest range, when the loop below makes it.
         let mut widest_found: Option<search::Found> = None;
         for (lo, hi) in [(5.0, 45.0), (5.0, 60.0), (2.0, 80.0)] {
-            if lo >= lo0 - 1e-9 && hi <= hi0 + 1e-9 {
+            if lo >= lo0 - FENCE_ANGLE_LIMIT_SLACK_DEG && hi <= hi0 + FENCE_ANGLE_LIMIT_SLACK_DEG {
                 continue;
             }
             let wider = Belt {

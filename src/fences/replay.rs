@@ -34,6 +34,7 @@ use crate::geometry::Part;
 use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::push::push_function;
 use crate::mechanics::StepOutcome;
+use crate::tol::{FENCE_NORMAL_MATCH, FENCE_ORIENTATION_DEDUP};
 use crate::Tolerances;
 
 /// What the replay finds for one fence.
@@ -152,8 +153,11 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         }
         // Distinct orientations (within the angle tolerance).
         next.sort_by(f64::total_cmp);
-        next.dedup_by(|a, b| angle::diff(*a, *b).abs() <= 1e-9);
-        if next.len() > 1 && angle::diff(next[0], *next.last().expect("nonempty")).abs() <= 1e-9 {
+        next.dedup_by(|a, b| angle::diff(*a, *b).abs() <= FENCE_ORIENTATION_DEDUP);
+        if next.len() > 1
+            && angle::diff(next[0], *next.last().expect("nonempty")).abs()
+                <= FENCE_ORIENTATION_DEDUP
+        {
             next.pop();
         }
         let sense = fence.side.exit_sense();
@@ -174,7 +178,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         // set (up to `eps` more), without the tip catching the next edge.
         for &t in &next {
             let normal = angle::normalize(phi + PI - t);
-            match edge_of_normal(part, normal, 1e-6) {
+            match edge_of_normal(part, normal, FENCE_NORMAL_MATCH) {
                 Some(e)
                     if releases_cleanly(
                         part,
@@ -212,8 +216,10 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
     let p = near.as_ref().map_or(f.period, |(g, _)| g.period);
     let mut finals: Vec<f64> = thetas.iter().map(|t| t.rem_euclid(p)).collect();
     finals.sort_by(f64::total_cmp);
-    finals.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
-    if finals.len() > 1 && (p - finals.last().expect("nonempty") + finals[0]).abs() <= 1e-9 {
+    finals.dedup_by(|a, b| (*a - *b).abs() <= FENCE_ORIENTATION_DEDUP);
+    if finals.len() > 1
+        && (p - finals.last().expect("nonempty") + finals[0]).abs() <= FENCE_ORIENTATION_DEDUP
+    {
         finals.pop();
     }
     let mut slack = 0.0;

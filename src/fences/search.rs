@@ -55,6 +55,7 @@ use crate::Tolerances;
 use crate::fences::belt::Side;
 use crate::fences::layout::{layout, Layout, PlannedFence};
 use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
+use crate::tol::{FENCE_ANGLE_GRID_END, FENCE_ORIENTATION_DEDUP};
 
 /// What the search needs to know.
 #[derive(Debug, Clone, Copy)]
@@ -188,7 +189,10 @@ impl<'a> Ctx<'a> {
         for j in 0..=n {
             betas.push(p.min_angle + j as f64 * p.step);
         }
-        if betas.last().is_none_or(|&b| b < p.max_angle - 1e-12) {
+        if betas
+            .last()
+            .is_none_or(|&b| b < p.max_angle - FENCE_ANGLE_GRID_END)
+        {
             betas.push(p.max_angle);
         }
         let period = f.period;
@@ -198,7 +202,7 @@ impl<'a> Ctx<'a> {
             let r = s.result.rem_euclid(period);
             let id = results.iter().position(|&x| {
                 let d = (x - r).abs();
-                d <= 1e-9 || (period - d).abs() <= 1e-9
+                d <= FENCE_ORIENTATION_DEDUP || (period - d).abs() <= FENCE_ORIENTATION_DEDUP
             });
             let id = match id {
                 Some(i) => i,

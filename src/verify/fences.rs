@@ -9,6 +9,9 @@ use crate::angle;
 use crate::fences::replay::replay;
 use crate::fences::{layout, FenceDesign, PlannedFence};
 use crate::geometry::Part;
+use crate::tol::{
+    DESIGN_FIELD_FLOOR, DESIGN_FIELD_RELATIVE, DESIGN_PUSH_ANGLE_MATCH, FENCE_ANGLE_LIMIT_SLACK_DEG,
+};
 use crate::Tolerances;
 
 /// One field of a design file that differs from what the part gives.
@@ -23,7 +26,8 @@ pub struct DesignMismatch {
 }
 
 fn close(a: f64, b: f64, scale: f64) -> bool {
-    (a - b).abs() <= 1e-6 * scale.max(a.abs()).max(b.abs()) + 1e-9 * scale
+    (a - b).abs()
+        <= DESIGN_FIELD_RELATIVE * scale.max(a.abs()).max(b.abs()) + DESIGN_FIELD_FLOOR * scale
 }
 
 /// Checks a design file against its part: the geometry hash, the belt fields, the rails'
@@ -110,7 +114,7 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         );
     }
     for (i, f) in design.fences.iter().enumerate() {
-        let slack = 1e-9;
+        let slack = FENCE_ANGLE_LIMIT_SLACK_DEG;
         if f.angle_deg < design.min_angle_deg - slack || f.angle_deg > design.max_angle_deg + slack
         {
             push(
@@ -120,7 +124,9 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             );
         }
         let phi = f.side.push_angle(f.angle_deg.to_radians()).to_degrees();
-        if angle::diff(phi.to_radians(), f.push_angle_deg.to_radians()).abs() > 1e-8 {
+        if angle::diff(phi.to_radians(), f.push_angle_deg.to_radians()).abs()
+            > DESIGN_PUSH_ANGLE_MATCH
+        {
             push(
                 format!("fences[{i}].push_angle_deg"),
                 f.push_angle_deg.to_string(),

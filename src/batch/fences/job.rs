@@ -7,6 +7,7 @@ use crate::batch::hash::{stable_hash, states_fingerprint};
 use crate::batch::record::{FailureReason, PlanRecord, PlanState};
 use crate::fences::{design, file, Belt, DesignOptions, FenceDesign, FenceError};
 use crate::geometry::Part;
+use crate::tol::FENCE_ANGLE_LIMIT_SLACK_DEG;
 
 /// The name of the fence job in `--kinds`, the report and the file names.
 pub const KIND: &str = "fences";
@@ -70,8 +71,8 @@ fn current_design(
     let d = file::from_ron(&text, &path.display().to_string()).ok()?;
     let same_belt = d.belt_width == belt.width
         && d.entry == belt.lane(d.part_diameter)
-        && (d.min_angle_deg - belt.min_angle.to_degrees()).abs() < 1e-9
-        && (d.max_angle_deg - belt.max_angle.to_degrees()).abs() < 1e-9;
+        && (d.min_angle_deg - belt.min_angle.to_degrees()).abs() < FENCE_ANGLE_LIMIT_SLACK_DEG
+        && (d.max_angle_deg - belt.max_angle.to_degrees()).abs() < FENCE_ANGLE_LIMIT_SLACK_DEG;
     (d.kind == KIND && d.part == name && d.part_hash == hash && same_belt).then_some(d)
 }
 

@@ -233,7 +233,7 @@ mod tests {
                     hull: p.hull(),
                     width: w,
                     lines: vec![line],
-                    eps: 1e-9 * p.radius(),
+                    eps: crate::tol::BELT_SIM_LENGTH * p.radius(),
                 };
                 let phi = side.push_angle(beta);
                 let alpha = side.alpha(beta);

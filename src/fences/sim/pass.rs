@@ -18,6 +18,10 @@ use crate::geometry::Part;
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::support::{Support, SupportSampler};
 use crate::mechanics::StepOutcome;
+use crate::tol::{
+    BELT_SIM_CROSSING_FACTOR, BELT_SIM_LENGTH, EXIT_START_FRACTION_MAX, EXIT_START_FRACTION_MIN,
+    EXIT_START_GAP, EXIT_TURN_SENSE_SLACK, FENCE_NORMAL_MATCH,
+};
 use crate::{angle, Tolerances, Vec2};
 
 pub(super) struct Pass {
@@ -159,7 +163,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         let al = align(belt, i, &support, cm, theta, ctx.steps.align, tol)?;
         let theta_end = al.theta;
         let psi_end = angle::normalize(phi + PI - theta_end);
-        if angle::diff(psi_end, expected).abs() > 1e-6 {
+        if angle::diff(psi_end, expected).abs() > FENCE_NORMAL_MATCH {
             return Err(at(SimFailure::WrongNormal {
                 got_deg: psi_end.to_degrees(),
                 want_deg: expected.to_degrees(),
@@ -167,11 +171,11 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         }
         if fence.guaranteed_distance > 0.0 {
             out.travel_ratio = out.travel_ratio.max(al.travel / fence.guaranteed_distance);
-        } else if al.travel > 1e-9 * a {
+        } else if al.travel > BELT_SIM_LENGTH * a {
             return Err(at(SimFailure::TravelWithoutGuarantee { travel: al.travel }));
         }
         // Flush: the CM's foot F on the fence, between its anchor and its tip.
-        let edge = edge_of_normal(part, expected, 1e-6)
+        let edge = edge_of_normal(part, expected, FENCE_NORMAL_MATCH)
             .ok_or_else(|| at(SimFailure::NoEdge { normal: expected }))?;
         let nu_v = angle::unit(edge_normal(hull, edge));
         let (p0, p1) = (hull[edge], hull[(edge + 1) % m]);
@@ -199,9 +203,9 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         // Slide: the part translates along the fence until the exit's start point (a
         // fraction `start` of the way from F to the trailing end A) is at the tip.
         let start = if pass % 3 == 0 {
-            1e-4
+            EXIT_START_FRACTION_MIN
         } else {
-            rng.random_range(1e-4..1e-2)
+            rng.random_range(EXIT_START_FRACTION_MIN..EXIT_START_FRACTION_MAX)
         };
         let c0 = foot + dir * (start * len_fa);
         let dist = line.len - line.s(cm + rot(c0, theta_end));
@@ -236,7 +240,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 }
                 let c = tip + rel;
                 let th = theta_end + turned;
-                if std::mem::take(&mut first_step) && (c - cm).norm() > 1e-6 * a {
+                if std::mem::take(&mut first_step) && (c - cm).norm() > EXIT_START_GAP * a {
                     exit_err = Some(at(SimFailure::ExitStartGap {
                         gap: (c - cm).norm(),
                     }));
@@ -252,7 +256,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             return Err(e);
         }
         let bound = exit_turn_bound(beta);
-        if ex.turn < -1e-9 {
+        if ex.turn < -EXIT_TURN_SENSE_SLACK {
             return Err(at(SimFailure::ExitAgainstSense {
                 turn_deg: ex.turn.to_degrees(),
             }));
@@ -276,7 +280,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 .map(|d| d.to_radians())
                 .unwrap_or(0.0);
             // A near-symmetric part's finals are one to within the stated slack.
-            let within = 1e-6 + design.symmetry_slack_deg.to_radians();
+            let within = FENCE_NORMAL_MATCH + design.symmetry_slack_deg.to_radians();
             let d = (theta_end - fin).rem_euclid(per);
             if d.min(per - d) > within {
                 return Err(SimFailure::FinalOrientation {
@@ -298,7 +302,10 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         for (j, q) in world.iter().enumerate() {
             let (s, h) = (line.s(*q), line.h(*q));
             let s_hit = s + h * cb / sb;
-            if h >= -belt.eps && s_hit >= belt.eps && s_hit < line.len - 1e3 * belt.eps {
+            if h >= -belt.eps
+                && s_hit >= belt.eps
+                && s_hit < line.len - BELT_SIM_CROSSING_FACTOR * belt.eps
+            {
                 return Err(at(SimFailure::MetAgain {
                     vertex: j,
                     along: s_hit,
@@ -309,7 +316,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             let (u, v) = (world[k], world[(k + 1) % m]);
             if (u.x - tip.x) * (v.x - tip.x) < 0.0 {
                 let y = u.y + (tip.x - u.x) / (v.x - u.x) * (v.y - u.y);
-                if y < tip.y - 1e3 * belt.eps {
+                if y < tip.y - BELT_SIM_CROSSING_FACTOR * belt.eps {
                     return Err(at(SimFailure::TipMeetsEdge { edge: k }));
                 }
             }

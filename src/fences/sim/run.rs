@@ -13,6 +13,7 @@ use crate::geometry::Part;
 use crate::mechanics::push::push_function;
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::support::SupportSampler;
+use crate::tol::BELT_SIM_LENGTH;
 use crate::{Tolerances, Vec2};
 
 /// Simulates `passes` passes of `design` for `part` (module docs), seeded by `seed`, at the
@@ -74,7 +75,7 @@ pub fn simulate_design_with(
         lines: (0..design.fences.len())
             .map(|i| line_of(design, i))
             .collect(),
-        eps: 1e-9 * part.radius(),
+        eps: BELT_SIM_LENGTH * part.radius(),
     };
     let ctx = Ctx {
         part,

@@ -4,6 +4,7 @@
 use crate::fences::sim::world::{cross, rot};
 use crate::geometry::hull::edge_normal;
 use crate::mechanics::support::Support;
+use crate::tol::{BELT_SIM_LENGTH, DIVISION_FLOOR, SUPPORT_RIM_INSET};
 use crate::{angle, Tolerances, Vec2};
 
 /// Whether `q` lies inside the polygon `poly` (even-odd rule).
@@ -32,7 +33,7 @@ fn rim_along(poly: &[Vec2], dir: Vec2) -> Option<Vec2> {
         let (a, b) = (poly[k], poly[(k + 1) % m]);
         let e = b - a;
         let den = cross(u, e);
-        if den.abs() < 1e-300 {
+        if den.abs() < DIVISION_FLOOR {
             continue;
         }
         // u t = a + e s.
@@ -42,7 +43,7 @@ fn rim_along(poly: &[Vec2], dir: Vec2) -> Option<Vec2> {
             best = best.min(t);
         }
     }
-    let q = u * (best * (1.0 - 1e-3));
+    let q = u * (best * (1.0 - SUPPORT_RIM_INSET));
     (best.is_finite() && inside(poly, q)).then_some(q)
 }
 
@@ -52,14 +53,14 @@ fn rim_along(poly: &[Vec2], dir: Vec2) -> Option<Vec2> {
 /// every hull edge whose CM foot lies inside it, the weight at the foot.
 pub(super) fn adversarial_supports(poly: &[Vec2], hull: &[Vec2], tol: &Tolerances) -> Vec<Support> {
     let m = hull.len();
-    let shrink = 1.0 - 1e-3;
+    let shrink = 1.0 - SUPPORT_RIM_INSET;
     let mut out = Vec::new();
     let balanced = |pts: Vec<Vec2>, out: &mut Vec<Support>| {
         // Equal weights on `pts`, balanced through the CM by two points on the opposite rim,
         // 15° either side of the ray opposite their mean (two points, not one: a support on
         // one line through the CM is degenerate for the COR solver).
         let mean = pts.iter().fold(Vec2::zeros(), |a, p| a + p) / pts.len() as f64;
-        if mean.norm() <= 1e-9 * hull.iter().map(|h| h.norm()).fold(0.0, f64::max) {
+        if mean.norm() <= BELT_SIM_LENGTH * hull.iter().map(|h| h.norm()).fold(0.0, f64::max) {
             return;
         }
         let g = 15f64.to_radians();
@@ -71,7 +72,7 @@ pub(super) fn adversarial_supports(poly: &[Vec2], hull: &[Vec2], tol: &Tolerance
         };
         // w1 c1 + w2 c2 = −mean (the points of `pts` weigh 1 in all).
         let det = cross(c1, c2);
-        if det.abs() < 1e-300 {
+        if det.abs() < DIVISION_FLOOR {
             return;
         }
         let w1 = cross(-mean, c2) / det;

@@ -4,6 +4,7 @@
 use crate::fences::belt::Side;
 use crate::fences::design::FenceDesign;
 use crate::fences::sim::failure::{SimFailure, Step};
+use crate::tol::BELT_SIM_CROSSING_FACTOR;
 use crate::Vec2;
 
 pub(super) fn rot(v: Vec2, th: f64) -> Vec2 {
@@ -110,7 +111,10 @@ impl Belt<'_> {
             }
             for (k, l) in self.lines.iter().enumerate() {
                 let s = l.s(q);
-                if s >= self.eps && s <= l.len - self.eps && l.h(q) < -1e3 * self.eps {
+                if s >= self.eps
+                    && s <= l.len - self.eps
+                    && l.h(q) < -BELT_SIM_CROSSING_FACTOR * self.eps
+                {
                     // Through the fence only when the part's edge through `q` also crossed
                     // it: a vertex beyond the fence's line with the part on the other side.
                     return Err(SimFailure::at(
