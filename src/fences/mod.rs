@@ -12,7 +12,7 @@
 //! for every orientation and entry point ([`layout`]), and checks the design by exact replay
 //! and by a belt simulation ([`sim`]) before returning it. A design is not a
 //! [`crate::action::PlanKind`]: it needs a belt (width, angle limits, entry lane), and its
-//! file is a [`FenceDesign`] (`strategies/NAME.fences.ron`, [`file`]).
+//! file is a [`FenceDesign`] (`strategies/NAME.fences.ron`, [`file`](mod@file)).
 //!
 //! The theory (the belt model, the exit turn and its bound, what alternating fences can
 //! orient, the geometry of the layout, the planner) is in `docs/fences.md` of the
