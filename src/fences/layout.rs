@@ -43,8 +43,8 @@ impl Layout {
     ///
     /// # Errors
     ///
-    /// The reason, when `check` is set and the fence does not leave its tip gap on a belt
-    /// of `width`.
+    /// [`LayoutError::NoTipGap`] when `check` is set and the fence does not leave its tip
+    /// gap on a belt of `width`.
     pub fn place(
         &self,
         index: usize,
@@ -53,7 +53,7 @@ impl Layout {
         a: f64,
         d: f64,
         check: bool,
-    ) -> Result<(Layout, (f64, f64)), String> {
+    ) -> Result<(Layout, (f64, f64)), LayoutError> {
         let (sb, cb) = f.beta.sin_cos();
         let s_first = match f.side {
             Side::Left => self.xh / sb,
@@ -62,16 +62,14 @@ impl Layout {
         let len = length_needed(s_first, a, f.distance, f.beta);
         let proj = len * sb;
         if check && proj + d > width {
-            return Err(format!(
-                "fence {} ({} rail, {:.3}°) needs {:.6} across the belt plus the tip gap {:.6} \
-                 (the part's diameter), more than the width {:.6}",
-                index + 1,
-                f.side.name(),
-                f.beta.to_degrees(),
-                proj,
-                d,
-                width
-            ));
+            return Err(LayoutError::NoTipGap {
+                fence: index + 1,
+                side: f.side,
+                angle_deg: f.beta.to_degrees(),
+                across: proj,
+                gap: d,
+                width,
+            });
         }
         let tip_x = match f.side {
             Side::Left => proj,
@@ -90,25 +88,62 @@ impl Layout {
     }
 }
 
+/// Why a sequence of fences does not fit the belt ([`layout`], [`Layout::place`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LayoutError {
+    /// The entry lane is narrower than the part's diameter.
+    #[error("the part (diameter {diameter:.6}) does not fit the entry lane {x0:.6}..{x1:.6}")]
+    LaneTooNarrow {
+        /// The part's diameter `D`.
+        diameter: f64,
+        /// The lane's start `x₀`.
+        x0: f64,
+        /// The lane's end `x₁`.
+        x1: f64,
+    },
+    /// A fence reaches so far across the belt that the gap at its tip is narrower than the
+    /// part.
+    #[error(
+        "fence {fence} ({} rail, {angle_deg:.3}°) needs {across:.6} across the belt plus the tip \
+         gap {gap:.6} (the part's diameter), more than the width {width:.6}",
+        .side.name()
+    )]
+    NoTipGap {
+        /// The fence, from 1.
+        fence: usize,
+        /// Its rail.
+        side: Side,
+        /// Its angle, degrees.
+        angle_deg: f64,
+        /// How far it reaches across the belt.
+        across: f64,
+        /// The tip gap needed: the part's diameter.
+        gap: f64,
+        /// The belt's width.
+        width: f64,
+    },
+}
+
 /// The geometry of a sequence of fences on a belt (`docs/fences.md`, *Geometry*): positions,
 /// lengths and the belt length, or why it does not fit.
 ///
 /// # Errors
 ///
-/// A reason (a string) when the lane is narrower than the part or a fence does not leave
-/// its tip gap.
+/// [`LayoutError`] when the lane is narrower than the part or a fence does not leave its
+/// tip gap.
 pub fn layout(
     fences: &[PlannedFence],
     width: f64,
     entry: (f64, f64),
     a: f64,
     d: f64,
-) -> Result<(Vec<(f64, f64)>, f64), String> {
+) -> Result<(Vec<(f64, f64)>, f64), LayoutError> {
     if entry.1 - entry.0 < d * (1.0 - LANE_FIT_RELATIVE) {
-        return Err(format!(
-            "the part (diameter {d:.6}) does not fit the entry lane {:.6}..{:.6}",
-            entry.0, entry.1
-        ));
+        return Err(LayoutError::LaneTooNarrow {
+            diameter: d,
+            x0: entry.0,
+            x1: entry.1,
+        });
     }
     let mut at = Layout::start(entry);
     let mut out = Vec::with_capacity(fences.len());

@@ -44,7 +44,7 @@ pub use catalog::CATALOG_BELT_DIAMETERS;
 pub use design::{Fence, FenceDesign, FenceEvidence};
 pub use error::FenceError;
 pub use exit::exit_turn_bound;
-pub use layout::{layout, length_needed, Layout, PlannedFence};
+pub use layout::{layout, length_needed, Layout, LayoutError, PlannedFence};
 pub use options::{DesignOptions, ANGLE_STEP_DEG, MAX_FENCES, MAX_STATES};
 pub use part::{diameter, edge_of_normal, release_limit, releases_cleanly};
 pub use planner::design;

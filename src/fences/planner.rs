@@ -7,7 +7,7 @@ use crate::fences::belt::{Belt, Side};
 use crate::fences::design::{Fence, FenceDesign, FenceEvidence};
 use crate::fences::error::FenceError;
 use crate::fences::exit::exit_turn_bound;
-use crate::fences::layout::{layout, PlannedFence};
+use crate::fences::layout::{layout, LayoutError, PlannedFence};
 use crate::fences::options::DesignOptions;
 use crate::fences::part::diameter;
 use crate::fences::replay::{replay, FenceReplayReport};
@@ -395,7 +395,7 @@ fn complete(
     mut design: FenceDesign,
     replay: &FenceReplayReport,
     planned: &[PlannedFence],
-) -> Result<FenceDesign, String> {
+) -> Result<FenceDesign, LayoutError> {
     let (geom, belt_length) = layout(
         planned,
         belt.width,

@@ -47,6 +47,7 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use crate::angle;
+use crate::error::MechanicsError;
 use crate::geometry::Part;
 use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::{StepFunction, StepOutcome};
@@ -284,14 +285,13 @@ impl<'a> Ctx<'a> {
 
     /// The guaranteed distance of the fence of state `to` when it is entered from `from`
     /// (`None`: the first fence).
-    fn distance(&self, from: Option<&Key>, to: &Key) -> Result<f64, String> {
+    fn distance(&self, from: Option<&Key>, to: &Key) -> Result<f64, MechanicsError> {
         let beta2 = self.betas[to.j];
         let alpha = to.side.alpha(beta2);
         let phi2 = to.side.push_angle(beta2);
         let mut worst: f64 = 0.0;
-        let mut bound = |psi: f64| -> Result<(), String> {
-            let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)
-                .map_err(|e| e.to_string())?;
+        let mut bound = |psi: f64| -> Result<(), MechanicsError> {
+            let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)?;
             worst = worst.max(b.exact);
             Ok(())
         };
@@ -326,14 +326,14 @@ impl<'a> Ctx<'a> {
 ///
 /// # Errors
 ///
-/// A mechanics failure of the exact bound, in words.
+/// [`MechanicsError`] when the exact bound fails.
 pub fn search(
     part: &Part,
     f: &StepFunction,
     tol: &Tolerances,
     p: SearchParams,
     belt: BeltGeometry,
-) -> Result<Found, String> {
+) -> Result<Found, MechanicsError> {
     let ctx = Ctx::new(part, f, tol, p);
     let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
     let mut found = Found::default();
@@ -496,7 +496,7 @@ fn cheapest(
     preds: &[Vec<Vec<usize>>],
     goals: &[usize],
     belt: BeltGeometry,
-) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), String> {
+) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
     let last = layers.len() - 1;
     // States that lead to a goal, layer by layer backwards.
     let mut useful: Vec<Vec<bool>> = layers.iter().map(|l| vec![false; l.len()]).collect();
@@ -606,7 +606,10 @@ fn cheapest(
         .map(|w| {
             let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
                 .err()
-                .unwrap_or_else(|| "the design does not fit the belt".into());
+                .map_or_else(
+                    || "the design does not fit the belt".into(),
+                    |e| e.to_string(),
+                );
             (w.fences, reason)
         })
         .collect();

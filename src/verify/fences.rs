@@ -169,7 +169,11 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         })
         .collect();
     match layout(&planned, design.belt_width, design.entry, a, d) {
-        Err(reason) => push("fences".into(), "a layout that fits".into(), reason),
+        Err(reason) => push(
+            "fences".into(),
+            "a layout that fits".into(),
+            reason.to_string(),
+        ),
         Ok((geom, belt_length)) => {
             for (i, ((f, rf), &(y, len))) in
                 design.fences.iter().zip(&r.fences).zip(&geom).enumerate()
