@@ -47,12 +47,16 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use crate::angle;
-use crate::geometry::Part;
+use crate::geometry::polygon::Part;
 use crate::mechanics::align::guaranteed_advance;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{StepFunction, StepOutcome};
-use crate::Tolerances;
+use crate::tol::Tolerances;
 
-use super::{edge_of_normal, releases_cleanly, Layout, PlannedFence, Side};
+use crate::fences::belt::Side;
+use crate::fences::layout::{layout, Layout, PlannedFence};
+use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
+use crate::tol::{FENCE_ANGLE_GRID_END, FENCE_ORIENTATION_DEDUP};
 
 /// What the search needs to know.
 #[derive(Debug, Clone, Copy)]
@@ -186,7 +190,10 @@ impl<'a> Ctx<'a> {
         for j in 0..=n {
             betas.push(p.min_angle + j as f64 * p.step);
         }
-        if betas.last().is_none_or(|&b| b < p.max_angle - 1e-12) {
+        if betas
+            .last()
+            .is_none_or(|&b| b < p.max_angle - FENCE_ANGLE_GRID_END)
+        {
             betas.push(p.max_angle);
         }
         let period = f.period;
@@ -196,7 +203,7 @@ impl<'a> Ctx<'a> {
             let r = s.result.rem_euclid(period);
             let id = results.iter().position(|&x| {
                 let d = (x - r).abs();
-                d <= 1e-9 || (period - d).abs() <= 1e-9
+                d <= FENCE_ORIENTATION_DEDUP || (period - d).abs() <= FENCE_ORIENTATION_DEDUP
             });
             let id = match id {
                 Some(i) => i,
@@ -278,14 +285,13 @@ impl<'a> Ctx<'a> {
 
     /// The guaranteed distance of the fence of state `to` when it is entered from `from`
     /// (`None`: the first fence).
-    fn distance(&self, from: Option<&Key>, to: &Key) -> Result<f64, String> {
+    fn distance(&self, from: Option<&Key>, to: &Key) -> Result<f64, MechanicsError> {
         let beta2 = self.betas[to.j];
         let alpha = to.side.alpha(beta2);
         let phi2 = to.side.push_angle(beta2);
         let mut worst: f64 = 0.0;
-        let mut bound = |psi: f64| -> Result<(), String> {
-            let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)
-                .map_err(|e| e.to_string())?;
+        let mut bound = |psi: f64| -> Result<(), MechanicsError> {
+            let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)?;
             worst = worst.max(b.exact);
             Ok(())
         };
@@ -320,14 +326,14 @@ impl<'a> Ctx<'a> {
 ///
 /// # Errors
 ///
-/// A mechanics failure of the exact bound, in words.
+/// [`MechanicsError`] when the exact bound fails.
 pub fn search(
     part: &Part,
     f: &StepFunction,
     tol: &Tolerances,
     p: SearchParams,
     belt: BeltGeometry,
-) -> Result<Found, String> {
+) -> Result<Found, MechanicsError> {
     let ctx = Ctx::new(part, f, tol, p);
     let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
     let mut found = Found::default();
@@ -354,7 +360,7 @@ pub fn search(
             .results
             .iter()
             .filter_map(|&r| edge_of_normal(part, r, p.normal_match))
-            .flat_map(|e| [Side::Left, Side::Right].map(|side| super::release_limit(part, e, side)))
+            .flat_map(|e| [Side::Left, Side::Right].map(|side| release_limit(part, e, side)))
             .fold(f64::INFINITY, f64::min)
             - margin;
         found.caught = true;
@@ -490,7 +496,7 @@ fn cheapest(
     preds: &[Vec<Vec<usize>>],
     goals: &[usize],
     belt: BeltGeometry,
-) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), String> {
+) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
     let last = layers.len() - 1;
     // States that lead to a goal, layer by layer backwards.
     let mut useful: Vec<Vec<bool>> = layers.iter().map(|l| vec![false; l.len()]).collect();
@@ -598,9 +604,12 @@ fn cheapest(
         .into_iter()
         .filter_map(|side| best_of(&forward(false, Some(side))))
         .map(|w| {
-            let reason = super::layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
+            let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
                 .err()
-                .unwrap_or_else(|| "the design does not fit the belt".into());
+                .map_or_else(
+                    || "the design does not fit the belt".into(),
+                    |e| e.to_string(),
+                );
             (w.fences, reason)
         })
         .collect();
