@@ -127,6 +127,7 @@ use crate::{angle, Tolerances};
 
 mod closure;
 mod plan;
+pub mod tolerance;
 
 pub use closure::{critical_convergence, kappa_of_convergence, kappa_of_speed_ratio, Closure};
 pub use plan::{plan_closure_limits, PlanLimits, StepLimit};
