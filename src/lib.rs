@@ -50,6 +50,7 @@ pub mod mechanics;
 pub mod plan;
 pub mod planners;
 pub mod render;
+pub mod report;
 pub mod strategy;
 pub mod tol;
 pub mod verify;

@@ -1,0 +1,281 @@
+//! `pushplan verify FILE`: which kind of file it is ([`file_kind`], from the file's own
+//! `kind` tag), where its part is ([`part_path`]), and the reports `--json` prints for a
+//! strategy file ([`PlanVerification`]) and a fence design ([`DesignVerification`]).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::evidence::{Evidence, EvidenceCheck};
+use crate::fences::FenceDesign;
+use crate::plan::{PlanKind, StrategyFile};
+use crate::verify::fences::DesignMismatch;
+use crate::verify::{FieldMismatch, StrategyCheck};
+
+use super::JsonReport;
+
+/// The `kind` tag of a fence design file ([`FenceDesign::kind`]).
+pub const FENCES_KIND: &str = "fences";
+
+/// What a file to verify holds, by its `kind` tag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A strategy file (`kind: push`, `squeeze`, `push_grasp`).
+    Plan(PlanKind),
+    /// A fence design (`kind: "fences"`).
+    Fences,
+}
+
+/// The kind of the strategy file or fence design whose RON text is `text`, read from its
+/// `kind` field alone (every other field is skipped); `None` when the text has no `kind`
+/// field that names one.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::plan::PlanKind;
+/// use pushplan::report::verify::{file_kind, FileKind};
+///
+/// let plan = std::fs::read_to_string("strategies/rectangle.push.ron").unwrap();
+/// assert_eq!(file_kind(&plan), Some(FileKind::Plan(PlanKind::Push)));
+/// let design = std::fs::read_to_string("strategies/rectangle.fences.ron").unwrap();
+/// assert_eq!(file_kind(&design), Some(FileKind::Fences));
+/// assert_eq!(file_kind("(part: \"x\")"), None);
+/// ```
+pub fn file_kind(text: &str) -> Option<FileKind> {
+    #[derive(Deserialize)]
+    struct PlanTag {
+        kind: PlanKind,
+    }
+    #[derive(Deserialize)]
+    struct DesignTag {
+        kind: String,
+    }
+    if let Ok(t) = ron::from_str::<PlanTag>(text) {
+        return Some(FileKind::Plan(t.kind));
+    }
+    match ron::from_str::<DesignTag>(text) {
+        Ok(t) if t.kind == FENCES_KIND => Some(FileKind::Fences),
+        _ => None,
+    }
+}
+
+/// The part file of a strategy file or design `file` made for the part `name`, when none
+/// is given: `parts/<name>.ron` in the folder above the file's folder (the layout of
+/// `parts/` beside `strategies/`, [`crate::verify::default_part_path`]), or, when that
+/// does not exist, `parts/<name>.ron` in the current directory (a file written elsewhere,
+/// e.g. `-o /tmp/design.ron`, from the folder holding `parts/`).
+pub fn part_path(file: &Path, name: &str) -> PathBuf {
+    let beside = crate::verify::default_part_path(file, name);
+    if beside.exists() {
+        return beside;
+    }
+    let here = Path::new("parts").join(format!("{name}.ron"));
+    if here.is_file() {
+        here
+    } else {
+        beside
+    }
+}
+
+/// What `pushplan verify PLAN.ron --json` prints: the exact replay of a strategy file,
+/// every stated field that differs, and its simulated evidence recomputed. Keys sorted
+/// ([`JsonReport::SORTED_KEYS`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanVerification {
+    /// The strategy file, as given.
+    pub plan: String,
+    /// The part file it was replayed on.
+    pub part: String,
+    /// The part's name, as the file states it.
+    pub part_name: String,
+    /// The plan kind.
+    pub kind: PlanKind,
+    /// The number of steps.
+    pub steps: usize,
+    /// Whether the plan orients the part, every stated field is what the part gives and
+    /// the evidence (if any) matches and holds.
+    pub verified: bool,
+    /// Initial orientation classes replayed.
+    pub classes_checked: usize,
+    /// Initial world orientations at unstable equilibria, degrees.
+    pub unstable_equilibria_deg: Vec<f64>,
+    /// Distinct final orientations modulo the period, degrees.
+    pub final_orientations_deg: Vec<f64>,
+    /// The period of the function, degrees.
+    pub period_deg: f64,
+    /// The smallest distance to a breakpoint after the first step, degrees (`null` for a
+    /// one-step plan).
+    pub min_margin_deg: Option<f64>,
+    /// The classes of initial orientations that meet a breakpoint.
+    pub failures: Vec<FailedClass>,
+    /// Every stated field that differs from what the part gives.
+    pub mismatches: Vec<FieldMismatch>,
+    /// The file's simulated evidence against the one recomputed from its seed (`null`:
+    /// the file has none).
+    pub evidence: Option<EvidenceComparison>,
+}
+
+impl JsonReport for PlanVerification {
+    const SORTED_KEYS: bool = true;
+}
+
+/// A class of initial orientations that meets a breakpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FailedClass {
+    /// Its initial world orientations `[from, to]`, degrees.
+    pub initial_deg: [f64; 2],
+    /// The step (from 0) whose action meets the breakpoint.
+    pub step: usize,
+}
+
+/// A file's simulated evidence against the one recomputed from its seed and runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvidenceComparison {
+    /// What the file states.
+    pub stated: Evidence,
+    /// What the simulator gives now.
+    pub recomputed: Evidence,
+    /// Whether the two are the same ([`EvidenceCheck::matches`]).
+    pub matches: bool,
+    /// Whether the recomputed evidence holds ([`Evidence::holds`]).
+    pub holds: bool,
+}
+
+impl From<&EvidenceCheck> for EvidenceComparison {
+    fn from(e: &EvidenceCheck) -> Self {
+        Self {
+            stated: e.stated.clone(),
+            recomputed: e.recomputed.clone(),
+            matches: e.matches(),
+            holds: e.recomputed.holds(),
+        }
+    }
+}
+
+impl PlanVerification {
+    /// The report of `check` (the replay of `file` on the part of `part_path`) for the
+    /// strategy file `plan_path`, with the evidence comparison when the file has evidence.
+    pub fn new(
+        plan_path: &Path,
+        part_path: &Path,
+        file: &StrategyFile,
+        check: &StrategyCheck,
+        evidence: Option<&EvidenceCheck>,
+    ) -> Self {
+        let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
+        let report = &check.report;
+        Self {
+            plan: plan_path.display().to_string(),
+            part: part_path.display().to_string(),
+            part_name: file.part.clone(),
+            kind: file.kind,
+            steps: file.steps.len(),
+            verified: verified(check, evidence),
+            classes_checked: report.classes_checked,
+            unstable_equilibria_deg: deg(&report.unstable_equilibria),
+            final_orientations_deg: deg(&report.final_orientations),
+            period_deg: report.period.to_degrees(),
+            min_margin_deg: report.min_margin.map(f64::to_degrees),
+            failures: report
+                .failures
+                .iter()
+                .map(|c| FailedClass {
+                    initial_deg: [c.initial.0.to_degrees(), c.initial.1.to_degrees()],
+                    step: c.step,
+                })
+                .collect(),
+            mismatches: check.mismatches.clone(),
+            evidence: evidence.map(EvidenceComparison::from),
+        }
+    }
+}
+
+/// Whether a strategy file verifies: the replay orients the part, every stated field is
+/// what the part gives, and its evidence, if any, matches the file and holds.
+pub fn verified(check: &StrategyCheck, evidence: Option<&EvidenceCheck>) -> bool {
+    check.is_verified() && evidence.is_none_or(|e| e.matches() && e.recomputed.holds())
+}
+
+/// What `pushplan verify DESIGN.ron --json` prints for a fence design: every stated field
+/// that differs from what the part gives (the simulation rerun with its seed). Keys sorted
+/// ([`JsonReport::SORTED_KEYS`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignVerification {
+    /// The design file, as given.
+    pub file: String,
+    /// The part file it was checked on.
+    pub part: String,
+    /// Always `"fences"`.
+    pub kind: &'static str,
+    /// Whether every stated field is what the part gives.
+    pub verified: bool,
+    /// The fields that differ.
+    pub mismatches: Vec<DesignMismatch>,
+    /// The design, as the file states it.
+    pub design: FenceDesign,
+}
+
+impl JsonReport for DesignVerification {
+    const SORTED_KEYS: bool = true;
+}
+
+impl DesignVerification {
+    /// The report of the design `design` of the file `file`, checked on the part of
+    /// `part` with `mismatches` ([`crate::verify::fences::verify_design`]).
+    pub fn new(
+        file: &Path,
+        part: &Path,
+        design: FenceDesign,
+        mismatches: Vec<DesignMismatch>,
+    ) -> Self {
+        Self {
+            file: file.display().to_string(),
+            part: part.display().to_string(),
+            kind: FENCES_KIND,
+            verified: mismatches.is_empty(),
+            mismatches,
+            design,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kind_tag_names_the_file_kind_wherever_it_stands() {
+        assert_eq!(
+            file_kind("// c\n(part: \"a\", kind: squeeze, steps: [])"),
+            Some(FileKind::Plan(PlanKind::Squeeze))
+        );
+        assert_eq!(
+            file_kind("(kind: push_grasp)"),
+            Some(FileKind::Plan(PlanKind::PushGrasp))
+        );
+        assert_eq!(
+            file_kind("(part: \"a\", kind: \"fences\", fences: [(side: left)])"),
+            Some(FileKind::Fences)
+        );
+        assert_eq!(file_kind("(kind: \"grasp\")"), None);
+        assert_eq!(file_kind("(kind: wobble)"), None);
+        assert_eq!(file_kind("not ron"), None);
+    }
+
+    #[test]
+    fn a_design_verifies_when_nothing_differs() {
+        let design =
+            crate::fences::file::read("strategies/square.fences.ron").expect("a design file");
+        let r = DesignVerification::new(
+            Path::new("d.ron"),
+            Path::new("parts/square.ron"),
+            design,
+            Vec::new(),
+        );
+        assert!(r.verified);
+        let v: serde_json::Value = serde_json::from_str(&r.to_json().unwrap()).unwrap();
+        assert_eq!(v["kind"], "fences");
+        assert_eq!(v["design"]["part"], "square");
+    }
+}
