@@ -1,14 +1,20 @@
 //! `pushplan align`: the report of a part (or the paper's disk) aligning against a fence,
-//! the guaranteed advance and the simulated advances ([`AlignReport`]).
+//! the guaranteed advance and the simulated advances ([`AlignReport`]), and its picture
+//! ([`part_picture`], [`disk_picture`]).
 
 use std::path::Path;
 
 use serde::Serialize;
 
-use crate::angle;
+use std::f64::consts::FRAC_PI_2;
+
 use crate::geometry::Part;
-use crate::mechanics::align::{AdvanceBound, Alignment};
+use crate::mechanics::align::{disk_bound_trace, AdvanceBound, Alignment};
 use crate::mechanics::align_stats::AdvanceStats;
+use crate::mechanics::distance::DiskFence;
+use crate::mechanics::locus::PushGeometry;
+use crate::render::align::AlignPicture;
+use crate::{angle, Tolerances, Vec2};
 
 use super::{finite, JsonReport};
 
@@ -243,30 +249,144 @@ pub struct DiskAlignment {
     pub simulated: SimulatedAdvances,
 }
 
+/// The paper's disk geometry as asked for, angles in degrees as given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiskRequest {
+    /// The disk's radius `a` about the CM.
+    pub radius: f64,
+    /// The contact corner's distance `c` from the CM.
+    pub contact_distance: f64,
+    /// The fence face's angle `α` from the line of motion, degrees.
+    pub edge_angle_deg: f64,
+    /// The start angle `β` of the CM seen from the contact, degrees.
+    pub from_deg: f64,
+    /// The end angle `β`, degrees.
+    pub to_deg: f64,
+}
+
 impl DiskAlignment {
-    /// The report of the disk of radius `a` touched at distance `c` by a fence face at
-    /// `edge_angle_deg`, turning `β` from `from_deg` to `to_deg`, with its bound and
-    /// simulated advances.
-    pub fn new(
-        a: f64,
-        c: f64,
-        edge_angle_deg: f64,
-        (from_deg, to_deg): (f64, f64),
-        bound: &AdvanceBound,
-        stats: &AdvanceStats,
-    ) -> Self {
+    /// The report of the disk `req` with its bound and simulated advances.
+    pub fn new(req: &DiskRequest, bound: &AdvanceBound, stats: &AdvanceStats) -> Self {
         Self {
-            radius: a,
-            contact_distance: c,
-            edge_angle_deg,
-            from_deg,
-            to_deg,
+            radius: req.radius,
+            contact_distance: req.contact_distance,
+            edge_angle_deg: req.edge_angle_deg,
+            from_deg: req.from_deg,
+            to_deg: req.to_deg,
             sense: "cw",
-            rotation_deg: -(to_deg - from_deg),
+            rotation_deg: -(req.to_deg - req.from_deg),
             final_orientation_deg: None,
             bound: BoundReport::from(bound),
             simulated: SimulatedAdvances::from(stats),
         }
+    }
+}
+
+/// `v` turned by `t` radians about the origin.
+fn rotate(v: Vec2, t: f64) -> Vec2 {
+    let (s, c) = t.sin_cos();
+    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// The COR loci (boundaries of 128 points) of a disk of radius `a` pushed at each of
+/// `contacts` by a face at `alpha`, leaving out the contacts where the disk translates.
+fn loci(a: f64, contacts: &[Vec2], alpha: f64, tol: &Tolerances) -> Vec<Vec<Vec2>> {
+    contacts
+        .iter()
+        .filter_map(|c| {
+            let g = PushGeometry::new(a, *c, alpha).ok()?;
+            g.lever(tol)?;
+            Some(g.boundary(128, tol).ok()?.points().to_vec())
+        })
+        .collect()
+}
+
+/// The picture of `al`, the alignment of `part` met with normal `psi` by a face at `alpha`
+/// (radians): the part at first contact and aligned (in the paper's frame, the fence moving
+/// along +x), the loci of the contacts at seven points of the rotation, the exact bound's
+/// trace and the simulated `curves`.
+pub fn part_picture(
+    part: &Part,
+    al: &Alignment,
+    psi: f64,
+    alpha: f64,
+    curves: Vec<Vec<(f64, f64)>>,
+) -> AlignPicture {
+    let tol = Tolerances::default();
+    let th0 = alpha + FRAC_PI_2 - psi;
+    let hull = part.hull();
+    let outline = |t: f64| hull.iter().map(|v| rotate(*v, t)).collect::<Vec<_>>();
+    // Contacts (paper frame, about the CM) at a few points of the rotation.
+    let mut cs = Vec::new();
+    let total = al.rotation;
+    for j in 0..=6 {
+        let r = total * j as f64 / 6.0;
+        let mut done = 0.0;
+        let mut v = al.contacts.first().map(|c| c.hull_vertex);
+        for c in &al.contacts {
+            let len = (c.psi_to - c.psi_from).abs();
+            v = Some(c.hull_vertex);
+            if done + len >= r.abs() {
+                break;
+            }
+            done += len;
+        }
+        if let Some(v) = v {
+            cs.push(rotate(hull[v], th0 + r));
+        }
+    }
+    AlignPicture {
+        title: format!(
+            "{}: fence alignment, face at {:.1}° to the motion (+x), rotation {:.2}°, exact bound {:.4} {}",
+            part.name(),
+            alpha.to_degrees(),
+            al.rotation.to_degrees(),
+            al.bound.exact,
+            part.units()
+        ),
+        start_outline: outline(th0),
+        end_outline: outline(th0 + al.rotation),
+        start_contact: cs.first().copied().unwrap_or_else(Vec2::zeros),
+        alpha,
+        loci: loci(part.radius(), &cs, alpha, &tol),
+        bound: al.bound_trace(part, 200),
+        simulated: curves,
+    }
+}
+
+/// The picture of the disk `req` (geometry `g`) with its bound `b`: the disk, the contact
+/// at the start and the end of the rotation, the loci of the contact at seven points of it,
+/// the exact bound's trace and the simulated `curves`.
+pub fn disk_picture(
+    req: &DiskRequest,
+    g: &DiskFence,
+    b: &AdvanceBound,
+    curves: Vec<Vec<(f64, f64)>>,
+) -> AlignPicture {
+    let tol = Tolerances::default();
+    let (a, c, alpha_deg) = (req.radius, req.contact_distance, req.edge_angle_deg);
+    let (b0d, b1d) = (req.from_deg, req.to_deg);
+    let alpha = alpha_deg.to_radians();
+    let (b0, b1) = (b0d.to_radians(), b1d.to_radians());
+    let rot = b1 - b0;
+    let c0 = c * Vec2::new(-b0.cos(), b0.sin());
+    let circle: Vec<Vec2> = (0..96)
+        .map(|i| a * angle::unit(i as f64 * std::f64::consts::TAU / 96.0))
+        .collect();
+    let cs: Vec<Vec2> = (0..=6).map(|j| rotate(c0, -rot * j as f64 / 6.0)).collect();
+    AlignPicture {
+        title: format!(
+            "disk a = {a}, c = {c}, α = {alpha_deg}°, β {b0d}° to {b1d}°: exact bound {:.4}, eq. 45 {:.4}",
+            b.exact,
+            b.paper_eq45.unwrap_or(f64::NAN)
+        ),
+        start_outline: circle,
+        end_outline: vec![Vec2::zeros(), rotate(c0, -rot)],
+        start_contact: c0,
+        alpha,
+        loci: loci(a, &cs, alpha, &tol),
+        bound: disk_bound_trace(g, b0, b1, 200),
+        simulated: curves,
     }
 }
 
@@ -286,14 +406,14 @@ mod tests {
     #[test]
     fn a_disk_report_is_tagged_and_keeps_a_null_final_orientation() {
         let stats = AdvanceStats::from_simulations(Vec::new(), 2.0, 0.01, 7);
-        let r = AlignReport::Disk(DiskAlignment::new(
-            1.0,
-            0.5,
-            90.0,
-            (10.0, 60.0),
-            &bound(),
-            &stats,
-        ));
+        let req = DiskRequest {
+            radius: 1.0,
+            contact_distance: 0.5,
+            edge_angle_deg: 90.0,
+            from_deg: 10.0,
+            to_deg: 60.0,
+        };
+        let r = AlignReport::Disk(DiskAlignment::new(&req, &bound(), &stats));
         let v: serde_json::Value = serde_json::from_str(&r.to_json().unwrap()).unwrap();
         assert_eq!(v["mode"], "disk");
         assert_eq!(v["rotation_deg"], -50.0);
@@ -303,5 +423,25 @@ mod tests {
         assert!(v["bound"]["paper_eq45"].is_null());
         assert_eq!(v["simulated"]["seed"], 7);
         assert!(v["simulated"]["max"].is_null());
+    }
+
+    #[test]
+    fn the_disk_picture_turns_the_contact_clockwise_by_the_rotation() {
+        let req = DiskRequest {
+            radius: 1.0,
+            contact_distance: 0.5,
+            edge_angle_deg: 90.0,
+            from_deg: 10.0,
+            to_deg: 60.0,
+        };
+        let g = DiskFence::new(1.0, 0.5, FRAC_PI_2).unwrap();
+        let p = disk_picture(&req, &g, &bound(), Vec::new());
+        assert_eq!(p.start_outline.len(), 96);
+        let (start, end) = (p.start_contact, p.end_outline[1]);
+        approx::assert_relative_eq!(start.norm(), 0.5, epsilon = 1e-12);
+        approx::assert_relative_eq!(end.norm(), 0.5, epsilon = 1e-12);
+        let turned = end.y.atan2(end.x) - start.y.atan2(start.x);
+        approx::assert_relative_eq!(turned, -50f64.to_radians(), epsilon = 1e-12);
+        assert!(p.title.starts_with("disk a = 1, c = 0.5, α = 90°"));
     }
 }

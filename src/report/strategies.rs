@@ -1,7 +1,7 @@
 //! `pushplan strategies --json`: every strategy file and fence design of a catalog with
-//! its state, and the orphans ([`StrategiesReport`]).
+//! its state, and the orphans ([`StrategiesReport`], [`fence_orphans`]).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -175,10 +175,30 @@ impl StrategiesReport {
     }
 }
 
+/// The fence design files (`*.fences.ron`) of the folder `out` that belong to none of
+/// `fence_files` (the designs of the catalog's parts), sorted; none when `out` cannot be
+/// read.
+pub fn fence_orphans(out: &Path, fence_files: &[FenceFile]) -> Vec<PathBuf> {
+    let Ok(rd) = std::fs::read_dir(out) else {
+        return Vec::new();
+    };
+    let expected: std::collections::HashSet<PathBuf> = fence_files
+        .iter()
+        .filter_map(|f| f.path.file_name().map(PathBuf::from))
+        .collect();
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| PathBuf::from(e.file_name()))
+        .filter(|n| n.to_string_lossy().ends_with(".fences.ron") && !expected.contains(n))
+        .map(|n| out.join(n))
+        .collect();
+    v.sort();
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::PathBuf;
 
     fn fence(state: FenceFileState) -> FenceFile {
         FenceFile {
@@ -198,6 +218,23 @@ mod tests {
         let none = FileReport::of_fence_file(&fence(FenceFileState::NoDesign), true);
         assert_eq!((none.state, none.kind), ("no-plan", "fences"));
         assert_eq!(none.file.as_deref(), Some("a.fences.ron"));
+    }
+
+    #[test]
+    fn a_design_of_no_part_is_an_orphan() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["a.fences.ron", "b.fences.ron", "a.push.ron"] {
+            std::fs::write(dir.path().join(name), "").unwrap();
+        }
+        let a = FenceFile {
+            path: dir.path().join("a.fences.ron"),
+            ..fence(FenceFileState::UpToDate)
+        };
+        assert_eq!(
+            fence_orphans(dir.path(), &[a]),
+            [dir.path().join("b.fences.ron")]
+        );
+        assert!(fence_orphans(&dir.path().join("missing"), &[]).is_empty());
     }
 
     #[test]

@@ -60,6 +60,30 @@ pub fn file_kind(text: &str) -> Option<FileKind> {
     }
 }
 
+/// Whether the field `part` of a file, `name`, is a part name: a file stem in `parts/`,
+/// so that the default lookup `parts/<name>.ron` ([`part_path`]) stays in `parts/` — not
+/// empty, `.` or `..`, not absolute, without a path separator.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::report::verify::is_part_name;
+///
+/// assert!(is_part_name("rectangle"));
+/// for bad in ["", ".", "..", "/etc/passwd", "../x", "a/b", "a\\b"] {
+///     assert!(!is_part_name(bad), "{bad:?}");
+/// }
+/// ```
+pub fn is_part_name(name: &str) -> bool {
+    use std::path::Component;
+    let mut components = Path::new(name).components();
+    let single = matches!(
+        (components.next(), components.next()),
+        (Some(Component::Normal(_)), None)
+    );
+    single && !name.contains(['/', '\\'])
+}
+
 /// The part file of a strategy file or design `file` made for the part `name`, when none
 /// is given: `parts/<name>.ron` in the folder above the file's folder (the layout of
 /// `parts/` beside `strategies/`, [`crate::verify::default_part_path`]), or, when that
