@@ -1,6 +1,6 @@
 //! `pushplan plan fences` and `pushplan verify` of a design file, through the real binary.
 
-use crate::cli_support::{part_file, run, text};
+use crate::cli_support::{part_file, root, run, text};
 
 #[test]
 fn plan_fences_json_carries_the_fields() {
@@ -143,12 +143,86 @@ fn bad_flags_name_themselves() {
             "95",
         ],
     );
+    // `--max-angle` is the old spelling of `--fence-max-angle`, the belt flag's name in
+    // every command; the message names the flag by that name.
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        text(&out.stderr).contains("--max-angle"),
+        text(&out.stderr).contains("--fence-max-angle: max angle"),
         "{}",
         text(&out.stderr)
     );
     let out = run(dir.path(), &["plan", "fences", &part]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn help_plan_lists_every_kind_and_fences() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [&["help", "plan"][..], &["plan", "--help"]] {
+        let out = run(dir.path(), args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        let help = text(&out.stdout);
+        for kind in ["push", "squeeze", "push-grasp", "fences"] {
+            assert!(
+                help.lines()
+                    .any(|l| l.trim_start().starts_with(&format!("{kind} "))),
+                "{args:?} does not list {kind}:\n{help}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_design_written_anywhere_verifies_by_its_kind_tag() {
+    // The design's file name says nothing of its kind: `verify` reads its `kind` tag.
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("design.ron");
+    let design = design.to_str().unwrap();
+    let out = run(
+        root(),
+        &[
+            "plan",
+            "fences",
+            "parts/rectangle.ron",
+            "--belt-width",
+            "780",
+            "--fence-sim-passes",
+            "20",
+            "-o",
+            design,
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    // From the folder holding `parts/`, the part is found by its name.
+    let out = run(root(), &["verify", design]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout)
+            .contains("verify: every stated field recomputed from parts/rectangle.ron: OK"),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = run(root(), &["verify", design, "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["kind"], "fences");
+    assert_eq!(v["verified"], true);
+    // A strategy file named like a design is replayed as the plan it is.
+    let plan = dir.path().join("plan.fences.ron");
+    std::fs::copy(root().join("strategies/rectangle.push.ron"), &plan).unwrap();
+    let out = run(
+        root(),
+        &[
+            "verify",
+            plan.to_str().unwrap(),
+            "--part",
+            "parts/rectangle.ron",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("push plan of 2 steps"),
+        "{}",
+        text(&out.stdout)
+    );
 }

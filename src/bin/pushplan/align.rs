@@ -1,26 +1,25 @@
 //! `pushplan align`: the orientation a part reaches against a fence, and the guaranteed fence
 //! advance (paper's closed forms, exact bound) checked by simulation with random supports.
 
-use std::f64::consts::FRAC_PI_2;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
-use pushplan::geometry::Part;
 use pushplan::mechanics::align::{
-    align, disk_bound_trace, disk_exact_bound, orientation_after, psi_facing_fence, AdvanceBound,
-    Alignment,
+    align, disk_exact_bound, orientation_after, psi_facing_fence, AdvanceBound,
 };
 use pushplan::mechanics::align_stats::{
     simulate_disk_advances, simulate_part_advances, AdvanceStats, SimRequest,
 };
 use pushplan::mechanics::distance::DiskFence;
-use pushplan::mechanics::locus::PushGeometry;
 use pushplan::mechanics::push::push_function;
 use pushplan::render::align::{align_svg, AlignPicture};
-use pushplan::{angle, Tolerances, Vec2};
-use serde_json::{json, Value};
+use pushplan::report::align::{
+    disk_picture, part_picture, AlignReport, AlignRequest, DiskAlignment, DiskRequest,
+    PartAlignment, SimulatedAdvances,
+};
+use pushplan::{angle, Tolerances};
 
 /// The stable orientation a part reaches against a straight frictionless fence and the
 /// guaranteed fence advance to reach it, checked by simulating random supports. Part mode:
@@ -61,12 +60,8 @@ pub struct AlignArgs {
     /// Seed of the random supports.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Write an SVG picture to FILE; `-` writes it to stdout instead of the table.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: crate::flags::OutputArgs,
     /// The paper's disk geometry instead of a part.
     #[arg(long)]
     pub disk: bool,
@@ -111,51 +106,22 @@ fn need(name: &str, v: Option<f64>) -> anyhow::Result<f64> {
     finite(name, v.with_context(|| format!("--disk needs {name}"))?)
 }
 
-fn num(v: Option<f64>) -> Value {
-    match v {
-        Some(x) if x.is_finite() => json!(x),
-        _ => Value::Null,
-    }
-}
-
-/// Simulated statistics as JSON and the curves (when recorded).
+/// Simulated statistics and the curves (when recorded).
 struct SimStats {
-    json: Value,
-    curves: Vec<Vec<(f64, f64)>>,
-    max: Option<f64>,
+    report: SimulatedAdvances,
+    stats: AdvanceStats,
 }
 
 fn stats(s: AdvanceStats) -> SimStats {
     SimStats {
-        json: json!({
-            "count": s.count,
-            "failed": s.failed,
-            "first_error": s.first_error,
-            "max": num(s.max),
-            "min": num(s.min),
-            "mean": num(s.mean),
-            "max_over_bound": num(s.max_over_bound),
-            "exceeding_bound": s.exceeding_bound,
-            "seed": s.seed,
-            "step_deg": s.step.to_degrees(),
-        }),
-        curves: s.curves,
-        max: s.max,
+        report: SimulatedAdvances::from(&s),
+        stats: s,
     }
-}
-
-fn bound_json(b: &AdvanceBound) -> Value {
-    json!({
-        "exact": num(Some(b.exact)),
-        "error": num(Some(b.error)),
-        "paper_eq45": num(b.paper_eq45),
-        "paper_eq45_48": num(b.paper_eq45_48),
-    })
 }
 
 /// Runs the command.
 pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
-    crate::output::check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
+    crate::output::check_one_stdout(args.out.json, &[("--svg", args.out.svg.as_deref())])?;
     let (out, table, picture) = if args.disk {
         if args.part.is_some() || args.orientation.is_some() {
             bail!("--disk takes no part file and no --orientation");
@@ -172,7 +138,7 @@ pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
         }
         part_mode(&args)?
     };
-    if let Some(svg) = &args.svg {
+    if let Some(svg) = &args.out.svg {
         crate::output::write_output(svg, align_svg(&picture).as_bytes(), "--svg")?;
         if crate::output::is_stdout(svg) {
             return Ok(ExitCode::SUCCESS);
@@ -180,9 +146,8 @@ pub fn run(args: AlignArgs) -> anyhow::Result<ExitCode> {
     }
     let result = (|| -> std::io::Result<()> {
         let mut o = crate::output::stdout();
-        if args.json {
-            serde_json::to_writer_pretty(&mut o, &out)?;
-            writeln!(o)?;
+        if args.out.json {
+            crate::output::print_json(&mut o, &out)?;
         } else {
             write!(o, "{table}")?;
         }
@@ -204,16 +169,11 @@ fn sim_request(args: &AlignArgs) -> SimRequest {
     SimRequest {
         samples: args.samples,
         seed: args.seed,
-        record: args.svg.is_some(),
+        record: args.out.svg.is_some(),
     }
 }
 
-type Output = (Value, String, AlignPicture);
-
-fn rotate(v: Vec2, t: f64) -> Vec2 {
-    let (s, c) = t.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
+type Output = (AlignReport, String, AlignPicture);
 
 fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
     let tol = Tolerances::default();
@@ -249,44 +209,22 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
         &tol,
     )?);
     let b = &al.bound;
-    let contacts: Vec<Value> = al
-        .contacts
-        .iter()
-        .map(|c| {
-            json!({
-                "vertex": c.vertex,
-                "hull_vertex": c.hull_vertex,
-                "psi_from_deg": c.psi_from.to_degrees(),
-                "psi_to_deg": c.psi_to.to_degrees(),
-            })
-        })
-        .collect();
     let m = hull.len();
     let idx = part.hull_indices();
-    let out = json!({
-        "mode": "part",
-        "part": part.name(),
-        "file": path.display().to_string(),
-        "units": part.units(),
-        "radius": part.radius(),
-        "orientation_deg": deg,
-        "push_angle_deg": args.push_angle,
-        "fence_angle_deg": args.fence_angle,
-        "psi_start_deg": al.psi_start.to_degrees(),
-        "psi_final_deg": angle::normalize(al.psi_final).to_degrees(),
-        "push_function_psi_deg": num(push_result.map(f64::to_degrees)),
-        "sense": al.sense.as_str(),
-        "rotation_deg": al.rotation.to_degrees(),
-        "final_orientation_deg": final_theta.to_degrees(),
-        "first_contact_vertex": al.contacts.first().map(|c| c.vertex),
-        "contacts": contacts,
-        "stable_edge": {
-            "hull_edge": al.stable_edge,
-            "vertices": [idx[al.stable_edge], idx[(al.stable_edge + 1) % m]],
-        },
-        "bound": bound_json(b),
-        "simulated": st.json,
-    });
+    let req = AlignRequest {
+        orientation_deg: deg,
+        push_angle_deg: args.push_angle,
+        fence_angle_deg: args.fence_angle,
+    };
+    let out = AlignReport::Part(PartAlignment::new(
+        &part,
+        path,
+        &req,
+        &al,
+        final_theta,
+        push_result,
+        &st.stats,
+    ));
     let mut t = String::new();
     let u = part.units();
     t += &format!(
@@ -311,7 +249,7 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
         al.contacts.iter().map(|c| c.vertex).collect::<Vec<_>>()
     );
     t += &table_rows(b, &st, u);
-    let picture = part_picture(&part, &al, psi, alpha, st.curves, b.exact);
+    let picture = part_picture(&part, &al, psi, alpha, st.stats.curves);
     Ok((out, t, picture))
 }
 
@@ -329,80 +267,18 @@ fn table_rows(b: &AdvanceBound, st: &SimStats, u: &str) -> String {
         "    paper eq. 45 + 48                {}\n",
         f(b.paper_eq45_48)
     );
+    let r = &st.report;
     t += &format!(
         "  simulated ({} supports)           max {}, min {}, max/bound {}\n",
-        st.json["count"],
-        f(st.json["max"].as_f64()),
-        f(st.json["min"].as_f64()),
-        st.json["max_over_bound"]
-            .as_f64()
-            .map_or("n/a".into(), |v| format!("{v:.4}"))
+        r.count,
+        f(r.max),
+        f(r.min),
+        r.max_over_bound.map_or("n/a".into(), |v| format!("{v:.4}"))
     );
-    if st.max.is_some_and(|m| m > b.exact) {
+    if st.stats.max.is_some_and(|m| m > b.exact) {
         t += "  WARNING: a simulated advance exceeds the exact bound\n";
     }
     t
-}
-
-fn loci(a: f64, contacts: &[Vec2], alpha: f64, tol: &Tolerances) -> Vec<Vec<Vec2>> {
-    contacts
-        .iter()
-        .filter_map(|c| {
-            let g = PushGeometry::new(a, *c, alpha).ok()?;
-            g.lever(tol)?;
-            Some(g.boundary(128, tol).ok()?.points().to_vec())
-        })
-        .collect()
-}
-
-fn part_picture(
-    part: &Part,
-    al: &Alignment,
-    psi: f64,
-    alpha: f64,
-    curves: Vec<Vec<(f64, f64)>>,
-    _bound: f64,
-) -> AlignPicture {
-    let tol = Tolerances::default();
-    let th0 = alpha + FRAC_PI_2 - psi;
-    let hull = part.hull();
-    let outline = |t: f64| hull.iter().map(|v| rotate(*v, t)).collect::<Vec<_>>();
-    // Contacts (paper frame, about the CM) at a few points of the rotation.
-    let mut cs = Vec::new();
-    let total = al.rotation;
-    for j in 0..=6 {
-        let r = total * j as f64 / 6.0;
-        let mut done = 0.0;
-        let mut v = al.contacts.first().map(|c| c.hull_vertex);
-        for c in &al.contacts {
-            let len = (c.psi_to - c.psi_from).abs();
-            v = Some(c.hull_vertex);
-            if done + len >= r.abs() {
-                break;
-            }
-            done += len;
-        }
-        if let Some(v) = v {
-            cs.push(rotate(hull[v], th0 + r));
-        }
-    }
-    AlignPicture {
-        title: format!(
-            "{}: fence alignment, face at {:.1}° to the motion (+x), rotation {:.2}°, exact bound {:.4} {}",
-            part.name(),
-            alpha.to_degrees(),
-            al.rotation.to_degrees(),
-            al.bound.exact,
-            part.units()
-        ),
-        start_outline: outline(th0),
-        end_outline: outline(th0 + al.rotation),
-        start_contact: cs.first().copied().unwrap_or_else(Vec2::zeros),
-        alpha,
-        loci: loci(part.radius(), &cs, alpha, &tol),
-        bound: al.bound_trace(part, 200),
-        simulated: curves,
-    }
 }
 
 fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
@@ -426,7 +302,6 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
             crate::output::mechanics_message(&e)
         )
     })?;
-    let rot = b1 - b0;
     let st = stats(simulate_disk_advances(
         &g,
         b0,
@@ -435,42 +310,19 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
         &sim_request(args),
         &tol,
     )?);
-    let out = json!({
-        "mode": "disk",
-        "radius": a,
-        "contact_distance": c,
-        "edge_angle_deg": alpha_deg,
-        "from_deg": b0d,
-        "to_deg": b1d,
-        "sense": "cw",
-        "rotation_deg": -(b1d - b0d),
-        "final_orientation_deg": Value::Null,
-        "bound": bound_json(&b),
-        "simulated": st.json,
-    });
+    let req = DiskRequest {
+        radius: a,
+        contact_distance: c,
+        edge_angle_deg: alpha_deg,
+        from_deg: b0d,
+        to_deg: b1d,
+    };
+    let out = AlignReport::Disk(DiskAlignment::new(&req, &b, &st.stats));
     let mut t = format!(
         "align --disk: a {a}, c {c}, edge angle {alpha_deg}°, β {b0d}° → {b1d}° (clockwise, rotation {:.4}°)\n",
         -(b1d - b0d)
     );
     t += &table_rows(&b, &st, "");
-    let c0 = c * Vec2::new(-b0.cos(), b0.sin());
-    let circle: Vec<Vec2> = (0..96)
-        .map(|i| a * angle::unit(i as f64 * std::f64::consts::TAU / 96.0))
-        .collect();
-    let cs: Vec<Vec2> = (0..=6).map(|j| rotate(c0, -rot * j as f64 / 6.0)).collect();
-    let picture = AlignPicture {
-        title: format!(
-            "disk a = {a}, c = {c}, α = {alpha_deg}°, β {b0d}° to {b1d}°: exact bound {:.4}, eq. 45 {:.4}",
-            b.exact,
-            b.paper_eq45.unwrap_or(f64::NAN)
-        ),
-        start_outline: circle,
-        end_outline: vec![Vec2::zeros(), rotate(c0, -rot)],
-        start_contact: c0,
-        alpha,
-        loci: loci(a, &cs, alpha, &tol),
-        bound: disk_bound_trace(&g, b0, b1, 200),
-        simulated: st.curves,
-    };
+    let picture = disk_picture(&req, &g, &b, st.stats.curves);
     Ok((out, t, picture))
 }

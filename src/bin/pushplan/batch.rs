@@ -21,7 +21,7 @@ use anyhow::Context;
 use pushplan::batch::fences::FenceJob;
 use pushplan::batch::{run_batch, BatchOptions, BatchOutcome, BatchProgress, Shard};
 use pushplan::catalog::CatalogOptions;
-use pushplan::fences::{Belt, DesignOptions, FenceError};
+use pushplan::fences::DesignOptions;
 use pushplan::plan::PlanKind;
 
 use crate::output::warn_line;
@@ -80,10 +80,8 @@ pub struct BatchArgs {
     /// whose evidence fails is refused. At most 100000.
     #[arg(long, value_name = "N", default_value_t = pushplan::evidence::DEFAULT_RUNS, value_parser = evidence_runs)]
     pub evidence: usize,
-    /// The chord tolerance of DXF arcs and bulges, in the drawing's units: every chord lies
-    /// within this distance of its arc.
-    #[arg(long = "chord-tol", value_name = "LEN", default_value_t = pushplan::io::dxf::DEFAULT_CHORD_TOL, value_parser = crate::flags::length)]
-    pub chord_tol: f64,
+    #[command(flatten)]
+    pub dxf: crate::flags::DxfArgs,
     /// Write the machine-readable report OUTDIR/report.json (report.I-of-N.json for a
     /// shard) as well; `pushplan report OUTDIR` merges them.
     #[arg(long)]
@@ -92,21 +90,9 @@ pub struct BatchArgs {
     /// plan fences`), on a belt this wide between its rails, in the parts' units.
     #[arg(long, value_name = "W", value_parser = crate::flags::length)]
     pub belt_width: Option<f64>,
-    /// Smallest fence angle to the belt's motion, degrees (default 15; with --belt-width).
-    #[arg(long, value_name = "DEG")]
-    pub fence_min_angle: Option<f64>,
-    /// Largest fence angle to the belt's motion, degrees (default 45; with --belt-width).
-    #[arg(long, value_name = "DEG")]
-    pub fence_max_angle: Option<f64>,
-    /// The lane X0,X1 (from the left rail) every point of an arriving part lies in
-    /// (default: from a part diameter off the left rail to the middle of the belt; with
-    /// --belt-width).
-    #[arg(long, value_name = "X0,X1", value_parser = crate::fences::parse_entry, allow_hyphen_values = true)]
-    pub entry: Option<(f64, f64)>,
-    /// Simulated passes of each fence design's belt simulation (default: the designer's,
-    /// as `pushplan plan fences --sim-passes`; with --belt-width).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
-    pub fence_sim_passes: Option<u32>,
+    // The belt's other flags (with --belt-width).
+    #[command(flatten)]
+    pub belt: crate::flags::BeltArgs,
 }
 
 /// The fence job of the flags: `None` when fences are not asked for.
@@ -117,16 +103,10 @@ pub struct BatchArgs {
 /// without `fences` in `--kinds`, a belt field out of range.
 pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
     let asked = args.kinds.contains(&BatchKind::Fences);
-    let belt_flags: Vec<&str> = [
-        ("--belt-width", args.belt_width.is_some()),
-        ("--fence-min-angle", args.fence_min_angle.is_some()),
-        ("--fence-max-angle", args.fence_max_angle.is_some()),
-        ("--entry", args.entry.is_some()),
-        ("--fence-sim-passes", args.fence_sim_passes.is_some()),
-    ]
-    .into_iter()
-    .filter_map(|(f, given)| given.then_some(f))
-    .collect();
+    let mut belt_flags: Vec<&str> = args.belt.given();
+    if args.belt_width.is_some() {
+        belt_flags.insert(0, "--belt-width");
+    }
     let Some(width) = args.belt_width else {
         anyhow::ensure!(
             !asked,
@@ -146,31 +126,10 @@ pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
          belt flags out",
         belt_flags.join(", ")
     );
-    let mut belt = Belt::new(width);
-    if let Some(a) = args.fence_min_angle {
-        belt.min_angle = a.to_radians();
-    }
-    if let Some(a) = args.fence_max_angle {
-        belt.max_angle = a.to_radians();
-    }
-    if let Some(e) = args.entry {
-        belt.entry = Some(e);
-    }
-    if let Err(FenceError::InvalidBelt { field, reason }) = belt.validate() {
-        let flag = match field {
-            "belt width" => "--belt-width",
-            "min angle" => "--fence-min-angle",
-            "max angle" => "--fence-max-angle",
-            _ => "--entry",
-        };
-        anyhow::bail!("{flag}: {field} {reason}");
-    }
-    let defaults = DesignOptions::default();
+    let belt = args.belt.belt(width)?;
     let design = DesignOptions {
-        sim_passes: args
-            .fence_sim_passes
-            .map_or(defaults.sim_passes, |n| n as usize),
-        ..defaults
+        sim_passes: args.belt.sim_passes(),
+        ..DesignOptions::default()
     };
     Ok(Some(FenceJob { belt, design }))
 }
@@ -218,7 +177,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     };
     let mut catalog = CatalogOptions::new(HEADER);
     catalog.evidence_runs = args.evidence;
-    catalog.dxf.chord_tol = args.chord_tol;
+    catalog.dxf.chord_tol = args.dxf.chord_tol;
     let fences = fence_job(args)?;
     if !args.kinds.is_empty() {
         let mut kinds = Vec::new();

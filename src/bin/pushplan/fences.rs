@@ -6,7 +6,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use pushplan::fences::{design, Belt, DesignOptions, FenceDesign, FenceError};
+use pushplan::fences::{design, DesignOptions, FenceDesign, FenceError};
+use pushplan::report::verify::DesignVerification;
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, is_stdout, write_output};
@@ -21,72 +22,42 @@ by a belt simulation.\nRegenerate with `pushplan plan fences`; check with `pushp
 ///
 /// Exit status: 0 design found and verified, 1 no design fits (the reason says what would:
 /// the smallest belt width or the angle range), 2 error.
-#[derive(Debug, clap::Parser)]
-#[command(name = "pushplan plan fences")]
+#[derive(Debug, clap::Args)]
+#[command(mut_arg("belt_width", |a| a.required(true)))]
 pub struct FencesArgs {
     /// The part file (RON).
     pub part: PathBuf,
     /// Width of the belt between its rails, in the part's units.
     #[arg(long, value_name = "W", value_parser = crate::flags::length)]
-    pub belt_width: f64,
-    /// Smallest fence angle to the belt's motion, degrees (default 15).
-    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::DEFAULT_MIN_ANGLE_DEG)]
-    pub min_angle: f64,
-    /// Largest fence angle to the belt's motion, degrees (default 45: a fence hands the next
-    /// an orientation window as wide as its angle).
-    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::DEFAULT_MAX_ANGLE_DEG)]
-    pub max_angle: f64,
-    /// The lane X0,X1 (across the belt, from the left rail) every point of an arriving part
-    /// lies in. Default: from a part diameter off the left rail to the middle of the belt,
-    /// D,W/2 (a fence leaves a gap at its tip, so parts arriving in that gap could not be
-    /// caught; a part arriving against the rail is pinched between it and the first fence).
-    #[arg(long, value_name = "X0,X1", value_parser = parse_entry, allow_hyphen_values = true)]
-    pub entry: Option<(f64, f64)>,
+    pub belt_width: Option<f64>,
+    #[command(flatten)]
+    pub belt: crate::flags::BeltArgs,
     #[command(flatten)]
     pub tolerances: crate::flags::ToleranceArgs,
     /// The grid step of the fence angles the planner tries, degrees.
     #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::ANGLE_STEP_DEG)]
     pub angle_step: f64,
-    /// Simulated passes through the design (random supports, entries and orientations).
-    #[arg(long, value_name = "N", default_value_t = pushplan::fences::sim::DEFAULT_PASSES)]
-    pub sim_passes: usize,
     /// Seed of the simulation.
     #[arg(long, value_name = "SEED", default_value_t = 1)]
     pub seed: u64,
     /// Write the design file (RON) to FILE (`-`: stdout, no table).
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Print the design as JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Draw the belt, rails, fences and the part at first contact, flush and leaving each
-    /// fence (SVG) to FILE (`-`: stdout).
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    // The design as JSON; a picture of the belt, rails, fences and the part at first
+    // contact, flush and leaving each fence.
+    #[command(flatten)]
+    pub out: crate::flags::OutputArgs,
     #[command(flatten)]
     pub dxf: crate::flags::DxfArgs,
-}
-
-/// `--entry X0,X1`: two distances, `X0 < X1`.
-pub fn parse_entry(s: &str) -> Result<(f64, f64), String> {
-    let (a, b) = s
-        .split_once(',')
-        .ok_or_else(|| format!("must be X0,X1, got {s:?}"))?;
-    let x0 = crate::flags::distance(a)?;
-    let x1 = crate::flags::distance(b)?;
-    if x0 >= x1 {
-        return Err(format!("must be X0,X1 with X0 < X1, got {s}"));
-    }
-    Ok((x0, x1))
 }
 
 /// Runs `pushplan plan fences`.
 pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(
-        args.json,
+        args.out.json,
         &[
             ("-o", args.output.as_deref()),
-            ("--svg", args.svg.as_deref()),
+            ("--svg", args.out.svg.as_deref()),
         ],
     )?;
     args.tolerances.check()?;
@@ -100,26 +71,19 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
         "--angle-step must be between 0.01 and 10 degrees, got {}",
         args.angle_step
     );
-    anyhow::ensure!(
-        (1..=1_000_000).contains(&args.sim_passes),
-        "--sim-passes must be between 1 and 1000000, got {}",
-        args.sim_passes
-    );
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
-    let mut belt = Belt::new(args.belt_width);
-    belt.min_angle = args.min_angle.to_radians();
-    belt.max_angle = args.max_angle.to_radians();
-    if let Some(e) = args.entry {
-        belt.entry = Some(e);
-    }
+    let width = args
+        .belt_width
+        .expect("clap requires --belt-width of plan fences");
+    let belt = args.belt.belt(width)?;
     let part_tolerances = args.tolerances.part_tolerances(&part)?;
     let opts = DesignOptions {
         angle_tolerance: args.tolerances.angle_tol.to_radians(),
         angle_step: args.angle_step.to_radians(),
         part_tolerances: Some(part_tolerances),
         sim_seed: args.seed,
-        sim_passes: args.sim_passes,
+        sim_passes: args.belt.sim_passes(),
         ..DesignOptions::default()
     };
     let d = match design(&part, &belt, &opts) {
@@ -131,18 +95,10 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
             ));
             return Ok(ExitCode::from(1));
         }
-        Err(FenceError::InvalidBelt { field, reason }) => {
-            let flag = match field {
-                "belt width" => "--belt-width",
-                "min angle" => "--min-angle",
-                "max angle" => "--max-angle",
-                _ => "--entry",
-            };
-            anyhow::bail!("{flag}: {field} {reason}");
-        }
+        Err(e @ FenceError::InvalidBelt { .. }) => return Err(crate::flags::belt_error(e)),
         Err(e) => anyhow::bail!("designing fences for {}: {e}", args.part.display()),
     };
-    if let Some(svg) = &args.svg {
+    if let Some(svg) = &args.out.svg {
         let text = pushplan::render::fences::design_svg(&part, &d, &tol);
         write_output(svg, text.as_bytes(), "--svg")?;
         if is_stdout(svg) {
@@ -162,16 +118,14 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
 
 fn print(args: &FencesArgs, d: &FenceDesign) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
-    if args.json {
-        serde_json::to_writer_pretty(&mut out, d)?;
-        writeln!(out)?;
-        return out.flush();
+    if args.out.json {
+        return crate::output::print_json(&mut out, d);
     }
     print_table(&mut out, d, &args.part.display().to_string())?;
     if let Some(o) = &args.output {
         writeln!(out, "  wrote {}", o.display())?;
     }
-    if let Some(o) = &args.svg {
+    if let Some(o) = &args.out.svg {
         writeln!(out, "  drew {}", o.display())?;
     }
     out.flush()
@@ -301,15 +255,12 @@ pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
         Some(p) => p.clone(),
         None => {
             anyhow::ensure!(
-                !d.part.is_empty()
-                    && d.part != "."
-                    && d.part != ".."
-                    && !d.part.contains(['/', '\\']),
+                pushplan::report::verify::is_part_name(&d.part),
                 "{}: field `part` {:?} is not a part name (give --part)",
                 args.plan.display(),
                 d.part
             );
-            pushplan::verify::default_part_path(&args.plan, &d.part)
+            pushplan::report::verify::part_path(&args.plan, &d.part)
         }
     };
     let part = pushplan::io::load_part_with(&part_path, &tol)?;
@@ -328,16 +279,8 @@ pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
     let mut out = crate::output::stdout();
     let printed = (|| -> std::io::Result<()> {
         if args.json {
-            let j = serde_json::json!({
-                "file": args.plan.display().to_string(),
-                "part": part_path.display().to_string(),
-                "kind": "fences",
-                "verified": ok,
-                "mismatches": mismatches,
-                "design": d,
-            });
-            serde_json::to_writer_pretty(&mut out, &j)?;
-            writeln!(out)?;
+            let r = DesignVerification::new(&args.plan, &part_path, d, mismatches.clone());
+            crate::output::print_json(&mut out, &r)?;
         } else {
             print_table(&mut out, &d, &args.plan.display().to_string())?;
             if ok {

@@ -277,3 +277,112 @@ impl ToleranceArgs {
         Ok(t)
     }
 }
+
+/// The outputs of a command that prints a report and can draw it: `--json` and `--svg`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct OutputArgs {
+    /// Print the report as JSON instead of a table (angles in degrees, lengths in the
+    /// part's units; `null` for an unbounded number; the fields are documented in the
+    /// library's `pushplan::report`).
+    #[arg(long)]
+    pub json: bool,
+    /// Write an SVG picture to FILE; `-` writes it to stdout instead of the table.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<std::path::PathBuf>,
+}
+
+/// The belt of a fence design, past its width (which `plan fences` requires and `batch`
+/// takes to design fences at all): the fence angle limits, the entry lane and the belt
+/// simulation. The same flags in every command; unset, each is the designer's default.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BeltArgs {
+    /// Smallest fence angle to the belt's motion, degrees (default 15).
+    #[arg(long = "fence-min-angle", alias = "min-angle", value_name = "DEG")]
+    pub min_angle: Option<f64>,
+    /// Largest fence angle to the belt's motion, degrees (default 45: a fence hands the next
+    /// an orientation window as wide as its angle).
+    #[arg(long = "fence-max-angle", alias = "max-angle", value_name = "DEG")]
+    pub max_angle: Option<f64>,
+    /// The lane X0,X1 (across the belt, from the left rail) every point of an arriving part
+    /// lies in. Default: from a part diameter off the left rail to the middle of the belt,
+    /// D,W/2 (a fence leaves a gap at its tip, so parts arriving in that gap could not be
+    /// caught; a part arriving against the rail is pinched between it and the first fence).
+    #[arg(long, value_name = "X0,X1", value_parser = parse_entry, allow_hyphen_values = true)]
+    pub entry: Option<(f64, f64)>,
+    /// Simulated passes through each design (random supports, entries and orientations),
+    /// 1 to 1000000. Default: the designer's, 400.
+    #[arg(
+        long = "fence-sim-passes",
+        alias = "sim-passes",
+        value_name = "N",
+        value_parser = clap::value_parser!(u32).range(1..=1_000_000)
+    )]
+    pub sim_passes: Option<u32>,
+}
+
+impl BeltArgs {
+    /// The flags given, by name.
+    pub fn given(&self) -> Vec<&'static str> {
+        [
+            ("--fence-min-angle", self.min_angle.is_some()),
+            ("--fence-max-angle", self.max_angle.is_some()),
+            ("--entry", self.entry.is_some()),
+            ("--fence-sim-passes", self.sim_passes.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(f, given)| given.then_some(f))
+        .collect()
+    }
+
+    /// The belt `width` wide with these flags, validated: a usage error names the flag of a
+    /// field out of range.
+    pub fn belt(&self, width: f64) -> anyhow::Result<pushplan::fences::Belt> {
+        let mut belt = pushplan::fences::Belt::new(width);
+        if let Some(a) = self.min_angle {
+            belt.min_angle = a.to_radians();
+        }
+        if let Some(a) = self.max_angle {
+            belt.max_angle = a.to_radians();
+        }
+        if let Some(e) = self.entry {
+            belt.entry = Some(e);
+        }
+        belt.validate().map_err(belt_error)?;
+        Ok(belt)
+    }
+
+    /// The designer's simulated passes: `--fence-sim-passes`, or the default.
+    pub fn sim_passes(&self) -> usize {
+        self.sim_passes
+            .map_or(pushplan::fences::sim::DEFAULT_PASSES, |n| n as usize)
+    }
+}
+
+/// A belt error as a usage error naming the flag.
+pub fn belt_error(e: pushplan::fences::FenceError) -> anyhow::Error {
+    match e {
+        pushplan::fences::FenceError::InvalidBelt { field, reason } => {
+            let flag = match field {
+                "belt width" => "--belt-width",
+                "min angle" => "--fence-min-angle",
+                "max angle" => "--fence-max-angle",
+                _ => "--entry",
+            };
+            anyhow::anyhow!("{flag}: {field} {reason}")
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+/// `--entry X0,X1`: two distances, `X0 < X1`.
+pub fn parse_entry(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("must be X0,X1, got {s:?}"))?;
+    let x0 = distance(a)?;
+    let x1 = distance(b)?;
+    if x0 >= x1 {
+        return Err(format!("must be X0,X1 with X0 < X1, got {s}"));
+    }
+    Ok((x0, x1))
+}

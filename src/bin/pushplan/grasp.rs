@@ -8,8 +8,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use pushplan::action::PlanKind;
-use pushplan::grasp::{measure, Closure, GraspModel, GuaranteedRange, Requirement, Verdict};
+use pushplan::grasp::tolerance::TolerantGrasp;
+use pushplan::grasp::{Closure, GraspModel, GuaranteedRange, Requirement, Verdict};
+use pushplan::report::grasp::{GraspReport, GraspRequest, VerdictReport};
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, deg3, distance_text, is_stdout, write_output};
@@ -55,15 +56,10 @@ pub struct GraspArgs {
     /// jaw's motion is the normal push over sin(slant).
     #[arg(long, value_name = "DEG", default_value_t = 90.0, value_parser = crate::flags::fence_angle_deg)]
     pub slant: f64,
-    /// Print the result as JSON (angles in degrees, lengths in the part's units; `null`
-    /// for an unbounded critical closure or available push).
-    #[arg(long)]
-    pub json: bool,
-    /// Write an SVG picture to FILE: the part between the jaws at first contact and
-    /// aligned, and the guaranteed ranges on a circle of orientations; `-` writes it to
-    /// stdout instead of the table.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    // The result as JSON; a picture of the part between the jaws at first contact and
+    // aligned, and the guaranteed ranges on a circle of orientations.
+    #[command(flatten)]
+    pub out: crate::flags::OutputArgs,
     #[command(flatten)]
     pub tolerances: crate::flags::ToleranceArgs,
     #[command(flatten)]
@@ -115,97 +111,9 @@ fn range_deg(s: &str) -> Result<(f64, f64), String> {
     Ok((from, to))
 }
 
-/// A number that JSON can hold, `None` (null) for an unbounded one.
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-#[derive(serde::Serialize)]
-struct ClosureJson {
-    model: &'static str,
-    value: f64,
-    kappa: f64,
-}
-
-#[derive(serde::Serialize)]
-struct RangeJson {
-    from_deg: f64,
-    to_deg: f64,
-    aligned_deg: f64,
-    stable_normal_deg: f64,
-    from_end: pushplan::grasp::RangeEnd,
-    to_end: pushplan::grasp::RangeEnd,
-}
-
-#[derive(serde::Serialize)]
-struct VerdictJson {
-    orientation_deg: f64,
-    guaranteed: bool,
-    guaranteed_distance: Option<f64>,
-    advance_along_motion: Option<f64>,
-    available_push: Option<f64>,
-    critical_closure: Option<f64>,
-    critical_convergence_deg: Option<f64>,
-    start_width: f64,
-    swept_width: f64,
-    final_orientation_deg: Option<f64>,
-    doubt: Option<pushplan::grasp::Doubt>,
-}
-
-#[derive(serde::Serialize)]
-struct RequirementJson {
-    from_deg: f64,
-    to_deg: f64,
-    guaranteed: bool,
-    critical_closure: Option<f64>,
-    critical_convergence_deg: Option<f64>,
-    min_opening: Option<f64>,
-    reason: Option<String>,
-    ends: [VerdictJson; 2],
-}
-
-#[derive(serde::Serialize)]
-struct GraspJson {
-    part: String,
-    units: String,
-    opening: f64,
-    closure: ClosureJson,
-    slant_deg: f64,
-    /// The jaw angle error the ranges hold for (degrees).
-    angle_tolerance_deg: f64,
-    /// The CM and vertex tolerances they hold for (the part's units).
-    cm_tolerance: f64,
-    vertex_tolerance: f64,
-    jaw_direction_deg: f64,
-    guaranteed_ranges_deg: Vec<[f64; 2]>,
-    ranges: Vec<RangeJson>,
-    guaranteed_measure_deg: f64,
-    critical_convergence_deg: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    verdict: Option<VerdictJson>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    range: Option<RequirementJson>,
-}
-
-fn verdict_json(v: &Verdict, slant: f64) -> VerdictJson {
-    VerdictJson {
-        orientation_deg: v.theta.to_degrees(),
-        guaranteed: v.guaranteed,
-        guaranteed_distance: finite(v.guaranteed_distance),
-        advance_along_motion: finite(v.guaranteed_distance / slant.sin()),
-        available_push: finite(v.available_push),
-        critical_closure: finite(v.critical_closure),
-        critical_convergence_deg: v.critical_convergence.map(f64::to_degrees),
-        start_width: v.start_width,
-        swept_width: v.swept_width,
-        final_orientation_deg: v.theta_final.map(f64::to_degrees),
-        doubt: v.doubt,
-    }
-}
-
 /// Runs the command.
 pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
-    check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
+    check_one_stdout(args.out.json, &[("--svg", args.out.svg.as_deref())])?;
     args.tolerances.check()?;
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
@@ -223,30 +131,15 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     let model = GraspModel::new(&part, slant, &tol)
         .map_err(|e| anyhow::anyhow!("--slant: {}", crate::output::mechanics_message(&e)))?;
     let tols = args.tolerances.part_tolerances(&part)?;
-    // The ranges hold for a jaw up to the angle tolerance off and for a part as made
-    // (breakpoints moved by the allowance).
-    let allowance = pushplan::action::robust::angle_allowance(&part, PlanKind::Push, &tols);
-    let shrink = args.tolerances.angle_tol.to_radians() + allowance;
-    let ranges = pushplan::grasp::eroded(&model.ranges(args.opening, kappa), shrink);
-    let verdict = args.orientation.map(|o| {
-        let mut v = model.verdict(o.to_radians(), args.opening, kappa);
-        if v.guaranteed && !pushplan::grasp::contains(&ranges, v.theta) {
-            v.guaranteed = false;
-            v.doubt = Some(pushplan::grasp::Doubt::Tolerance);
-        }
-        v
-    });
-    let requirement = args.range.map(|(a, b)| {
-        // Every orientation within the tolerances of the range must be guaranteed.
-        let from = a.to_radians() - shrink;
-        model.requirement(
-            from,
-            from + (b - a).to_radians() + 2.0 * shrink,
-            args.opening,
-            kappa,
-        )
-    });
-    if let Some(svg) = &args.svg {
+    let grasp = TolerantGrasp::new(&model, args.tolerances.angle_tol.to_radians(), &tols);
+    let ranges = grasp.ranges(args.opening, kappa);
+    let verdict = args
+        .orientation
+        .map(|o| grasp.verdict(o.to_radians(), args.opening, kappa, &ranges));
+    let requirement = args
+        .range
+        .map(|(a, b)| grasp.requirement(a.to_radians(), (b - a).to_radians(), args.opening, kappa));
+    if let Some(svg) = &args.out.svg {
         let text = pushplan::render::grasp::grasp_svg(
             &model,
             args.opening,
@@ -260,51 +153,22 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
             return Ok(exit(&ranges, verdict.as_ref(), requirement.as_ref()));
         }
     }
-    let critical_convergence = verdict
-        .as_ref()
-        .map(|v| v.critical_convergence)
-        .or_else(|| requirement.as_ref().map(|r| r.critical_convergence))
-        .flatten();
-    let json = GraspJson {
-        part: part.name().to_string(),
-        units: part.units().to_string(),
+    let request = GraspRequest {
         opening: args.opening,
-        closure: ClosureJson {
-            model: model_name,
-            value,
-            kappa,
-        },
+        closure: (model_name, value, kappa),
         slant_deg: args.slant,
         angle_tolerance_deg: args.tolerances.angle_tol,
-        cm_tolerance: tols.cm,
-        vertex_tolerance: tols.vertex,
-        jaw_direction_deg: pushplan::grasp::JAW_DIRECTION.to_degrees(),
-        guaranteed_ranges_deg: ranges
-            .iter()
-            .map(|r| [r.from.to_degrees(), r.to.to_degrees()])
-            .collect(),
-        ranges: ranges.iter().map(range_json).collect(),
-        guaranteed_measure_deg: measure(&ranges).to_degrees(),
-        critical_convergence_deg: critical_convergence.map(f64::to_degrees),
-        verdict: verdict.as_ref().map(|v| verdict_json(v, slant)),
-        range: requirement
-            .as_ref()
-            .zip(args.range)
-            .map(|(r, (a, b))| RequirementJson {
-                from_deg: a,
-                to_deg: b,
-                guaranteed: r.guaranteed,
-                critical_closure: finite(r.critical_closure),
-                critical_convergence_deg: r.critical_convergence.map(f64::to_degrees),
-                min_opening: finite(r.min_opening),
-                reason: r.reason.clone(),
-                ends: [
-                    verdict_json(&r.ends[0], slant),
-                    verdict_json(&r.ends[1], slant),
-                ],
-            }),
+        part_tolerances: tols,
+        range_deg: args.range,
     };
-    print(args, &json, closure.is_hinge()).context("writing to stdout")?;
+    let report = GraspReport::new(
+        &part,
+        &request,
+        &ranges,
+        verdict.as_ref(),
+        requirement.as_ref(),
+    );
+    print(args, &report, closure.is_hinge()).context("writing to stdout")?;
     Ok(exit(&ranges, verdict.as_ref(), requirement.as_ref()))
 }
 
@@ -320,17 +184,6 @@ fn exit(ranges: &[GuaranteedRange], v: Option<&Verdict>, r: Option<&Requirement>
     }
 }
 
-fn range_json(r: &GuaranteedRange) -> RangeJson {
-    RangeJson {
-        from_deg: r.from.to_degrees(),
-        to_deg: r.to.to_degrees(),
-        aligned_deg: r.aligned.to_degrees(),
-        stable_normal_deg: r.stable_normal.to_degrees(),
-        from_end: r.from_end,
-        to_end: r.to_end,
-    }
-}
-
 fn end_text(e: pushplan::grasp::RangeEnd) -> &'static str {
     match e {
         pushplan::grasp::RangeEnd::Closure => "closure",
@@ -343,12 +196,10 @@ fn opt(x: Option<f64>) -> String {
     x.map_or_else(|| "unbounded".into(), |v| format!("{v:.4}"))
 }
 
-fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
+fn print(args: &GraspArgs, j: &GraspReport, hinge: bool) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
-    if args.json {
-        serde_json::to_writer_pretty(&mut out, j)?;
-        writeln!(out)?;
-        return out.flush();
+    if args.out.json {
+        return crate::output::print_json(&mut out, j);
     }
     let u = &j.units;
     writeln!(out, "grasp {} ({})", j.part, args.part.display())?;
@@ -395,7 +246,7 @@ fn print(args: &GraspArgs, j: &GraspJson, hinge: bool) -> std::io::Result<()> {
              closure is too fast for every start"
         )?;
     }
-    let verdict = |out: &mut crate::output::Stdout, v: &VerdictJson| -> std::io::Result<()> {
+    let verdict = |out: &mut crate::output::Stdout, v: &VerdictReport| -> std::io::Result<()> {
         writeln!(
             out,
             "    {}°: {}; guaranteed push D {}, available push {}, critical closure κ* {}{}; \

@@ -1,16 +1,15 @@
 //! `pushplan locus`: the COR locus of a pushed disk (Peshkin & Sanderson 1985).
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
-use pushplan::mechanics::locus::{LocusShape, PushGeometry};
+use pushplan::mechanics::locus::PushGeometry;
 use pushplan::mechanics::sample::{sample_cor_points, sample_cors, SupportKind};
 use pushplan::mechanics::support::SupportSampler;
 use pushplan::render::locus::{locus_svg, MAX_DOTS};
+use pushplan::report::locus::{LocusReport, LocusSamples};
 use pushplan::{Tolerances, Vec2};
-use serde_json::{json, Value};
 
 /// Points of the dense boundary that sampled CORs are checked against (whatever `--points`).
 const CHECK_POINTS: usize = 4096;
@@ -46,12 +45,8 @@ pub struct LocusArgs {
     /// Seed of the random supports.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Write an SVG picture to this file.
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub out: crate::flags::OutputArgs,
 }
 
 /// A parsed `X,Y`.
@@ -79,17 +74,6 @@ fn parse_point(s: &str) -> Result<Point, String> {
         Ok(v)
     };
     Ok(Point(num(parts[0], "X")?, num(parts[1], "Y")?))
-}
-
-fn num(v: Option<f64>) -> Value {
-    match v {
-        Some(x) if x.is_finite() => json!(x),
-        _ => Value::Null,
-    }
-}
-
-fn pt(p: Vec2) -> Value {
-    json!([p.x, p.y])
 }
 
 /// Runs the command.
@@ -135,7 +119,6 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
             crate::output::mechanics_message(&e)
         )
     })?;
-    let rotation = g.rotation(&tol);
     let boundary = match g.lever(&tol) {
         Some(_) => Some(
             g.boundary(args.points, &tol)
@@ -150,43 +133,13 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
         ),
         None => None,
     };
-    let deg = |x: Option<f64>| x.map(f64::to_degrees);
-    let shape = g.shape(&tol).map(|s| match s {
-        LocusShape::TipBranch => "tip_branch",
-        LocusShape::TipBranchAndRim => "tip_branch_and_rim",
-        LocusShape::RimOnly => "rim_only",
-    });
-    let mut out = json!({
-        "radius": args.radius,
-        "contact": [c.x, c.y],
-        "edge_angle_deg": args.edge_angle,
-        "rotation": rotation.as_str(),
-        "alpha_dot_c": g.alpha_dot_c(),
-        "shape": shape,
-        "r_min": num(g.r_min(&tol)),
-        "r_tip": num(g.r_tip(&tol)),
-        "tip_angle_deg": num(deg(g.tip_angle(&tol))),
-        "tip_radius_of_curvature": num(g.tip_radius_of_curvature(&tol)),
-        "tip_radius_of_curvature_eq42": num(g.tip_radius_of_curvature_eq42(&tol)),
-        "min_radius_of_curvature": num(g.min_radius_of_curvature(&tol)),
-        "disk_crossing_angles_deg": match g.disk_crossing_angles(&tol) {
-            Some([p, q]) => json!([p.to_degrees(), q.to_degrees()]),
-            None => Value::Null,
-        },
-        "boundary_max_distance": num(boundary.as_ref().map(|b| b.max_distance())),
-        "slowest_rotation": match slowest {
-            Some(s) => json!({
-                "cor": pt(s.cor),
-                "lever_arm": s.lever_arm,
-                "rate_rad_per_unit_push": s.rate,
-            }),
-            None => Value::Null,
-        },
-        "boundary": match &boundary {
-            Some(b) => Value::Array(b.points().iter().map(|p| pt(*p)).collect()),
-            None => Value::Null,
-        },
-    });
+    let mut out = LocusReport::new(
+        &g,
+        (args.radius, c, args.edge_angle),
+        boundary.as_ref(),
+        slowest.as_ref(),
+        &tol,
+    );
     let sampler = SupportSampler::disk(args.radius)?;
     let mut dots = Vec::new();
     if let Some(m) = args.samples {
@@ -205,30 +158,12 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
                     &tol,
                 )
                 .context("sampling CORs")?;
-                json!({
-                    "kind": "tripod",
-                    "seed": args.seed,
-                    "count": st.count,
-                    "outside": st.outside,
-                    "outside_tolerance": st.tolerance,
-                    "max_radial_excess": num(Some(st.max_excess)),
-                    "max_distance": st.max_distance,
-                    "farthest": pt(st.farthest),
-                    "max_lever_arm": num(Some(st.max_lever_arm)),
-                    "at_support_point": st.at_support_point,
-                })
+                LocusSamples::tripods(args.seed, &st)
             }
-            None => json!({
-                "kind": "tripod",
-                "seed": args.seed,
-                "count": 0,
-                "translations": m,
-                "outside": 0,
-                "max_distance": Value::Null,
-            }),
+            None => LocusSamples::translation(args.seed, m),
         };
-        out["samples"] = samples;
-        if args.svg.is_some() && g.lever(&tol).is_some() {
+        out.samples = Some(samples);
+        if args.out.svg.is_some() && g.lever(&tol).is_some() {
             dots = sample_cor_points(
                 &g,
                 &sampler,
@@ -240,7 +175,7 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
             .context("sampling CORs for the picture")?;
         }
     }
-    if let Some(path) = &args.svg {
+    if let Some(path) = &args.out.svg {
         let svg = locus_svg(&g, boundary.as_ref(), &dots, &tol);
         crate::output::write_output(path, svg.as_bytes(), "--svg")?;
         if crate::output::is_stdout(path) {
@@ -248,10 +183,8 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let mut o = crate::output::stdout();
-    let printed = if args.json {
-        serde_json::to_writer_pretty(&mut o, &out)
-            .map_err(std::io::Error::from)
-            .and_then(|()| writeln!(o))
+    let printed = if args.out.json {
+        crate::output::print_json(&mut o, &out)
     } else {
         print_table(&mut o, &out)
     };
@@ -261,78 +194,82 @@ pub fn run(args: LocusArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(o: &mut impl Write, v: &Value) -> std::io::Result<()> {
-    let f = |key: &str| match &v[key] {
-        Value::Null => "— (at infinity)".to_string(),
-        Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
-        Value::String(s) => s.clone(),
-        Value::Array(a) => a
-            .iter()
-            .map(|x| format!("{:.3}", x.as_f64().unwrap_or(f64::NAN)))
-            .collect::<Vec<_>>()
-            .join(", "),
-        other => other.to_string(),
-    };
+/// A closed form of the table: `— (at infinity)` where there is none.
+fn closed(x: Option<f64>) -> String {
+    x.map_or_else(|| "— (at infinity)".to_string(), |v| format!("{v:.6}"))
+}
+
+fn print_table(o: &mut impl Write, v: &LocusReport) -> std::io::Result<()> {
     writeln!(o, "COR locus of a pushed disk (Peshkin & Sanderson 1985)")?;
-    writeln!(o, "  {:<34} {}", "rotation", f("rotation"))?;
-    writeln!(o, "  {:<34} {}", "α·c", f("alpha_dot_c"))?;
-    writeln!(o, "  {:<34} {}", "r_min (eq. 31)", f("r_min"))?;
-    writeln!(o, "  {:<34} {}", "r_tip = a²/(α·c)", f("r_tip"))?;
+    writeln!(o, "  {:<34} {}", "rotation", v.rotation)?;
+    writeln!(o, "  {:<34} {}", "α·c", closed(finite(v.alpha_dot_c)))?;
+    writeln!(o, "  {:<34} {}", "r_min (eq. 31)", closed(v.r_min))?;
+    writeln!(o, "  {:<34} {}", "r_tip = a²/(α·c)", closed(v.r_tip))?;
     writeln!(
         o,
         "  {:<34} {}",
         "tip polar angle (deg)",
-        f("tip_angle_deg")
+        closed(v.tip_angle_deg)
     )?;
     writeln!(
         o,
         "  {:<34} {}",
         "radius of curvature at tip",
-        f("tip_radius_of_curvature")
+        closed(v.tip_radius_of_curvature)
     )?;
     writeln!(
         o,
         "  {:<34} {}",
         "radius of curvature at r_min (eq. 34)",
-        f("min_radius_of_curvature")
+        closed(v.min_radius_of_curvature)
     )?;
     writeln!(
         o,
         "  {:<34} {}",
         "disk crossing angles (deg, eq. 32)",
-        f("disk_crossing_angles_deg")
+        v.disk_crossing_angles_deg.map_or_else(
+            || closed(None),
+            |a| a
+                .iter()
+                .map(|x| format!("{x:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     )?;
     writeln!(
         o,
         "  {:<34} {}",
         "farthest boundary point",
-        f("boundary_max_distance")
+        closed(v.boundary_max_distance)
     )?;
-    if let Value::Object(s) = &v["slowest_rotation"] {
+    if let Some(s) = &v.slowest_rotation {
         writeln!(
             o,
             "  {:<34} {:.6} rad per unit push (lever arm {:.6})",
-            "slowest rotation",
-            s["rate_rad_per_unit_push"].as_f64().unwrap_or(f64::NAN),
-            s["lever_arm"].as_f64().unwrap_or(f64::NAN)
+            "slowest rotation", s.rate_rad_per_unit_push, s.lever_arm
         )?;
     }
-    if let Value::Object(s) = &v["samples"] {
-        writeln!(
+    match &v.samples {
+        Some(LocusSamples::Tripods(s)) => writeln!(
             o,
-            "  {:<34} {} CORs, {} outside (tolerance {}), farthest {}",
+            "  {:<34} {} CORs, {} outside (tolerance {:.2e}), farthest {}",
             "random tripods",
-            s["count"],
-            s["outside"],
-            s.get("outside_tolerance").map_or("—".into(), |t| format!(
-                "{:.2e}",
-                t.as_f64().unwrap_or(0.0)
-            )),
-            match &s["max_distance"] {
-                Value::Number(n) => format!("{:.6}", n.as_f64().unwrap_or(f64::NAN)),
-                _ => "— (translation)".into(),
-            }
-        )?;
+            s.count,
+            s.outside,
+            finite(s.outside_tolerance).unwrap_or(0.0),
+            finite(s.max_distance).map_or_else(|| "— (translation)".into(), |d| format!("{d:.6}"))
+        )?,
+        Some(LocusSamples::Translation(s)) => writeln!(
+            o,
+            "  {:<34} {} CORs, {} outside (tolerance —), farthest — (translation)",
+            "random tripods", s.count, s.outside
+        )?,
+        None => {}
     }
     Ok(())
+}
+
+/// `x` when finite (JSON's numbers), else `None`.
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
 }

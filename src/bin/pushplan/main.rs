@@ -37,9 +37,11 @@ enum Command {
     /// Load and validate a part; show its hull, CM, disk, stable edges, symmetry, and push
     /// and squeeze functions.
     Part(part::PartArgs),
-    /// Plan pushes or squeezes that orient a part; verify, then write the strategy file.
-    Plan(plan::PlanArgs),
-    /// Replay a strategy file exactly over every initial orientation.
+    /// Plan pushes, squeezes, push-grasps or conveyor fences that orient a part; verify,
+    /// then write the strategy file.
+    Plan(plan::PlanCommand),
+    /// Replay a strategy file or check a fence design exactly over every initial
+    /// orientation.
     Verify(verify::VerifyArgs),
     /// Write (or --check) the strategy files of every part in a folder.
     Strategies(strategies::StrategiesArgs),
@@ -50,20 +52,6 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    // `plan fences` has flags of its own (a belt), so it is parsed apart from `plan KIND`.
-    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
-    if argv.len() > 2 && argv[1] == "plan" && argv[2] == "fences" {
-        let rest = std::iter::once(std::ffi::OsString::from("pushplan plan fences"))
-            .chain(argv[3..].iter().cloned());
-        return match <fences::FencesArgs as clap::Parser>::try_parse_from(rest) {
-            Ok(args) => finish(fences::run(&args)),
-            Err(e) => {
-                let code = if e.use_stderr() { 2 } else { 0 };
-                let _ = e.print();
-                ExitCode::from(code)
-            }
-        };
-    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -77,7 +65,7 @@ fn main() -> ExitCode {
         Command::Grasp(args) => grasp::run(&args),
         Command::Locus(args) => locus::run(args),
         Command::Part(args) => part::run(&args),
-        Command::Plan(args) => plan::run(&args),
+        Command::Plan(args) => args.kind.run(),
         Command::Verify(args) => verify::run(&args),
         Command::Strategies(args) => strategies::run(&args),
         Command::Batch(args) => batch::run(&args),

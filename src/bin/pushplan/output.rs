@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use pushplan::error::{MechanicsError, PlanError};
-use pushplan::plan::{PlanKind, StrategyFile};
+use pushplan::plan::StrategyFile;
 
 /// Standard output for every command's printing. A write that finds the pipe closed
 /// (`pushplan ... | head -1`) ends the program at once with exit status 0 and no message,
@@ -81,24 +81,6 @@ pub fn check_one_stdout(json: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow
     Ok(())
 }
 
-/// The parser of a plan kind on the command line: the names of [`PlanKind::ALL`], each
-/// with its summary as help.
-pub fn kind_parser() -> impl clap::builder::TypedValueParser<Value = PlanKind> {
-    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
-    PossibleValuesParser::new(PlanKind::ALL.map(|k| PossibleValue::new(k.name()).help(k.summary())))
-        .map(|name| {
-            PlanKind::ALL
-                .into_iter()
-                .find(|k| k.name() == name)
-                .expect("the parser accepts only the kinds' names")
-        })
-}
-
-/// `file` with every number rounded for the file ([`pushplan::strategy::round_for_file`]).
-pub fn rounded(file: StrategyFile) -> StrategyFile {
-    pushplan::strategy::round_for_file(file)
-}
-
 /// The RON text of a strategy file, with a header comment naming the command that wrote
 /// it ([`pushplan::strategy::to_ron`]).
 pub fn strategy_ron(file: &StrategyFile, header: &str) -> anyhow::Result<String> {
@@ -109,6 +91,16 @@ pub fn strategy_ron(file: &StrategyFile, header: &str) -> anyhow::Result<String>
 /// ([`pushplan::strategy::read`]).
 pub fn read_strategy(path: &Path) -> anyhow::Result<StrategyFile> {
     Ok(pushplan::strategy::read(path)?)
+}
+
+/// Prints `report` as JSON ([`pushplan::report::JsonReport::to_json`]) and a newline.
+pub fn print_json(
+    out: &mut impl Write,
+    report: &impl pushplan::report::JsonReport,
+) -> std::io::Result<()> {
+    let text = report.to_json()?;
+    writeln!(out, "{text}")?;
+    out.flush()
 }
 
 /// Formats a margin in degrees, or `—` when absent.

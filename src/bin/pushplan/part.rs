@@ -15,24 +15,21 @@ use crate::output::{check_one_stdout, is_stdout, write_output};
 pub struct PartArgs {
     /// The part file (RON).
     pub part: PathBuf,
-    /// Print the analysis as JSON (angles in degrees, part frame).
-    #[arg(long)]
-    pub json: bool,
-    /// Also write an SVG picture of the part and its radius and width functions to FILE;
-    /// `-` writes it to stdout instead of the table.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    // The analysis as JSON (part frame); a picture of the part and its radius and width
+    // functions.
+    #[command(flatten)]
+    pub out: crate::flags::OutputArgs,
     #[command(flatten)]
     pub dxf: crate::flags::DxfArgs,
 }
 
 /// Runs the command.
 pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
-    check_one_stdout(args.json, &[("--svg", args.svg.as_deref())])?;
+    check_one_stdout(args.out.json, &[("--svg", args.out.svg.as_deref())])?;
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
     let analysis = PartAnalysis::new(&part, &tol);
-    if let Some(svg) = &args.svg {
+    if let Some(svg) = &args.out.svg {
         let text = pushplan::render::part::part_svg(&part, &analysis, &tol);
         write_output(svg, text.as_bytes(), "--svg")?;
         if is_stdout(svg) {
@@ -46,9 +43,8 @@ pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
 
 fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
-    if args.json {
-        serde_json::to_writer_pretty(&mut out, &summary)?;
-        writeln!(out)?;
+    if args.out.json {
+        crate::output::print_json(&mut out, summary)?;
     } else {
         writeln!(out, "part {} ({})", summary.name, args.part.display())?;
         writeln!(

@@ -1,5 +1,6 @@
-//! `pushplan plan push|squeeze PART.ron [-o FILE] [--json] [--final-orientation DEG]`:
-//! plan, verify, write the strategy file.
+//! `pushplan plan push|squeeze|push-grasp PART.ron [-o FILE] [--json] [--final-orientation
+//! DEG]`: plan, verify, write the strategy file ([`plan_strategy`]); `pushplan plan fences`
+//! is [`crate::fences`].
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -7,25 +8,104 @@ use std::process::ExitCode;
 
 use pushplan::error::PlanError;
 use pushplan::plan::{PlanKind, StrategyFile};
-use pushplan::planners::part::{plan_part, PartPlan, PlannerUsed};
+use pushplan::planners::part::{PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
+use pushplan::report::plan::{plan_strategy, ClosureLimits, PlanReport, PlanStrategyError};
 use pushplan::Tolerances;
 
-use crate::output::{
-    check_one_stdout, is_stdout, kind_parser, opt_deg, rounded, strategy_ron, write_output,
-};
+use crate::output::{check_one_stdout, is_stdout, opt_deg, strategy_ron, write_output};
 
-/// Plan fence pushes or parallel-jaw squeezes that orient a part from any initial
-/// orientation; replay the plan exactly before writing it. Conveyor fences over a belt:
-/// `pushplan plan fences PART.ron --belt-width W` (flags: `pushplan plan fences --help`).
+/// Plan pushes, squeezes or push-grasps that orient a part from any initial orientation,
+/// or conveyor fences over a belt; verify the plan before writing it.
 ///
 /// Exit status: 0 plan found and verified, 1 no plan exists (the reason is printed),
 /// 2 error (bad part file, unwritable output).
 #[derive(Debug, clap::Args)]
+#[command(subcommand_required = true, arg_required_else_help = true)]
+pub struct PlanCommand {
+    /// What to plan.
+    #[command(subcommand)]
+    pub kind: PlanKindCommand,
+}
+
+/// The kinds of `pushplan plan`: one subcommand per plan kind of the library's one list
+/// ([`PlanKind::ALL`], named and summarised by it), and conveyor fences.
+#[derive(Debug)]
+pub enum PlanKindCommand {
+    /// `pushplan plan push|squeeze|push-grasp`.
+    Plan(PlanKind, PlanArgs),
+    /// `pushplan plan fences`.
+    Fences(crate::fences::FencesArgs),
+}
+
+/// The subcommand name of conveyor fence designs.
+const FENCES: &str = "fences";
+
+/// What every plan kind's long help adds to its summary.
+const PLAN_LONG_ABOUT: &str = "Plan the steps that orient a part from any initial \
+orientation; replay the plan exactly before writing it.\n\nExit status: 0 plan found and \
+verified, 1 no plan exists (the reason is printed), 2 error (bad part file, unwritable output).";
+
+impl PlanKindCommand {
+    /// Runs the command.
+    pub fn run(&self) -> anyhow::Result<ExitCode> {
+        match self {
+            Self::Plan(kind, args) => run(*kind, args),
+            Self::Fences(args) => crate::fences::run(args),
+        }
+    }
+}
+
+impl clap::FromArgMatches for PlanKindCommand {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        match m.subcommand() {
+            Some((FENCES, sub)) => Ok(Self::Fences(crate::fences::FencesArgs::from_arg_matches(
+                sub,
+            )?)),
+            Some((name, sub)) => match PlanKind::ALL.into_iter().find(|k| k.name() == name) {
+                Some(kind) => Ok(Self::Plan(kind, PlanArgs::from_arg_matches(sub)?)),
+                None => Err(clap::Error::new(clap::error::ErrorKind::InvalidSubcommand)),
+            },
+            None => Err(clap::Error::new(clap::error::ErrorKind::MissingSubcommand)),
+        }
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl clap::Subcommand for PlanKindCommand {
+    fn augment_subcommands(cmd: clap::Command) -> clap::Command {
+        use clap::Args;
+        let cmd = PlanKind::ALL.into_iter().fold(cmd, |cmd, kind| {
+            // After the flags: a flattened group's doc comment would set the about text.
+            cmd.subcommand(
+                PlanArgs::augment_args(clap::Command::new(kind.name()))
+                    .about(kind.summary())
+                    .long_about(format!("{}.\n\n{PLAN_LONG_ABOUT}", kind.summary())),
+            )
+        });
+        // Its about text is the doc comment of `FencesArgs`.
+        cmd.subcommand(crate::fences::FencesArgs::augment_args(clap::Command::new(
+            FENCES,
+        )))
+    }
+
+    fn augment_subcommands_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_subcommands(cmd)
+    }
+
+    fn has_subcommand(name: &str) -> bool {
+        name == FENCES || PlanKind::ALL.iter().any(|k| k.name() == name)
+    }
+}
+
+// The flags of a plan kind (no doc comment: clap would take it for the about text, which
+// `PlanKindCommand` sets from the kind).
+#[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// Push (fence), squeeze (parallel jaws) or push-grasp (one jaw pushes, then both squeeze).
-    #[arg(value_parser = kind_parser())]
-    pub kind: PlanKind,
     /// The part file (RON).
     pub part: PathBuf,
     /// Write the strategy file (RON) to FILE: atomically when FILE is missing or a regular
@@ -80,14 +160,13 @@ pub struct PlanArgs {
 /// Header of written strategy files.
 pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan verify`.";
 
-/// Runs the command.
-pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
+/// Runs `pushplan plan KIND` for a plan kind.
+pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
     let tol = Tolerances::default();
     args.tolerances.check()?;
     let part = args.dxf.load(&args.part, &tol)?;
     let part_tolerances = args.tolerances.part_tolerances(&part)?;
-    let kind = args.kind;
     anyhow::ensure!(
         args.opening.is_none() || kind == PlanKind::PushGrasp,
         "--opening applies to push-grasp plans only, not {}",
@@ -102,9 +181,9 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         part_tolerances: Some(part_tolerances),
         ..PlanOptions::default()
     };
-    let pp = match plan_part(&part, kind, &opts) {
-        Ok(pp) => pp,
-        Err(pushplan::Error::Plan(PlanError::Unorientable { reason })) => {
+    let planned = match plan_strategy(&part, kind, &opts, args.evidence) {
+        Ok(planned) => planned,
+        Err(PlanStrategyError::Plan(pushplan::Error::Plan(PlanError::Unorientable { reason }))) => {
             crate::output::warn_line(format_args!(
                 "{}: no {} plan exists: {reason}",
                 args.part.display(),
@@ -112,7 +191,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
             ));
             return Ok(ExitCode::from(1));
         }
-        Err(e) => {
+        Err(PlanStrategyError::Plan(e)) => {
             return Err(crate::output::in_degrees(
                 e,
                 format_args!(
@@ -122,23 +201,17 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
                 ),
             ))
         }
-    };
-    anyhow::ensure!(
-        pp.report.is_verified(),
-        "internal error: the {} plan for {} did not verify ({} failing classes, {} final \
-         orientations); nothing written",
-        kind_word(kind),
-        args.part.display(),
-        pp.report.failures.len(),
-        pp.report.final_orientations.len()
-    );
-    let mut file = rounded(pp.strategy_file(&part));
-    if args.evidence > 0 {
-        let stated = file.to_plan()?;
-        let seed = pushplan::evidence::default_seed(&part, kind);
-        let ev = pushplan::evidence::compute(&part, &stated, args.evidence, seed, &tol);
-        anyhow::ensure!(
-            ev.holds(),
+        Err(PlanStrategyError::NotVerified {
+            failures,
+            final_orientations,
+        }) => anyhow::bail!(
+            "internal error: the {} plan for {} did not verify ({failures} failing classes, \
+             {final_orientations} final orientations); nothing written",
+            kind_word(kind),
+            args.part.display(),
+        ),
+        Err(PlanStrategyError::StatedPlan(e)) => return Err(e.into()),
+        Err(PlanStrategyError::Evidence { evidence: ev }) => anyhow::bail!(
             "{}: the {} plan's simulated evidence fails ({} of {} runs; largest \
              simulated/guaranteed {}): {}; nothing written",
             args.part.display(),
@@ -147,11 +220,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
             ev.runs,
             ev.max_ratio,
             ev.first_failure.as_deref().unwrap_or("ratio above 1")
-        );
-        file.evidence = Some(ev);
-    }
+        ),
+    };
+    let (pp, file) = (&planned.plan, &planned.file);
     if let Some(out) = &args.output {
-        let text = strategy_ron(&file, HEADER)?;
+        let text = strategy_ron(file, HEADER)?;
         write_output(out, text.as_bytes(), "-o")?;
         if is_stdout(out) {
             return Ok(ExitCode::SUCCESS);
@@ -164,7 +237,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         ),
         None => None,
     };
-    print(args, &pp, &file, part.units(), limits.as_ref())
+    print(args, pp, file, part.units(), limits.as_ref())
         .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
 }
@@ -204,13 +277,11 @@ fn print(
 ) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
     if args.json {
-        let mut value = serde_json::to_value(file)?;
-        if let (Some(l), Some(map)) = (limits, value.as_object_mut()) {
-            map.insert("closure_limits".into(), closure_limits_json(l));
-        }
-        serde_json::to_writer_pretty(&mut out, &value)?;
-        writeln!(out)?;
-        return out.flush();
+        let report = PlanReport {
+            file: file.clone(),
+            closure_limits: limits.map(ClosureLimits::from),
+        };
+        return crate::output::print_json(&mut out, &report);
     }
     writeln!(
         out,
@@ -352,20 +423,4 @@ fn kappa_text(k: f64) -> String {
     } else {
         "unbounded (every entering orientation is flush)".into()
     }
-}
-
-/// The closure limits as JSON: `null` for an unbounded closure.
-fn closure_limits_json(l: &pushplan::grasp::PlanLimits) -> serde_json::Value {
-    let finite = |x: f64| x.is_finite().then_some(x);
-    serde_json::json!({
-        "opening": l.opening,
-        "critical_closure": finite(l.critical_closure),
-        "critical_convergence_deg": l.critical_convergence.map(f64::to_degrees),
-        "steps": l.steps.iter().map(|s| serde_json::json!({
-            "step": s.index + 1,
-            "critical_closure": finite(s.critical_closure),
-            "worst_guaranteed_distance": s.worst.and_then(|v| finite(v.guaranteed_distance)),
-            "worst_swept_width": s.worst.map(|v| v.swept_width),
-        })).collect::<Vec<_>>(),
-    })
 }

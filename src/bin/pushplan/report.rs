@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use pushplan::batch::{merge_reports, BatchSummary, PartRecord};
-use serde_json::json;
+use pushplan::report::batch::MergedReportJson;
 
 /// Merge the batch reports (report.json, report.I-of-N.json) of an output folder and check
 /// that every part was planned exactly once.
@@ -30,22 +30,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     let m = merge_reports(&args.dir)?;
     let mut out = crate::output::stdout();
     if args.json {
-        let v = json!({
-            "dir": args.dir.display().to_string(),
-            "reports": m.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-            "shards": m.shards,
-            "catalog_files": m.catalog_files,
-            "summary": m.summary,
-            "problems": m.problems,
-            "failures": m.failures,
-            "fence_refusals": m.fence_refusals.iter().map(|(source, reason)| json!({
-                "source": source,
-                "reason": reason,
-            })).collect::<Vec<_>>(),
-            "ok": m.ok(),
-        });
-        serde_json::to_writer_pretty(&mut out, &v).map_err(std::io::Error::from)?;
-        writeln!(out).context("writing to stdout")?;
+        crate::output::print_json(&mut out, &MergedReportJson::new(&args.dir, &m))
+            .context("writing to stdout")?;
     } else {
         writeln!(
             out,

@@ -19,14 +19,14 @@
 //! not be planned or a file could not be written.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use pushplan::catalog::{
-    part_files, plan_parts, sync_catalog, CatalogEntry, CatalogFailure, CatalogOptions,
-    CatalogProgress, FileState, SyncMode, SyncReport,
+    part_files, plan_parts, sync_catalog, CatalogFailure, CatalogOptions, CatalogProgress,
+    FileState, SyncMode,
 };
-use serde_json::{json, Value};
+use pushplan::report::strategies::StrategiesReport;
 
 use anyhow::Context;
 
@@ -131,7 +131,10 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         .map_err(|(p, e)| anyhow::anyhow!("{}: {e}", p.display()))?;
     report
         .orphans
-        .extend(fence_orphans(&args.out, &fence_files));
+        .extend(pushplan::report::strategies::fence_orphans(
+            &args.out,
+            &fence_files,
+        ));
     report.orphans.sort();
     let mut fence_stale = Vec::new();
     let mut fence_failed = 0;
@@ -172,12 +175,14 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if args.json {
-        let v = json_report(args, &entries, &report, &fence_files);
-        serde_json::to_writer_pretty(&mut out, &v)
-            .map_err(std::io::Error::from)
-            .and_then(|()| writeln!(out))
-            .and_then(|()| out.flush())
-            .context("writing to stdout")?;
+        let r = StrategiesReport::new(
+            (&args.parts, &args.out),
+            args.check,
+            &entries,
+            &report,
+            &fence_files,
+        );
+        crate::output::print_json(&mut out, &r).context("writing to stdout")?;
     }
     let mut stale: Vec<String> = fence_stale;
     if args.check {
@@ -231,125 +236,4 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
-}
-
-/// The `--json` report: every entry's file and state, and the orphans.
-fn json_report(
-    args: &StrategiesArgs,
-    entries: &[CatalogEntry],
-    report: &SyncReport,
-    fence_files: &[pushplan::catalog::FenceFile],
-) -> Value {
-    let mut files: Vec<Value> = entries
-        .iter()
-        .map(|e| {
-            let path = args.out.join(&e.file_name);
-            let changed = report.changed.iter().find(|f| f.path == path);
-            let (state, reason) = match (&e.outcome, changed) {
-                (
-                    Err(
-                        failure @ CatalogFailure::Plan {
-                            unorientable: true, ..
-                        },
-                    ),
-                    changed,
-                ) => (
-                    match changed {
-                        None => "no-plan",
-                        Some(_) if args.check => "retracted",
-                        Some(_) => "removed",
-                    },
-                    Some(failure.to_string()),
-                ),
-                (Err(failure), _) => ("failed", Some(failure.to_string())),
-                (Ok(_), None) => ("up-to-date", None),
-                (Ok(_), Some(_)) if !args.check => ("written", None),
-                (Ok(_), Some(f)) => (state_name(f.state), None),
-            };
-            json!({
-                "part_file": e.part_file.display().to_string(),
-                "kind": e.kind.name(),
-                "file": e.file_name,
-                "path": path.display().to_string(),
-                "state": state,
-                "was": changed.map(|f| state_name(f.state)),
-                "reason": reason,
-            })
-        })
-        .collect();
-    files.extend(fence_files.iter().map(|f| fence_json(args, f)));
-    json!({
-        "parts": args.parts.display().to_string(),
-        "out": args.out.display().to_string(),
-        "check": args.check,
-        "files": files,
-        "orphans": report.orphans.iter().map(|o| path_text(o)).collect::<Vec<_>>(),
-        "up_to_date": report.up_to_date,
-        "changed": report.changed.len(),
-        "failed": report.failed,
-        "no_plan": report.no_plan.len(),
-    })
-}
-
-/// The fence design files (`*.fences.ron`) of `out` that belong to no part.
-fn fence_orphans(out: &Path, fence_files: &[pushplan::catalog::FenceFile]) -> Vec<PathBuf> {
-    let Ok(rd) = std::fs::read_dir(out) else {
-        return Vec::new();
-    };
-    let expected: std::collections::HashSet<PathBuf> = fence_files
-        .iter()
-        .filter_map(|f| f.path.file_name().map(PathBuf::from))
-        .collect();
-    let mut v: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok())
-        .map(|e| PathBuf::from(e.file_name()))
-        .filter(|n| n.to_string_lossy().ends_with(".fences.ron") && !expected.contains(n))
-        .map(|n| out.join(n))
-        .collect();
-    v.sort();
-    v
-}
-
-/// A fence design file in the `--json` report: the words of the plan files' states (the
-/// state before the sync with `--check`, what was done without).
-fn fence_json(args: &StrategiesArgs, f: &pushplan::catalog::FenceFile) -> Value {
-    use pushplan::catalog::FenceFileState as S;
-    let (state, was) = match f.state {
-        S::UpToDate => ("up-to-date", None),
-        S::Missing | S::Stale => {
-            let was = if f.state == S::Missing {
-                "missing"
-            } else {
-                "stale"
-            };
-            (if args.check { was } else { "written" }, Some(was))
-        }
-        S::Retracted if args.check => ("retracted", Some("retracted")),
-        S::Retracted => ("removed", Some("retracted")),
-        S::NoDesign => ("no-plan", None),
-        S::Failed => ("failed", None),
-    };
-    json!({
-        "part_file": f.part_file.display().to_string(),
-        "kind": pushplan::batch::fences::KIND,
-        "file": f.path.file_name().map(|n| n.to_string_lossy().into_owned()),
-        "path": f.path.display().to_string(),
-        "state": state,
-        "was": was,
-        "reason": f.reason,
-    })
-}
-
-/// A file state as one JSON word.
-fn state_name(state: FileState) -> &'static str {
-    match state {
-        FileState::Missing => "missing",
-        FileState::Stale => "stale",
-        FileState::UpToDate => "up-to-date",
-        FileState::Retracted => "retracted",
-    }
-}
-
-fn path_text(p: &Path) -> String {
-    p.display().to_string()
 }

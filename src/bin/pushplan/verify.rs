@@ -8,13 +8,15 @@ use std::process::ExitCode;
 use pushplan::error::PlanError;
 use pushplan::evidence::EvidenceCheck;
 use pushplan::plan::StrategyFile;
-use pushplan::verify::{default_part_path, verify_strategy, FieldMismatch, VerifyReport};
+use pushplan::report::verify::{
+    file_kind, is_part_name, part_path, verified, FileKind, PlanVerification,
+};
+use pushplan::verify::{verify_strategy, FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
-use serde_json::json;
 
 use crate::output::{opt_deg, read_strategy};
 
-/// Replay a strategy file exactly over every class of initial orientations, check that it
+/// Replay a strategy file (or check a fence design: the file's `kind` tells which) exactly over every class of initial orientations, check that it
 /// leaves the part in one orientation modulo the period, and recompute every field it
 /// states (part name, margins, guaranteed distances and their total, final orientations and
 /// normal, period, verification evidence), listing each one that differs.
@@ -26,10 +28,10 @@ use crate::output::{opt_deg, read_strategy};
 /// what the part gives, or the simulated evidence differs or fails, 2 error (bad file, part not found, geometry hash differs).
 #[derive(Debug, clap::Args)]
 pub struct VerifyArgs {
-    /// The strategy file (RON).
+    /// The strategy file or fence design (RON).
     pub plan: PathBuf,
-    /// The part file. Default: `parts/<part name>.ron` in the folder above the strategy
-    /// file's folder (the layout `parts/` next to `strategies/`).
+    /// The part file. Default: `parts/<part name>.ron` in the folder above the file's
+    /// folder (the layout `parts/` next to `strategies/`), else in the current directory.
     #[arg(long, value_name = "PART.ron")]
     pub part: Option<PathBuf>,
     /// Print the result as JSON.
@@ -39,16 +41,25 @@ pub struct VerifyArgs {
     pub dxf: crate::flags::DxfArgs,
 }
 
-/// Runs the command.
+/// Runs the command: a fence design or a strategy file by the file's own `kind` tag
+/// ([`file_kind`]); a file whose tag cannot be read by its name (`*.fences.ron` a design),
+/// so that its error is the reader's.
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
-    let tol = Tolerances::default();
-    if args
-        .plan
-        .file_name()
-        .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron"))
-    {
+    let tag = std::fs::read_to_string(&args.plan)
+        .ok()
+        .and_then(|text| file_kind(&text));
+    let is_design = match tag {
+        Some(FileKind::Fences) => true,
+        Some(FileKind::Plan(_)) => false,
+        None => args
+            .plan
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron")),
+    };
+    if is_design {
         return crate::fences::verify(args);
     }
+    let tol = Tolerances::default();
     let file = read_strategy(&args.plan)?;
     file.to_plan()
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
@@ -56,7 +67,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         Some(p) => p.clone(),
         None => {
             check_part_name(&args.plan, &file.part)?;
-            default_part_path(&args.plan, &file.part)
+            part_path(&args.plan, &file.part)
         }
     };
     let part = args.dxf.load(&part_path, &tol)?;
@@ -78,21 +89,11 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         ),
         _ => None,
     };
-    let evidence_ok = evidence
-        .as_ref()
-        .is_none_or(|e| e.matches() && e.recomputed.holds());
-    let ok = check.is_verified() && evidence_ok;
+    let ok = verified(&check, evidence.as_ref());
     let (report, mismatches) = (&check.report, &check.mismatches);
     let printed = if args.json {
-        print_json(
-            args,
-            &part_path,
-            &file,
-            report,
-            mismatches,
-            evidence.as_ref(),
-            ok,
-        )
+        let r = PlanVerification::new(&args.plan, &part_path, &file, &check, evidence.as_ref());
+        crate::output::print_json(&mut crate::output::stdout(), &r)
     } else {
         print_table(
             args,
@@ -110,13 +111,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
 /// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
 /// `parts/`: empty, `.`, `..`, absolute, or with a path separator.
 fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
-    use std::path::Component;
-    let mut components = Path::new(name).components();
-    let single = matches!(
-        (components.next(), components.next()),
-        (Some(Component::Normal(_)), None)
-    );
-    if !single || name.contains(['/', '\\']) {
+    if !is_part_name(name) {
         anyhow::bail!(
             "{}: field `part`: {name:?} is not a part name (a file stem in parts/, without \
              a path separator, `.` or `..`); give the part file with --part",
@@ -124,46 +119,6 @@ fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-fn print_json(
-    args: &VerifyArgs,
-    part_path: &Path,
-    file: &StrategyFile,
-    report: &VerifyReport,
-    mismatches: &[FieldMismatch],
-    evidence: Option<&EvidenceCheck>,
-    ok: bool,
-) -> std::io::Result<()> {
-    let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
-    let v = json!({
-        "plan": args.plan.display().to_string(),
-        "part": part_path.display().to_string(),
-        "part_name": file.part,
-        "kind": file.kind,
-        "steps": file.steps.len(),
-        "verified": ok,
-        "classes_checked": report.classes_checked,
-        "unstable_equilibria_deg": deg(&report.unstable_equilibria),
-        "final_orientations_deg": deg(&report.final_orientations),
-        "period_deg": report.period.to_degrees(),
-        "min_margin_deg": report.min_margin.map(f64::to_degrees),
-        "failures": report.failures.iter().map(|c| json!({
-            "initial_deg": [c.initial.0.to_degrees(), c.initial.1.to_degrees()],
-            "step": c.step,
-        })).collect::<Vec<_>>(),
-        "mismatches": mismatches,
-        "evidence": evidence.map(|e| json!({
-            "stated": e.stated,
-            "recomputed": e.recomputed,
-            "matches": e.matches(),
-            "holds": e.recomputed.holds(),
-        })),
-    });
-    let mut out = crate::output::stdout();
-    serde_json::to_writer_pretty(&mut out, &v)?;
-    writeln!(out)?;
-    out.flush()
 }
 
 fn print_table(
