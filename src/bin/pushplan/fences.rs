@@ -1,6 +1,7 @@
-//! `pushplan plan fences PART.ron --belt-width W [--min-angle DEG] [--max-angle DEG]
-//! [--entry X0,X1] [-o FILE] [--json] [--svg FILE]`: design conveyor fences, verify them
-//! (exact replay and belt simulation), write the design file.
+//! `pushplan plan fences PART.ron --belt-width W [--fence-min-angle DEG] [--fence-max-angle
+//! DEG] [--entry X0,X1] [--fence-sim-passes N] [-o FILE] [--json] [--svg FILE]`: design
+//! conveyor fences, verify them (exact replay and belt simulation), write the design file;
+//! and `pushplan verify` of a design file ([`verify`]).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -245,9 +246,9 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
     )
 }
 
-/// `pushplan verify NAME.fences.ron`: the design file read back, replayed exactly and every
-/// stated field recomputed (the simulation rerun with its seed); exit 1 listing each field
-/// that differs.
+/// `pushplan verify DESIGN.ron` (a file whose `kind` is `"fences"`): the design file read
+/// back, replayed exactly and every stated field recomputed (the simulation rerun with its
+/// seed); exit 1 listing each field that differs.
 pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
     let tol = Tolerances::default();
     let d = pushplan::fences::file::read(&args.plan)?;
