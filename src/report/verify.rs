@@ -1,16 +1,22 @@
 //! `pushplan verify FILE`: which kind of file it is ([`file_kind`], from the file's own
-//! `kind` tag), where its part is ([`part_path`]), and the reports `--json` prints for a
-//! strategy file ([`PlanVerification`]) and a fence design ([`DesignVerification`]).
+//! `kind` tag; [`is_design_file`]), where its part is ([`part_path`]), the checks of a
+//! strategy file ([`check_plan_file`]) and of a fence design ([`check_design_file`]), and
+//! the reports `--json` prints for them ([`PlanVerification`], [`DesignVerification`]).
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use crate::evidence::{Evidence, EvidenceCheck};
+use crate::fences::file::DesignFileError;
 use crate::fences::FenceDesign;
+use crate::io::dxf::DxfOptions;
+use crate::io::PartFileError;
 use crate::plan::{PlanKind, StrategyFile};
+use crate::strategy::StrategyFileError;
 use crate::verify::fences::DesignMismatch;
-use crate::verify::{FieldMismatch, StrategyCheck};
+use crate::verify::{verify_strategy, FieldMismatch, StrategyCheck};
+use crate::{PlanError, Tolerances};
 
 use super::JsonReport;
 
@@ -100,6 +106,271 @@ pub fn part_path(file: &Path, name: &str) -> PathBuf {
     } else {
         beside
     }
+}
+
+/// Whether `file` is a fence design: by its `kind` tag ([`file_kind`]), or, when the tag
+/// cannot be read (an unreadable or malformed file), by its name (`*.fences.ron`), so that
+/// the reader of the kind it claims to be reports what is wrong with it.
+pub fn is_design_file(file: &Path) -> bool {
+    let tag = std::fs::read_to_string(file)
+        .ok()
+        .and_then(|text| file_kind(&text));
+    match tag {
+        Some(FileKind::Fences) => true,
+        Some(FileKind::Plan(_)) => false,
+        None => file
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron")),
+    }
+}
+
+/// Why a file could not be checked. (What a check finds — a plan that does not orient the
+/// part, a stated field that differs — is its outcome, not an error.)
+#[derive(Debug, thiserror::Error)]
+pub enum VerifyFileError {
+    /// The strategy file could not be read or is not one.
+    #[error(transparent)]
+    ReadPlan(#[from] StrategyFileError),
+    /// The design file could not be read or is not one.
+    #[error(transparent)]
+    ReadDesign(#[from] DesignFileError),
+    /// The strategy file does not state a valid plan.
+    #[error("{}: {error}", file.display())]
+    InvalidPlan {
+        /// The strategy file.
+        file: PathBuf,
+        /// What is wrong with it.
+        error: PlanError,
+    },
+    /// No part file was given and the file's field `part` is not a part name
+    /// ([`is_part_name`]).
+    #[error("{}: field `part`: {name:?} is not a part name", file.display())]
+    NotAPartName {
+        /// The strategy or design file.
+        file: PathBuf,
+        /// Its field `part`.
+        name: String,
+    },
+    /// The part file could not be loaded.
+    #[error(transparent)]
+    Part(#[from] PartFileError),
+    /// The part's geometry is not the one the file was made for.
+    #[error(
+        "{}: geometry hash differs: the file was made for geometry {planned} but {} has \
+         {found}",
+        file.display(),
+        part.display()
+    )]
+    GeometryMismatch {
+        /// The strategy or design file.
+        file: PathBuf,
+        /// The part file.
+        part: PathBuf,
+        /// The hash the file states.
+        planned: String,
+        /// The part's hash.
+        found: String,
+    },
+    /// The replay failed.
+    #[error("{}: {error}", file.display())]
+    Replay {
+        /// The strategy file.
+        file: PathBuf,
+        /// Why.
+        error: PlanError,
+    },
+    /// The file's simulated evidence cannot be recomputed (it asks for too many runs).
+    #[error("{}: {message}", file.display())]
+    Evidence {
+        /// The strategy file.
+        file: PathBuf,
+        /// Why, naming the field.
+        message: String,
+    },
+}
+
+/// The part file of `file`, whose field `part` is `name`: `part` when given, else
+/// [`part_path`] of a valid part name.
+fn find_part(file: &Path, name: &str, part: Option<&Path>) -> Result<PathBuf, VerifyFileError> {
+    match part {
+        Some(p) => Ok(p.to_path_buf()),
+        None if is_part_name(name) => Ok(part_path(file, name)),
+        None => Err(VerifyFileError::NotAPartName {
+            file: file.to_path_buf(),
+            name: name.to_string(),
+        }),
+    }
+}
+
+/// A strategy file replayed on its part: what `pushplan verify PLAN.ron` reports.
+#[derive(Debug, Clone)]
+pub struct PlanFileCheck {
+    /// The strategy file, as read.
+    pub file: StrategyFile,
+    /// The part file it was replayed on.
+    pub part_path: PathBuf,
+    /// The replay and every stated field that differs.
+    pub check: StrategyCheck,
+    /// The file's simulated evidence against the one recomputed from its seed, when the
+    /// file has evidence.
+    pub evidence: Option<EvidenceCheck>,
+}
+
+impl PlanFileCheck {
+    /// Whether the file verifies ([`verified`]).
+    pub fn is_verified(&self) -> bool {
+        verified(&self.check, self.evidence.as_ref())
+    }
+
+    /// The `--json` report, for the strategy file `plan` as it was given.
+    pub fn report(&self, plan: &Path) -> PlanVerification {
+        PlanVerification::new(
+            plan,
+            &self.part_path,
+            &self.file,
+            &self.check,
+            self.evidence.as_ref(),
+        )
+    }
+}
+
+/// Reads the strategy file `path`, loads its part (`part`, else [`part_path`] of the
+/// file's part name; DXF with `dxf`), replays it and recomputes every stated field
+/// ([`verify_strategy`]) and its simulated evidence ([`crate::evidence::check`]).
+///
+/// # Errors
+///
+/// [`VerifyFileError`]: the file unreadable or not a plan, no usable part name, the part
+/// unreadable or of another geometry, a replay or evidence that cannot be computed.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::report::verify::check_plan_file;
+///
+/// let path = std::path::Path::new("strategies/rectangle.squeeze.ron");
+/// let c = check_plan_file(path, None, &Default::default(), &Default::default()).unwrap();
+/// assert!(c.is_verified());
+/// assert!(c.part_path.ends_with("parts/rectangle.ron"));
+/// ```
+pub fn check_plan_file(
+    path: &Path,
+    part: Option<&Path>,
+    dxf: &DxfOptions,
+    tol: &Tolerances,
+) -> Result<PlanFileCheck, VerifyFileError> {
+    let file = crate::strategy::read(path)?;
+    let plan = file
+        .to_plan()
+        .map_err(|error| VerifyFileError::InvalidPlan {
+            file: path.to_path_buf(),
+            error,
+        })?;
+    let part_path = find_part(path, &file.part, part)?;
+    let part = crate::io::load_part_opts(&part_path, tol, dxf)?;
+    let check = match verify_strategy(&file, &part, tol) {
+        Ok(c) => c,
+        Err(PlanError::GeometryMismatch { planned, found }) => {
+            return Err(VerifyFileError::GeometryMismatch {
+                file: path.to_path_buf(),
+                part: part_path,
+                planned,
+                found,
+            })
+        }
+        Err(error) => {
+            return Err(VerifyFileError::Replay {
+                file: path.to_path_buf(),
+                error,
+            })
+        }
+    };
+    // The simulated evidence, recomputed from the file's seed and runs.
+    let evidence = match &file.evidence {
+        Some(stated) => Some(crate::evidence::check(stated, &part, &plan, tol).map_err(
+            |message| VerifyFileError::Evidence {
+                file: path.to_path_buf(),
+                message,
+            },
+        )?),
+        None => None,
+    };
+    Ok(PlanFileCheck {
+        file,
+        part_path,
+        check,
+        evidence,
+    })
+}
+
+/// A fence design checked on its part: what `pushplan verify DESIGN.ron` reports.
+#[derive(Debug, Clone)]
+pub struct DesignFileCheck {
+    /// The design, as read.
+    pub design: FenceDesign,
+    /// The part file it was checked on.
+    pub part_path: PathBuf,
+    /// Every stated field that differs from what the part gives.
+    pub mismatches: Vec<DesignMismatch>,
+}
+
+impl DesignFileCheck {
+    /// Whether nothing differs.
+    pub fn is_verified(&self) -> bool {
+        self.mismatches.is_empty()
+    }
+
+    /// The `--json` report, for the design file `file` as it was given.
+    pub fn report(&self, file: &Path) -> DesignVerification {
+        DesignVerification::new(
+            file,
+            &self.part_path,
+            self.design.clone(),
+            self.mismatches.clone(),
+        )
+    }
+}
+
+/// Reads the design file `path`, loads its part (`part`, else [`part_path`] of the
+/// design's part name; DXF with the default options) and recomputes every stated field
+/// ([`crate::verify::fences::verify_design`], the simulation rerun with its seed).
+///
+/// # Errors
+///
+/// [`VerifyFileError`]: the file unreadable or not a design, no usable part name, the part
+/// unreadable or of another geometry.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::report::verify::check_design_file;
+///
+/// let path = std::path::Path::new("strategies/square.fences.ron");
+/// let c = check_design_file(path, None, &Default::default()).unwrap();
+/// assert!(c.is_verified());
+/// ```
+pub fn check_design_file(
+    path: &Path,
+    part: Option<&Path>,
+    tol: &Tolerances,
+) -> Result<DesignFileCheck, VerifyFileError> {
+    let design = crate::fences::file::read(path)?;
+    let part_path = find_part(path, &design.part, part)?;
+    let part = crate::io::load_part_with(&part_path, tol)?;
+    if design.part_hash != part.geometry_hash() {
+        return Err(VerifyFileError::GeometryMismatch {
+            file: path.to_path_buf(),
+            part: part_path,
+            planned: design.part_hash.clone(),
+            found: part.geometry_hash(),
+        });
+    }
+    let mismatches = crate::verify::fences::verify_design(&part, &design, tol);
+    Ok(DesignFileCheck {
+        design,
+        part_path,
+        mismatches,
+    })
 }
 
 /// What `pushplan verify PLAN.ron --json` prints: the exact replay of a strategy file,
@@ -285,6 +556,39 @@ mod tests {
         assert_eq!(file_kind("(kind: \"grasp\")"), None);
         assert_eq!(file_kind("(kind: wobble)"), None);
         assert_eq!(file_kind("not ron"), None);
+    }
+
+    #[test]
+    fn a_file_of_another_part_is_a_geometry_mismatch() {
+        let tol = Tolerances::default();
+        let plan = Path::new("strategies/rectangle.push.ron");
+        let square = Path::new("parts/square.ron");
+        let e = check_plan_file(plan, Some(square), &DxfOptions::default(), &tol).unwrap_err();
+        assert!(
+            matches!(&e, VerifyFileError::GeometryMismatch { part, .. } if part == square),
+            "{e}"
+        );
+        let design = Path::new("strategies/rectangle.fences.ron");
+        let e = check_design_file(design, Some(square), &tol).unwrap_err();
+        assert!(matches!(e, VerifyFileError::GeometryMismatch { .. }), "{e}");
+    }
+
+    #[test]
+    fn a_path_for_a_part_name_is_no_part_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = std::fs::read_to_string("strategies/square.push.ron").unwrap();
+        let file = dir.path().join("x.push.ron");
+        std::fs::write(
+            &file,
+            text.replace("part: \"square\"", "part: \"../square\""),
+        )
+        .unwrap();
+        let e = check_plan_file(&file, None, &DxfOptions::default(), &Tolerances::default())
+            .unwrap_err();
+        assert!(
+            matches!(&e, VerifyFileError::NotAPartName { name, .. } if name == "../square"),
+            "{e}"
+        );
     }
 
     #[test]

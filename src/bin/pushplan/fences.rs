@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use pushplan::fences::{design, DesignOptions, FenceDesign, FenceError};
-use pushplan::report::verify::DesignVerification;
+use pushplan::report::verify::check_design_file;
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, is_stdout, write_output};
@@ -251,39 +251,16 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
 /// seed); exit 1 listing each field that differs.
 pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
     let tol = Tolerances::default();
-    let d = pushplan::fences::file::read(&args.plan)?;
-    let part_path = match &args.part {
-        Some(p) => p.clone(),
-        None => {
-            anyhow::ensure!(
-                pushplan::report::verify::is_part_name(&d.part),
-                "{}: field `part` {:?} is not a part name (give --part)",
-                args.plan.display(),
-                d.part
-            );
-            pushplan::report::verify::part_path(&args.plan, &d.part)
-        }
-    };
-    let part = pushplan::io::load_part_with(&part_path, &tol)?;
-    if d.part_hash != part.geometry_hash() {
-        anyhow::bail!(
-            "{}: geometry hash differs: the design was made for geometry {} but {} has {}; \
-             refusing to verify a design for another part (re-plan with `pushplan plan fences`)",
-            args.plan.display(),
-            d.part_hash,
-            part_path.display(),
-            part.geometry_hash()
-        );
-    }
-    let mismatches = pushplan::verify::fences::verify_design(&part, &d, &tol);
-    let ok = mismatches.is_empty();
+    let c = check_design_file(&args.plan, args.part.as_deref(), &tol)
+        .map_err(|e| crate::verify::verify_error(e, true))?;
+    let (d, part_path, mismatches) = (&c.design, &c.part_path, &c.mismatches);
+    let ok = c.is_verified();
     let mut out = crate::output::stdout();
     let printed = (|| -> std::io::Result<()> {
         if args.json {
-            let r = DesignVerification::new(&args.plan, &part_path, d, mismatches.clone());
-            crate::output::print_json(&mut out, &r)?;
+            crate::output::print_json(&mut out, &c.report(&args.plan))?;
         } else {
-            print_table(&mut out, &d, &args.plan.display().to_string())?;
+            print_table(&mut out, d, &args.plan.display().to_string())?;
             if ok {
                 writeln!(
                     out,
@@ -297,7 +274,7 @@ pub fn verify(args: &crate::verify::VerifyArgs) -> anyhow::Result<ExitCode> {
                     mismatches.len(),
                     part_path.display()
                 )?;
-                for m in &mismatches {
+                for m in mismatches {
                     writeln!(
                         out,
                         "    {}: stated {}, recomputed {}",

@@ -189,17 +189,21 @@ pub struct DxfArgs {
 }
 
 impl DxfArgs {
+    /// The DXF loader's options of these flags.
+    pub fn options(&self) -> pushplan::io::dxf::DxfOptions {
+        pushplan::io::dxf::DxfOptions {
+            chord_tol: self.chord_tol,
+            ..pushplan::io::dxf::DxfOptions::default()
+        }
+    }
+
     /// Loads the part file `path` (RON, or DXF with these options).
     pub fn load(
         &self,
         path: &std::path::Path,
         tol: &pushplan::Tolerances,
     ) -> Result<pushplan::geometry::Part, pushplan::io::PartFileError> {
-        let opts = pushplan::io::dxf::DxfOptions {
-            chord_tol: self.chord_tol,
-            ..pushplan::io::dxf::DxfOptions::default()
-        };
-        pushplan::io::load_part_opts(path, tol, &opts)
+        pushplan::io::load_part_opts(path, tol, &self.options())
     }
 }
 

@@ -87,12 +87,6 @@ pub fn strategy_ron(file: &StrategyFile, header: &str) -> anyhow::Result<String>
     Ok(pushplan::strategy::to_ron(file, header)?)
 }
 
-/// Reads a strategy file (RON), naming the file and the field or position on error
-/// ([`pushplan::strategy::read`]).
-pub fn read_strategy(path: &Path) -> anyhow::Result<StrategyFile> {
-    Ok(pushplan::strategy::read(path)?)
-}
-
 /// Prints `report` as JSON ([`pushplan::report::JsonReport::to_json`]) and a newline.
 pub fn print_json(
     out: &mut impl Write,

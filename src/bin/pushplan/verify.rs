@@ -5,16 +5,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use pushplan::error::PlanError;
 use pushplan::evidence::EvidenceCheck;
 use pushplan::plan::StrategyFile;
-use pushplan::report::verify::{
-    file_kind, is_part_name, part_path, verified, FileKind, PlanVerification,
-};
-use pushplan::verify::{verify_strategy, FieldMismatch, VerifyReport};
+use pushplan::report::verify::{check_plan_file, is_design_file, VerifyFileError};
+use pushplan::verify::{FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
 
-use crate::output::{opt_deg, read_strategy};
+use crate::output::opt_deg;
 
 /// Replay a strategy file (or check a fence design: the file's `kind` tells which) exactly over every class of initial orientations, check that it
 /// leaves the part in one orientation modulo the period, and recompute every field it
@@ -42,83 +39,70 @@ pub struct VerifyArgs {
 }
 
 /// Runs the command: a fence design or a strategy file by the file's own `kind` tag
-/// ([`file_kind`]); a file whose tag cannot be read by its name (`*.fences.ron` a design),
-/// so that its error is the reader's.
+/// ([`is_design_file`]).
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
-    let tag = std::fs::read_to_string(&args.plan)
-        .ok()
-        .and_then(|text| file_kind(&text));
-    let is_design = match tag {
-        Some(FileKind::Fences) => true,
-        Some(FileKind::Plan(_)) => false,
-        None => args
-            .plan
-            .file_name()
-            .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron")),
-    };
-    if is_design {
+    if is_design_file(&args.plan) {
         return crate::fences::verify(args);
     }
     let tol = Tolerances::default();
-    let file = read_strategy(&args.plan)?;
-    file.to_plan()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
-    let part_path = match &args.part {
-        Some(p) => p.clone(),
-        None => {
-            check_part_name(&args.plan, &file.part)?;
-            part_path(&args.plan, &file.part)
-        }
-    };
-    let part = args.dxf.load(&part_path, &tol)?;
-    let check = match verify_strategy(&file, &part, &tol) {
-        Ok(c) => c,
-        Err(PlanError::GeometryMismatch { planned, found }) => anyhow::bail!(
-            "{}: geometry hash differs: the plan was made for geometry {planned} but {} has \
-             {found}; refusing to verify a plan for another part (re-plan with `pushplan plan`)",
-            args.plan.display(),
-            part_path.display(),
-        ),
-        Err(e) => anyhow::bail!("{}: {e}", args.plan.display()),
-    };
-    // The simulated evidence, recomputed from the file's seed and runs.
-    let evidence = match (&file.evidence, file.to_plan()) {
-        (Some(stated), Ok(plan)) => Some(
-            pushplan::evidence::check(stated, &part, &plan, &tol)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?,
-        ),
-        _ => None,
-    };
-    let ok = verified(&check, evidence.as_ref());
-    let (report, mismatches) = (&check.report, &check.mismatches);
+    let c = check_plan_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
+        .map_err(|e| verify_error(e, false))?;
+    let ok = c.is_verified();
     let printed = if args.json {
-        let r = PlanVerification::new(&args.plan, &part_path, &file, &check, evidence.as_ref());
-        crate::output::print_json(&mut crate::output::stdout(), &r)
+        crate::output::print_json(&mut crate::output::stdout(), &c.report(&args.plan))
     } else {
         print_table(
             args,
-            &part_path,
-            &file,
-            report,
-            mismatches,
-            evidence.as_ref(),
+            &c.part_path,
+            &c.file,
+            &c.check.report,
+            &c.check.mismatches,
+            c.evidence.as_ref(),
             ok,
         )
     };
     crate::output::verdict_exit(printed, ok)
 }
 
-/// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
-/// `parts/`: empty, `.`, `..`, absolute, or with a path separator.
-fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
-    if !is_part_name(name) {
-        anyhow::bail!(
+/// The message of a file that could not be checked (`design`: a fence design), naming
+/// the flag or command that helps.
+pub fn verify_error(e: VerifyFileError, design: bool) -> anyhow::Error {
+    match e {
+        VerifyFileError::NotAPartName { file, name } if design => anyhow::anyhow!(
+            "{}: field `part` {name:?} is not a part name (give --part)",
+            file.display()
+        ),
+        VerifyFileError::NotAPartName { file, name } => anyhow::anyhow!(
             "{}: field `part`: {name:?} is not a part name (a file stem in parts/, without \
              a path separator, `.` or `..`); give the part file with --part",
-            plan.display()
-        );
+            file.display()
+        ),
+        VerifyFileError::GeometryMismatch {
+            file,
+            part,
+            planned,
+            found,
+        } => {
+            let (what, command) = if design {
+                ("design", "pushplan plan fences")
+            } else {
+                ("plan", "pushplan plan")
+            };
+            anyhow::anyhow!(
+                "{}: geometry hash differs: the {what} was made for geometry {planned} but {} \
+                 has {found}; refusing to verify a {what} for another part (re-plan with \
+                 `{command}`)",
+                file.display(),
+                part.display()
+            )
+        }
+        VerifyFileError::ReadPlan(e) => anyhow::Error::new(e),
+        VerifyFileError::ReadDesign(e) => anyhow::Error::new(e),
+        VerifyFileError::Part(e) => anyhow::Error::new(e),
+        other @ (VerifyFileError::InvalidPlan { .. }
+        | VerifyFileError::Replay { .. }
+        | VerifyFileError::Evidence { .. }) => anyhow::anyhow!("{other}"),
     }
-    Ok(())
 }
 
 fn print_table(
