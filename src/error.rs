@@ -23,7 +23,7 @@ pub enum Error {
     Geometry(#[from] crate::geometry::error::GeometryError),
     /// A bad part file.
     #[error(transparent)]
-    PartFile(#[from] crate::io::PartFileError),
+    PartFile(#[from] crate::io::error::PartFileError),
     /// Planning or verification failed, or no plan exists.
     #[error(transparent)]
     Plan(#[from] PlanError),

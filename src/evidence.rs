@@ -22,7 +22,7 @@
 //! 3. each step is simulated from the orientation the previous simulated step left:
 //!    pushes with [`crate::mechanics::simulate::simulate_part`] (a fence perpendicular to
 //!    its motion, the part's hull about its CM; its step refined near a breakpoint, see
-//!    [`MIN_SIM_STEP`]), squeezes with [`simulate_squeeze`];
+//!    [`MIN_SIM_STEP`]), squeezes with [`simulate_squeeze`](crate::mechanics::squeeze_sim::simulate_squeeze);
 //! 4. a **failure** is a simulated travel above the step's guaranteed distance (beyond the
 //!    simulator's step tolerance [`STEP_TOLERANCE`] and round-off), a final orientation
 //!    that is not one of the plan's modulo its period, or a simulation that does not
@@ -33,7 +33,7 @@
 //!
 //! Between frictionless parallel jaws that both touch, the part can only turn the way that
 //! lowers the jaw separation, and the separation is the width `w(ψ)` at every instant,
-//! whatever the support distribution ([`crate::action::distance`]). [`simulate_squeeze`]
+//! whatever the support distribution ([`crate::action::distance`]). [`simulate_squeeze`](crate::mechanics::squeeze_sim::simulate_squeeze)
 //! therefore follows the rotation down the hull's width directly (from one edge-flush event
 //! to the next, see there), without a support; `supports` counts 0 for squeeze runs. The phase before the second jaw touches
 //! is not part of the guaranteed distance and is not simulated.

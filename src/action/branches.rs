@@ -1,6 +1,6 @@
 //! Set-valued outcomes at knife edges: the part may stop on an edge or go on past it.
 //!
-//! A *knife edge* ([`super::robust::knife_edges`]) is a hull edge whose stability can flip
+//! A *knife edge* ([`PlanKind::knife_edges`](crate::action::PlanKind::knife_edges)) is a hull edge whose stability can flip
 //! within the part tolerances: a CM whose foot on the edge lies within the CM tolerance of
 //! the edge's end (a CM exactly over a hull vertex is a neutral equilibrium), a squeeze
 //! whose jaws' contacts barely overlap, or a well too shallow to count. Planning as if the

@@ -21,7 +21,7 @@
 //! - [`ActionModel::step_distance`]: the guaranteed travel of one action, for a part that
 //!   meets it with normal `ψ` and turns to `r`; it sees the action (its index and world
 //!   angle), so a slanted fence or a closing gripper can cost its own geometry, and it may
-//!   fail with a [`MechanicsError`] (the planners report it as
+//!   fail with a [`MechanicsError`](crate::mechanics::error::MechanicsError) (the planners report it as
 //!   [`crate::plan::error::PlanError::Distance`]).
 //!
 //! [`PlanKind`] is the one list of kinds: its variant is the tag in strategy files, and

@@ -119,7 +119,7 @@ impl<F: Fn(f64, f64) -> f64 + Sync> StepDistances for F {
 /// A model made of a step function and its step distances ([`StepDistances`], a closure
 /// `d(ψ_start, result)` or a distance table), with free action angles unless limited by
 /// [`FunctionModel::with_limits`]: the push and squeeze models of a part
-/// ([`push_model`], [`squeeze_model`]), and step functions that do not come from a part
+/// ([`push_model`](crate::action::push_model), [`squeeze_model`](crate::action::squeeze_model)), and step functions that do not come from a part
 /// (tests, benches, other programs).
 ///
 /// # Examples

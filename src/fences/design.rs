@@ -65,7 +65,7 @@ pub struct FenceDesign {
     #[serde(default)]
     pub vertex_tolerance: f64,
     /// How far the part tolerances may turn a breakpoint and a stable normal towards each
-    /// other, degrees ([`crate::action::robust::angle_allowance`]): kept on top of the angle
+    /// other, degrees ([`PlanKind::angle_allowance`](crate::action::PlanKind::angle_allowance)): kept on top of the angle
     /// tolerance by every window.
     #[serde(default)]
     pub angle_allowance_deg: f64,

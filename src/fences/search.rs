@@ -27,7 +27,7 @@
 //! angle); the move is allowed only when every window of `R` lies inside one step of the
 //! push function with more than `ε + λ` to spare at both ends (`ε` the next fence's own
 //! angle error, `λ` the part tolerances' angle allowance,
-//! [`crate::action::robust::angle_allowance`]), and when the part leaves the new fence's tip
+//! [`PlanKind::angle_allowance`](crate::action::PlanKind::angle_allowance)), and when the part leaves the new fence's tip
 //! cleanly from each of its results ([`super::releases_cleanly`] at `β' + ε`). The new state
 //! holds those steps' results. The first fence meets every orientation: its state holds
 //! every result. A state with one result is a goal.

@@ -2,8 +2,8 @@
 
 use thiserror::Error as ThisError;
 
-/// Errors of part geometry. [`validate::validate`] returns every problem it finds;
-/// [`Part::new`] wraps several in [`GeometryError::Several`].
+/// Errors of part geometry. [`validate::validate`](crate::geometry::validate::validate) returns every problem it finds;
+/// [`Part::new`](crate::geometry::Part::new) wraps several in [`GeometryError::Several`].
 #[derive(Debug, Clone, PartialEq, ThisError)]
 pub enum GeometryError {
     /// Fewer than 3 vertices.
@@ -81,7 +81,7 @@ pub enum GeometryError {
         /// The largest supported size, [`crate::tol::MAX_PART_SIZE`].
         max: f64,
     },
-    /// Several problems at once (what [`Part::new`] returns when validation finds more
+    /// Several problems at once (what [`Part::new`](crate::geometry::Part::new) returns when validation finds more
     /// than one).
     #[error("{}", join(problems))]
     Several {

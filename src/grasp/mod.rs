@@ -90,13 +90,13 @@
 //!   contains one. A range that would reach it stops `tol.angle` short, and says so
 //!   ([`RangeEnd::UnstableEquilibrium`]); the orientations beyond belong to the next step's
 //!   range, which is computed on its own.
-//! - A **knife edge** ([`crate::action::robust::knife_edges`] for pushes, with the default
+//! - A **knife edge** ([`PlanKind::knife_edges`](crate::action::PlanKind::knife_edges) for pushes, with the default
 //!   part tolerances: a CM over a hull vertex, an edge whose stability flips within the CM
 //!   tolerance, a well too shallow to count) may stop the part or let it go on: both are
 //!   possible, so the grasp would end in one of two poses. A start whose rotation passes
 //!   within a margin of a knife edge's normal (`tol.angle` plus how far the push
 //!   function's breakpoints and normals move within the part tolerances,
-//!   [`crate::action::robust::angle_allowance`]; on both sides, since within the
+//!   [`PlanKind::angle_allowance`](crate::action::PlanKind::angle_allowance); on both sides, since within the
 //!   tolerances the edge may hold a capture region of its own) is not guaranteed, and a
 //!   range stops twice that margin short of it ([`RangeEnd::KnifeEdge`]).
 //!
@@ -116,6 +116,7 @@
 mod closure;
 mod model;
 mod plan;
+pub mod tolerance;
 
 pub use closure::{critical_convergence, kappa_of_convergence, kappa_of_speed_ratio, Closure};
 pub use model::{

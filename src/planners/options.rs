@@ -49,7 +49,7 @@ pub struct PlanOptions {
     /// tolerance ([`Tolerances::angle`]).
     pub angle_tolerance: f64,
     /// How far the part as made may differ from its file (CM and vertices), for
-    /// [`part::plan_part`]: the plan must hold for every part within these, or the part is
+    /// [`plan_part`](crate::planners::part::plan_part): the plan must hold for every part within these, or the part is
     /// refused (see [`crate::action::robust`]). `None`: the default for the part,
     /// [`crate::action::robust::PartTolerances::default_for`].
     pub part_tolerances: Option<crate::action::robust::PartTolerances>,

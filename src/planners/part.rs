@@ -95,11 +95,10 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
     if !knives.is_empty() && nearly_round(part, &knives) {
         return Err(PlanError::Unorientable {
             reason: knife_reason(part, kind, &tols, &knives),
-        }
-        .into());
+        });
     }
     if let Some(reason) = kind.mechanics().unrepresentable(part, &opts.tolerances) {
-        return Err(PlanError::Unorientable { reason }.into());
+        return Err(PlanError::Unorientable { reason });
     }
     // Every breakpoint and stable normal may move by the allowance on a part within the
     // tolerances: the steps keep it on top of the fence or jaw angle tolerance.
@@ -115,8 +114,7 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
                 allowance.to_degrees(),
                 u = part.units()
             ),
-        }
-        .into());
+        });
     }
     if !knives.is_empty() {
         return plan_branches(part, kind, opts, &tols, &knives, allowance);
@@ -127,7 +125,7 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
         Err(PlanError::Unorientable { reason }) => {
             match plan_near_symmetric(part, model.as_ref(), opts, allowance)? {
                 Some(pp) => pp,
-                None => return Err(PlanError::Unorientable { reason }.into()),
+                None => return Err(PlanError::Unorientable { reason }),
             }
         }
         Err(e) => return Err(e),
@@ -214,7 +212,6 @@ fn plan_branches(
         PlanError::Unorientable {
             reason: format!("{}; {why}", knife_reason(part, kind, tols, knives)),
         }
-        .into()
     };
     let branching = Branching::new(part, kind, tols, &opts.tolerances)
         .map_err(refuse)?
@@ -231,7 +228,7 @@ fn plan_branches(
                 &branching, &model, opts, allowance, reason,
             )))
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => return Err(e),
     };
     let (report, _) = verify_branching(
         &branching,
@@ -351,9 +348,9 @@ fn plan_with_allowance(
         Ok(p) => Some(p),
         Err(PlanError::SearchLimit { .. }) => None,
         Err(PlanError::Unorientable { reason }) => {
-            return Err(tolerance_reason(model, &costs, opts, allowance, reason).into())
+            return Err(tolerance_reason(model, &costs, opts, allowance, reason))
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => return Err(e),
     };
     let goldberg = plan_goldberg_with(model, &costs, opts);
     let (plan, planner, goldberg_steps) = match (searched, goldberg) {
@@ -365,7 +362,7 @@ fn plan_with_allowance(
             let n = g.steps.len();
             (g, PlannerUsed::Goldberg, Some(n))
         }
-        (None, Err(e)) => return Err(e.into()),
+        (None, Err(e)) => return Err(e),
     };
     let function = model.function().clone();
     let report = verify_plan(&function, &plan.angles(), &opts.tolerances)?;

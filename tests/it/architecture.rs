@@ -237,7 +237,9 @@ fn module_graph(root: &Path, skip: &[&str]) -> BTreeMap<Module, BTreeSet<Module>
             if at > 0 && is_ident(b[at - 1]) {
                 continue;
             }
-            let Some(end) = text[at..].find(';') else { break };
+            let Some(end) = text[at..].find(';') else {
+                break;
+            };
             for p in expand_use(&text[at + 4..at + end]) {
                 deps.extend(resolve(m, &p, &files));
             }
@@ -257,6 +259,27 @@ fn module_graph(root: &Path, skip: &[&str]) -> BTreeMap<Module, BTreeSet<Module>
                 }
                 if b.get(end) == Some(&b'{') {
                     continue; // a use group, read above
+                }
+                deps.extend(resolve(m, text[at..end].trim_end_matches(':'), &files));
+            }
+        }
+        // Paths through a child module (`dxf::load(…)` in `io.rs`).
+        let children = files
+            .keys()
+            .filter(|k| k.len() == m.len() + 1 && k.starts_with(m))
+            .map(|k| k[m.len()].clone());
+        for child in children {
+            let word = format!("{child}::");
+            let mut from = 0;
+            while let Some(at) = text[from..].find(&word) {
+                let at = from + at;
+                from = at + word.len();
+                if at > 0 && (is_ident(b[at - 1]) || b[at - 1] == b':') {
+                    continue;
+                }
+                let mut end = at;
+                while end < b.len() && (is_ident(b[end]) || b[end] == b':') {
+                    end += 1;
                 }
                 deps.extend(resolve(m, text[at..end].trim_end_matches(':'), &files));
             }
@@ -369,7 +392,10 @@ fn the_cycle_finder_finds_a_parent_child_cycle() {
     )
     .unwrap();
     let graph = module_graph(root, &[]);
-    assert_eq!(cycles(&graph), vec![vec!["a".to_string(), "a/b".to_string()]]);
+    assert_eq!(
+        cycles(&graph),
+        vec![vec!["a".to_string(), "a/b".to_string()]]
+    );
     // Importing the sibling's item from its own file breaks it.
     std::fs::write(root.join("a/mod.rs"), "mod b;\nmod c;\npub use b::B;\n").unwrap();
     std::fs::write(root.join("a/c.rs"), "pub struct A;\n").unwrap();

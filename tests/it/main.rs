@@ -10,6 +10,7 @@ mod cli_support;
 mod common;
 
 mod align_sim;
+mod architecture;
 mod batch_cli;
 mod batch_fences;
 mod branches;

@@ -5,16 +5,17 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use pushplan::error::PlanError;
 use pushplan::evidence::EvidenceCheck;
 use pushplan::plan::StrategyFile;
-use pushplan::verify::{default_part_path, verify_strategy, FieldMismatch, VerifyReport};
+use pushplan::report::verify::{
+    check_design_file, check_plan_file, is_design_file, VerifyFileError,
+};
+use pushplan::verify::{FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
-use serde_json::json;
 
-use crate::output::{opt_deg, read_strategy};
+use crate::output::opt_deg;
 
-/// Replay a strategy file exactly over every class of initial orientations, check that it
+/// Replay a strategy file (or check a fence design: the file's `kind` tells which) exactly over every class of initial orientations, check that it
 /// leaves the part in one orientation modulo the period, and recompute every field it
 /// states (part name, margins, guaranteed distances and their total, final orientations and
 /// normal, period, verification evidence), listing each one that differs.
@@ -26,10 +27,10 @@ use crate::output::{opt_deg, read_strategy};
 /// what the part gives, or the simulated evidence differs or fails, 2 error (bad file, part not found, geometry hash differs).
 #[derive(Debug, clap::Args)]
 pub struct VerifyArgs {
-    /// The strategy file (RON).
+    /// The strategy file or fence design (RON).
     pub plan: PathBuf,
-    /// The part file. Default: `parts/<part name>.ron` in the folder above the strategy
-    /// file's folder (the layout `parts/` next to `strategies/`).
+    /// The part file. Default: `parts/<part name>.ron` in the folder above the file's
+    /// folder (the layout `parts/` next to `strategies/`), else in the current directory.
     #[arg(long, value_name = "PART.ron")]
     pub part: Option<PathBuf>,
     /// Print the result as JSON.
@@ -39,131 +40,71 @@ pub struct VerifyArgs {
     pub dxf: crate::flags::DxfArgs,
 }
 
-/// Runs the command.
+/// Runs the command: a fence design or a strategy file by the file's own `kind` tag
+/// ([`is_design_file`]).
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
-    let tol = Tolerances::default();
-    if args
-        .plan
-        .file_name()
-        .is_some_and(|n| n.to_string_lossy().ends_with(".fences.ron"))
-    {
-        return crate::fences::verify(args);
+    if is_design_file(&args.plan) {
+        return verify_design(args);
     }
-    let file = read_strategy(&args.plan)?;
-    file.to_plan()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?;
-    let part_path = match &args.part {
-        Some(p) => p.clone(),
-        None => {
-            check_part_name(&args.plan, &file.part)?;
-            default_part_path(&args.plan, &file.part)
-        }
-    };
-    let part = args.dxf.load(&part_path, &tol)?;
-    let check = match verify_strategy(&file, &part, &tol) {
-        Ok(c) => c,
-        Err(PlanError::GeometryMismatch { planned, found }) => anyhow::bail!(
-            "{}: geometry hash differs: the plan was made for geometry {planned} but {} has \
-             {found}; refusing to verify a plan for another part (re-plan with `pushplan plan`)",
-            args.plan.display(),
-            part_path.display(),
-        ),
-        Err(e) => anyhow::bail!("{}: {e}", args.plan.display()),
-    };
-    // The simulated evidence, recomputed from the file's seed and runs.
-    let evidence = match (&file.evidence, file.to_plan()) {
-        (Some(stated), Ok(plan)) => Some(
-            pushplan::evidence::check(stated, &part, &plan, &tol)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", args.plan.display()))?,
-        ),
-        _ => None,
-    };
-    let evidence_ok = evidence
-        .as_ref()
-        .is_none_or(|e| e.matches() && e.recomputed.holds());
-    let ok = check.is_verified() && evidence_ok;
-    let (report, mismatches) = (&check.report, &check.mismatches);
+    let tol = Tolerances::default();
+    let c = check_plan_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
+        .map_err(|e| verify_error(e, false))?;
+    let ok = c.is_verified();
     let printed = if args.json {
-        print_json(
-            args,
-            &part_path,
-            &file,
-            report,
-            mismatches,
-            evidence.as_ref(),
-            ok,
-        )
+        crate::output::print_json(&mut crate::output::stdout(), &c.report(&args.plan))
     } else {
         print_table(
             args,
-            &part_path,
-            &file,
-            report,
-            mismatches,
-            evidence.as_ref(),
+            &c.part_path,
+            &c.file,
+            &c.check.report,
+            &c.check.mismatches,
+            c.evidence.as_ref(),
             ok,
         )
     };
     crate::output::verdict_exit(printed, ok)
 }
 
-/// Refuses a field `part` that would make the default lookup `parts/<part>.ron` leave
-/// `parts/`: empty, `.`, `..`, absolute, or with a path separator.
-fn check_part_name(plan: &Path, name: &str) -> anyhow::Result<()> {
-    use std::path::Component;
-    let mut components = Path::new(name).components();
-    let single = matches!(
-        (components.next(), components.next()),
-        (Some(Component::Normal(_)), None)
-    );
-    if !single || name.contains(['/', '\\']) {
-        anyhow::bail!(
+/// The message of a file that could not be checked (`design`: a fence design), naming
+/// the flag or command that helps.
+pub fn verify_error(e: VerifyFileError, design: bool) -> anyhow::Error {
+    match e {
+        VerifyFileError::NotAPartName { file, name } if design => anyhow::anyhow!(
+            "{}: field `part` {name:?} is not a part name (give --part)",
+            file.display()
+        ),
+        VerifyFileError::NotAPartName { file, name } => anyhow::anyhow!(
             "{}: field `part`: {name:?} is not a part name (a file stem in parts/, without \
              a path separator, `.` or `..`); give the part file with --part",
-            plan.display()
-        );
+            file.display()
+        ),
+        VerifyFileError::GeometryMismatch {
+            file,
+            part,
+            planned,
+            found,
+        } => {
+            let (what, command) = if design {
+                ("design", "pushplan plan fences")
+            } else {
+                ("plan", "pushplan plan")
+            };
+            anyhow::anyhow!(
+                "{}: geometry hash differs: the {what} was made for geometry {planned} but {} \
+                 has {found}; refusing to verify a {what} for another part (re-plan with \
+                 `{command}`)",
+                file.display(),
+                part.display()
+            )
+        }
+        VerifyFileError::ReadPlan(e) => anyhow::Error::new(e),
+        VerifyFileError::ReadDesign(e) => anyhow::Error::new(e),
+        VerifyFileError::Part(e) => anyhow::Error::new(e),
+        other @ (VerifyFileError::InvalidPlan { .. }
+        | VerifyFileError::Replay { .. }
+        | VerifyFileError::Evidence { .. }) => anyhow::anyhow!("{other}"),
     }
-    Ok(())
-}
-
-fn print_json(
-    args: &VerifyArgs,
-    part_path: &Path,
-    file: &StrategyFile,
-    report: &VerifyReport,
-    mismatches: &[FieldMismatch],
-    evidence: Option<&EvidenceCheck>,
-    ok: bool,
-) -> std::io::Result<()> {
-    let deg = |v: &[f64]| v.iter().map(|t| t.to_degrees()).collect::<Vec<_>>();
-    let v = json!({
-        "plan": args.plan.display().to_string(),
-        "part": part_path.display().to_string(),
-        "part_name": file.part,
-        "kind": file.kind,
-        "steps": file.steps.len(),
-        "verified": ok,
-        "classes_checked": report.classes_checked,
-        "unstable_equilibria_deg": deg(&report.unstable_equilibria),
-        "final_orientations_deg": deg(&report.final_orientations),
-        "period_deg": report.period.to_degrees(),
-        "min_margin_deg": report.min_margin.map(f64::to_degrees),
-        "failures": report.failures.iter().map(|c| json!({
-            "initial_deg": [c.initial.0.to_degrees(), c.initial.1.to_degrees()],
-            "step": c.step,
-        })).collect::<Vec<_>>(),
-        "mismatches": mismatches,
-        "evidence": evidence.map(|e| json!({
-            "stated": e.stated,
-            "recomputed": e.recomputed,
-            "matches": e.matches(),
-            "holds": e.recomputed.holds(),
-        })),
-    });
-    let mut out = crate::output::stdout();
-    serde_json::to_writer_pretty(&mut out, &v)?;
-    writeln!(out)?;
-    out.flush()
 }
 
 fn print_table(
@@ -268,4 +209,46 @@ fn print_table(
         }
     )?;
     out.flush()
+}
+
+/// `pushplan verify DESIGN.ron` (a file whose `kind` is `"fences"`): the design file read
+/// back, replayed exactly and every stated field recomputed (the simulation rerun with its
+/// seed); exit 1 listing each field that differs.
+fn verify_design(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances::default();
+    let c = check_design_file(&args.plan, args.part.as_deref(), &tol)
+        .map_err(|e| verify_error(e, true))?;
+    let (d, part_path, mismatches) = (&c.design, &c.part_path, &c.mismatches);
+    let ok = c.is_verified();
+    let mut out = crate::output::stdout();
+    let printed = (|| -> std::io::Result<()> {
+        if args.json {
+            crate::output::print_json(&mut out, &c.report(&args.plan))?;
+        } else {
+            crate::fences::print_table(&mut out, d, &args.plan.display().to_string())?;
+            if ok {
+                writeln!(
+                    out,
+                    "  verify: every stated field recomputed from {}: OK",
+                    part_path.display()
+                )?;
+            } else {
+                writeln!(
+                    out,
+                    "  verify: {} field(s) differ from {}:",
+                    mismatches.len(),
+                    part_path.display()
+                )?;
+                for m in mismatches {
+                    writeln!(
+                        out,
+                        "    {}: stated {}, recomputed {}",
+                        m.field, m.stated, m.recomputed
+                    )?;
+                }
+            }
+        }
+        out.flush()
+    })();
+    crate::output::verdict_exit(printed, ok)
 }

@@ -8,7 +8,7 @@ use crate::geometry::polygon::Part;
 use crate::io::dxf::entities::piece;
 use crate::io::dxf::loops::{centroid, find_crossing, inside, invalid, join, signed_area};
 use crate::io::dxf::options::DxfOptions;
-use crate::io::{PartFileError, PartProblem};
+use crate::io::{error::PartFileError, error::PartProblem};
 use crate::math::Vec2;
 use crate::tol::Tolerances;
 

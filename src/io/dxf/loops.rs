@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::io::dxf::entities::Piece;
-use crate::io::{PartFileError, PartProblem};
+use crate::io::{error::PartFileError, error::PartProblem};
 use crate::math::Vec2;
 
 pub(super) fn invalid(path: &Path, field: String, message: String) -> PartFileError {
