@@ -1,16 +1,18 @@
-//! Planning a catalog: every part file of a folder, every plan kind, and the strategy files
-//! that result, kept in sync with an output folder.
+//! Planning a catalog: every part file of a folder, every job (the plan kinds, and fence
+//! designs when asked for), and the files that result, kept in sync with an output folder.
 //!
 //! This is what `pushplan strategies` does, as a library: [`plan_catalog`] plans every
-//! `*.ron` part of a folder for each of [`CatalogOptions::kinds`] (parts in parallel, the
-//! entries in a deterministic order: part files sorted by path, then kinds as given),
-//! requires each plan to replay exactly, and renders its strategy file; a bad part, or a
-//! part with no plan, becomes a [`CatalogFailure`] and does not stop the rest.
-//! [`sync_catalog`] then writes (atomically, and only what changed) or checks the output
-//! folder and finds the files that belong to no part.
+//! `*.ron` part of a folder with each of [`CatalogOptions::jobs`] (parts in parallel; the
+//! entries in a deterministic order: every plan kind's, part files sorted by path and then
+//! kinds as given, then the fence designs', by part), each through its job
+//! ([`crate::job`]: plan, exact replay, evidence, envelope); a bad part, or a part with no
+//! plan, becomes a [`CatalogFailure`] and does not stop the rest. [`sync_catalog`] then
+//! writes (atomically, and only what changed), retracts or checks each file with
+//! [`crate::job::sync::sync_file`] and finds the files that belong to no part.
 //!
-//! Output files are named `<stem>.<kind>.ron`, where `<stem>` is the part file's stem; it
-//! must equal the part's name so that `pushplan verify` finds the part.
+//! Output files are named `<stem>.<kind>.ron` ([`crate::job::envelope::file_name`]), where
+//! `<stem>` is the part file's stem; it must equal the part's name so that `pushplan
+//! verify` finds the part.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -19,12 +21,15 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 use thiserror::Error as ThisError;
 
+use crate::action::kind::FileKind;
+use crate::fences::FenceDesign;
 use crate::geometry::polygon::Part;
-use crate::plan::error::PlanError;
-use crate::plan::{PlanKind, StrategyFile};
+use crate::job::envelope::{check_part_name, file_name, stem};
+use crate::job::fences::FenceJob;
+use crate::job::plans::{PlanJob, PlanStrategyError, PlannedStrategy};
+use crate::job::sync::{orphans, sync_file, FileState, SyncMode, Wanted};
+use crate::plan::PlanKind;
 use crate::planners::options::PlanOptions;
-use crate::planners::part::{plan_part, PartPlan};
-use crate::strategy::{round_for_file, to_ron};
 
 /// What to plan for each part of a catalog, and the header of the files.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +46,28 @@ pub struct CatalogOptions {
     pub evidence_runs: usize,
     /// The DXF loader's options, for `*.dxf` part files.
     pub dxf: crate::io::dxf::DxfOptions,
+    /// Fence designs for every part too (`<stem>.fences.ron`), after the plan kinds;
+    /// `None` for none.
+    pub fences: Option<FenceJob>,
+}
+
+/// A job of a catalog: one output file of a part ([`crate::job`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Job {
+    /// A strategy file of a plan kind.
+    Plan(PlanJob),
+    /// A fence design.
+    Fences(FenceJob),
+}
+
+impl Job {
+    /// The kind of its files.
+    pub fn kind(&self) -> FileKind {
+        match self {
+            Job::Plan(j) => j.file_kind(),
+            Job::Fences(j) => j.file_kind(),
+        }
+    }
 }
 
 impl CatalogOptions {
@@ -63,7 +90,17 @@ impl CatalogOptions {
             header: header.into(),
             evidence_runs: crate::evidence::DEFAULT_RUNS,
             dxf: crate::io::dxf::DxfOptions::default(),
+            fences: None,
         }
+    }
+
+    /// The jobs of each part: one per plan kind of [`CatalogOptions::kinds`], then fences.
+    pub fn jobs(&self) -> Vec<Job> {
+        let plans = self
+            .kinds
+            .iter()
+            .map(|&k| Job::Plan(PlanJob::new(k, self.plan.clone(), self.evidence_runs)));
+        plans.chain(self.fences.clone().map(Job::Fences)).collect()
     }
 }
 
@@ -129,7 +166,19 @@ pub enum CatalogFailure {
         /// The first failure, in words.
         message: String,
     },
-    /// The strategy file could not be rendered.
+    /// No fence design fits the part's belt (a normal outcome, like no plan).
+    #[error("{message}")]
+    NoDesign {
+        /// The designer's reason, in words.
+        message: String,
+    },
+    /// The fence designer failed (other than "no design fits").
+    #[error("{message}")]
+    Design {
+        /// The designer's error, in words.
+        message: String,
+    },
+    /// The file could not be rendered.
     #[error("{message}")]
     Render {
         /// The serializer's error, in words.
@@ -137,13 +186,34 @@ pub enum CatalogFailure {
     },
 }
 
-/// A verified plan of a catalog entry and its file.
+impl CatalogFailure {
+    /// Whether this is the normal outcome "no plan (or design) exists": its file is
+    /// retracted.
+    pub fn is_no_plan(&self) -> bool {
+        matches!(
+            self,
+            CatalogFailure::Plan {
+                unorientable: true,
+                ..
+            } | CatalogFailure::NoDesign { .. }
+        )
+    }
+}
+
+/// What a job planned for a catalog entry.
+#[derive(Debug, Clone)]
+pub enum Planned {
+    /// A verified plan and its strategy file.
+    Strategy(PlannedStrategy),
+    /// A verified fence design.
+    Design(FenceDesign),
+}
+
+/// A verified plan (or design) of a catalog entry and its file.
 #[derive(Debug, Clone)]
 pub struct PlannedFile {
-    /// The plan and what was checked about it.
-    pub plan: PartPlan,
-    /// The strategy file, rounded for the file.
-    pub file: StrategyFile,
+    /// What was planned.
+    pub planned: Planned,
     /// The file's text.
     pub text: String,
 }
@@ -152,9 +222,21 @@ impl PlannedFile {
     /// Whether the search and Goldberg's algorithm gave plans of different lengths (both
     /// should be optimal, so this deserves a warning).
     pub fn planners_disagree(&self) -> bool {
-        self.plan
-            .goldberg_steps
-            .is_some_and(|g| g != self.plan.plan.steps.len())
+        match &self.planned {
+            Planned::Strategy(s) => s
+                .plan
+                .goldberg_steps
+                .is_some_and(|g| g != s.plan.plan.steps.len()),
+            Planned::Design(_) => false,
+        }
+    }
+
+    /// The plan's number of steps (a design's number of fences).
+    pub fn steps(&self) -> usize {
+        match &self.planned {
+            Planned::Strategy(s) => s.file.steps.len(),
+            Planned::Design(d) => d.fences.len(),
+        }
     }
 }
 
@@ -164,8 +246,8 @@ impl PlannedFile {
 pub struct CatalogEntry {
     /// The part file.
     pub part_file: PathBuf,
-    /// The plan kind.
-    pub kind: PlanKind,
+    /// The file kind.
+    pub kind: FileKind,
     /// The output file's name, `<stem>.<kind>.ron`.
     pub file_name: String,
     /// The planned file, or why there is none.
@@ -272,11 +354,11 @@ pub fn plan_catalog(
     Ok(plan_parts(&parts, opts, progress))
 }
 
-/// Plans each part file for each of `opts.kinds`, in parallel over the parts: one entry
-/// per (part file, kind), in the order of `parts` and then of `opts.kinds`. Each plan must
-/// replay exactly ([`crate::verify::VerifyReport::is_verified`]); its file is rounded
-/// ([`round_for_file`]) and rendered with `opts.header`. `progress` is called once per part
-/// file.
+/// Plans each part file with each of `opts.jobs()`, in parallel over the parts: one entry
+/// per (part file, job), every plan kind's first (in the order of `parts` and then of
+/// `opts.kinds`), then the fence designs' (in the order of `parts`). Each plan must replay
+/// exactly ([`crate::job::plans::PlanJob::plan`]); its file is rendered with
+/// `opts.header`. `progress` is called once per part file.
 ///
 /// # Examples
 ///
@@ -298,10 +380,11 @@ pub fn plan_parts(
     progress: &(dyn Fn(CatalogProgress) + Sync),
 ) -> Vec<CatalogEntry> {
     let done = AtomicUsize::new(0);
-    parts
+    let jobs = opts.jobs();
+    let mut entries: Vec<CatalogEntry> = parts
         .par_iter()
         .flat_map_iter(|p| {
-            let entries = plan_one(p, opts);
+            let entries = plan_one(p, &jobs, opts);
             progress(CatalogProgress {
                 done: done.fetch_add(1, Ordering::Relaxed) + 1,
                 total: parts.len(),
@@ -309,18 +392,17 @@ pub fn plan_parts(
             });
             entries
         })
-        .collect()
+        .collect();
+    // Stable: the plan kinds' entries keep their order, the designs' follow theirs.
+    entries.sort_by_key(|e| e.kind == FileKind::Fences);
+    entries
 }
 
-fn plan_one(path: &Path, opts: &CatalogOptions) -> Vec<CatalogEntry> {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let entry = |kind: PlanKind, outcome| CatalogEntry {
+fn plan_one(path: &Path, jobs: &[Job], opts: &CatalogOptions) -> Vec<CatalogEntry> {
+    let entry = |kind: FileKind, outcome| CatalogEntry {
         part_file: path.to_path_buf(),
         kind,
-        file_name: format!("{stem}.{}.ron", kind.name()),
+        file_name: file_name(&stem(path), kind),
         outcome,
     };
     let part = match crate::io::load_part_opts(path, &opts.plan.tolerances, &opts.dxf) {
@@ -329,153 +411,174 @@ fn plan_one(path: &Path, opts: &CatalogOptions) -> Vec<CatalogEntry> {
             let failure = CatalogFailure::BadPart {
                 message: format!("{e:#}"),
             };
-            return opts
-                .kinds
+            return jobs
                 .iter()
-                .map(|&k| entry(k, Err(failure.clone())))
+                .map(|j| entry(j.kind(), Err(failure.clone())))
                 .collect();
         }
     };
-    opts.kinds
-        .iter()
-        .map(|&k| entry(k, plan_file(path, &stem, &part, k, opts)))
+    jobs.iter()
+        .map(|j| entry(j.kind(), plan_job(path, &part, j, &opts.header)))
         .collect()
 }
 
-fn plan_file(
+/// Plans the part `part`, read from `path`, with `job`, and renders its file headed by
+/// `header`: the one pipeline of every catalog entry (and of each file of a batch).
+///
+/// # Errors
+///
+/// [`CatalogFailure`]: the part named unlike its file, no plan (or design), a plan that
+/// does not verify or whose evidence fails, a designer error, a file that cannot be
+/// rendered.
+pub fn plan_job(
     path: &Path,
-    stem: &str,
     part: &Part,
-    kind: PlanKind,
-    opts: &CatalogOptions,
+    job: &Job,
+    header: &str,
 ) -> Result<PlannedFile, CatalogFailure> {
-    if part.name() != stem {
-        return Err(CatalogFailure::NameMismatch {
-            path: path.to_path_buf(),
-            name: part.name().to_string(),
-            stem: stem.to_string(),
-        });
-    }
-    let plan = plan_part(part, kind, &opts.plan).map_err(|e| CatalogFailure::Plan {
-        path: path.to_path_buf(),
-        kind,
-        message: e.to_string(),
-        unorientable: matches!(e, PlanError::Unorientable { .. }),
+    check_part_name(path, part).map_err(|e| CatalogFailure::NameMismatch {
+        path: e.path,
+        name: e.name,
+        stem: e.stem,
     })?;
-    if !plan.report.is_verified() {
-        return Err(CatalogFailure::NotVerified {
-            path: path.to_path_buf(),
-            kind,
-        });
-    }
-    let mut file = round_for_file(plan.strategy_file(part));
-    if opts.evidence_runs > 0 {
-        // From the plan as the file states it, which `pushplan verify` recomputes.
-        let stated = file.to_plan().map_err(|e| CatalogFailure::Render {
-            message: format!("{}: {e}", path.display()),
-        })?;
-        let seed = crate::evidence::default_seed(part, kind);
-        let ev = crate::evidence::compute(
-            part,
-            &stated,
-            opts.evidence_runs,
-            seed,
-            &opts.plan.tolerances,
-        );
-        if !ev.holds() {
-            return Err(CatalogFailure::Evidence {
-                path: path.to_path_buf(),
-                kind,
-                message: ev.first_failure.clone().unwrap_or_else(|| {
-                    format!("largest simulated/guaranteed ratio {}", ev.max_ratio)
-                }),
-            });
-        }
-        file.evidence = Some(ev);
-    }
-    let text = to_ron(&file, &opts.header).map_err(|e| CatalogFailure::Render {
+    let render = |e: &dyn std::fmt::Display| CatalogFailure::Render {
         message: format!("{e:#}"),
-    })?;
-    Ok(PlannedFile { plan, file, text })
-}
-
-/// Whether [`sync_catalog`] writes the files or only compares them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SyncMode {
-    /// Write the files that differ (creating the folder).
-    Write,
-    /// Write nothing; report what would change.
-    Check,
-}
-
-/// The state of an output file before [`sync_catalog`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FileState {
-    /// There was no file.
-    Missing,
-    /// The file's text differed.
-    Stale,
-    /// The file's text was the planned text.
-    UpToDate,
-    /// The file claims a plan for a part and kind that has none now ("no plan exists"):
-    /// removed with [`SyncMode::Write`], so that no file states a plan that is not true.
-    Retracted,
-}
-
-impl FileState {
-    /// `missing`, `stale` or `up to date`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            FileState::Missing => "missing",
-            FileState::Stale => "stale",
-            FileState::UpToDate => "up to date",
-            FileState::Retracted => "stale: no plan exists now",
+    };
+    match job {
+        Job::Plan(j) => {
+            let kind = j.kind;
+            let planned = j.plan(part).map_err(|e| plan_failure(path, kind, e))?;
+            let text = j.render(&planned, header).map_err(|e| render(&e))?;
+            Ok(PlannedFile {
+                planned: Planned::Strategy(planned),
+                text,
+            })
+        }
+        Job::Fences(j) => {
+            let design = j.plan(part).map_err(|e| {
+                let message = e.to_string();
+                if e.is_no_design() {
+                    CatalogFailure::NoDesign { message }
+                } else {
+                    CatalogFailure::Design { message }
+                }
+            })?;
+            let text = j.render(&design, header).map_err(|e| render(&e))?;
+            Ok(PlannedFile {
+                planned: Planned::Design(design),
+                text,
+            })
         }
     }
 }
 
-/// An output file and its state before [`sync_catalog`].
+fn plan_failure(path: &Path, kind: PlanKind, e: PlanStrategyError) -> CatalogFailure {
+    let path = path.to_path_buf();
+    match e {
+        PlanStrategyError::Plan(e) => CatalogFailure::Plan {
+            path,
+            kind,
+            message: e.to_string(),
+            unorientable: matches!(e, crate::plan::error::PlanError::Unorientable { .. }),
+        },
+        PlanStrategyError::NotVerified { .. } => CatalogFailure::NotVerified { path, kind },
+        PlanStrategyError::StatedPlan(e) => CatalogFailure::Render {
+            message: format!("{}: {e}", path.display()),
+        },
+        PlanStrategyError::Evidence { evidence: ev } => CatalogFailure::Evidence {
+            path,
+            kind,
+            message: ev
+                .first_failure
+                .clone()
+                .unwrap_or_else(|| format!("largest simulated/guaranteed ratio {}", ev.max_ratio)),
+        },
+    }
+}
+
+/// An output file that [`sync_catalog`] wrote, removed or would.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FileSync {
     /// The file (in the output folder).
     pub path: PathBuf,
+    /// Its kind.
+    pub kind: FileKind,
     /// Its state before.
     pub state: FileState,
+    /// Its entry's index.
+    pub entry: usize,
 }
 
 /// What [`sync_catalog`] found and did.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct SyncReport {
-    /// The files that were missing or stale, in entry order: written with
-    /// [`SyncMode::Write`], only listed with [`SyncMode::Check`].
+    /// Each entry's file state before the sync, in entry order: `None` for a failed entry,
+    /// or for one with no plan and no file.
+    pub states: Vec<Option<FileState>>,
+    /// The files that were missing or stale, or retracted, in entry order: written (or
+    /// removed) with [`SyncMode::Write`], only listed with [`SyncMode::Check`].
     pub changed: Vec<FileSync>,
-    /// The number of files already up to date.
-    pub up_to_date: usize,
-    /// The number of entries without a file (failed), not counting `no_plan`.
-    pub failed: usize,
-    /// The entries for which no plan exists (a normal outcome: the part cannot be oriented
-    /// under the request), in entry order.
-    pub no_plan: Vec<usize>,
-    /// Files of the output folder named like a strategy file of one of the entries' kinds
+    /// Files of the output folder named like an output file of one of the entries' kinds
     /// (`*.<kind>.ron`) that no entry has, sorted.
     pub orphans: Vec<PathBuf>,
 }
 
-/// Brings `out_dir` in line with `entries`: each planned file that is missing or differs
-/// is written atomically ([`SyncMode::Write`]; `on_write` is called after each write) or
-/// only listed ([`SyncMode::Check`]). An entry for which no plan exists removes the file
-/// that claimed one ([`FileState::Retracted`]); other failed entries are counted and leave
-/// their file alone; orphans are listed, never removed.
+/// Counts of a [`SyncReport`] over some of its entries ([`SyncReport::tally`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SyncTally {
+    /// Files already up to date.
+    pub up_to_date: usize,
+    /// Files written or removed (or, with [`SyncMode::Check`], that would be).
+    pub changed: usize,
+    /// Entries without a file (failed), not counting `no_plan`.
+    pub failed: usize,
+    /// Entries for which no plan exists (a normal outcome).
+    pub no_plan: usize,
+}
+
+impl SyncReport {
+    /// The counts over the entries for which `which` holds.
+    pub fn tally(
+        &self,
+        entries: &[CatalogEntry],
+        which: impl Fn(&CatalogEntry) -> bool,
+    ) -> SyncTally {
+        let mut t = SyncTally::default();
+        for (e, state) in entries.iter().zip(&self.states) {
+            if !which(e) {
+                continue;
+            }
+            match (&e.outcome, state) {
+                (Err(f), _) if f.is_no_plan() => t.no_plan += 1,
+                (Err(_), _) => t.failed += 1,
+                (Ok(_), Some(FileState::UpToDate)) => t.up_to_date += 1,
+                (Ok(_), _) => {}
+            }
+            if matches!(state, Some(s) if *s != FileState::UpToDate) {
+                t.changed += 1;
+            }
+        }
+        t
+    }
+}
+
+/// Brings `out_dir` in line with `entries`, each file with
+/// [`crate::job::sync::sync_file`]: a planned file that is missing or differs is written
+/// atomically ([`SyncMode::Write`]; `on_write` is called after each write or removal) or
+/// only listed ([`SyncMode::Check`]); an entry for which no plan exists removes the file
+/// that claimed one ([`FileState::Retracted`]); other failed entries leave their file
+/// alone; orphans are listed, never removed.
 ///
 /// # Errors
 ///
 /// [`CatalogError::CreateOut`] if `out_dir` cannot be created, [`CatalogError::Write`] if a
-/// file cannot be written (files before it in entry order are written).
+/// file cannot be written or removed (files before it in entry order are written).
 ///
 /// # Examples
 ///
 /// ```
-/// use pushplan::catalog::{plan_parts, sync_catalog, CatalogOptions, FileState, SyncMode};
+/// use pushplan::catalog::{plan_parts, sync_catalog, CatalogOptions};
+/// use pushplan::job::sync::{FileState, SyncMode};
 ///
 /// let out = tempfile::tempdir().unwrap();
 /// let entries = plan_parts(&["parts/square.ron".into()], &CatalogOptions::new("h"), &|_| {});
@@ -485,7 +588,7 @@ pub struct SyncReport {
 /// sync_catalog(&entries, out.path(), SyncMode::Write, &mut |_| {})?;
 /// let again = sync_catalog(&entries, out.path(), SyncMode::Check, &mut |_| {})?;
 /// assert!(again.changed.is_empty());
-/// assert_eq!(again.up_to_date, 3);
+/// assert_eq!(again.tally(&entries, |_| true).up_to_date, 3);
 /// # Ok::<(), pushplan::catalog::CatalogError>(())
 /// ```
 pub fn sync_catalog(
@@ -503,76 +606,37 @@ pub fn sync_catalog(
     }
     let mut report = SyncReport::default();
     let mut expected = BTreeSet::new();
-    let mut suffixes = BTreeSet::new();
+    let mut kinds = BTreeSet::new();
     for (i, e) in entries.iter().enumerate() {
         expected.insert(e.file_name.as_str());
-        suffixes.insert(format!(".{}.ron", e.kind.name()));
-        let planned = match &e.outcome {
-            Ok(planned) => planned,
-            Err(CatalogFailure::Plan {
-                unorientable: true, ..
-            }) => {
-                report.no_plan.push(i);
-                let path = out_dir.join(&e.file_name);
-                if path.is_file() {
-                    let sync = FileSync {
-                        path,
-                        state: FileState::Retracted,
-                    };
-                    if mode == SyncMode::Write {
-                        std::fs::remove_file(&sync.path).map_err(|source| CatalogError::Write {
-                            path: sync.path.clone(),
-                            source,
-                        })?;
-                        on_write(&sync);
-                    }
-                    report.changed.push(sync);
-                }
-                continue;
-            }
-            Err(_) => {
-                report.failed += 1;
-                continue;
-            }
+        kinds.insert(e.kind);
+        let wanted = match &e.outcome {
+            Ok(planned) => Wanted::Text(&planned.text),
+            Err(f) if f.is_no_plan() => Wanted::NoPlan,
+            Err(_) => Wanted::Failed,
         };
         let path = out_dir.join(&e.file_name);
-        let state = match std::fs::read_to_string(&path) {
-            Err(_) => FileState::Missing,
-            Ok(c) if c != planned.text => FileState::Stale,
-            Ok(_) => FileState::UpToDate,
-        };
-        if state == FileState::UpToDate {
-            report.up_to_date += 1;
-            continue;
+        let state = sync_file(&path, wanted, mode).map_err(|source| CatalogError::Write {
+            path: path.clone(),
+            source,
+        })?;
+        report.states.push(state);
+        if let Some(state) = state.filter(|s| *s != FileState::UpToDate) {
+            let sync = FileSync {
+                path,
+                kind: e.kind,
+                state,
+                entry: i,
+            };
+            if mode == SyncMode::Write {
+                on_write(&sync);
+            }
+            report.changed.push(sync);
         }
-        let sync = FileSync { path, state };
-        if mode == SyncMode::Write {
-            crate::fsutil::write_atomically(&sync.path, planned.text.as_bytes()).map_err(
-                |source| CatalogError::Write {
-                    path: sync.path.clone(),
-                    source,
-                },
-            )?;
-            on_write(&sync);
-        }
-        report.changed.push(sync);
     }
-    if let Ok(rd) = std::fs::read_dir(out_dir) {
-        let mut orphans: Vec<String> = rd
-            .filter_map(|e| e.ok())
-            .map(|e| e.file_name().to_string_lossy().into_owned())
-            .filter(|n| {
-                suffixes.iter().any(|s| n.ends_with(s.as_str())) && !expected.contains(n.as_str())
-            })
-            .collect();
-        orphans.sort();
-        report.orphans = orphans.into_iter().map(|n| out_dir.join(n)).collect();
-    }
+    report.orphans = orphans(out_dir, &kinds, &expected);
     Ok(report)
 }
-
-/// Fence designs (`NAME.fences.ron`) for a catalog's parts: see [`crate::fences::catalog`].
-pub use crate::fences::catalog::{sync_fence_designs, FenceFile, FenceFileState};
 
 #[cfg(test)]
 mod tests {
@@ -661,6 +725,7 @@ mod tests {
             panic!("check mode writes nothing")
         })
         .unwrap();
-        assert_eq!((r.changed.len(), r.up_to_date, r.failed), (0, 3, 0));
+        let t = r.tally(&entries, |_| true);
+        assert_eq!((r.changed.len(), t.up_to_date, t.failed), (0, 3, 0));
     }
 }

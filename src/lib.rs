@@ -27,6 +27,7 @@
 //! | gripper close-rate feasibility: guaranteed ranges, critical closure, hinge grasp | [`grasp`] |
 //! | SVG pictures | [`render`] |
 //! | conveyor fence design: belt, fences, exit windows, belt simulation | [`fences`] |
+//! | one pipeline per output-file kind: plan, envelope, "is current", retract, verify | [`job`] |
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
@@ -47,6 +48,7 @@ pub mod geometry;
 pub mod grasp;
 pub mod hash;
 pub mod io;
+pub mod job;
 pub mod math;
 pub mod mechanics;
 pub mod plan;

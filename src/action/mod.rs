@@ -77,7 +77,7 @@ pub mod robust;
 pub(crate) mod squeeze;
 pub mod symmetric;
 
-pub use kind::PlanKind;
+pub use kind::{FileKind, PlanKind};
 pub use model::{
     Action, ActionFrame, ActionLimits, ActionModel, ActionWindow, FunctionModel, StepDistances,
 };

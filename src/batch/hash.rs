@@ -1,5 +1,4 @@
-//! The input bytes that shards and fingerprints hash ([`crate::hash::stable_hash`]), and
-//! the header line that states a fingerprint.
+//! The input bytes that shards and fingerprints hash ([`crate::hash::stable_hash`]).
 
 use std::ffi::OsStr;
 use std::path::Path;
@@ -11,11 +10,4 @@ pub(crate) fn os_bytes(s: &OsStr) -> &[u8] {
 /// The stem of an input file (its output NAME), as bytes.
 pub(crate) fn stem_bytes(path: &Path) -> &[u8] {
     path.file_stem().map(os_bytes).unwrap_or_default()
-}
-
-/// Whether a generated file's `text` states `fingerprint` in its header: a line
-/// `// options FINGERPRINT`.
-pub(crate) fn states_fingerprint(text: &str, fingerprint: &str) -> bool {
-    let want = format!("// options {fingerprint}");
-    text.lines().any(|l| l.trim_end() == want)
 }

@@ -1,6 +1,6 @@
 //! Batch planning of a catalog: files and folders of part files (`*.ron`, `*.dxf`), every
 //! plan kind asked for, streamed through the library's catalog runner
-//! ([`crate::catalog::plan_parts`]) in parallel, each plan verified and written atomically
+//! ([`crate::catalog::plan_job`], each file through its job) in parallel, each plan verified and written atomically
 //! as `OUTDIR/NAME.KIND.ron` (the strategy-file format of `strategies/`), with a report of
 //! every part.
 //!

@@ -2,10 +2,12 @@
 
 use std::path::PathBuf;
 
-use crate::batch::fences::job::{FenceJob, KIND};
+use crate::batch::fences::job::KIND;
 use crate::batch::shard::Shard;
 use crate::catalog::CatalogOptions;
 use crate::hash::stable_hash;
+use crate::job::envelope::with_fingerprint;
+use crate::job::fences::FenceJob;
 
 /// What to plan and how ([`run_batch`](crate::batch::run_batch)).
 #[derive(Debug, Clone)]
@@ -40,11 +42,7 @@ impl BatchOptions {
     }
 
     pub(crate) fn header(&self) -> String {
-        format!(
-            "{}\noptions {}",
-            self.catalog.header.trim_end(),
-            self.fingerprint()
-        )
+        with_fingerprint(&self.catalog.header, &self.fingerprint())
     }
 
     /// The fingerprint of the fence design files ([`FenceJob::fingerprint`], with
@@ -70,12 +68,8 @@ impl BatchOptions {
     }
 
     pub(crate) fn fences_header(&self) -> Option<(String, String)> {
-        self.fences_fingerprint().map(|f| {
-            (
-                format!("{}\noptions {f}", self.catalog.header.trim_end()),
-                f,
-            )
-        })
+        self.fences_fingerprint()
+            .map(|f| (with_fingerprint(&self.catalog.header, &f), f))
     }
 
     /// The job names of the run, as in the report: the plan kinds, then `fences`.

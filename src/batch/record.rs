@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::batch::fences::stats::FenceStats;
+use crate::catalog::CatalogFailure;
 
 /// What happened to one plan kind of a part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,6 +52,19 @@ impl FailureReason {
             FailureReason::Evidence => "evidence",
             FailureReason::Write => "write",
         }
+    }
+}
+
+/// The reason word of a catalog failure that is not "no plan exists".
+pub(crate) fn reason_of(f: &CatalogFailure) -> FailureReason {
+    match f {
+        CatalogFailure::BadPart { .. } => FailureReason::BadPart,
+        CatalogFailure::NameMismatch { .. } => FailureReason::BadName,
+        CatalogFailure::Plan { .. } | CatalogFailure::NoDesign { .. } => FailureReason::Planner,
+        CatalogFailure::Design { .. } => FailureReason::Planner,
+        CatalogFailure::NotVerified { .. } => FailureReason::NotVerified,
+        CatalogFailure::Evidence { .. } => FailureReason::Evidence,
+        CatalogFailure::Render { .. } => FailureReason::Write,
     }
 }
 

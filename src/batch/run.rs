@@ -9,16 +9,20 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::action::kind::FileKind;
 use crate::batch::error::BatchError;
 use crate::batch::fences::job::{design_part, record};
-use crate::batch::hash::{states_fingerprint, stem_bytes};
+use crate::batch::hash::stem_bytes;
 use crate::batch::options::BatchOptions;
-use crate::batch::record::{FailureReason, PartRecord, PlanRecord, PlanState};
+use crate::batch::record::{reason_of, FailureReason, PartRecord, PlanRecord, PlanState};
 use crate::batch::report::{BatchReport, BatchSummary, REPORT_FORMAT};
 use crate::batch::walk::{scan, WalkItem, Walker};
-use crate::catalog::{plan_parts, CatalogFailure};
+use crate::catalog::{plan_job, Job};
+use crate::geometry::polygon::Part;
 use crate::hash::stable_hash;
-use crate::plan::PlanKind;
+use crate::job::envelope::{check_part_name, file_name};
+use crate::job::plans::PlanJob;
+use crate::job::sync::{sync_file, SyncMode, Wanted};
 
 /// Progress of [`run_batch`], once per part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,21 +65,6 @@ fn check_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Whether `path` holds a current plan: its header states `fingerprint`, and it is a
-/// strategy file of `kind` for part `name` with geometry hash `hash`.
-fn is_current(path: &Path, fingerprint: &str, name: &str, hash: &str, kind: PlanKind) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return false;
-    };
-    if !states_fingerprint(&text, fingerprint) {
-        return false;
-    }
-    match ron::from_str::<crate::plan::StrategyFile>(&text) {
-        Ok(f) => f.part == name && f.geometry_hash == hash && f.kind == kind,
-        Err(_) => false,
-    }
-}
-
 fn record_for(
     source: &Path,
     name: &str,
@@ -111,8 +100,8 @@ fn record_for(
     }
 }
 
-/// Plans one input: loads it, skips current plans, plans the rest with
-/// [`plan_parts`] and writes them.
+/// Plans one input: loads it, skips current files, plans the rest through their jobs
+/// ([`plan_job`]) and writes them.
 fn plan_input(
     path: &Path,
     clash_with: Option<&Path>,
@@ -146,91 +135,25 @@ fn plan_input(
                 return record_for(path, &name, opts, FailureReason::BadPart, format!("{e:#}"));
             }
         };
-    if part.name() != name {
-        let msg = format!(
-            "{}: field `name`: the part's name {:?} differs from the file name {name:?}",
-            path.display(),
-            part.name()
-        );
-        return record_for(path, &name, opts, FailureReason::BadName, msg);
+    if let Err(e) = check_part_name(path, &part) {
+        return record_for(path, &name, opts, FailureReason::BadName, e.field_message());
     }
     let hash = part.geometry_hash();
-    let mut plans: Vec<Option<PlanRecord>> = vec![None; kinds.len()];
-    let mut todo = Vec::new();
-    for (i, &k) in kinds.iter().enumerate() {
-        let file = format!("{name}.{}.ron", k.name());
-        if is_current(&opts.out_dir.join(&file), fingerprint, &name, &hash, k) {
-            plans[i] = Some(PlanRecord::new(k.name(), file, PlanState::Current));
-        } else {
-            todo.push(k);
-        }
-    }
-    if !todo.is_empty() {
-        let mut copts = opts.catalog.clone();
-        copts.kinds = todo;
-        copts.header = header.to_string();
-        for entry in plan_parts(&[path.to_path_buf()], &copts, &|_| {}) {
-            let i = kinds.iter().position(|&k| k == entry.kind).unwrap_or(0);
-            let out = opts.out_dir.join(&entry.file_name);
-            let mut rec = PlanRecord::new(
-                entry.kind.name(),
-                entry.file_name.clone(),
-                PlanState::Failed,
-            );
-            match entry.outcome {
-                Ok(planned) => match crate::fsutil::write_atomically(&out, planned.text.as_bytes())
-                {
-                    Ok(()) => {
-                        rec.state = PlanState::Written;
-                        rec.steps = Some(planned.file.steps.len());
-                    }
-                    Err(e) => {
-                        rec.reason = Some(FailureReason::Write);
-                        rec.message = Some(format!("writing {}: {e}", out.display()));
-                    }
-                },
-                Err(
-                    f @ CatalogFailure::Plan {
-                        unorientable: true, ..
-                    },
-                ) => {
-                    rec.state = PlanState::NoPlan;
-                    rec.message = Some(f.to_string());
-                    // No file may claim a plan that does not exist.
-                    if out.is_file() {
-                        if let Err(e) = std::fs::remove_file(&out) {
-                            rec.state = PlanState::Failed;
-                            rec.reason = Some(FailureReason::Write);
-                            rec.message =
-                                Some(format!("{f}; removing the stale {}: {e}", out.display()));
-                        }
-                    }
-                }
-                Err(f) => {
-                    rec.reason = Some(match f {
-                        CatalogFailure::BadPart { .. } => FailureReason::BadPart,
-                        CatalogFailure::NameMismatch { .. } => FailureReason::BadName,
-                        CatalogFailure::Plan { .. } => FailureReason::Planner,
-                        CatalogFailure::NotVerified { .. } => FailureReason::NotVerified,
-                        CatalogFailure::Evidence { .. } => FailureReason::Evidence,
-                        CatalogFailure::Render { .. } => FailureReason::Write,
-                    });
-                    rec.message = Some(f.to_string());
-                }
-            }
-            plans[i] = Some(rec);
-        }
-    }
-    let mut plans: Vec<PlanRecord> = plans.into_iter().flatten().collect();
+    let mut plans: Vec<PlanRecord> = kinds
+        .iter()
+        .map(|&k| {
+            let job = PlanJob::new(k, opts.catalog.plan.clone(), opts.catalog.evidence_runs);
+            plan_record(path, &part, &name, &job, opts, (header, fingerprint))
+        })
+        .collect();
     if let (Some(job), Some((fheader, ffingerprint))) = (&opts.fences, fences_header) {
         plans.push(design_part(
+            path,
             &part,
             &name,
-            &hash,
             job,
             &opts.out_dir,
-            fheader,
-            ffingerprint,
+            (fheader, ffingerprint),
         ));
     }
     PartRecord {
@@ -239,6 +162,53 @@ fn plan_input(
         geometry_hash: Some(hash),
         plans,
     }
+}
+
+/// One plan kind of a loaded part: current (its file is not planned again), or planned
+/// through its job and written, or retracted when no plan exists.
+fn plan_record(
+    source: &Path,
+    part: &Part,
+    name: &str,
+    job: &PlanJob,
+    opts: &BatchOptions,
+    (header, fingerprint): (&str, &str),
+) -> PlanRecord {
+    let kind = job.kind;
+    let file = file_name(name, FileKind::Plan(kind));
+    let out = opts.out_dir.join(&file);
+    let text = std::fs::read_to_string(&out).ok();
+    if text.is_some_and(|t| job.is_current(&t, fingerprint, part)) {
+        return PlanRecord::new(kind.name(), file, PlanState::Current);
+    }
+    let mut rec = PlanRecord::new(kind.name(), file, PlanState::Failed);
+    match plan_job(source, part, &Job::Plan(job.clone()), header) {
+        Ok(planned) => match sync_file(&out, Wanted::Text(&planned.text), SyncMode::Write) {
+            Ok(_) => {
+                rec.state = PlanState::Written;
+                rec.steps = Some(planned.steps());
+            }
+            Err(e) => {
+                rec.reason = Some(FailureReason::Write);
+                rec.message = Some(format!("writing {}: {e}", out.display()));
+            }
+        },
+        Err(f) if f.is_no_plan() => {
+            rec.state = PlanState::NoPlan;
+            rec.message = Some(f.to_string());
+            // No file may claim a plan that does not exist.
+            if let Err(e) = sync_file(&out, Wanted::NoPlan, SyncMode::Write) {
+                rec.state = PlanState::Failed;
+                rec.reason = Some(FailureReason::Write);
+                rec.message = Some(format!("{f}; removing the stale {}: {e}", out.display()));
+            }
+        }
+        Err(f) => {
+            rec.reason = Some(reason_of(&f));
+            rec.message = Some(f.to_string());
+        }
+    }
+    rec
 }
 
 /// Plans the shard `opts.shard` of the catalog under `inputs`: a first pass ([`scan`]),

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::action::kind::FileKind;
 use crate::fences::belt::Side;
 use crate::fences::sim::evidence::SimEvidence;
 
@@ -38,12 +39,15 @@ pub struct Fence {
 /// A fence design for a part on a belt (also the content of `*.fences.ron`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FenceDesign {
-    /// Always `"fences"`.
-    pub kind: String,
+    /// Always [`FileKind::Fences`] (`kind: fences`, the tag family of strategy files'
+    /// `kind: push`; older files' string `"fences"` is read too).
+    pub kind: FileKind,
     /// The part's name.
     pub part: String,
-    /// The part's geometry hash ([`Part::geometry_hash`](crate::geometry::polygon::Part::geometry_hash)).
-    pub part_hash: String,
+    /// The part's geometry hash ([`Part::geometry_hash`](crate::geometry::polygon::Part::geometry_hash)),
+    /// the field of strategy files (`part_hash` in older files).
+    #[serde(alias = "part_hash")]
+    pub geometry_hash: String,
     /// The part's length unit.
     pub units: String,
     /// Belt width `W`.

@@ -48,16 +48,50 @@ pub fn to_ron(design: &FenceDesign, header: &str) -> Result<String, DesignFileEr
     Ok(s)
 }
 
-/// Parses design RON text; `path` names it in errors.
+/// Parses design RON text; `path` names it in errors. A design of an older version, whose
+/// `kind` tag is the string `"fences"` (and whose hash is `part_hash`, an alias of
+/// `geometry_hash`), is read too.
 ///
 /// # Errors
 ///
 /// [`DesignFileError::Parse`] naming the position and field.
+///
+/// # Examples
+///
+/// ```
+/// let text = std::fs::read_to_string("strategies/square.fences.ron").unwrap();
+/// let old = text
+///     .replace("kind: fences", "kind: \"fences\"")
+///     .replace("geometry_hash:", "part_hash:");
+/// let new = pushplan::fences::file::from_ron(&text, "new").unwrap();
+/// assert_eq!(pushplan::fences::file::from_ron(&old, "old").unwrap(), new);
+/// ```
 pub fn from_ron(text: &str, path: &str) -> Result<FenceDesign, DesignFileError> {
-    ron::from_str(text).map_err(|e| DesignFileError::Parse {
-        path: path.to_string(),
-        reason: e.to_string(),
+    ron::from_str(text).or_else(|e| {
+        legacy_tag(text)
+            .and_then(|upgraded| ron::from_str(&upgraded).ok())
+            .ok_or_else(|| DesignFileError::Parse {
+                path: path.to_string(),
+                reason: e.to_string(),
+            })
     })
+}
+
+/// `text` with an older design's string tag `kind: "fences"` made the identifier
+/// `kind: fences`; `None` when it has no such tag.
+fn legacy_tag(text: &str) -> Option<String> {
+    const OLD: &str = "\"fences\"";
+    let mut from = 0;
+    while let Some(i) = text[from..].find(OLD).map(|i| i + from) {
+        let before = text[..i].trim_end();
+        if let Some(field) = before.strip_suffix(':') {
+            if field.trim_end().ends_with("kind") {
+                return Some(format!("{}fences{}", &text[..i], &text[i + OLD.len()..]));
+            }
+        }
+        from = i + OLD.len();
+    }
+    None
 }
 
 /// Reads a design file.

@@ -346,9 +346,9 @@ fn provisional_design(
     allowance: f64,
 ) -> FenceDesign {
     FenceDesign {
-        kind: "fences".into(),
+        kind: crate::action::kind::FileKind::Fences,
         part: part.name().to_string(),
-        part_hash: part.geometry_hash(),
+        geometry_hash: part.geometry_hash(),
         units: part.units().to_string(),
         belt_width: belt.width,
         min_angle_deg: belt.min_angle.to_degrees(),

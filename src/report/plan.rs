@@ -1,118 +1,13 @@
-//! `pushplan plan push|squeeze|push-grasp`: the pipeline from a part to a verified,
-//! rounded strategy file with its simulated evidence ([`plan_strategy`]), and the report
-//! `--json` prints ([`PlanReport`]).
+//! `pushplan plan push|squeeze|push-grasp --json`: the report it prints ([`PlanReport`]).
+//! The pipeline from a part to a verified, rounded strategy file with its simulated
+//! evidence is the plan kinds' job ([`crate::job::plans::PlanJob::plan`]).
 
 use serde::Serialize;
 
-use crate::evidence::Evidence;
-use crate::geometry::polygon::Part;
 use crate::grasp::PlanLimits;
-use crate::plan::error::PlanError;
-use crate::plan::{PlanKind, StrategyFile};
-use crate::planners::options::PlanOptions;
-use crate::planners::part::{plan_part, PartPlan};
-use crate::strategy::round_for_file;
+use crate::plan::StrategyFile;
 
 use super::{finite, JsonReport};
-
-/// A plan that replays exactly, and its strategy file: rounded for the file
-/// ([`round_for_file`]) and carrying its simulated evidence when asked for.
-#[derive(Debug, Clone)]
-pub struct PlannedStrategy {
-    /// The plan and what was checked about it.
-    pub plan: PartPlan,
-    /// The strategy file.
-    pub file: StrategyFile,
-}
-
-/// Why [`plan_strategy`] gives no strategy file.
-#[derive(Debug, thiserror::Error)]
-pub enum PlanStrategyError {
-    /// The planner found no plan ([`PlanError::Unorientable`] inside: no plan exists) or
-    /// failed.
-    #[error(transparent)]
-    Plan(PlanError),
-    /// The plan did not replay exactly (a bug).
-    #[error(
-        "internal error: the plan did not verify ({failures} failing classes, \
-         {final_orientations} final orientations)"
-    )]
-    NotVerified {
-        /// Classes of initial orientations that meet a breakpoint.
-        failures: usize,
-        /// Final orientations the replay found (one is expected).
-        final_orientations: usize,
-    },
-    /// The rounded file does not state a valid plan.
-    #[error(transparent)]
-    StatedPlan(PlanError),
-    /// The simulator's evidence contradicts the plan (a failed run or a simulated travel
-    /// above the guaranteed one).
-    #[error(
-        "the simulated evidence fails ({} of {} runs; largest simulated/guaranteed {})",
-        evidence.failures,
-        evidence.runs,
-        evidence.max_ratio
-    )]
-    Evidence {
-        /// The evidence, with its first failure.
-        evidence: Box<Evidence>,
-    },
-}
-
-/// Plans `part` for `kind` ([`plan_part`]), requires the plan to replay exactly, rounds its
-/// strategy file, and with `evidence_runs > 0` simulates the plan as the file states it
-/// ([`crate::evidence::compute`], seed [`crate::evidence::default_seed`]) and stores the
-/// evidence in the file.
-///
-/// # Errors
-///
-/// [`PlanStrategyError::Plan`] from the planner (no plan exists is
-/// [`PlanError::Unorientable`] inside it), [`PlanStrategyError::NotVerified`],
-/// [`PlanStrategyError::StatedPlan`], [`PlanStrategyError::Evidence`] when the evidence
-/// fails.
-///
-/// # Examples
-///
-/// ```
-/// use pushplan::plan::PlanKind;
-/// use pushplan::planners::PlanOptions;
-/// use pushplan::report::plan::plan_strategy;
-///
-/// let part = pushplan::io::load_part_with("parts/square.ron", &Default::default())?;
-/// let planned = plan_strategy(&part, PlanKind::Squeeze, &PlanOptions::default(), 10).unwrap();
-/// assert!(planned.plan.report.is_verified());
-/// assert_eq!(planned.file.evidence.as_ref().map(|e| e.runs), Some(10));
-/// # Ok::<(), pushplan::io::PartFileError>(())
-/// ```
-pub fn plan_strategy(
-    part: &Part,
-    kind: PlanKind,
-    opts: &PlanOptions,
-    evidence_runs: usize,
-) -> Result<PlannedStrategy, PlanStrategyError> {
-    let plan = plan_part(part, kind, opts).map_err(PlanStrategyError::Plan)?;
-    if !plan.report.is_verified() {
-        return Err(PlanStrategyError::NotVerified {
-            failures: plan.report.failures.len(),
-            final_orientations: plan.report.final_orientations.len(),
-        });
-    }
-    let mut file = round_for_file(plan.strategy_file(part));
-    if evidence_runs > 0 {
-        // From the plan as the file states it, which `pushplan verify` recomputes.
-        let stated = file.to_plan().map_err(PlanStrategyError::StatedPlan)?;
-        let seed = crate::evidence::default_seed(part, kind);
-        let ev = crate::evidence::compute(part, &stated, evidence_runs, seed, &opts.tolerances);
-        if !ev.holds() {
-            return Err(PlanStrategyError::Evidence {
-                evidence: Box::new(ev),
-            });
-        }
-        file.evidence = Some(ev);
-    }
-    Ok(PlannedStrategy { plan, file })
-}
 
 /// What `pushplan plan KIND --json` prints: the strategy file's fields, and the closure
 /// limits of a push-grasp plan when `--opening` is given. Keys sorted
@@ -184,6 +79,9 @@ impl From<&PlanLimits> for ClosureLimits {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::polygon::Part;
+    use crate::job::plans::PlanJob;
+    use crate::plan::PlanKind;
     use crate::tol::Tolerances;
 
     fn square() -> Part {
@@ -192,40 +90,11 @@ mod tests {
     }
 
     #[test]
-    fn a_square_gets_a_verified_rounded_file_with_its_evidence() {
-        let p = square();
-        let planned = plan_strategy(&p, PlanKind::Push, &PlanOptions::default(), 5).unwrap();
-        assert_eq!(planned.file.kind, PlanKind::Push);
-        assert_eq!(planned.file, {
-            let mut f = round_for_file(planned.plan.strategy_file(&p));
-            f.evidence = planned.file.evidence.clone();
-            f
-        });
-        let ev = planned.file.evidence.as_ref().unwrap();
-        assert_eq!(ev.runs, 5);
-        assert!(ev.holds());
-        let none = plan_strategy(&p, PlanKind::Push, &PlanOptions::default(), 0).unwrap();
-        assert!(none.file.evidence.is_none());
-    }
-
-    #[test]
-    fn no_plan_is_an_unorientable_plan_error() {
-        let opts = PlanOptions {
-            final_orientation: Some(0.3),
-            unique_modulo_full_turn: true,
-            ..PlanOptions::default()
-        };
-        let e = plan_strategy(&square(), PlanKind::Push, &opts, 0).unwrap_err();
-        assert!(matches!(
-            e,
-            PlanStrategyError::Plan(PlanError::Unorientable { .. })
-        ));
-    }
-
-    #[test]
     fn the_report_adds_the_closure_limits_to_the_file() {
         let p = square();
-        let planned = plan_strategy(&p, PlanKind::PushGrasp, &PlanOptions::default(), 0).unwrap();
+        let planned = PlanJob::new(PlanKind::PushGrasp, Default::default(), 0)
+            .plan(&p)
+            .unwrap();
         let limits =
             crate::grasp::plan_closure_limits(&p, &planned.plan.plan, 50.0, &Tolerances::default())
                 .unwrap();

@@ -1,13 +1,12 @@
 //! `pushplan strategies --json`: every strategy file and fence design of a catalog with
-//! its state, and the orphans ([`StrategiesReport`], [`fence_orphans`]).
+//! its state, and the orphans ([`StrategiesReport`]).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
-use crate::catalog::{
-    CatalogEntry, CatalogFailure, FenceFile, FenceFileState, FileState, SyncReport,
-};
+use crate::catalog::{CatalogEntry, SyncReport};
+use crate::job::sync::FileState;
 
 use super::JsonReport;
 
@@ -20,7 +19,8 @@ pub struct StrategiesReport {
     pub out: String,
     /// Whether nothing was written (`--check`).
     pub check: bool,
-    /// Every (part, kind) file: the plans' in catalog order, then the fence designs'.
+    /// Every (part, kind) file: the plans' in catalog order, then the fence designs'
+    /// ([`crate::catalog::plan_parts`]).
     pub files: Vec<FileReport>,
     /// The files of the strategies folder that belong to no part, sorted.
     pub orphans: Vec<String>,
@@ -70,20 +70,18 @@ pub fn state_name(state: FileState) -> &'static str {
 }
 
 impl FileReport {
-    /// The state of the plan file of `entry` in the folder `out`, after the sync `report`
-    /// (`check`: nothing was written).
-    pub fn of_entry(entry: &CatalogEntry, out: &Path, report: &SyncReport, check: bool) -> Self {
+    /// The state of the file of `entry` (the `index`th entry) in the folder `out`, after
+    /// the sync `report` (`check`: nothing was written).
+    pub fn of_entry(
+        (index, entry): (usize, &CatalogEntry),
+        out: &Path,
+        report: &SyncReport,
+        check: bool,
+    ) -> Self {
         let path = out.join(&entry.file_name);
-        let changed = report.changed.iter().find(|f| f.path == path);
+        let changed = report.changed.iter().find(|f| f.entry == index);
         let (state, reason) = match (&entry.outcome, changed) {
-            (
-                Err(
-                    failure @ CatalogFailure::Plan {
-                        unorientable: true, ..
-                    },
-                ),
-                changed,
-            ) => (
+            (Err(failure), changed) if failure.is_no_plan() => (
                 match changed {
                     None => "no-plan",
                     Some(_) if check => "retracted",
@@ -106,57 +104,24 @@ impl FileReport {
             reason,
         }
     }
-
-    /// The state of a fence design file, in the words of the plan files' states (the state
-    /// before the sync with `check`, what was done without).
-    pub fn of_fence_file(f: &FenceFile, check: bool) -> Self {
-        use FenceFileState as S;
-        let (state, was) = match f.state {
-            S::UpToDate => ("up-to-date", None),
-            S::Missing | S::Stale => {
-                let was = if f.state == S::Missing {
-                    "missing"
-                } else {
-                    "stale"
-                };
-                (if check { was } else { "written" }, Some(was))
-            }
-            S::Retracted if check => ("retracted", Some("retracted")),
-            S::Retracted => ("removed", Some("retracted")),
-            S::NoDesign => ("no-plan", None),
-            S::Failed => ("failed", None),
-        };
-        Self {
-            part_file: f.part_file.display().to_string(),
-            kind: crate::batch::fences::KIND,
-            file: f.path.file_name().map(|n| n.to_string_lossy().into_owned()),
-            path: f.path.display().to_string(),
-            state,
-            was,
-            reason: f.reason.clone(),
-        }
-    }
 }
 
 impl StrategiesReport {
     /// The report of a sync of the parts folder `parts` into `out` (`check`: nothing was
-    /// written): the plan files of `entries` after `report`, then the `fence_files`.
+    /// written): the files of `entries` after `report`. The counts are the plan files'
+    /// (fence designs are listed, not counted).
     pub fn new(
         (parts, out): (&Path, &Path),
         check: bool,
         entries: &[CatalogEntry],
         report: &SyncReport,
-        fence_files: &[FenceFile],
     ) -> Self {
-        let mut files: Vec<FileReport> = entries
+        let files: Vec<FileReport> = entries
             .iter()
+            .enumerate()
             .map(|e| FileReport::of_entry(e, out, report, check))
             .collect();
-        files.extend(
-            fence_files
-                .iter()
-                .map(|f| FileReport::of_fence_file(f, check)),
-        );
+        let plans = report.tally(entries, |e| e.kind.plan_kind().is_some());
         Self {
             parts: parts.display().to_string(),
             out: out.display().to_string(),
@@ -167,93 +132,89 @@ impl StrategiesReport {
                 .iter()
                 .map(|o| o.display().to_string())
                 .collect(),
-            up_to_date: report.up_to_date,
-            changed: report.changed.len(),
-            failed: report.failed,
-            no_plan: report.no_plan.len(),
+            up_to_date: plans.up_to_date,
+            changed: plans.changed,
+            failed: plans.failed,
+            no_plan: plans.no_plan,
         }
     }
-}
-
-/// The fence design files (`*.fences.ron`) of the folder `out` that belong to none of
-/// `fence_files` (the designs of the catalog's parts), sorted; none when `out` cannot be
-/// read.
-pub fn fence_orphans(out: &Path, fence_files: &[FenceFile]) -> Vec<PathBuf> {
-    let Ok(rd) = std::fs::read_dir(out) else {
-        return Vec::new();
-    };
-    let expected: std::collections::HashSet<PathBuf> = fence_files
-        .iter()
-        .filter_map(|f| f.path.file_name().map(PathBuf::from))
-        .collect();
-    let mut v: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok())
-        .map(|e| PathBuf::from(e.file_name()))
-        .filter(|n| n.to_string_lossy().ends_with(".fences.ron") && !expected.contains(n))
-        .map(|n| out.join(n))
-        .collect();
-    v.sort();
-    v
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::action::kind::FileKind;
+    use crate::catalog::{CatalogFailure, FileSync};
+    use std::path::PathBuf;
 
-    fn fence(state: FenceFileState) -> FenceFile {
-        FenceFile {
+    fn entry(kind: FileKind, outcome: Result<(), CatalogFailure>) -> CatalogEntry {
+        CatalogEntry {
             part_file: PathBuf::from("parts/a.ron"),
-            path: PathBuf::from("strategies/a.fences.ron"),
-            state,
-            reason: None,
+            kind,
+            file_name: format!("a.{}.ron", kind.name()),
+            outcome: outcome.map(|()| crate::catalog::PlannedFile {
+                planned: crate::catalog::Planned::Design(
+                    crate::fences::file::read("strategies/square.fences.ron").unwrap(),
+                ),
+                text: String::new(),
+            }),
         }
     }
 
     #[test]
     fn a_stale_design_is_stale_when_checked_and_written_otherwise() {
-        let checked = FileReport::of_fence_file(&fence(FenceFileState::Stale), true);
+        let e = entry(FileKind::Fences, Ok(()));
+        let report = SyncReport {
+            states: vec![Some(FileState::Stale)],
+            changed: vec![FileSync {
+                path: PathBuf::from("strategies/a.fences.ron"),
+                kind: FileKind::Fences,
+                state: FileState::Stale,
+                entry: 0,
+            }],
+            orphans: Vec::new(),
+        };
+        let out = Path::new("strategies");
+        let checked = FileReport::of_entry((0, &e), out, &report, true);
         assert_eq!((checked.state, checked.was), ("stale", Some("stale")));
-        let synced = FileReport::of_fence_file(&fence(FenceFileState::Stale), false);
+        let synced = FileReport::of_entry((0, &e), out, &report, false);
         assert_eq!((synced.state, synced.was), ("written", Some("stale")));
-        let none = FileReport::of_fence_file(&fence(FenceFileState::NoDesign), true);
+        let none = entry(
+            FileKind::Fences,
+            Err(CatalogFailure::NoDesign {
+                message: "too narrow".into(),
+            }),
+        );
+        let nothing = SyncReport {
+            states: vec![None],
+            ..SyncReport::default()
+        };
+        let none = FileReport::of_entry((0, &none), out, &nothing, true);
         assert_eq!((none.state, none.kind), ("no-plan", "fences"));
         assert_eq!(none.file.as_deref(), Some("a.fences.ron"));
+        assert_eq!(none.reason.as_deref(), Some("too narrow"));
     }
 
     #[test]
-    fn a_design_of_no_part_is_an_orphan() {
-        let dir = tempfile::tempdir().unwrap();
-        for name in ["a.fences.ron", "b.fences.ron", "a.push.ron"] {
-            std::fs::write(dir.path().join(name), "").unwrap();
-        }
-        let a = FenceFile {
-            path: dir.path().join("a.fences.ron"),
-            ..fence(FenceFileState::UpToDate)
-        };
-        assert_eq!(
-            fence_orphans(dir.path(), &[a]),
-            [dir.path().join("b.fences.ron")]
-        );
-        assert!(fence_orphans(&dir.path().join("missing"), &[]).is_empty());
-    }
-
-    #[test]
-    fn the_report_counts_the_sync() {
+    fn the_report_counts_the_plan_files_of_the_sync() {
+        let entries = [
+            entry(FileKind::Plan(crate::plan::PlanKind::Push), Ok(())),
+            entry(FileKind::Fences, Ok(())),
+        ];
         let report = SyncReport {
-            up_to_date: 3,
+            states: vec![Some(FileState::UpToDate), Some(FileState::UpToDate)],
+            changed: Vec::new(),
             orphans: vec![PathBuf::from("strategies/z.push.ron")],
-            ..SyncReport::default()
         };
         let r = StrategiesReport::new(
             (Path::new("parts"), Path::new("strategies")),
             true,
-            &[],
+            &entries,
             &report,
-            &[fence(FenceFileState::UpToDate)],
         );
-        assert_eq!(r.up_to_date, 3);
+        assert_eq!(r.up_to_date, 1);
         assert_eq!(r.orphans, ["strategies/z.push.ron"]);
-        assert_eq!(r.files.len(), 1);
+        assert_eq!(r.files.len(), 2);
         let json = r.to_json().unwrap();
         assert!(json.starts_with("{\n  \"changed\": 0,"));
     }

@@ -43,13 +43,13 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             recomputed,
         })
     };
-    if design.kind != "fences" {
-        push("kind".into(), design.kind.clone(), "fences".into());
+    if design.kind != crate::action::kind::FileKind::Fences {
+        push("kind".into(), design.kind.tag().into(), "fences".into());
     }
-    if design.part_hash != part.geometry_hash() {
+    if design.geometry_hash != part.geometry_hash() {
         push(
-            "part_hash".into(),
-            design.part_hash.clone(),
+            "geometry_hash".into(),
+            design.geometry_hash.clone(),
             part.geometry_hash(),
         );
         return out;

@@ -1,53 +1,25 @@
-//! The fence job of a batch: each part's design, unless its file is current.
+//! The fence job of a batch: each part's design through its job
+//! ([`crate::job::fences::FenceJob`]), unless its file is current, and its record.
 
 use std::path::Path;
 
+use crate::action::kind::FileKind;
 use crate::batch::fences::stats::FenceStats;
-use crate::batch::hash::states_fingerprint;
 use crate::batch::record::{FailureReason, PlanRecord, PlanState};
-use crate::fences::{design, file, Belt, DesignOptions, FenceDesign, FenceError};
+use crate::catalog::{plan_job, CatalogFailure, Job, Planned};
+use crate::fences::file;
 use crate::geometry::polygon::Part;
-use crate::hash::stable_hash;
-use crate::tol::FENCE_ANGLE_LIMIT_SLACK_DEG;
+use crate::job::envelope;
+use crate::job::fences::FenceJob;
+use crate::job::sync::{sync_file, SyncMode, Wanted};
 
-/// The name of the fence job in `--kinds`, the report and the file names.
+/// The name of the fence job in `--kinds`, the report and the file names
+/// ([`FileKind::Fences`]'s name).
 pub const KIND: &str = "fences";
-
-/// Fence designs in a batch: the belt and the designer's options.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FenceJob {
-    /// The belt every part is designed for.
-    pub belt: Belt,
-    /// The designer's options (build with `..DesignOptions::default()`).
-    pub design: DesignOptions,
-}
-
-impl FenceJob {
-    /// A job on `belt` with the designer's default options.
-    pub fn new(belt: Belt) -> Self {
-        Self {
-            belt,
-            design: DesignOptions::default(),
-        }
-    }
-
-    /// A fingerprint of everything that shapes a design file besides the part: the crate
-    /// version, the belt, the designer's options and `loading` (the options the part files
-    /// are read with, as text). A design file whose header states another is redone.
-    pub fn fingerprint(&self, loading: &str) -> String {
-        let text = format!(
-            "pushplan {} fences {:?} {:?} {loading}",
-            env!("CARGO_PKG_VERSION"),
-            self.belt,
-            self.design
-        );
-        format!("{:016x}", stable_hash(text.as_bytes()))
-    }
-}
 
 /// The design file's name of part `name`: `NAME.fences.ron`.
 pub fn file_name(name: &str) -> String {
-    format!("{name}.{KIND}.ron")
+    envelope::file_name(name, FileKind::Fences)
 }
 
 /// A record of the fence job without a design (yet).
@@ -55,64 +27,43 @@ pub fn record(name: &str, state: PlanState) -> PlanRecord {
     PlanRecord::new(KIND, file_name(name), state)
 }
 
-/// The design in `path` if it is current: its header states `fingerprint` (a line
-/// `// options FINGERPRINT`), and it is a design for part `name` with geometry hash `hash`
-/// on `belt`.
-fn current_design(
-    path: &Path,
-    fingerprint: &str,
-    name: &str,
-    hash: &str,
-    belt: &Belt,
-) -> Option<FenceDesign> {
-    let text = std::fs::read_to_string(path).ok()?;
-    if !states_fingerprint(&text, fingerprint) {
-        return None;
-    }
-    let d = file::from_ron(&text, &path.display().to_string()).ok()?;
-    let same_belt = d.belt_width == belt.width
-        && d.entry == belt.lane(d.part_diameter)
-        && (d.min_angle_deg - belt.min_angle.to_degrees()).abs() < FENCE_ANGLE_LIMIT_SLACK_DEG
-        && (d.max_angle_deg - belt.max_angle.to_degrees()).abs() < FENCE_ANGLE_LIMIT_SLACK_DEG;
-    (d.kind == KIND && d.part == name && d.part_hash == hash && same_belt).then_some(d)
-}
-
-/// Designs the fences of one loaded part (its output name `name`, geometry hash `hash`)
-/// into `out_dir`, unless its file is current; `header` heads the file (its last line is
-/// `options FINGERPRINT`).
+/// Designs the fences of one loaded part (read from `source`, its output name `name`)
+/// into `out_dir`, unless its file is current for `fingerprint`
+/// ([`FenceJob::current`]); `header` heads the file (its last line is
+/// `options FINGERPRINT`). A part with no design retracts the file that claimed one.
 pub fn design_part(
+    source: &Path,
     part: &Part,
     name: &str,
-    hash: &str,
     job: &FenceJob,
     out_dir: &Path,
-    header: &str,
-    fingerprint: &str,
+    (header, fingerprint): (&str, &str),
 ) -> PlanRecord {
     let out = out_dir.join(file_name(name));
-    if let Some(d) = current_design(&out, fingerprint, name, hash, &job.belt) {
+    let text = std::fs::read_to_string(&out).ok();
+    if let Some(d) = text.and_then(|t| job.current(&t, &out, fingerprint, part)) {
         let mut rec = record(name, PlanState::Current);
         rec.design = Some(FenceStats::of(&d));
         return rec;
     }
     let mut rec = record(name, PlanState::Failed);
-    match design(part, &job.belt, &job.design) {
-        Ok(d) => {
+    match plan_job(source, part, &Job::Fences(job.clone()), header) {
+        Ok(planned) => {
             // The report states what the file states (its numbers as read back).
-            let written = file::to_ron(&d, header)
-                .map_err(|e| e.to_string())
-                .and_then(|text| {
-                    let stats = file::from_ron(&text, &out.display().to_string())
-                        .map(|back| FenceStats::of(&back))
-                        .map_err(|e| format!("reading the design back: {e}"))?;
-                    crate::fsutil::write_atomically(&out, text.as_bytes())
+            let written = file::from_ron(&planned.text, &out.display().to_string())
+                .map(|back| FenceStats::of(&back))
+                .map_err(|e| format!("reading the design back: {e}"))
+                .and_then(|stats| {
+                    sync_file(&out, Wanted::Text(&planned.text), SyncMode::Write)
                         .map_err(|e| format!("writing {}: {e}", out.display()))?;
                     Ok(stats)
                 });
             match written {
                 Ok(stats) => {
                     rec.state = PlanState::Written;
-                    rec.steps = Some(d.fences.len());
+                    if let Planned::Design(d) = &planned.planned {
+                        rec.steps = Some(d.fences.len());
+                    }
                     rec.design = Some(stats);
                 }
                 Err(m) => {
@@ -121,27 +72,37 @@ pub fn design_part(
                 }
             }
         }
-        Err(FenceError::Infeasible { reason }) => {
+        Err(CatalogFailure::NoDesign { message }) => {
             rec.state = PlanState::NoPlan;
-            let msg = format!(
-                "{name}: no fence design on a belt {} wide: {reason}",
-                job.belt.width
-            );
+            let msg = format!("{name}: {message}");
             // No file may claim a design that does not exist.
-            if out.is_file() {
-                if let Err(e) = std::fs::remove_file(&out) {
-                    rec.state = PlanState::Failed;
-                    rec.reason = Some(FailureReason::Write);
-                    rec.message = Some(format!("{msg}; removing the stale {}: {e}", out.display()));
-                    return rec;
-                }
+            if let Err(e) = sync_file(&out, Wanted::NoPlan, SyncMode::Write) {
+                rec.state = PlanState::Failed;
+                rec.reason = Some(FailureReason::Write);
+                rec.message = Some(format!("{msg}; removing the stale {}: {e}", out.display()));
+                return rec;
             }
             rec.message = Some(msg);
         }
-        Err(e) => {
+        Err(CatalogFailure::Design { message }) => {
             rec.reason = Some(FailureReason::Planner);
-            rec.message = Some(format!("{name}: designing fences: {e}"));
+            rec.message = Some(format!("{name}: designing fences: {message}"));
+        }
+        Err(f) => {
+            rec.reason = Some(crate::batch::record::reason_of(&f));
+            rec.message = Some(f.to_string());
         }
     }
     rec
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_job_name_is_the_file_kind_name() {
+        assert_eq!(KIND, FileKind::Fences.name());
+        assert_eq!(file_name("gear"), "gear.fences.ron");
+    }
 }

@@ -27,6 +27,7 @@ pub(super) mod job;
 pub(super) mod stats;
 pub(super) mod totals;
 
-pub use job::{design_part, file_name, record, FenceJob, KIND};
+pub use crate::job::fences::FenceJob;
+pub use job::{design_part, file_name, record, KIND};
 pub use stats::FenceStats;
 pub use totals::{FenceTotals, PartValue};

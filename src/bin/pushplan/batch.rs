@@ -131,7 +131,10 @@ pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
         sim_passes: args.belt.sim_passes(),
         ..DesignOptions::default()
     };
-    Ok(Some(FenceJob { belt, design }))
+    Ok(Some(FenceJob {
+        design,
+        ..FenceJob::new(belt)
+    }))
 }
 
 /// `--evidence`: 0 to [`pushplan::evidence::MAX_RUNS`] runs.

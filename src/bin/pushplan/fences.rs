@@ -7,7 +7,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use pushplan::fences::{design, DesignOptions, FenceDesign, FenceError};
+use pushplan::fences::{DesignOptions, FenceDesign, FenceError};
+use pushplan::job::fences::{DesignJobError, FenceJob};
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, is_stdout, write_output};
@@ -86,17 +87,25 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
         sim_passes: args.belt.sim_passes(),
         ..DesignOptions::default()
     };
-    let d = match design(&part, &belt, &opts) {
+    let job = FenceJob {
+        design: opts,
+        ..FenceJob::new(belt)
+    };
+    let d = match job.plan(&part) {
         Ok(d) => d,
-        Err(FenceError::Infeasible { reason }) => {
+        Err(DesignJobError::NoDesign { reason, .. }) => {
             crate::output::warn_line(format_args!(
                 "{}: no fence design: {reason}",
                 args.part.display()
             ));
             return Ok(ExitCode::from(1));
         }
-        Err(e @ FenceError::InvalidBelt { .. }) => return Err(crate::flags::belt_error(e)),
-        Err(e) => anyhow::bail!("designing fences for {}: {e}", args.part.display()),
+        Err(DesignJobError::Design(e @ FenceError::InvalidBelt { .. })) => {
+            return Err(crate::flags::belt_error(e))
+        }
+        Err(DesignJobError::Design(e)) => {
+            anyhow::bail!("designing fences for {}: {e}", args.part.display())
+        }
     };
     if let Some(svg) = &args.out.svg {
         let text = pushplan::render::fences::design_svg(&part, &d, &tol);
@@ -106,7 +115,7 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if let Some(out) = &args.output {
-        let text = pushplan::fences::file::to_ron(&d, HEADER)?;
+        let text = job.render(&d, HEADER)?;
         write_output(out, text.as_bytes(), "-o")?;
         if is_stdout(out) {
             return Ok(ExitCode::SUCCESS);

@@ -5,7 +5,6 @@ use std::io::Write;
 use std::path::Path;
 
 use pushplan::error::{MechanicsError, PlanError};
-use pushplan::plan::StrategyFile;
 
 /// Standard output for every command's printing. A write that finds the pipe closed
 /// (`pushplan ... | head -1`) ends the program at once with exit status 0 and no message,
@@ -79,12 +78,6 @@ pub fn check_one_stdout(json: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow
         }
     }
     Ok(())
-}
-
-/// The RON text of a strategy file, with a header comment naming the command that wrote
-/// it ([`pushplan::strategy::to_ron`]).
-pub fn strategy_ron(file: &StrategyFile, header: &str) -> anyhow::Result<String> {
-    Ok(pushplan::strategy::to_ron(file, header)?)
 }
 
 /// Prints `report` as JSON ([`pushplan::report::JsonReport::to_json`]) and a newline.

@@ -1,5 +1,6 @@
 //! `pushplan plan push|squeeze|push-grasp PART.ron [-o FILE] [--json] [--final-orientation
-//! DEG]`: plan, verify, write the strategy file ([`plan_strategy`]); `pushplan plan fences`
+//! DEG]`: plan, verify, write the strategy file (the plan kind's job, [`PlanJob::plan`]);
+//! `pushplan plan fences`
 //! is [`crate::fences`].
 
 use std::io::Write;
@@ -7,13 +8,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use pushplan::error::PlanError;
+use pushplan::job::plans::{PlanJob, PlanStrategyError};
 use pushplan::plan::{PlanKind, StrategyFile};
 use pushplan::planners::part::{PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
-use pushplan::report::plan::{plan_strategy, ClosureLimits, PlanReport, PlanStrategyError};
+use pushplan::report::plan::{ClosureLimits, PlanReport};
 use pushplan::Tolerances;
 
-use crate::output::{check_one_stdout, is_stdout, opt_deg, strategy_ron, write_output};
+use crate::output::{check_one_stdout, is_stdout, opt_deg, write_output};
 
 /// Plan pushes, squeezes or push-grasps that orient a part from any initial orientation,
 /// or conveyor fences over a belt; verify the plan before writing it.
@@ -181,7 +183,8 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         part_tolerances: Some(part_tolerances),
         ..PlanOptions::default()
     };
-    let planned = match plan_strategy(&part, kind, &opts, args.evidence) {
+    let job = PlanJob::new(kind, opts, args.evidence);
+    let planned = match job.plan(&part) {
         Ok(planned) => planned,
         Err(PlanStrategyError::Plan(PlanError::Unorientable { reason })) => {
             crate::output::warn_line(format_args!(
@@ -224,7 +227,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
     };
     let (pp, file) = (&planned.plan, &planned.file);
     if let Some(out) = &args.output {
-        let text = strategy_ron(file, HEADER)?;
+        let text = job.render(&planned, HEADER)?;
         write_output(out, text.as_bytes(), "-o")?;
         if is_stdout(out) {
             return Ok(ExitCode::SUCCESS);

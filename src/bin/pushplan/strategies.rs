@@ -22,10 +22,10 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use pushplan::catalog::{
-    part_files, plan_parts, sync_catalog, CatalogFailure, CatalogOptions, CatalogProgress,
-    FileState, SyncMode,
-};
+use pushplan::action::FileKind;
+use pushplan::catalog::{part_files, plan_parts, sync_catalog, CatalogOptions, CatalogProgress};
+use pushplan::job::fences::FenceJob;
+use pushplan::job::sync::{FileState, SyncMode};
 use pushplan::report::strategies::StrategiesReport;
 
 use anyhow::Context;
@@ -76,35 +76,36 @@ fn progress_bar(parts: usize) -> indicatif::ProgressBar {
 pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     let parts = part_files(&args.parts)?;
     let bar = progress_bar(parts.len());
-    let entries = plan_parts(
-        &parts,
-        &CatalogOptions::new(HEADER),
-        &|p: CatalogProgress| {
-            let name = p.part_file.file_name().unwrap_or(p.part_file.as_os_str());
-            bar.set_message(name.to_string_lossy().into_owned());
-            bar.inc(1);
-        },
-    );
+    // Every plan kind, then fence designs, one per part, on the catalog's belt.
+    let opts = CatalogOptions {
+        fences: Some(FenceJob::catalog()),
+        ..CatalogOptions::new(HEADER)
+    };
+    let entries = plan_parts(&parts, &opts, &|p: CatalogProgress| {
+        let name = p.part_file.file_name().unwrap_or(p.part_file.as_os_str());
+        bar.set_message(name.to_string_lossy().into_owned());
+        bar.inc(1);
+    });
     bar.finish_and_clear();
     for e in &entries {
         if let Ok(planned) = &e.outcome {
-            if planned.planners_disagree() {
-                warn_line(format_args!(
-                    "warning: {}: {}: {}",
-                    e.part_file.display(),
-                    e.kind.name(),
-                    cross_check(&planned.plan)
-                ));
+            if let pushplan::catalog::Planned::Strategy(s) = &planned.planned {
+                if planned.planners_disagree() {
+                    warn_line(format_args!(
+                        "warning: {}: {}: {}",
+                        e.part_file.display(),
+                        e.kind.name(),
+                        cross_check(&s.plan)
+                    ));
+                }
             }
         }
     }
     for e in &entries {
         match &e.outcome {
-            Err(
-                failure @ CatalogFailure::Plan {
-                    unorientable: true, ..
-                },
-            ) => warn_line(format_args!("note: {}: {failure}", e.file_name)),
+            Err(failure) if failure.is_no_plan() => {
+                warn_line(format_args!("note: {}: {failure}", e.file_name))
+            }
             Err(failure) => warn_line(format_args!("error: {}: {failure}", e.file_name)),
             Ok(_) => {}
         }
@@ -116,82 +117,41 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     };
     let mut out = crate::output::stdout();
     let mut printed: std::io::Result<()> = Ok(());
-    let mut report = sync_catalog(&entries, &args.out, mode, &mut |f| {
+    let report = sync_catalog(&entries, &args.out, mode, &mut |f| {
         if !args.json && printed.is_ok() {
             printed = if f.state == FileState::Retracted {
-                writeln!(out, "removed {} (no plan exists now)", f.path.display())
+                let what = if f.kind == FileKind::Fences {
+                    "design"
+                } else {
+                    "plan"
+                };
+                writeln!(out, "removed {} (no {what} exists now)", f.path.display())
             } else {
-                writeln!(out, "wrote {} (was {})", f.path.display(), f.state.as_str())
+                let was = f.state.as_str(f.kind);
+                writeln!(out, "wrote {} (was {was})", f.path.display())
             };
         }
     })?;
     printed.context("writing to stdout")?;
-    // Fence designs, one per part, on the catalog's belt.
-    let fence_files = pushplan::catalog::sync_fence_designs(&parts, &args.out, !args.check, HEADER)
-        .map_err(|(p, e)| anyhow::anyhow!("{}: {e}", p.display()))?;
-    report
-        .orphans
-        .extend(pushplan::report::strategies::fence_orphans(
-            &args.out,
-            &fence_files,
-        ));
-    report.orphans.sort();
-    let mut fence_stale = Vec::new();
-    let mut fence_failed = 0;
-    for f in &fence_files {
-        use pushplan::catalog::FenceFileState as S;
-        match f.state {
-            S::Missing | S::Stale | S::Retracted => {
-                let what = match f.state {
-                    S::Missing => "missing",
-                    S::Stale => "stale",
-                    _ => "stale: no design exists now",
-                };
-                if args.check {
-                    fence_stale.push(format!("{what}: {}", f.path.display()));
-                } else if !args.json {
-                    if f.state == S::Retracted {
-                        writeln!(out, "removed {} (no design exists now)", f.path.display())
-                    } else {
-                        writeln!(out, "wrote {} (was {what})", f.path.display())
-                    }
-                    .context("writing to stdout")?;
-                }
-            }
-            S::NoDesign => warn_line(format_args!(
-                "note: {}: {}",
-                pushplan::fences::catalog::design_file_name(&f.part_file),
-                f.reason.as_deref().unwrap_or("")
-            )),
-            S::Failed => {
-                fence_failed += 1;
-                warn_line(format_args!(
-                    "error: {}: {}",
-                    pushplan::fences::catalog::design_file_name(&f.part_file),
-                    f.reason.as_deref().unwrap_or("")
-                ))
-            }
-            S::UpToDate => {}
-        }
-    }
     if args.json {
-        let r = StrategiesReport::new(
-            (&args.parts, &args.out),
-            args.check,
-            &entries,
-            &report,
-            &fence_files,
-        );
+        let r = StrategiesReport::new((&args.parts, &args.out), args.check, &entries, &report);
         crate::output::print_json(&mut out, &r).context("writing to stdout")?;
     }
-    let mut stale: Vec<String> = fence_stale;
+    let is_plan = |e: &pushplan::catalog::CatalogEntry| e.kind.plan_kind().is_some();
+    let plans = report.tally(&entries, is_plan);
+    let failed = report.tally(&entries, |_| true).failed;
+    let mut stale: Vec<String> = Vec::new();
     if args.check {
-        stale.extend(
-            report
-                .changed
-                .iter()
-                .map(|f| format!("{}: {}", f.state.as_str(), f.path.display())),
-        );
+        // The fence designs' first, then the plans'.
+        for fences in [true, false] {
+            stale.extend(
+                report
+                    .changed
+                    .iter()
+                    .filter(|f| (f.kind == FileKind::Fences) == fences)
+                    .map(|f| format!("{}: {}", f.state.as_str(f.kind), f.path.display())),
+            );
+        }
     }
     for o in &report.orphans {
         let msg = format!(
@@ -209,13 +169,14 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         for s in &stale {
             writeln!(out, "{s}").context("writing to stdout")?;
         }
-        if stale.is_empty() && report.failed == 0 && fence_failed == 0 {
+        if stale.is_empty() && failed == 0 {
+            let plan_entries = entries.iter().filter(|e| is_plan(e)).count();
             writeln!(
                 out,
                 "{} strategy files in {} are up to date{}",
-                entries.len() - report.no_plan.len(),
+                plan_entries - plans.no_plan,
                 args.out.display(),
-                match report.no_plan.len() {
+                match plans.no_plan {
                     0 => String::new(),
                     n => format!(" ({n} part and kind pairs have no plan: see the notes)"),
                 }
@@ -224,11 +185,8 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
         }
     }
     out.flush().context("writing to stdout")?;
-    if report.failed > 0 || fence_failed > 0 {
-        warn_line(format_args!(
-            "{} strategy file(s) could not be made",
-            report.failed + fence_failed
-        ));
+    if failed > 0 {
+        warn_line(format_args!("{failed} strategy file(s) could not be made"));
         return Ok(ExitCode::from(2));
     }
     Ok(if args.check && !stale.is_empty() {

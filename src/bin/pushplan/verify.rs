@@ -6,10 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pushplan::evidence::EvidenceCheck;
+use pushplan::job::fences::DesignFileCheck;
+use pushplan::job::verify::{check_file, kind_of_file, FileCheck, VerifyFileError};
 use pushplan::plan::StrategyFile;
-use pushplan::report::verify::{
-    check_design_file, check_plan_file, is_design_file, VerifyFileError,
-};
 use pushplan::verify::{FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
 
@@ -40,15 +39,16 @@ pub struct VerifyArgs {
     pub dxf: crate::flags::DxfArgs,
 }
 
-/// Runs the command: a fence design or a strategy file by the file's own `kind` tag
-/// ([`is_design_file`]).
+/// Runs the command: the check of the job of the file's own `kind` tag ([`check_file`]).
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
-    if is_design_file(&args.plan) {
-        return verify_design(args);
-    }
     let tol = Tolerances::default();
-    let c = check_plan_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
-        .map_err(|e| verify_error(e, false))?;
+    let design = kind_of_file(&args.plan) == pushplan::action::FileKind::Fences;
+    let c = check_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
+        .map_err(|e| verify_error(e, design))?;
+    let c = match c {
+        FileCheck::Plan(c) => c,
+        FileCheck::Design(c) => return verify_design(args, &c),
+    };
     let ok = c.is_verified();
     let printed = if args.json {
         crate::output::print_json(&mut crate::output::stdout(), &c.report(&args.plan))
@@ -214,10 +214,7 @@ fn print_table(
 /// `pushplan verify DESIGN.ron` (a file whose `kind` is `"fences"`): the design file read
 /// back, replayed exactly and every stated field recomputed (the simulation rerun with its
 /// seed); exit 1 listing each field that differs.
-fn verify_design(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
-    let tol = Tolerances::default();
-    let c = check_design_file(&args.plan, args.part.as_deref(), &tol)
-        .map_err(|e| verify_error(e, true))?;
+fn verify_design(args: &VerifyArgs, c: &DesignFileCheck) -> anyhow::Result<ExitCode> {
     let (d, part_path, mismatches) = (&c.design, &c.part_path, &c.mismatches);
     let ok = c.is_verified();
     let mut out = crate::output::stdout();

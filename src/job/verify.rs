@@ -1,0 +1,323 @@
+//! `pushplan verify FILE` through the jobs: the file's kind from its own `kind` tag
+//! ([`file_kind`]), then the check of that kind's job ([`check_file`]:
+//! [`check_plan_file`] or [`check_design_file`]); where a file's part is ([`part_path`]);
+//! and why a file could not be checked ([`VerifyFileError`]).
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::action::kind::FileKind;
+use crate::fences::file::DesignFileError;
+use crate::io::dxf::DxfOptions;
+use crate::io::error::PartFileError;
+use crate::job::fences::{check_design_file, DesignFileCheck};
+use crate::job::plans::{check_plan_file, PlanFileCheck};
+use crate::plan::error::PlanError;
+use crate::strategy::StrategyFileError;
+use crate::tol::Tolerances;
+
+/// The kind of the output file whose RON text is `text`, read from its `kind` field alone
+/// (every other field is skipped; an older design's string tag `"fences"` too); `None`
+/// when the text has no `kind` field that names one.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::action::FileKind;
+/// use pushplan::job::verify::file_kind;
+/// use pushplan::plan::PlanKind;
+///
+/// let plan = std::fs::read_to_string("strategies/rectangle.push.ron").unwrap();
+/// assert_eq!(file_kind(&plan), Some(FileKind::Plan(PlanKind::Push)));
+/// let design = std::fs::read_to_string("strategies/rectangle.fences.ron").unwrap();
+/// assert_eq!(file_kind(&design), Some(FileKind::Fences));
+/// assert_eq!(file_kind("(part: \"x\")"), None);
+/// ```
+pub fn file_kind(text: &str) -> Option<FileKind> {
+    #[derive(Deserialize)]
+    struct Tag {
+        kind: FileKind,
+    }
+    #[derive(Deserialize)]
+    struct OldDesignTag {
+        kind: String,
+    }
+    if let Ok(t) = ron::from_str::<Tag>(text) {
+        return Some(t.kind);
+    }
+    match ron::from_str::<OldDesignTag>(text) {
+        Ok(t) if t.kind == FileKind::Fences.tag() => Some(FileKind::Fences),
+        _ => None,
+    }
+}
+
+/// The kind of the file `file`: by its `kind` tag ([`file_kind`]), or, when the tag cannot
+/// be read (an unreadable or malformed file), by its name (`*.KIND.ron`, a strategy file
+/// when none matches), so that the reader of the kind it claims to be reports what is
+/// wrong with it.
+pub fn kind_of_file(file: &Path) -> FileKind {
+    let tag = std::fs::read_to_string(file)
+        .ok()
+        .and_then(|text| file_kind(&text));
+    tag.unwrap_or_else(|| {
+        let name = file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        FileKind::ALL
+            .into_iter()
+            .find(|k| name.ends_with(&format!(".{}.ron", k.name())))
+            .unwrap_or(FileKind::Plan(crate::plan::PlanKind::Push))
+    })
+}
+
+/// A file checked on its part by its kind's job.
+#[derive(Debug, Clone)]
+pub enum FileCheck {
+    /// A strategy file replayed ([`check_plan_file`]).
+    Plan(PlanFileCheck),
+    /// A fence design recomputed ([`check_design_file`]).
+    Design(DesignFileCheck),
+}
+
+impl FileCheck {
+    /// Whether the file verifies.
+    pub fn is_verified(&self) -> bool {
+        match self {
+            FileCheck::Plan(c) => c.is_verified(),
+            FileCheck::Design(c) => c.is_verified(),
+        }
+    }
+}
+
+/// Checks the file `path` with the job of its kind ([`kind_of_file`]): a strategy file
+/// with [`check_plan_file`] (`dxf` for a DXF part), a fence design with
+/// [`check_design_file`]. `part` is the part file, else [`part_path`] of the file's part
+/// name.
+///
+/// # Errors
+///
+/// [`VerifyFileError`] of that check.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::job::verify::{check_file, FileCheck};
+///
+/// let c = check_file("strategies/square.fences.ron".as_ref(), None, &Default::default(), &Default::default()).unwrap();
+/// assert!(matches!(c, FileCheck::Design(_)) && c.is_verified());
+/// ```
+pub fn check_file(
+    path: &Path,
+    part: Option<&Path>,
+    dxf: &DxfOptions,
+    tol: &Tolerances,
+) -> Result<FileCheck, VerifyFileError> {
+    match kind_of_file(path) {
+        FileKind::Plan(_) => check_plan_file(path, part, dxf, tol).map(FileCheck::Plan),
+        FileKind::Fences => check_design_file(path, part, tol).map(FileCheck::Design),
+    }
+}
+
+/// Whether the field `part` of a file, `name`, is a part name: a file stem in `parts/`,
+/// so that the default lookup `parts/<name>.ron` ([`part_path`]) stays in `parts/` — not
+/// empty, `.` or `..`, not absolute, without a path separator.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::job::verify::is_part_name;
+///
+/// assert!(is_part_name("rectangle"));
+/// for bad in ["", ".", "..", "/etc/passwd", "../x", "a/b", "a\\b"] {
+///     assert!(!is_part_name(bad), "{bad:?}");
+/// }
+/// ```
+pub fn is_part_name(name: &str) -> bool {
+    use std::path::Component;
+    let mut components = Path::new(name).components();
+    let single = matches!(
+        (components.next(), components.next()),
+        (Some(Component::Normal(_)), None)
+    );
+    single && !name.contains(['/', '\\'])
+}
+
+/// The part file of a strategy file or design `file` made for the part `name`, when none
+/// is given: `parts/<name>.ron` in the folder above the file's folder (the layout of
+/// `parts/` beside `strategies/`, [`crate::verify::default_part_path`]), or, when that
+/// does not exist, `parts/<name>.ron` in the current directory (a file written elsewhere,
+/// e.g. `-o /tmp/design.ron`, from the folder holding `parts/`).
+pub fn part_path(file: &Path, name: &str) -> PathBuf {
+    let beside = crate::verify::default_part_path(file, name);
+    if beside.exists() {
+        return beside;
+    }
+    let here = Path::new("parts").join(format!("{name}.ron"));
+    if here.is_file() {
+        here
+    } else {
+        beside
+    }
+}
+
+/// The part file of `file`, whose field `part` is `name`: `part` when given, else
+/// [`part_path`] of a valid part name.
+pub(crate) fn find_part(
+    file: &Path,
+    name: &str,
+    part: Option<&Path>,
+) -> Result<PathBuf, VerifyFileError> {
+    match part {
+        Some(p) => Ok(p.to_path_buf()),
+        None if is_part_name(name) => Ok(part_path(file, name)),
+        None => Err(VerifyFileError::NotAPartName {
+            file: file.to_path_buf(),
+            name: name.to_string(),
+        }),
+    }
+}
+
+/// Why a file could not be checked. (What a check finds — a plan that does not orient the
+/// part, a stated field that differs — is its outcome, not an error.)
+#[derive(Debug, thiserror::Error)]
+pub enum VerifyFileError {
+    /// The strategy file could not be read or is not one.
+    #[error(transparent)]
+    ReadPlan(#[from] StrategyFileError),
+    /// The design file could not be read or is not one.
+    #[error(transparent)]
+    ReadDesign(#[from] DesignFileError),
+    /// The strategy file does not state a valid plan.
+    #[error("{}: {error}", file.display())]
+    InvalidPlan {
+        /// The strategy file.
+        file: PathBuf,
+        /// What is wrong with it.
+        error: PlanError,
+    },
+    /// No part file was given and the file's field `part` is not a part name
+    /// ([`is_part_name`]).
+    #[error("{}: field `part`: {name:?} is not a part name", file.display())]
+    NotAPartName {
+        /// The strategy or design file.
+        file: PathBuf,
+        /// Its field `part`.
+        name: String,
+    },
+    /// The part file could not be loaded.
+    #[error(transparent)]
+    Part(#[from] PartFileError),
+    /// The part's geometry is not the one the file was made for.
+    #[error(
+        "{}: geometry hash differs: the file was made for geometry {planned} but {} has \
+         {found}",
+        file.display(),
+        part.display()
+    )]
+    GeometryMismatch {
+        /// The strategy or design file.
+        file: PathBuf,
+        /// The part file.
+        part: PathBuf,
+        /// The hash the file states.
+        planned: String,
+        /// The part's hash.
+        found: String,
+    },
+    /// The replay failed.
+    #[error("{}: {error}", file.display())]
+    Replay {
+        /// The strategy file.
+        file: PathBuf,
+        /// Why.
+        error: PlanError,
+    },
+    /// The file's simulated evidence cannot be recomputed (it asks for too many runs).
+    #[error("{}: {message}", file.display())]
+    Evidence {
+        /// The strategy file.
+        file: PathBuf,
+        /// Why, naming the field.
+        message: String,
+    },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::PlanKind;
+
+    #[test]
+    fn the_kind_tag_names_the_file_kind_wherever_it_stands() {
+        assert_eq!(
+            file_kind("// c\n(part: \"a\", kind: squeeze, steps: [])"),
+            Some(FileKind::Plan(PlanKind::Squeeze))
+        );
+        assert_eq!(
+            file_kind("(kind: push_grasp)"),
+            Some(FileKind::Plan(PlanKind::PushGrasp))
+        );
+        assert_eq!(
+            file_kind("(part: \"a\", kind: fences, fences: [(side: left)])"),
+            Some(FileKind::Fences)
+        );
+        assert_eq!(
+            file_kind("(part: \"a\", kind: \"fences\", fences: [(side: left)])"),
+            Some(FileKind::Fences)
+        );
+        assert_eq!(file_kind("(kind: \"grasp\")"), None);
+        assert_eq!(file_kind("(kind: wobble)"), None);
+        assert_eq!(file_kind("not ron"), None);
+    }
+
+    #[test]
+    fn an_untagged_file_is_of_the_kind_its_name_says() {
+        let dir = tempfile::tempdir().unwrap();
+        let design = dir.path().join("x.fences.ron");
+        std::fs::write(&design, "(").unwrap();
+        assert_eq!(kind_of_file(&design), FileKind::Fences);
+        let grasp = dir.path().join("x.push-grasp.ron");
+        assert_eq!(kind_of_file(&grasp), FileKind::Plan(PlanKind::PushGrasp));
+        assert_eq!(
+            kind_of_file(&dir.path().join("x.ron")),
+            FileKind::Plan(PlanKind::Push)
+        );
+    }
+
+    #[test]
+    fn a_file_of_another_part_is_a_geometry_mismatch() {
+        let tol = Tolerances::default();
+        let square = Path::new("parts/square.ron");
+        for file in [
+            "strategies/rectangle.push.ron",
+            "strategies/rectangle.fences.ron",
+        ] {
+            let e = check_file(Path::new(file), Some(square), &DxfOptions::default(), &tol)
+                .unwrap_err();
+            assert!(
+                matches!(&e, VerifyFileError::GeometryMismatch { part, .. } if part == square),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_path_for_a_part_name_is_no_part_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = std::fs::read_to_string("strategies/square.push.ron").unwrap();
+        let file = dir.path().join("x.push.ron");
+        std::fs::write(
+            &file,
+            text.replace("part: \"square\"", "part: \"../square\""),
+        )
+        .unwrap();
+        let e =
+            check_file(&file, None, &DxfOptions::default(), &Tolerances::default()).unwrap_err();
+        assert!(
+            matches!(&e, VerifyFileError::NotAPartName { name, .. } if name == "../square"),
+            "{e}"
+        );
+    }
+}
