@@ -6,7 +6,7 @@
 //! entries in a deterministic order: every plan kind's, part files sorted by path and then
 //! kinds as given, then the fence designs', by part), each through its job
 //! ([`crate::job`]: plan, exact replay, evidence, envelope); a bad part, or a part with no
-//! plan, becomes a [`CatalogFailure`] and does not stop the rest. [`sync_catalog`] then
+//! plan, becomes a [`JobFailure`] and does not stop the rest. [`sync_catalog`] then
 //! writes (atomically, and only what changed), retracts or checks each file with
 //! [`crate::job::sync::sync_file`] and finds the files that belong to no part.
 //!
@@ -22,14 +22,16 @@ use rayon::prelude::*;
 use thiserror::Error as ThisError;
 
 use crate::action::kind::FileKind;
-use crate::fences::FenceDesign;
-use crate::geometry::polygon::Part;
-use crate::job::envelope::{check_part_name, file_name, stem};
+use crate::job::envelope::{file_name, stem};
 use crate::job::fences::FenceJob;
-use crate::job::plans::{PlanJob, PlanStrategyError, PlannedStrategy};
+use crate::job::plans::PlanJob;
 use crate::job::sync::{orphans, sync_file, FileState, SyncMode, Wanted};
 use crate::plan::PlanKind;
 use crate::planners::options::PlanOptions;
+
+/// A job of a catalog, the planned file of an entry, and why an entry has none: see
+/// [`crate::job::run`].
+pub use crate::job::run::{plan_job, Job, JobFailure, Planned, PlannedFile};
 
 /// What to plan for each part of a catalog, and the header of the files.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,32 +44,13 @@ pub struct CatalogOptions {
     pub header: String,
     /// Simulated runs of each plan's Monte-Carlo evidence ([`crate::evidence`]; seed
     /// [`crate::evidence::default_seed`]); 0 for none. A plan whose evidence fails is
-    /// refused ([`CatalogFailure::Evidence`]).
+    /// refused ([`JobFailure::Evidence`]).
     pub evidence_runs: usize,
     /// The DXF loader's options, for `*.dxf` part files.
     pub dxf: crate::io::dxf::DxfOptions,
     /// Fence designs for every part too (`<stem>.fences.ron`), after the plan kinds;
     /// `None` for none.
     pub fences: Option<FenceJob>,
-}
-
-/// A job of a catalog: one output file of a part ([`crate::job`]).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Job {
-    /// A strategy file of a plan kind.
-    Plan(PlanJob),
-    /// A fence design.
-    Fences(FenceJob),
-}
-
-impl Job {
-    /// The kind of its files.
-    pub fn kind(&self) -> FileKind {
-        match self {
-            Job::Plan(j) => j.file_kind(),
-            Job::Fences(j) => j.file_kind(),
-        }
-    }
 }
 
 impl CatalogOptions {
@@ -116,130 +99,6 @@ pub struct CatalogProgress {
     pub part_file: PathBuf,
 }
 
-/// Why a catalog entry has no strategy file.
-#[derive(Debug, Clone, PartialEq, ThisError)]
-pub enum CatalogFailure {
-    /// The part file could not be read or is invalid.
-    #[error("{message}")]
-    BadPart {
-        /// The part-file error, in words.
-        message: String,
-    },
-    /// The part's name differs from its file's stem.
-    #[error("{path}: the part's name {name:?} differs from the file name {stem:?}", path = path.display())]
-    NameMismatch {
-        /// The part file.
-        path: PathBuf,
-        /// The part's name.
-        name: String,
-        /// The file's stem.
-        stem: String,
-    },
-    /// The planner found no plan (`unorientable`: no plan exists) or failed.
-    #[error("{path}: {kind} plan: {message}", path = path.display(), kind = kind.name())]
-    Plan {
-        /// The part file.
-        path: PathBuf,
-        /// The plan kind.
-        kind: PlanKind,
-        /// The planner's error, in words.
-        message: String,
-        /// Whether this is the normal outcome "no plan exists".
-        unorientable: bool,
-    },
-    /// The plan did not replay exactly (a bug).
-    #[error("{path}: internal error: the {kind} plan did not verify", path = path.display(), kind = kind.name())]
-    NotVerified {
-        /// The part file.
-        path: PathBuf,
-        /// The plan kind.
-        kind: PlanKind,
-    },
-    /// The simulator's evidence contradicts the plan (a failed run or a simulated travel
-    /// above the guaranteed one): a bug, or a knife edge the bounds missed.
-    #[error("{path}: the {kind} plan's simulated evidence fails: {message}", path = path.display(), kind = kind.name())]
-    Evidence {
-        /// The part file.
-        path: PathBuf,
-        /// The plan kind.
-        kind: PlanKind,
-        /// The first failure, in words.
-        message: String,
-    },
-    /// No fence design fits the part's belt (a normal outcome, like no plan).
-    #[error("{message}")]
-    NoDesign {
-        /// The designer's reason, in words.
-        message: String,
-    },
-    /// The fence designer failed (other than "no design fits").
-    #[error("{message}")]
-    Design {
-        /// The designer's error, in words.
-        message: String,
-    },
-    /// The file could not be rendered.
-    #[error("{message}")]
-    Render {
-        /// The serializer's error, in words.
-        message: String,
-    },
-}
-
-impl CatalogFailure {
-    /// Whether this is the normal outcome "no plan (or design) exists": its file is
-    /// retracted.
-    pub fn is_no_plan(&self) -> bool {
-        matches!(
-            self,
-            CatalogFailure::Plan {
-                unorientable: true,
-                ..
-            } | CatalogFailure::NoDesign { .. }
-        )
-    }
-}
-
-/// What a job planned for a catalog entry.
-#[derive(Debug, Clone)]
-pub enum Planned {
-    /// A verified plan and its strategy file.
-    Strategy(PlannedStrategy),
-    /// A verified fence design.
-    Design(FenceDesign),
-}
-
-/// A verified plan (or design) of a catalog entry and its file.
-#[derive(Debug, Clone)]
-pub struct PlannedFile {
-    /// What was planned.
-    pub planned: Planned,
-    /// The file's text.
-    pub text: String,
-}
-
-impl PlannedFile {
-    /// Whether the search and Goldberg's algorithm gave plans of different lengths (both
-    /// should be optimal, so this deserves a warning).
-    pub fn planners_disagree(&self) -> bool {
-        match &self.planned {
-            Planned::Strategy(s) => s
-                .plan
-                .goldberg_steps
-                .is_some_and(|g| g != s.plan.plan.steps.len()),
-            Planned::Design(_) => false,
-        }
-    }
-
-    /// The plan's number of steps (a design's number of fences).
-    pub fn steps(&self) -> usize {
-        match &self.planned {
-            Planned::Strategy(s) => s.file.steps.len(),
-            Planned::Design(d) => d.fences.len(),
-        }
-    }
-}
-
 /// One (part file, kind) of a catalog: the output file's name and its content, or why there
 /// is none.
 #[derive(Debug, Clone)]
@@ -251,11 +110,11 @@ pub struct CatalogEntry {
     /// The output file's name, `<stem>.<kind>.ron`.
     pub file_name: String,
     /// The planned file, or why there is none.
-    pub outcome: Result<PlannedFile, CatalogFailure>,
+    pub outcome: Result<PlannedFile, JobFailure>,
 }
 
 /// Errors of planning or syncing a catalog as a whole (a single part's failure is a
-/// [`CatalogFailure`] in its entry instead).
+/// [`JobFailure`] in its entry instead).
 #[derive(Debug, ThisError)]
 pub enum CatalogError {
     /// The parts folder could not be listed.
@@ -408,7 +267,7 @@ fn plan_one(path: &Path, jobs: &[Job], opts: &CatalogOptions) -> Vec<CatalogEntr
     let part = match crate::io::load_part_opts(path, &opts.plan.tolerances, &opts.dxf) {
         Ok(p) => p,
         Err(e) => {
-            let failure = CatalogFailure::BadPart {
+            let failure = JobFailure::BadPart {
                 message: format!("{e:#}"),
             };
             return jobs
@@ -420,80 +279,6 @@ fn plan_one(path: &Path, jobs: &[Job], opts: &CatalogOptions) -> Vec<CatalogEntr
     jobs.iter()
         .map(|j| entry(j.kind(), plan_job(path, &part, j, &opts.header)))
         .collect()
-}
-
-/// Plans the part `part`, read from `path`, with `job`, and renders its file headed by
-/// `header`: the one pipeline of every catalog entry (and of each file of a batch).
-///
-/// # Errors
-///
-/// [`CatalogFailure`]: the part named unlike its file, no plan (or design), a plan that
-/// does not verify or whose evidence fails, a designer error, a file that cannot be
-/// rendered.
-pub fn plan_job(
-    path: &Path,
-    part: &Part,
-    job: &Job,
-    header: &str,
-) -> Result<PlannedFile, CatalogFailure> {
-    check_part_name(path, part).map_err(|e| CatalogFailure::NameMismatch {
-        path: e.path,
-        name: e.name,
-        stem: e.stem,
-    })?;
-    let render = |e: &dyn std::fmt::Display| CatalogFailure::Render {
-        message: format!("{e:#}"),
-    };
-    match job {
-        Job::Plan(j) => {
-            let kind = j.kind;
-            let planned = j.plan(part).map_err(|e| plan_failure(path, kind, e))?;
-            let text = j.render(&planned, header).map_err(|e| render(&e))?;
-            Ok(PlannedFile {
-                planned: Planned::Strategy(planned),
-                text,
-            })
-        }
-        Job::Fences(j) => {
-            let design = j.plan(part).map_err(|e| {
-                let message = e.to_string();
-                if e.is_no_design() {
-                    CatalogFailure::NoDesign { message }
-                } else {
-                    CatalogFailure::Design { message }
-                }
-            })?;
-            let text = j.render(&design, header).map_err(|e| render(&e))?;
-            Ok(PlannedFile {
-                planned: Planned::Design(design),
-                text,
-            })
-        }
-    }
-}
-
-fn plan_failure(path: &Path, kind: PlanKind, e: PlanStrategyError) -> CatalogFailure {
-    let path = path.to_path_buf();
-    match e {
-        PlanStrategyError::Plan(e) => CatalogFailure::Plan {
-            path,
-            kind,
-            message: e.to_string(),
-            unorientable: matches!(e, crate::plan::error::PlanError::Unorientable { .. }),
-        },
-        PlanStrategyError::NotVerified { .. } => CatalogFailure::NotVerified { path, kind },
-        PlanStrategyError::StatedPlan(e) => CatalogFailure::Render {
-            message: format!("{}: {e}", path.display()),
-        },
-        PlanStrategyError::Evidence { evidence: ev } => CatalogFailure::Evidence {
-            path,
-            kind,
-            message: ev
-                .first_failure
-                .clone()
-                .unwrap_or_else(|| format!("largest simulated/guaranteed ratio {}", ev.max_ratio)),
-        },
-    }
 }
 
 /// An output file that [`sync_catalog`] wrote, removed or would.
@@ -681,12 +466,12 @@ mod tests {
         );
         assert!(matches!(
             entries[0].outcome,
-            Err(CatalogFailure::NameMismatch { .. })
+            Err(JobFailure::NameMismatch { .. })
         ));
         assert!(entries[3].outcome.is_ok() && entries[4].outcome.is_ok());
         assert!(matches!(
             entries[6].outcome,
-            Err(CatalogFailure::BadPart { .. })
+            Err(JobFailure::BadPart { .. })
         ));
     }
 

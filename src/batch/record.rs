@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::batch::fences::stats::FenceStats;
-use crate::catalog::CatalogFailure;
+use crate::job::run::JobFailure;
 
 /// What happened to one plan kind of a part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -56,15 +56,15 @@ impl FailureReason {
 }
 
 /// The reason word of a catalog failure that is not "no plan exists".
-pub(crate) fn reason_of(f: &CatalogFailure) -> FailureReason {
+pub(crate) fn reason_of(f: &JobFailure) -> FailureReason {
     match f {
-        CatalogFailure::BadPart { .. } => FailureReason::BadPart,
-        CatalogFailure::NameMismatch { .. } => FailureReason::BadName,
-        CatalogFailure::Plan { .. } | CatalogFailure::NoDesign { .. } => FailureReason::Planner,
-        CatalogFailure::Design { .. } => FailureReason::Planner,
-        CatalogFailure::NotVerified { .. } => FailureReason::NotVerified,
-        CatalogFailure::Evidence { .. } => FailureReason::Evidence,
-        CatalogFailure::Render { .. } => FailureReason::Write,
+        JobFailure::BadPart { .. } => FailureReason::BadPart,
+        JobFailure::NameMismatch { .. } => FailureReason::BadName,
+        JobFailure::Plan { .. } | JobFailure::NoDesign { .. } => FailureReason::Planner,
+        JobFailure::Design { .. } => FailureReason::Planner,
+        JobFailure::NotVerified { .. } => FailureReason::NotVerified,
+        JobFailure::Evidence { .. } => FailureReason::Evidence,
+        JobFailure::Render { .. } => FailureReason::Write,
     }
 }
 

@@ -17,11 +17,11 @@ use crate::batch::options::BatchOptions;
 use crate::batch::record::{reason_of, FailureReason, PartRecord, PlanRecord, PlanState};
 use crate::batch::report::{BatchReport, BatchSummary, REPORT_FORMAT};
 use crate::batch::walk::{scan, WalkItem, Walker};
-use crate::catalog::{plan_job, Job};
 use crate::geometry::polygon::Part;
 use crate::hash::stable_hash;
 use crate::job::envelope::{check_part_name, file_name};
 use crate::job::plans::PlanJob;
+use crate::job::run::{plan_job, Job};
 use crate::job::sync::{sync_file, SyncMode, Wanted};
 
 /// Progress of [`run_batch`], once per part.

@@ -17,7 +17,8 @@ use crate::fences::{design, diameter, Belt, DesignOptions, FenceDesign, FenceErr
 use crate::geometry::polygon::Part;
 use crate::hash::stable_hash;
 use crate::job::envelope::{same_envelope, states_fingerprint};
-use crate::job::verify::{find_part, VerifyFileError};
+use crate::job::error::VerifyFileError;
+use crate::job::part_path::find_part;
 use crate::tol::{Tolerances, FENCE_ANGLE_LIMIT_SLACK_DEG};
 use crate::verify::fences::DesignMismatch;
 
@@ -194,7 +195,7 @@ impl DesignFileCheck {
 }
 
 /// Reads the design file `path`, loads its part (`part`, else
-/// [`part_path`](crate::job::verify::part_path) of the design's part name; DXF with the
+/// [`part_path`](crate::job::part_path::part_path) of the design's part name; DXF with the
 /// default options) and recomputes every stated field
 /// ([`crate::verify::fences::verify_design`], the simulation rerun with its seed).
 ///

@@ -29,7 +29,7 @@
 //! every caller would still match on the kind to report it; the step-function plan kinds,
 //! which do share all of that, are one job type parameterised by [`crate::plan::PlanKind`]
 //! ([`plans::PlanJob`]). The catalog lists its jobs as a closed enum
-//! ([`crate::catalog::Job`]), matched in one place per step, so a kind that is not wired
+//! ([`run::Job`]), matched in one place per step, so a kind that is not wired
 //! fails to compile there.
 //!
 //! # Adding a request kind
@@ -41,7 +41,7 @@
 //!    `src/fences/file.rs`, the check `src/verify/fences.rs`);
 //! 2. its job, `src/job/<kind>.rs` (fences: `src/job/fences.rs`): plan, render, current,
 //!    check; a variant of [`crate::action::FileKind`] in `src/action/kind.rs` for its tag;
-//!    and its arms in the job enum of `src/catalog.rs` and in [`verify::check_file`];
+//!    and its arms in the job enum of `src/job/run.rs` and in [`verify::check_file`];
 //! 3. its flags, in the binary (fences: `src/bin/pushplan/fences.rs` for `pushplan plan
 //!    fences`, the belt flags of `src/bin/pushplan/flags.rs`, `--kinds fences` in
 //!    `src/bin/pushplan/batch.rs`);
@@ -51,7 +51,10 @@
 //! variant (the module docs of [`crate::action`] say how), planned by [`plans::PlanJob`].
 
 pub mod envelope;
+pub mod error;
 pub mod fences;
+pub mod part_path;
 pub mod plans;
+pub mod run;
 pub mod sync;
 pub mod verify;

@@ -11,7 +11,8 @@ use crate::evidence::{Evidence, EvidenceCheck};
 use crate::geometry::polygon::Part;
 use crate::io::dxf::DxfOptions;
 use crate::job::envelope::{same_envelope, states_fingerprint};
-use crate::job::verify::{find_part, VerifyFileError};
+use crate::job::error::VerifyFileError;
+use crate::job::part_path::find_part;
 use crate::plan::error::PlanError;
 use crate::plan::{PlanKind, StrategyFile};
 use crate::planners::options::PlanOptions;
@@ -211,7 +212,7 @@ pub fn verified(check: &StrategyCheck, evidence: Option<&EvidenceCheck>) -> bool
 }
 
 /// Reads the strategy file `path`, loads its part (`part`, else
-/// [`part_path`](crate::job::verify::part_path) of the file's part name; DXF with `dxf`),
+/// [`part_path`](crate::job::part_path::part_path) of the file's part name; DXF with `dxf`),
 /// replays it and recomputes every stated field ([`verify_strategy`]) and its simulated
 /// evidence ([`crate::evidence::check`]).
 ///

@@ -1,20 +1,16 @@
 //! `pushplan verify FILE` through the jobs: the file's kind from its own `kind` tag
 //! ([`file_kind`]), then the check of that kind's job ([`check_file`]:
-//! [`check_plan_file`] or [`check_design_file`]); where a file's part is ([`part_path`]);
-//! and why a file could not be checked ([`VerifyFileError`]).
+//! [`check_plan_file`] or [`check_design_file`]).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Deserialize;
 
 use crate::action::kind::FileKind;
-use crate::fences::file::DesignFileError;
 use crate::io::dxf::DxfOptions;
-use crate::io::error::PartFileError;
+use crate::job::error::VerifyFileError;
 use crate::job::fences::{check_design_file, DesignFileCheck};
 use crate::job::plans::{check_plan_file, PlanFileCheck};
-use crate::plan::error::PlanError;
-use crate::strategy::StrategyFileError;
 use crate::tol::Tolerances;
 
 /// The kind of the output file whose RON text is `text`, read from its `kind` field alone
@@ -76,9 +72,9 @@ pub fn kind_of_file(file: &Path) -> FileKind {
 #[derive(Debug, Clone)]
 pub enum FileCheck {
     /// A strategy file replayed ([`check_plan_file`]).
-    Plan(PlanFileCheck),
+    Plan(Box<PlanFileCheck>),
     /// A fence design recomputed ([`check_design_file`]).
-    Design(DesignFileCheck),
+    Design(Box<DesignFileCheck>),
 }
 
 impl FileCheck {
@@ -93,8 +89,8 @@ impl FileCheck {
 
 /// Checks the file `path` with the job of its kind ([`kind_of_file`]): a strategy file
 /// with [`check_plan_file`] (`dxf` for a DXF part), a fence design with
-/// [`check_design_file`]. `part` is the part file, else [`part_path`] of the file's part
-/// name.
+/// [`check_design_file`]. `part` is the part file, else
+/// [`part_path`](crate::job::part_path::part_path) of the file's part name.
 ///
 /// # Errors
 ///
@@ -115,133 +111,13 @@ pub fn check_file(
     tol: &Tolerances,
 ) -> Result<FileCheck, VerifyFileError> {
     match kind_of_file(path) {
-        FileKind::Plan(_) => check_plan_file(path, part, dxf, tol).map(FileCheck::Plan),
-        FileKind::Fences => check_design_file(path, part, tol).map(FileCheck::Design),
+        FileKind::Plan(_) => {
+            check_plan_file(path, part, dxf, tol).map(|c| FileCheck::Plan(Box::new(c)))
+        }
+        FileKind::Fences => {
+            check_design_file(path, part, tol).map(|c| FileCheck::Design(Box::new(c)))
+        }
     }
-}
-
-/// Whether the field `part` of a file, `name`, is a part name: a file stem in `parts/`,
-/// so that the default lookup `parts/<name>.ron` ([`part_path`]) stays in `parts/` — not
-/// empty, `.` or `..`, not absolute, without a path separator.
-///
-/// # Examples
-///
-/// ```
-/// use pushplan::job::verify::is_part_name;
-///
-/// assert!(is_part_name("rectangle"));
-/// for bad in ["", ".", "..", "/etc/passwd", "../x", "a/b", "a\\b"] {
-///     assert!(!is_part_name(bad), "{bad:?}");
-/// }
-/// ```
-pub fn is_part_name(name: &str) -> bool {
-    use std::path::Component;
-    let mut components = Path::new(name).components();
-    let single = matches!(
-        (components.next(), components.next()),
-        (Some(Component::Normal(_)), None)
-    );
-    single && !name.contains(['/', '\\'])
-}
-
-/// The part file of a strategy file or design `file` made for the part `name`, when none
-/// is given: `parts/<name>.ron` in the folder above the file's folder (the layout of
-/// `parts/` beside `strategies/`, [`crate::verify::default_part_path`]), or, when that
-/// does not exist, `parts/<name>.ron` in the current directory (a file written elsewhere,
-/// e.g. `-o /tmp/design.ron`, from the folder holding `parts/`).
-pub fn part_path(file: &Path, name: &str) -> PathBuf {
-    let beside = crate::verify::default_part_path(file, name);
-    if beside.exists() {
-        return beside;
-    }
-    let here = Path::new("parts").join(format!("{name}.ron"));
-    if here.is_file() {
-        here
-    } else {
-        beside
-    }
-}
-
-/// The part file of `file`, whose field `part` is `name`: `part` when given, else
-/// [`part_path`] of a valid part name.
-pub(crate) fn find_part(
-    file: &Path,
-    name: &str,
-    part: Option<&Path>,
-) -> Result<PathBuf, VerifyFileError> {
-    match part {
-        Some(p) => Ok(p.to_path_buf()),
-        None if is_part_name(name) => Ok(part_path(file, name)),
-        None => Err(VerifyFileError::NotAPartName {
-            file: file.to_path_buf(),
-            name: name.to_string(),
-        }),
-    }
-}
-
-/// Why a file could not be checked. (What a check finds — a plan that does not orient the
-/// part, a stated field that differs — is its outcome, not an error.)
-#[derive(Debug, thiserror::Error)]
-pub enum VerifyFileError {
-    /// The strategy file could not be read or is not one.
-    #[error(transparent)]
-    ReadPlan(#[from] StrategyFileError),
-    /// The design file could not be read or is not one.
-    #[error(transparent)]
-    ReadDesign(#[from] DesignFileError),
-    /// The strategy file does not state a valid plan.
-    #[error("{}: {error}", file.display())]
-    InvalidPlan {
-        /// The strategy file.
-        file: PathBuf,
-        /// What is wrong with it.
-        error: PlanError,
-    },
-    /// No part file was given and the file's field `part` is not a part name
-    /// ([`is_part_name`]).
-    #[error("{}: field `part`: {name:?} is not a part name", file.display())]
-    NotAPartName {
-        /// The strategy or design file.
-        file: PathBuf,
-        /// Its field `part`.
-        name: String,
-    },
-    /// The part file could not be loaded.
-    #[error(transparent)]
-    Part(#[from] PartFileError),
-    /// The part's geometry is not the one the file was made for.
-    #[error(
-        "{}: geometry hash differs: the file was made for geometry {planned} but {} has \
-         {found}",
-        file.display(),
-        part.display()
-    )]
-    GeometryMismatch {
-        /// The strategy or design file.
-        file: PathBuf,
-        /// The part file.
-        part: PathBuf,
-        /// The hash the file states.
-        planned: String,
-        /// The part's hash.
-        found: String,
-    },
-    /// The replay failed.
-    #[error("{}: {error}", file.display())]
-    Replay {
-        /// The strategy file.
-        file: PathBuf,
-        /// Why.
-        error: PlanError,
-    },
-    /// The file's simulated evidence cannot be recomputed (it asks for too many runs).
-    #[error("{}: {message}", file.display())]
-    Evidence {
-        /// The strategy file.
-        file: PathBuf,
-        /// Why, naming the field.
-        message: String,
-    },
 }
 
 #[cfg(test)]

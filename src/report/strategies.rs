@@ -144,18 +144,19 @@ impl StrategiesReport {
 mod tests {
     use super::*;
     use crate::action::kind::FileKind;
-    use crate::catalog::{CatalogFailure, FileSync};
+    use crate::catalog::FileSync;
+    use crate::job::run::JobFailure;
     use std::path::PathBuf;
 
-    fn entry(kind: FileKind, outcome: Result<(), CatalogFailure>) -> CatalogEntry {
+    fn entry(kind: FileKind, outcome: Result<(), JobFailure>) -> CatalogEntry {
         CatalogEntry {
             part_file: PathBuf::from("parts/a.ron"),
             kind,
             file_name: format!("a.{}.ron", kind.name()),
-            outcome: outcome.map(|()| crate::catalog::PlannedFile {
-                planned: crate::catalog::Planned::Design(
+            outcome: outcome.map(|()| crate::job::run::PlannedFile {
+                planned: crate::job::run::Planned::Design(Box::new(
                     crate::fences::file::read("strategies/square.fences.ron").unwrap(),
-                ),
+                )),
                 text: String::new(),
             }),
         }
@@ -181,7 +182,7 @@ mod tests {
         assert_eq!((synced.state, synced.was), ("written", Some("stale")));
         let none = entry(
             FileKind::Fences,
-            Err(CatalogFailure::NoDesign {
+            Err(JobFailure::NoDesign {
                 message: "too narrow".into(),
             }),
         );

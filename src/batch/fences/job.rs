@@ -6,11 +6,11 @@ use std::path::Path;
 use crate::action::kind::FileKind;
 use crate::batch::fences::stats::FenceStats;
 use crate::batch::record::{FailureReason, PlanRecord, PlanState};
-use crate::catalog::{plan_job, CatalogFailure, Job, Planned};
 use crate::fences::file;
 use crate::geometry::polygon::Part;
 use crate::job::envelope;
 use crate::job::fences::FenceJob;
+use crate::job::run::{plan_job, Job, JobFailure, Planned};
 use crate::job::sync::{sync_file, SyncMode, Wanted};
 
 /// The name of the fence job in `--kinds`, the report and the file names
@@ -72,7 +72,7 @@ pub fn design_part(
                 }
             }
         }
-        Err(CatalogFailure::NoDesign { message }) => {
+        Err(JobFailure::NoDesign { message }) => {
             rec.state = PlanState::NoPlan;
             let msg = format!("{name}: {message}");
             // No file may claim a design that does not exist.
@@ -84,7 +84,7 @@ pub fn design_part(
             }
             rec.message = Some(msg);
         }
-        Err(CatalogFailure::Design { message }) => {
+        Err(JobFailure::Design { message }) => {
             rec.reason = Some(FailureReason::Planner);
             rec.message = Some(format!("{name}: designing fences: {message}"));
         }

@@ -89,7 +89,7 @@ pub fn run(args: &StrategiesArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
     for e in &entries {
         if let Ok(planned) = &e.outcome {
-            if let pushplan::catalog::Planned::Strategy(s) = &planned.planned {
+            if let pushplan::job::run::Planned::Strategy(s) = &planned.planned {
                 if planned.planners_disagree() {
                     warn_line(format_args!(
                         "warning: {}: {}: {}",

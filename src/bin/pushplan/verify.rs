@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pushplan::evidence::EvidenceCheck;
+use pushplan::job::error::VerifyFileError;
 use pushplan::job::fences::DesignFileCheck;
-use pushplan::job::verify::{check_file, kind_of_file, FileCheck, VerifyFileError};
+use pushplan::job::verify::{check_file, kind_of_file, FileCheck};
 use pushplan::plan::StrategyFile;
 use pushplan::verify::{FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
@@ -46,7 +47,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     let c = check_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
         .map_err(|e| verify_error(e, design))?;
     let c = match c {
-        FileCheck::Plan(c) => c,
+        FileCheck::Plan(c) => *c,
         FileCheck::Design(c) => return verify_design(args, &c),
     };
     let ok = c.is_verified();
