@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::batch::fences::stats::FenceStats;
+use crate::job::run::JobFailure;
 
 /// What happened to one plan kind of a part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,6 +52,19 @@ impl FailureReason {
             FailureReason::Evidence => "evidence",
             FailureReason::Write => "write",
         }
+    }
+}
+
+/// The reason word of a catalog failure that is not "no plan exists".
+pub(crate) fn reason_of(f: &JobFailure) -> FailureReason {
+    match f {
+        JobFailure::BadPart { .. } => FailureReason::BadPart,
+        JobFailure::NameMismatch { .. } => FailureReason::BadName,
+        JobFailure::Plan { .. } | JobFailure::NoDesign { .. } => FailureReason::Planner,
+        JobFailure::Design { .. } => FailureReason::Planner,
+        JobFailure::NotVerified { .. } => FailureReason::NotVerified,
+        JobFailure::Evidence { .. } => FailureReason::Evidence,
+        JobFailure::Render { .. } => FailureReason::Write,
     }
 }
 
