@@ -36,6 +36,7 @@ pub mod locus;
 pub mod sample;
 pub mod simulate;
 pub mod step;
+pub mod stepper;
 pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};

@@ -56,11 +56,11 @@
 //! the disk bounds the polygon's locus with room to spare. The rectangle at 20° from flush,
 //! whose corners lie on the circumscribed disk, reaches 0.966 with corner supports.
 
-use crate::math::Vec2;
-use crate::mechanics::cor::cor_from;
+use crate::math::{rotate_sc, Vec2};
 use crate::mechanics::distance::DiskFence;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::step::StepFunction;
+use crate::mechanics::stepper::{self, Frame, StepFailure};
 use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::{angle, tol};
@@ -117,10 +117,6 @@ pub struct Simulation {
     pub trace: Vec<(f64, f64)>,
 }
 
-fn rot(v: Vec2, c: f64, s: f64) -> Vec2 {
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
 fn bad(name: &'static str, requirement: &'static str, value: f64) -> MechanicsError {
     MechanicsError::InvalidParameter {
         name,
@@ -129,10 +125,110 @@ fn bad(name: &'static str, requirement: &'static str, value: f64) -> MechanicsEr
     }
 }
 
+/// The paper frame of the stepper: the fence `n⃗·q = d` advances, the part's CM starts at
+/// the origin; records the trace when asked.
+struct PaperFrame<'a> {
+    body: &'a [Vec2],
+    alpha: f64,
+    n: Vec2,
+    /// The fence offset.
+    d: f64,
+    theta0: f64,
+    trace: Option<Vec<(f64, f64)>>,
+}
+
+impl PaperFrame<'_> {
+    /// The fence offset touching the body: `min over vertices of n⃗·p`.
+    fn touch(&self, p: Vec2, th: f64) -> f64 {
+        let (s, c) = th.sin_cos();
+        self.body
+            .iter()
+            .map(|v| self.n.dot(&(p + rotate_sc(*v, s, c))))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+impl Frame for PaperFrame<'_> {
+    type Error = MechanicsError;
+    fn body(&self) -> &[Vec2] {
+        self.body
+    }
+    fn face_angle(&self) -> f64 {
+        self.alpha
+    }
+    fn heights(&self, p: Vec2, th: f64) -> Vec<f64> {
+        let (s, c) = th.sin_cos();
+        self.body
+            .iter()
+            .map(|v| self.n.dot(&(p + rotate_sc(*v, s, c))))
+            .collect()
+    }
+    fn torque(&self, j: usize, th: f64) -> f64 {
+        // Paper-frame α⃗·c of body vertex j at orientation Θ, u(α − Θ)·h_j: the part turns
+        // clockwise when it is positive.
+        -angle::unit(self.alpha - th).dot(&self.body[j])
+    }
+    fn facing_normal(&self, th: f64) -> f64 {
+        self.alpha + FRAC_PI_2 - th
+    }
+    fn edge_normal(&self, e: usize) -> f64 {
+        let m = self.body.len();
+        let dv = self.body[(e + 1) % m] - self.body[e];
+        dv.y.atan2(dv.x) - FRAC_PI_2
+    }
+    fn catch_up(&mut self, p: &mut Vec2, th: f64) -> f64 {
+        let d1 = self.touch(*p, th);
+        let advance = (d1 - self.d) / self.alpha.sin();
+        self.d = d1;
+        advance
+    }
+    fn observe(
+        &mut self,
+        _: usize,
+        _: Vec2,
+        _: f64,
+        turned: f64,
+        advance: f64,
+    ) -> Result<(), MechanicsError> {
+        if let Some(t) = &mut self.trace {
+            t.push((turned, advance));
+        }
+        Ok(())
+    }
+    fn switched(&mut self, _: usize, _: Vec2, _: f64) -> Result<(), MechanicsError> {
+        Ok(())
+    }
+    fn fail(&self, failure: StepFailure) -> MechanicsError {
+        match failure {
+            StepFailure::ManyContacts => bad(
+                "orientation",
+                "a start with one contact vertex or one flush edge",
+                self.theta0,
+            ),
+            StepFailure::UnstableEquilibrium => bad(
+                "orientation",
+                "not at an unstable equilibrium (a vertex pointing straight at the fence)",
+                self.theta0,
+            ),
+            StepFailure::Cor(e) => e,
+            StepFailure::NoTorque { theta } => bad(
+                "orientation",
+                "a contact whose force has a torque about the CM",
+                theta,
+            ),
+            StepFailure::NoConvergence { steps } => MechanicsError::NoConvergence {
+                solver: "alignment simulator",
+                reason: format!("no stable edge after {steps} steps"),
+            },
+        }
+    }
+}
+
 /// Simulates a push of a body whose contact candidates are `body` (the convex hull about the
 /// CM, counter-clockwise, in the body frame; a single point for the disk geometry), supported
 /// by `support` (body frame), starting at paper-frame orientation `theta0` against a fence at
-/// face angle `alpha`. The fence starts touching the body.
+/// face angle `alpha`. The fence starts touching the body. The steps are the stepper's
+/// ([`crate::mechanics::stepper::push`]) in the paper frame.
 ///
 /// # Errors
 ///
@@ -177,182 +273,33 @@ pub fn simulate(
         Stop::Rotation(r) => r,
         Stop::StableEdge => f64::INFINITY,
     };
-    let scale = body.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let eps = tol.length * scale;
-    let n = Vec2::new(alpha.sin(), -alpha.cos());
-    // Paper-frame α⃗·c of body vertex j at orientation Θ: u(α − Θ)·h_j.
-    let adc = |j: usize, th: f64| angle::unit(alpha - th).dot(&body[j]);
-    let touch = |p: Vec2, th: f64| -> f64 {
-        let (s, c) = th.sin_cos();
-        body.iter()
-            .map(|v| n.dot(&(p + rot(*v, c, s))))
-            .fold(f64::INFINITY, f64::min)
+    let mut frame = PaperFrame {
+        body,
+        alpha,
+        n: Vec2::new(alpha.sin(), -alpha.cos()),
+        d: 0.0,
+        theta0,
+        trace: opts.record.then(|| vec![(0.0, 0.0)]),
     };
-    let mut th = theta0;
-    let mut p = Vec2::zeros();
-    let mut d = touch(p, th);
-    // First contact: the vertex (or flush edge) minimizing n·p.
-    let (s0, c0) = th.sin_cos();
-    let heights: Vec<f64> = body.iter().map(|v| n.dot(&rot(*v, c0, s0))).collect();
-    let close: Vec<usize> = (0..m).filter(|&j| heights[j] <= d + eps).collect();
-    let sense_of = |j: usize, th: f64| -> f64 {
-        let k = adc(j, th);
-        if k > 0.0 {
-            -1.0
-        } else if k < 0.0 {
-            1.0
-        } else {
-            0.0
-        }
-    };
-    let mut i;
-    let sense;
-    let mut out = Simulation {
-        advance: 0.0,
-        rotation: 0.0,
-        final_orientation: th,
-        final_position: Vec2::zeros(),
-        contacts: Vec::new(),
-        steps: 0,
-        trace: Vec::new(),
-    };
-    if opts.record {
-        out.trace.push((0.0, 0.0));
-    }
-    match close[..] {
-        [j] => {
-            i = j;
-            sense = sense_of(j, th);
-        }
-        [j, l] if m >= 3 => {
-            // An edge lies flush: order it along the hull (from `e` to `e + 1`).
-            let (e, f) = if (j + 1) % m == l { (j, l) } else { (l, j) };
-            let (se, sf) = (sense_of(e, th), sense_of(f, th));
-            if se * sf < 0.0 {
-                // The two ends turn the part opposite ways: the CM projects inside the edge,
-                // a stable edge already flush (either order along the hull).
-                return Ok(out);
-            }
-            if sf < 0.0 || (se < 0.0 && sf <= 0.0) {
-                i = f;
-                sense = -1.0;
-            } else {
-                i = e;
-                sense = 1.0;
-            }
-        }
-        _ => {
-            return Err(bad(
-                "orientation",
-                "a start with one contact vertex or one flush edge",
-                theta0,
-            ))
-        }
-    }
-    if sense == 0.0 {
-        return Err(bad(
-            "orientation",
-            "not at an unstable equilibrium (a vertex pointing straight at the fence)",
-            theta0,
-        ));
-    }
-    out.contacts.push(i);
-    // Rotation left until the edge ahead of contact `i` lies flush.
-    let to_flush = |i: usize, sense: f64, th: f64| -> f64 {
-        if m < 3 {
-            return f64::INFINITY;
-        }
-        let e = if sense < 0.0 { i } else { (i + m - 1) % m };
-        let dv = body[(e + 1) % m] - body[e];
-        let nu = dv.y.atan2(dv.x) - FRAC_PI_2;
-        let psi = alpha + FRAC_PI_2 - th;
-        if sense < 0.0 {
-            angle::normalize(nu - psi)
-        } else {
-            angle::normalize(psi - nu)
-        }
-    };
-    let mut left_flush = to_flush(i, sense, th);
-    let mut turned = 0.0;
-    let mut prev: Option<(Vec2, f64)> = None; // previous COR (body) and its step
-    let mut start: Option<Vec2> = None;
-    let budget = ((total.min(std::f64::consts::TAU * 2.0) / opts.max_step).ceil() as usize)
-        .saturating_mul(2)
-        + 4 * m
-        + 16;
-    for _ in 0..budget {
-        let left_total = total - turned;
-        let hit = left_flush <= left_total;
-        let left = if hit { left_flush } else { left_total };
-        if left <= 0.0 && !hit {
-            break;
-        }
-        let dth = opts.max_step.min(left.max(0.0));
-        let reached = dth >= left;
-        if dth > 0.0 {
-            let sol = cor_from(support, body[i], alpha - th, start, tol)?;
-            let Some(r) = sol.cor else {
-                return Err(bad(
-                    "orientation",
-                    "a contact whose force has a torque about the CM",
-                    th,
-                ));
-            };
-            start = Some(r);
-            let r_use = match prev {
-                Some((rp, hp)) => r + (r - rp) * (0.5 * dth / hp),
-                None => r,
-            };
-            prev = Some((r, dth));
-            let (s, c) = th.sin_cos();
-            let pc = p + rot(r_use, c, s);
-            let (ds, dc) = (sense * dth).sin_cos();
-            p = pc + rot(p - pc, dc, ds);
-            th += sense * dth;
-            turned += dth;
-            let d1 = touch(p, th);
-            out.advance += (d1 - d) / alpha.sin();
-            d = d1;
-            out.steps += 1;
-            if opts.record {
-                out.trace.push((turned, out.advance));
-            }
-        }
-        if reached && hit {
-            // The edge ahead is flush: move on or stop.
-            let next = if sense < 0.0 {
-                (i + 1) % m
-            } else {
-                (i + m - 1) % m
-            };
-            if sense_of(next, th) * sense > 0.0 {
-                i = next;
-                out.contacts.push(i);
-                left_flush = to_flush(i, sense, th);
-                prev = None;
-                start = None;
-                continue;
-            }
-            out.rotation = sense * turned;
-            out.final_orientation = th;
-            out.final_position = p;
-            return Ok(out);
-        }
-        if reached {
-            break;
-        }
-        left_flush -= dth;
-    }
-    if stop == Stop::StableEdge || turned < total * (1.0 - tol::SIMULATION_ROTATION_SHORTFALL) {
-        return Err(MechanicsError::NoConvergence {
-            solver: "alignment simulator",
-            reason: format!("no stable edge after {} steps", out.steps),
-        });
-    }
-    out.rotation = sense * turned;
-    out.final_orientation = th;
-    out.final_position = p;
-    Ok(out)
+    frame.d = frame.touch(Vec2::zeros(), theta0);
+    let s = stepper::push(
+        &mut frame,
+        support,
+        Vec2::zeros(),
+        theta0,
+        total,
+        opts.max_step,
+        tol,
+    )?;
+    Ok(Simulation {
+        advance: s.advance,
+        rotation: s.rotation,
+        final_orientation: s.theta,
+        final_position: s.p,
+        contacts: s.contacts,
+        steps: s.steps,
+        trace: frame.trace.unwrap_or_default(),
+    })
 }
 
 /// Simulates the push of a part (hull about the CM, counter-clockwise, part frame) whose

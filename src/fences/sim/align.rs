@@ -1,13 +1,11 @@
 //! The quasi-static alignment against a fence in the world frame, step by step.
 
-use std::f64::consts::TAU;
-
 use crate::angle;
 use crate::fences::sim::failure::{SimFailure, Step};
-use crate::fences::sim::world::{cross, rot, rot_sc, Belt};
+use crate::fences::sim::world::{cross, Belt, Line};
 use crate::geometry::hull::edge_normal;
-use crate::math::Vec2;
-use crate::mechanics::cor::cor_from;
+use crate::math::{rotate, rotate_sc, Vec2};
+use crate::mechanics::stepper::{self, Frame, StepFailure};
 use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 
@@ -20,174 +18,143 @@ pub(super) struct Aligned {
     pub(super) max_s: f64,
 }
 
+/// The belt frame of the stepper: fence `k` fixed, the belt carrying the part along `+y`
+/// until it touches the fence again after every rotation step; every step checks that the
+/// contact lies on the fence (`0 ≤ s ≤ L`) and the part on the belt ([`Belt::check`]).
+struct BeltFrame<'a, 'b> {
+    belt: &'a Belt<'b>,
+    k: usize,
+    line: Line,
+    /// The fence's direction angle in the convention of `cor_from`.
+    d_ang: f64,
+    sin_b: f64,
+    /// The contact's largest distance along the fence.
+    max_s: f64,
+}
+
+impl BeltFrame<'_, '_> {
+    fn on_fence(&mut self, i: usize, cm: Vec2, th: f64) -> Result<(), SimFailure> {
+        let line = self.line;
+        let s = line.s(cm + rotate(self.belt.hull[i], th));
+        self.max_s = self.max_s.max(s);
+        if !(s >= -self.belt.eps && s <= line.len + self.belt.eps) {
+            return Err(SimFailure::at(
+                self.k,
+                SimFailure::ContactLeaves {
+                    along: s,
+                    len: line.len,
+                },
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Frame for BeltFrame<'_, '_> {
+    type Error = SimFailure;
+    fn body(&self) -> &[Vec2] {
+        self.belt.hull
+    }
+    fn face_angle(&self) -> f64 {
+        self.d_ang
+    }
+    fn heights(&self, cm: Vec2, th: f64) -> Vec<f64> {
+        self.belt
+            .hull
+            .iter()
+            .map(|v| self.line.h(cm + rotate(*v, th)))
+            .collect()
+    }
+    fn torque(&self, j: usize, th: f64) -> f64 {
+        cross(rotate(self.belt.hull[j], th), self.line.n)
+    }
+    fn facing_normal(&self, th: f64) -> f64 {
+        let n = self.line.n;
+        angle::normalize((-n).y.atan2((-n).x) - th)
+    }
+    fn edge_normal(&self, e: usize) -> f64 {
+        edge_normal(self.belt.hull, e)
+    }
+    fn catch_up(&mut self, cm: &mut Vec2, th: f64) -> f64 {
+        // The belt carries the part until it touches the fence again.
+        let (sn, cs) = th.sin_cos();
+        let h = self
+            .belt
+            .hull
+            .iter()
+            .map(|v| self.line.h(*cm + rotate_sc(*v, sn, cs)))
+            .fold(f64::INFINITY, f64::min);
+        let dt = h / self.sin_b;
+        cm.y += dt;
+        dt
+    }
+    fn observe(&mut self, i: usize, cm: Vec2, th: f64, _: f64, _: f64) -> Result<(), SimFailure> {
+        self.on_fence(i, cm, th)?;
+        self.belt.check(cm, th, self.k, Step::Alignment)
+    }
+    fn switched(&mut self, i: usize, cm: Vec2, th: f64) -> Result<(), SimFailure> {
+        self.on_fence(i, cm, th)
+    }
+    fn fail(&self, failure: StepFailure) -> SimFailure {
+        SimFailure::at(
+            self.k,
+            match failure {
+                StepFailure::ManyContacts => SimFailure::ManyContacts,
+                StepFailure::UnstableEquilibrium => SimFailure::UnstableEquilibrium,
+                StepFailure::Cor(e) => SimFailure::AlignmentCor(e),
+                StepFailure::NoTorque { .. } => SimFailure::NoTorque,
+                StepFailure::NoConvergence { .. } => SimFailure::NoStableEdge,
+            },
+        )
+    }
+}
+
 /// The quasi-static alignment against fence `k` in the world frame (fence fixed, belt
-/// carrying the part along `+y`), from the first contact (`cm`, `theta`): each step turns
-/// the part by at most `max_step` about the energy-minimizing COR of the support for the
-/// contact's force (the same solver and predictor as
-/// [`crate::mechanics::simulate::simulate`]), then moves it with the belt until it
-/// touches the fence again. Every step checks that the contact lies on the fence
-/// (`0 ≤ s ≤ L`) and the part on the belt ([`Belt::check`]).
+/// carrying the part along `+y`), from the first contact (`cm`, `theta`): the stepper of
+/// [`crate::mechanics::simulate::simulate`] ([`stepper::push`]) in the belt frame, each
+/// step turning the part by at most `max_step` about the energy-minimizing COR of the
+/// support for the contact's force, then moving it with the belt until it touches the
+/// fence again. Every step checks that the contact lies on the fence (`0 ≤ s ≤ L`) and the
+/// part on the belt ([`Belt::check`]).
 pub(super) fn align(
     belt: &Belt,
     k: usize,
     support: &Support,
-    mut cm: Vec2,
-    mut th: f64,
+    cm: Vec2,
+    th: f64,
     max_step: f64,
     tol: &Tolerances,
 ) -> Result<Aligned, SimFailure> {
     let line = belt.lines[k];
-    let hull = belt.hull;
-    let m = hull.len();
     let n = line.n;
     // The fence's direction in the convention of `cor_from` (force = direction turned −90°).
     let d = Vec2::new(-n.y, n.x);
-    let d_ang = d.y.atan2(d.x);
-    let sin_b = -n.y;
-    let scale = hull.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let eps = tol.length * scale;
-    let at = |failure: SimFailure| SimFailure::at(k, failure);
-    let heights =
-        |cm: Vec2, th: f64| -> Vec<f64> { hull.iter().map(|v| line.h(cm + rot(*v, th))).collect() };
-    let sense_of = |j: usize, th: f64| -> f64 {
-        let t = cross(rot(hull[j], th), n);
-        if t > 0.0 {
-            1.0
-        } else if t < 0.0 {
-            -1.0
-        } else {
-            0.0
-        }
+    let mut frame = BeltFrame {
+        belt,
+        k,
+        line,
+        d_ang: d.y.atan2(d.x),
+        sin_b: -n.y,
+        max_s: f64::NEG_INFINITY,
     };
-    let hs = heights(cm, th);
-    let dmin = hs.iter().copied().fold(f64::INFINITY, f64::min);
-    let close: Vec<usize> = (0..m).filter(|&j| hs[j] <= dmin + eps).collect();
-    let mut i;
-    let sense;
-    match close[..] {
-        [j] => {
-            i = j;
-            sense = sense_of(j, th);
-        }
-        [j, l] => {
-            let (e, f) = if (j + 1) % m == l { (j, l) } else { (l, j) };
-            let (se, sf) = (sense_of(e, th), sense_of(f, th));
-            if se * sf < 0.0 {
-                // Already flush on a stable edge.
-                return Ok(Aligned {
-                    cm,
-                    theta: th,
-                    travel: 0.0,
-                    max_s: f64::NEG_INFINITY,
-                });
-            }
-            if sf < 0.0 || (se < 0.0 && sf <= 0.0) {
-                i = f;
-                sense = -1.0;
-            } else {
-                i = e;
-                sense = 1.0;
-            }
-        }
-        _ => return Err(at(SimFailure::ManyContacts)),
-    }
-    if sense == 0.0 {
-        return Err(at(SimFailure::UnstableEquilibrium));
-    }
-    let psi_of = |th: f64| angle::normalize((-n).y.atan2((-n).x) - th);
-    let to_flush = |i: usize, sense: f64, th: f64| -> f64 {
-        let e = if sense < 0.0 { i } else { (i + m - 1) % m };
-        let nu = edge_normal(hull, e);
-        let psi = psi_of(th);
-        if sense < 0.0 {
-            angle::normalize(nu - psi)
-        } else {
-            angle::normalize(psi - nu)
-        }
-    };
-    let mut max_s = f64::NEG_INFINITY;
-    let mut on_fence = |i: usize, cm: Vec2, th: f64| -> Result<(), SimFailure> {
-        let s = line.s(cm + rot(hull[i], th));
-        max_s = max_s.max(s);
-        if !(s >= -belt.eps && s <= line.len + belt.eps) {
-            return Err(at(SimFailure::ContactLeaves {
-                along: s,
-                len: line.len,
-            }));
-        }
-        Ok(())
-    };
-    let mut left_flush = to_flush(i, sense, th);
-    let mut travel = 0.0;
-    let mut prev: Option<(Vec2, f64)> = None;
-    let mut start: Option<Vec2> = None;
-    let budget = ((2.0 * TAU / max_step).ceil() as usize).saturating_mul(2) + 4 * m + 16;
-    for _ in 0..budget {
-        let dth = max_step.min(left_flush.max(0.0));
-        let reached = dth >= left_flush;
-        if dth > 0.0 {
-            let sol = cor_from(support, hull[i], d_ang - th, start, tol)
-                .map_err(|e| at(SimFailure::AlignmentCor(e)))?;
-            let Some(r) = sol.cor else {
-                return Err(at(SimFailure::NoTorque));
-            };
-            start = Some(r);
-            let r_use = match prev {
-                Some((rp, hp)) => r + (r - rp) * (0.5 * dth / hp),
-                None => r,
-            };
-            prev = Some((r, dth));
-            let pc = cm + rot(r_use, th);
-            cm = pc + rot(cm - pc, sense * dth);
-            th += sense * dth;
-            // The belt carries the part until it touches the fence again.
-            let (sn, cs) = th.sin_cos();
-            let h = hull
-                .iter()
-                .map(|v| line.h(cm + rot_sc(*v, sn, cs)))
-                .fold(f64::INFINITY, f64::min);
-            let dt = h / sin_b;
-            cm.y += dt;
-            travel += dt;
-            on_fence(i, cm, th)?;
-            belt.check(cm, th, k, Step::Alignment)?;
-        }
-        if reached {
-            let next = if sense < 0.0 {
-                (i + 1) % m
-            } else {
-                (i + m - 1) % m
-            };
-            if sense_of(next, th) * sense > 0.0 {
-                i = next;
-                on_fence(i, cm, th)?;
-                left_flush = to_flush(i, sense, th);
-                prev = None;
-                start = None;
-                continue;
-            }
-            return Ok(Aligned {
-                cm,
-                theta: th,
-                travel,
-                max_s,
-            });
-        }
-        left_flush -= dth;
-    }
-    Err(at(SimFailure::NoStableEdge))
+    let s = stepper::push(&mut frame, support, cm, th, f64::INFINITY, max_step, tol)?;
+    Ok(Aligned {
+        cm: s.p,
+        theta: s.theta,
+        travel: s.advance,
+        max_s: frame.max_s,
+    })
 }
 
 #[cfg(test)]
 mod tests {
-    use std::f64::consts::PI;
+    use std::f64::consts::{PI, TAU};
 
     use rand::Rng;
 
     use super::*;
     use crate::fences::belt::Side;
     use crate::fences::sim::steps::ALIGN_STEP;
-    use crate::fences::sim::world::Line;
     use crate::geometry::polygon::Part;
     use crate::mechanics::sample::chunk_rng;
     use crate::mechanics::simulate::{simulate_part, SimOptions};
@@ -198,12 +165,13 @@ mod tests {
         crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
     }
 
-    /// The belt-frame alignment stepper against the library's quasi-static simulator
-    /// ([`simulate_part`], paper frame) from the same start, both rails, random tripods:
-    /// the same rotation and the same belt travel (to 1e-7 relative: the stepper works in
-    /// world coordinates hundreds of millimetres from the origin).
+    /// The one stepper in the belt frame against the same stepper in the paper frame
+    /// ([`simulate_part`]) from the same start, both rails, random tripods: the same
+    /// rotation and the same belt travel (to 1e-7 relative: the belt frame works in world
+    /// coordinates hundreds of millimetres from the origin and catches up by moving the
+    /// part, the paper frame by moving the fence).
     #[test]
-    fn the_belt_stepper_is_the_quasi_static_simulator() {
+    fn the_belt_frame_and_the_paper_frame_agree() {
         let p = rect();
         let tol = Tolerances::default();
         let poly: Vec<Vec2> = p
@@ -249,7 +217,7 @@ mod tests {
                     let mh = p
                         .hull()
                         .iter()
-                        .map(|h| line.n.dot(&rot(*h, theta)))
+                        .map(|h| line.n.dot(&rotate(*h, theta)))
                         .fold(f64::INFINITY, f64::min);
                     let cm = mid - line.n * mh;
                     let psi = angle::normalize(phi + PI - theta);

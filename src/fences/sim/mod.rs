@@ -15,14 +15,14 @@
 //! 1. *first contact*: the part, carried along `+y`, touches the fence's line; the contact
 //!    must lie on the fence (`0 ≤ s ≤ L`) and the part must reach it from upstream (not
 //!    behind where it left the previous fence);
-//! 2. *alignment*: the quasi-static simulator stepped in the world frame: each step turns
+//! 2. *alignment*: the quasi-static simulator ([`crate::mechanics::stepper::push`], the
+//!    stepper of [`crate::mechanics::simulate::simulate`]) in the world frame: each step turns
 //!    the part by at most [`ALIGN_STEP`] about the energy-minimizing COR of the support for
-//!    the contact's force ([`crate::mechanics::cor::cor_from`], with the predictor of
-//!    [`crate::mechanics::simulate::simulate`], which it reproduces to rounding: unit test
-//!    `the_belt_stepper_is_the_quasi_static_simulator`), then the belt carries the part
-//!    until it touches the fence again. At every step the contact must lie on the fence;
-//!    the edge reached must be the push function's; the belt travel is compared with the
-//!    fence's guaranteed distance;
+//!    the contact's force ([`crate::mechanics::cor::cor_from`]), then the belt carries the
+//!    part until it touches the fence again (the belt frame and the paper frame agree to
+//!    rounding: unit test `the_belt_frame_and_the_paper_frame_agree`). At every step the
+//!    contact must lie on the fence; the edge reached must be the push function's; the belt
+//!    travel is compared with the fence's guaranteed distance;
 //! 3. *flush*: the CM's foot `F` on the flush edge must lie on the fence (between its
 //!    anchor and its tip: beyond the tip the part would leave before it is aligned, behind
 //!    the anchor it would pivot about it);

@@ -13,10 +13,10 @@ use crate::fences::part::edge_of_normal;
 use crate::fences::sim::align::align;
 use crate::fences::sim::failure::{SimFailure, Step};
 use crate::fences::sim::steps::{SimSteps, MAX_SLIDE_STEPS, SLIDE_STEP};
-use crate::fences::sim::world::{rot, Belt};
+use crate::fences::sim::world::Belt;
 use crate::geometry::hull::edge_normal;
 use crate::geometry::polygon::Part;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::support::{Support, SupportSampler};
 use crate::mechanics::StepOutcome;
@@ -104,7 +104,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     // Lane position: every point of the part inside the lane.
     let (minx, maxx) = hull
         .iter()
-        .map(|h| rot(*h, theta).x)
+        .map(|h| rotate(*h, theta).x)
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
         });
@@ -131,7 +131,10 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         let phi = fence.push_angle_deg.to_radians();
         let at = |failure: SimFailure| SimFailure::at(i, failure);
         // First contact: slide the part along +y until min n·(q − anchor) = 0.
-        let heights: Vec<f64> = hull.iter().map(|h| line.n.dot(&rot(*h, theta))).collect();
+        let heights: Vec<f64> = hull
+            .iter()
+            .map(|h| line.n.dot(&rotate(*h, theta)))
+            .collect();
         let (j, mh) = heights
             .iter()
             .enumerate()
@@ -148,7 +151,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             }));
         }
         let cm = Vec2::new(cm_x, y);
-        let s_first = line.s(cm + rot(hull[j], theta));
+        let s_first = line.s(cm + rotate(hull[j], theta));
         if !(s_first >= -belt.eps && s_first <= line.len + belt.eps) {
             return Err(at(SimFailure::MissesFence {
                 along: s_first,
@@ -189,7 +192,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         let len_fa = (a_pt - foot).norm();
         let dir = (a_pt - foot) / len_fa;
         let mut cm = al.cm;
-        let s_foot = line.s(cm + rot(foot, theta_end));
+        let s_foot = line.s(cm + rotate(foot, theta_end));
         out.length_ratio = out
             .length_ratio
             .max(s_first.max(al.max_s).max(s_foot) / line.len);
@@ -210,7 +213,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             rng.random_range(EXIT_START_FRACTION_MIN..EXIT_START_FRACTION_MAX)
         };
         let c0 = foot + dir * (start * len_fa);
-        let dist = line.len - line.s(cm + rot(c0, theta_end));
+        let dist = line.len - line.s(cm + rotate(c0, theta_end));
         if dist < -belt.eps {
             return Err(at(SimFailure::ExitPointPastTip));
         }

@@ -2,9 +2,9 @@
 //! at the exit, balanced about the CM.
 
 use crate::angle;
-use crate::fences::sim::world::{cross, rot};
+use crate::fences::sim::world::cross;
 use crate::geometry::hull::edge_normal;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::tol::{BELT_SIM_LENGTH, DIVISION_FLOOR, SUPPORT_RIM_INSET};
@@ -67,8 +67,8 @@ pub(super) fn adversarial_supports(poly: &[Vec2], hull: &[Vec2], tol: &Tolerance
         }
         let g = 15f64.to_radians();
         let (Some(c1), Some(c2)) = (
-            rim_along(poly, rot(-mean, g)),
-            rim_along(poly, rot(-mean, -g)),
+            rim_along(poly, rotate(-mean, g)),
+            rim_along(poly, rotate(-mean, -g)),
         ) else {
             return;
         };

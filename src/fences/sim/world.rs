@@ -4,18 +4,8 @@
 use crate::fences::belt::Side;
 use crate::fences::design::FenceDesign;
 use crate::fences::sim::failure::{SimFailure, Step};
-use crate::math::Vec2;
+use crate::math::{rotate, rotate_sc, Vec2};
 use crate::tol::BELT_SIM_CROSSING_FACTOR;
-
-pub(super) fn rot(v: Vec2, th: f64) -> Vec2 {
-    let (s, c) = th.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-/// `v` turned by the angle whose sine and cosine are `s`, `c`.
-pub(super) fn rot_sc(v: Vec2, s: f64, c: f64) -> Vec2 {
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
 
 pub(super) fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
@@ -72,7 +62,7 @@ pub(super) struct Belt<'a> {
 
 impl Belt<'_> {
     pub(super) fn world(&self, cm: Vec2, th: f64) -> Vec<Vec2> {
-        self.hull.iter().map(|h| cm + rot(*h, th)).collect()
+        self.hull.iter().map(|h| cm + rotate(*h, th)).collect()
     }
 
     /// Every hull vertex on the belt (`0 ≤ x ≤ W`) and on the part's side of every fence
@@ -87,7 +77,7 @@ impl Belt<'_> {
     ) -> Result<(), SimFailure> {
         let (sn, cs) = th.sin_cos();
         for (j, q) in self.hull.iter().enumerate() {
-            let q = cm + rot_sc(*q, sn, cs);
+            let q = cm + rotate_sc(*q, sn, cs);
             if q.x < -self.eps {
                 return Err(SimFailure::at(
                     fence,
