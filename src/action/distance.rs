@@ -66,23 +66,12 @@ use crate::tol::Tolerances;
 /// assert!((support_height(&p, -std::f64::consts::FRAC_PI_2) - 10.0).abs() < 1e-12);
 /// ```
 pub fn support_height(part: &Part, psi: f64) -> f64 {
-    let (s, c) = psi.sin_cos();
-    part.hull()
-        .iter()
-        .map(|v| v.x * c + v.y * s)
-        .fold(f64::NEG_INFINITY, f64::max)
+    crate::geometry::hull::support_height(part.hull(), psi)
 }
 
 /// The width `w(ψ) = ρ(ψ) + ρ(ψ + π)`: the jaw separation of parallel jaws along `ψ`.
 pub fn width(part: &Part, psi: f64) -> f64 {
-    let (s, c) = psi.sin_cos();
-    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-    for v in part.hull() {
-        let h = v.x * c + v.y * s;
-        hi = hi.max(h);
-        lo = lo.min(h);
-    }
-    hi - lo
+    crate::geometry::hull::width(part.hull(), psi)
 }
 
 /// The jaw closure of a squeeze step, `w(ψ_start) − w(result)` (see the module docs: exact

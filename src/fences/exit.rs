@@ -18,7 +18,7 @@
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::geometry::hull::edge_normal;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::mechanics::cor::cor_from;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::support::Support;
@@ -48,11 +48,6 @@ pub struct ExitSim {
     pub caught: bool,
     /// Steps taken.
     pub steps: usize,
-}
-
-fn rot(v: Vec2, th: f64) -> Vec2 {
-    let (s, c) = th.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
 fn cross(a: Vec2, b: Vec2) -> f64 {
@@ -154,7 +149,7 @@ pub fn simulate_exit_observed(
     let mut th = theta0;
     let mut tip = Vec2::zeros();
     let c0 = foot + dir * (start * len_fa);
-    let mut p = tip - rot(c0, th);
+    let mut p = tip - rotate(c0, th);
     let mut travel = 0.0;
     let mut start_cor: Option<Vec2> = None;
     let mut steps = 0;
@@ -166,17 +161,17 @@ pub fn simulate_exit_observed(
     // the tip's advance and the contact's distance from the foot along `dir`.
     let meet =
         |p: Vec2, th: f64, tip: Vec2, r_w: Vec2, dth: f64| -> Option<(Vec2, f64, f64, f64)> {
-            let p1 = r_w + rot(p - r_w, dth);
+            let p1 = r_w + rotate(p - r_w, dth);
             let th1 = th + dth;
-            let n_w = rot(nu_v, th1);
-            let q = p1 + rot(p0, th1);
+            let n_w = rotate(nu_v, th1);
+            let q = p1 + rotate(p0, th1);
             let denom = n_w.dot(&down);
             if denom.abs() <= EXIT_MEET_DENOMINATOR {
                 return None;
             }
             let x = -n_w.dot(&(tip - q)) / denom;
             let tip1 = tip + down * x;
-            let along1 = (rot(tip1 - p1, -th1) - foot).dot(&dir);
+            let along1 = (rotate(tip1 - p1, -th1) - foot).dot(&dir);
             Some((p1, th1, x, along1))
         };
     let mut left_at_a = false;
@@ -191,20 +186,20 @@ pub fn simulate_exit_observed(
             });
         }
         steps += 1;
-        let c_b = rot(tip - p, -th);
+        let c_b = rotate(tip - p, -th);
         let along = (c_b - foot).dot(&dir);
         if along >= len_fa {
             // The tip met the edge's line beyond `A`: it left the part when it passed `A`
             // (the part does not move without the tip's push).
-            let a_world = p + rot(a_pt, th);
+            let a_world = p + rotate(a_pt, th);
             travel -= a_world.y - tip.y;
             tip.y = a_world.y;
             break;
         }
-        let n_in_world = rot(-nu_v, th);
+        let n_in_world = rotate(-nu_v, th);
         // Edge parallel to the motion: the tip slides to A without pushing.
         if n_in_world.y.abs() < EXIT_PARALLEL_EDGE {
-            let a_world = p + rot(a_pt, th);
+            let a_world = p + rotate(a_pt, th);
             travel += tip.y - a_world.y;
             tip.y = a_world.y;
             observe(th - theta0, p - tip);
@@ -214,7 +209,7 @@ pub fn simulate_exit_observed(
         if torque.abs() <= tol.length * scale * EXIT_TORQUE_FACTOR {
             // At the foot: nudge the contact towards A by sliding.
             let slide = EXIT_FOOT_NUDGE * scale;
-            let shift = rot(dir, th) * slide;
+            let shift = rotate(dir, th) * slide;
             p -= shift;
             continue;
         }
@@ -228,7 +223,7 @@ pub fn simulate_exit_observed(
             });
         };
         start_cor = Some(r_b);
-        let r_w = p + rot(r_b, th);
+        let r_w = p + rotate(r_b, th);
         // Turn by a step, then advance the tip along −y until it meets the edge line again;
         // a step that would need the tip to move back overshoots the turn the push drives
         // (the edge is close to parallel to the motion): halve it.
@@ -245,7 +240,7 @@ pub fn simulate_exit_observed(
                     // vanishes and the part translates (the COR at infinity, k → 0). Move it
                     // along the force by the tip's normal advance; the tip slides on the
                     // edge towards `A`.
-                    let n_in = rot(-nu_v, th);
+                    let n_in = rotate(-nu_v, th);
                     let dx = step * scale;
                     let v = n_in * (down.dot(&n_in) * dx);
                     p += v;
@@ -298,7 +293,7 @@ pub fn simulate_exit_observed(
         if !moved {
             // Stalled with the edge along the motion: the tip slides to `A` without turning
             // the part further.
-            let a_world = p + rot(a_pt, th);
+            let a_world = p + rotate(a_pt, th);
             travel += tip.y - a_world.y;
             tip.y = a_world.y;
             observe(th - theta0, p - tip);
@@ -308,7 +303,7 @@ pub fn simulate_exit_observed(
     }
     let turn = (th - theta0) * side.exit_sense();
     // Released at A? The tip's motion relative to the part, −y in the body frame.
-    let w = rot(down, -th);
+    let w = rotate(down, -th);
     let prev = hull[(a_idx + m - 1) % m] - hull[a_idx];
     let next = hull[(a_idx + 1) % m] - hull[a_idx];
     let caught = cross(next, w) > 0.0 && cross(w, prev) > 0.0;

@@ -89,6 +89,28 @@ pub fn edge_normal(hull: &[Vec2], i: usize) -> f64 {
     crate::angle::normalize(d.y.atan2(d.x) - std::f64::consts::FRAC_PI_2)
 }
 
+/// The support height `ρ(ψ) = max over vertices of v·u(ψ)` of `hull` (about its CM): how
+/// far the hull reaches along `ψ`.
+pub fn support_height(hull: &[Vec2], psi: f64) -> f64 {
+    let (s, c) = psi.sin_cos();
+    hull.iter()
+        .map(|v| v.x * c + v.y * s)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The width `w(ψ) = ρ(ψ) + ρ(ψ + π)` of `hull` along `ψ`: the separation of parallel
+/// jaws along `ψ`, the one support-function width of the crate.
+pub fn width(hull: &[Vec2], psi: f64) -> f64 {
+    let (s, c) = psi.sin_cos();
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    for v in hull {
+        let h = v.x * c + v.y * s;
+        hi = hi.max(h);
+        lo = lo.min(h);
+    }
+    hi - lo
+}
+
 /// The diagonal of the bounding box of `points` (0 for an empty list): the length scale of
 /// validation and of the hull tolerance.
 pub fn bbox_diagonal(points: &[Vec2]) -> f64 {

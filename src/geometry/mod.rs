@@ -4,7 +4,8 @@
 //! | --- | --- |
 //! | the part model ([`Part`]): vertices, area, CM, hull about the CM, radius `a` | `polygon.rs` |
 //! | validation returning every problem ([`validate::validate`]) | `validate.rs` |
-//! | convex hull (monotone chain, [`hull::convex_hull`]) | `hull.rs` |
+//! | convex hull (monotone chain, [`hull::convex_hull`]), support height and width `w(ψ)` of a hull ([`hull::width`]) | `hull.rs` |
+//! | point in polygon, three-way ([`contains::locate_point`]) | `contains.rs` |
 //! | radius `ρ(ψ)` and diameter `w(ψ)` functions, exactly piecewise ([`radius`]) | `radius.rs` |
 //! | push-stable edges and squeeze-stable orientations ([`stable`]) | `stable.rs` |
 //! | rotational symmetry of hull + CM ([`symmetry::symmetry_order`]) | `symmetry.rs` |
@@ -19,6 +20,7 @@
 //! vertices of [`Part::hull`]; [`Part::hull_indices`] maps them back to the given vertices.
 
 pub mod area;
+pub mod contains;
 pub mod error;
 pub mod hull;
 pub mod polygon;

@@ -15,6 +15,7 @@
 use rand::Rng;
 
 use crate::angle;
+use crate::geometry::contains::locate_point;
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;
@@ -237,7 +238,9 @@ impl SupportSampler {
     fn contains(&self, p: Vec2) -> bool {
         match &self.region {
             Region::Disk(a) => p.norm_squared() <= a * a,
-            Region::Polygon(v) => point_in_polygon(p, v),
+            // The region is closed; no tolerance band (its boundary has measure zero, and a
+            // band would change which seeded draws are accepted).
+            Region::Polygon(v) => locate_point(v, p, 0.0).in_closed(),
         }
     }
 
@@ -417,24 +420,6 @@ fn barycentric(t: Vec2, p: &[Vec2; 3]) -> Option<[f64; 3]> {
     let b2 = (p[1] - p[0]).perp(&(t - p[0])) / d;
     let b0 = 1.0 - b1 - b2;
     (b0 > 0.0 && b1 > 0.0 && b2 > 0.0).then_some([b0, b1, b2])
-}
-
-/// Even-odd point-in-polygon test.
-fn point_in_polygon(p: Vec2, v: &[Vec2]) -> bool {
-    let n = v.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (v[i], v[j]);
-        if (a.y > p.y) != (b.y > p.y) {
-            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-            if p.x < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
 }
 
 /// The largest angular gap between the directions of the vertices seen from the origin.

@@ -15,13 +15,8 @@ use std::fmt::Write;
 use crate::angle;
 use crate::fences::{FenceDesign, Side};
 use crate::geometry::polygon::Part;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::tol::Tolerances;
-
-fn rot(v: Vec2, th: f64) -> Vec2 {
-    let (s, c) = th.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -101,7 +96,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
         let pts: Vec<String> = hull
             .iter()
             .map(|h| {
-                let (x, y) = map(cm + rot(*h, th));
+                let (x, y) = map(cm + rotate(*h, th));
                 format!("{x:.2},{y:.2}")
             })
             .collect();
@@ -201,7 +196,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
         let phi = fence.push_angle_deg.to_radians();
         for (k, th) in thetas.iter_mut().enumerate() {
             // First contact from x = xs[k].
-            let heights: Vec<f64> = hull.iter().map(|h| n.dot(&rot(*h, *th))).collect();
+            let heights: Vec<f64> = hull.iter().map(|h| n.dot(&rotate(*h, *th))).collect();
             let mh = heights.iter().copied().fold(f64::INFINITY, f64::min);
             let cx = xs[k];
             let y = anchor.y + (-mh - n.x * (cx - anchor.x)) / n.y;
@@ -216,7 +211,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
             let cm_flush = tip + n * rho;
             poly(&mut s, cm_flush, flush, "#1f5fbf", 0.25);
             let turn = fence.exit_turn_bound_deg.to_radians() * fence.side.exit_sense();
-            let cm_out = tip + rot(cm_flush - tip, turn);
+            let cm_out = tip + rotate(cm_flush - tip, turn);
             poly(&mut s, cm_out, flush + turn, "#e08000", 0.2);
             *th = flush;
             xs[k] = tip.x;

@@ -12,7 +12,7 @@ use std::fmt::Write;
 
 use crate::angle;
 use crate::grasp::{theta_of, GraspModel, GuaranteedRange, Verdict};
-use crate::math::Vec2;
+use crate::math::{rotate_sc, Vec2};
 
 const W: f64 = 1000.0;
 const H: f64 = 440.0;
@@ -104,10 +104,7 @@ fn jaws_panel(
     let part = model.part();
     let cm = part.center_of_mass();
     let (sn, cs) = theta.sin_cos();
-    let world = |p: Vec2| {
-        let q = p - cm;
-        Vec2::new(cs * q.x - sn * q.y, sn * q.x + cs * q.y)
-    };
+    let world = |p: Vec2| rotate_sc(p - cm, sn, cs);
     let pts: Vec<Vec2> = part.vertices().iter().map(|&p| world(p)).collect();
     let low = pts.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
     // The pushing jaw at y = low, drawn at screen y = 380.

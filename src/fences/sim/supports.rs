@@ -3,26 +3,16 @@
 
 use crate::angle;
 use crate::fences::sim::world::cross;
+use crate::geometry::contains::{locate_point, PointLocation};
 use crate::geometry::hull::edge_normal;
 use crate::math::{rotate, Vec2};
 use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::tol::{BELT_SIM_LENGTH, DIVISION_FLOOR, SUPPORT_RIM_INSET};
 
-/// Whether `q` lies inside the polygon `poly` (even-odd rule).
+/// Whether `q` lies strictly inside the polygon `poly`.
 fn inside(poly: &[Vec2], q: Vec2) -> bool {
-    let m = poly.len();
-    let mut c = false;
-    for k in 0..m {
-        let (a, b) = (poly[k], poly[(k + 1) % m]);
-        if (a.y > q.y) != (b.y > q.y) {
-            let x = a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x);
-            if q.x < x {
-                c = !c;
-            }
-        }
-    }
-    c
+    locate_point(poly, q, 0.0) == PointLocation::Inside
 }
 
 /// The point of the part (polygon about the CM) on the ray from the CM along `dir`, just

@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use crate::geometry::contains::locate_point;
 use crate::io::dxf::entities::Piece;
 use crate::io::{error::PartFileError, error::PartProblem};
 use crate::math::Vec2;
@@ -252,14 +253,8 @@ pub(super) fn find_crossing(loops: &[Loop]) -> Option<((usize, usize), (usize, u
     None
 }
 
+/// Whether `p` lies in the closed polygon `poly` (a point on its boundary counts as
+/// inside: a loop touching another is nested in it).
 pub(super) fn inside(p: Vec2, poly: &[Vec2]) -> bool {
-    let n = poly.len();
-    let mut c = false;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-            c = !c;
-        }
-    }
-    c
+    locate_point(poly, p, 0.0).in_closed()
 }

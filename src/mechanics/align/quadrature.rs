@@ -4,7 +4,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::geometry::polygon::Part;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::mechanics::align::bound::align;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::locus::PushGeometry;
@@ -61,8 +61,7 @@ pub fn exact_bound_by_locus(
     let lever = |v: Vec2, psi: f64| -> Result<f64, MechanicsError> {
         // Paper frame: Θ = α + π/2 − ψ, contact R(Θ) v.
         let th = alpha + FRAC_PI_2 - psi;
-        let (s, c) = th.sin_cos();
-        let cp = Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y);
+        let cp = rotate(v, th);
         let g = PushGeometry::new(a, cp, alpha)?;
         Ok(g.slowest_rotation(tol)?
             .map_or(f64::INFINITY, |s| s.lever_arm))

@@ -187,10 +187,7 @@ mod tests {
             let (v, from, _) = w.pieces[0];
             let h = p.hull()[v];
             let th = alpha + FRAC_PI_2 - from;
-            let mut c = Vec2::new(
-                th.cos() * h.x - th.sin() * h.y,
-                th.sin() * h.x + th.cos() * h.y,
-            );
+            let mut c = crate::math::rotate(h, th);
             let mut al = alpha;
             if w.sense == Rotation::Ccw {
                 c.y = -c.y;
