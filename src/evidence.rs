@@ -18,7 +18,8 @@
 //! 2. for pushes, a support distribution inside the part's own polygon, cycling through
 //!    four families: a random tripod and a random k-point support (`k` from 4 to 8) of
 //!    section 3.3, and a tripod and a k-point support on the polygon's corners (rim
-//!    supports: the COR-locus extremes come from them);
+//!    supports: the COR-locus extremes come from them), drawn by
+//!    [`crate::mechanics::families::draw_cycling`];
 //! 3. each step is simulated from the orientation the previous simulated step left:
 //!    pushes with [`crate::mechanics::simulate::simulate_part`] (a fence perpendicular to
 //!    its motion, the part's hull about its CM; its step refined near a breakpoint, see
@@ -53,6 +54,7 @@ use crate::action::capabilities::StepInput;
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
+use crate::mechanics::families::{draw_cycling, Family};
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::simulate::STEP_TOLERANCE;
 use crate::mechanics::support::{corner_tripods, Support, SupportSampler};
@@ -88,11 +90,8 @@ struct RunOutcome {
     failure: Option<String>,
 }
 
-/// The supports of a push run's family `family` (module docs): a random tripod, a random
-/// k-point support, a tripod on the hull's corners holding the CM (`corners`, when there is
-/// one), a k-point support on the corners. A family the part cannot give (a rectangle has
-/// no corner tripod with the CM strictly inside) falls back to the next one, and the counts
-/// say what was drawn.
+/// The support of a push run's family `family` ([`draw_cycling`], module docs), counted in
+/// `out` by what was drawn.
 fn draw_support(
     sampler: &SupportSampler,
     corners: &[Support],
@@ -100,37 +99,14 @@ fn draw_support(
     rng: &mut rand_chacha::ChaCha8Rng,
     out: &mut RunOutcome,
 ) -> Result<Support, String> {
-    let mut last = String::new();
-    for f in [family, 3, 0] {
-        let r = match f {
-            0 => sampler.tripod(rng).map(|s| (s, 0)),
-            1 => {
-                let k = rng.random_range(4..=8);
-                sampler.k_point(rng, k).map(|s| (s, 1))
-            }
-            2 if !corners.is_empty() => {
-                let i = rng.random_range(0..corners.len());
-                Ok((corners[i].clone(), 2))
-            }
-            2 => continue,
-            _ => {
-                let k = rng.random_range(4..=8);
-                sampler.corner_k_point(rng, k).map(|s| (s, 2))
-            }
-        };
-        match r {
-            Ok((s, kind)) => {
-                match kind {
-                    0 => out.tripods += 1,
-                    1 => out.k_point += 1,
-                    _ => out.rim += 1,
-                }
-                return Ok(s);
-            }
-            Err(e) => last = e.to_string(),
-        }
+    let (s, drawn) = draw_cycling(sampler, corners, family, rng)
+        .map_err(|e| format!("drawing a support: {e}"))?;
+    match drawn {
+        Family::Tripod => out.tripods += 1,
+        Family::KPoint => out.k_point += 1,
+        Family::Rim | Family::Adversarial => out.rim += 1,
     }
-    Err(format!("drawing a support: {last}"))
+    Ok(s)
 }
 
 fn dist_mod(a: f64, b: f64, p: f64) -> f64 {

@@ -32,6 +32,7 @@
 
 pub mod cor;
 pub mod error;
+pub mod families;
 pub mod locus;
 pub mod sample;
 pub mod simulate;

@@ -107,7 +107,6 @@ mod failure;
 mod pass;
 mod run;
 mod steps;
-mod supports;
 mod world;
 
 pub use evidence::{SimEvidence, DEFAULT_PASSES};

@@ -17,6 +17,7 @@ use crate::fences::sim::world::Belt;
 use crate::geometry::hull::edge_normal;
 use crate::geometry::polygon::Part;
 use crate::math::{rotate, Vec2};
+use crate::mechanics::families::{draw_belt, Family};
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::support::{Support, SupportSampler};
 use crate::mechanics::StepOutcome;
@@ -73,19 +74,9 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     let a = part.radius();
     // Supports: uniform tripods (half the passes), corner supports (a quarter), adversarial
     // supports near the rim (a quarter, each in turn).
-    let support = match pass % 4 {
-        3 if !ctx.adversarial.is_empty() => {
-            out.adversarial = true;
-            Ok(ctx.adversarial[(pass / 4) % ctx.adversarial.len()].clone())
-        }
-        1 | 3 if ctx.tripods => ctx.sampler.corner_tripod(&mut rng),
-        1 | 3 => ctx
-            .sampler
-            .corner_k_point(&mut rng, 4)
-            .or_else(|_| ctx.sampler.k_point(&mut rng, 6)),
-        _ => ctx.sampler.tripod(&mut rng),
-    }
-    .map_err(SimFailure::Sampler)?;
+    let (support, family) = draw_belt(ctx.sampler, ctx.tripods, ctx.adversarial, pass, &mut rng)
+        .map_err(SimFailure::Sampler)?;
+    out.adversarial = family == Family::Adversarial;
     let sm = design.start_margin_deg.to_radians();
     let first = &design.fences[0];
     let phi1 = first.push_angle_deg.to_radians();
