@@ -1,6 +1,7 @@
 //! Where a point lies relative to a polygon: inside, outside or on its boundary
 //! ([`locate_point`]), the one point-in-polygon test of the crate.
 
+use crate::geometry::validate::point_segment_distance;
 use crate::math::Vec2;
 
 /// Where a point lies relative to a polygon ([`locate_point`]).
@@ -51,7 +52,7 @@ pub fn locate_point(poly: &[Vec2], q: Vec2, eps: f64) -> PointLocation {
     let mut j = n - 1;
     for i in 0..n {
         let (a, b) = (poly[i], poly[j]);
-        if segment_distance(q, a, b) <= eps {
+        if point_segment_distance(q, a, b) <= eps {
             return PointLocation::Boundary;
         }
         if (a.y > q.y) != (b.y > q.y) {
@@ -67,18 +68,6 @@ pub fn locate_point(poly: &[Vec2], q: Vec2, eps: f64) -> PointLocation {
     } else {
         PointLocation::Outside
     }
-}
-
-/// The distance from `q` to the segment `ab`.
-fn segment_distance(q: Vec2, a: Vec2, b: Vec2) -> f64 {
-    let e = b - a;
-    let l2 = e.norm_squared();
-    let t = if l2 > 0.0 {
-        ((q - a).dot(&e) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (q - (a + e * t)).norm()
 }
 
 #[cfg(test)]

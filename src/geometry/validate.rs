@@ -385,7 +385,7 @@ fn segments_touch(a: Vec2, b: Vec2, c: Vec2, d: Vec2, eps_len: f64) -> bool {
 }
 
 /// The distance from `p` to the closed segment `ab`.
-fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+pub(crate) fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 > 0.0 {
