@@ -32,10 +32,12 @@
 
 pub mod cor;
 pub mod error;
+pub mod families;
 pub mod locus;
 pub mod sample;
 pub mod simulate;
 pub mod step;
+pub mod stepper;
 pub mod support;
 
 pub use step::{Step, StepFunction, StepOutcome};
