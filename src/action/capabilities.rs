@@ -10,6 +10,7 @@ use crate::mechanics::support::Support;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
 
+use super::error::StepSimulationError;
 use super::robust::{KnifeEdge, PartTolerances};
 
 /// How a knife-edge refusal names what sits at the edge's end (see
@@ -135,6 +136,6 @@ pub trait KindMechanics: Sync {
     ///
     /// # Errors
     ///
-    /// Why the simulation could not finish, in words.
-    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String>;
+    /// [`StepSimulationError`]: why the simulation could not finish.
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, StepSimulationError>;
 }

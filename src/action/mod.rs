@@ -69,6 +69,7 @@
 pub mod branches;
 pub mod capabilities;
 pub mod distance;
+pub mod error;
 pub(crate) mod kind;
 pub(crate) mod model;
 pub(crate) mod push;

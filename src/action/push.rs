@@ -5,6 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{push_step_distance, PushStepDistances};
+use super::error::StepSimulationError;
 use super::robust::{
     breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
 };
@@ -104,10 +105,10 @@ impl KindMechanics for PushKind {
         true
     }
 
-    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, StepSimulationError> {
         let support = input
             .support
-            .ok_or_else(|| "a push needs a support distribution".to_string())?;
+            .ok_or(StepSimulationError::NoSupport { kind: "push" })?;
         let mut sim = push_step_options(input.function, input.psi);
         sim.record = input.record;
         let s = simulate_part(
@@ -118,7 +119,7 @@ impl KindMechanics for PushKind {
             &sim,
             input.tol,
         )
-        .map_err(|e| format!("the simulation failed: {e}"))?;
+        .map_err(|reason| StepSimulationError::Simulation { reason })?;
         Ok(SimulatedStep {
             travel: s.advance,
             rotation: s.rotation,

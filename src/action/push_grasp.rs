@@ -48,6 +48,7 @@ use std::f64::consts::PI;
 
 use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{push_step_distance, width, PushStepDistances};
+use super::error::StepSimulationError;
 use super::push::PushKind;
 use super::robust::{KnifeEdge, PartTolerances};
 use super::squeeze::SqueezeKind;
@@ -418,12 +419,12 @@ impl KindMechanics for PushGraspKind {
         true
     }
 
-    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, StepSimulationError> {
         // The pushing jaw pushes the part flush (the quasi-static push), then the jaws
         // squeeze it from there (the width alone).
         let support = input
             .support
-            .ok_or_else(|| "a push-grasp needs a support distribution".to_string())?;
+            .ok_or(StepSimulationError::NoSupport { kind: "push-grasp" })?;
         let sim = push_step_options(input.push_function, input.psi);
         let pushed = simulate_part(
             input.part.hull(),
@@ -433,7 +434,7 @@ impl KindMechanics for PushGraspKind {
             &sim,
             input.tol,
         )
-        .map_err(|e| format!("the push failed: {e}"))?;
+        .map_err(|reason| StepSimulationError::Push { reason })?;
         let after = angle::normalize(input.psi - pushed.rotation);
         match simulate_squeeze(input.part.hull(), after) {
             Some((closure, dpsi)) => Ok(SimulatedStep {
@@ -441,7 +442,7 @@ impl KindMechanics for PushGraspKind {
                 rotation: pushed.rotation - dpsi,
                 trace: None,
             }),
-            None => Err("the squeeze found no stable width".into()),
+            None => Err(StepSimulationError::NoStableWidth),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{squeeze_step_distance, SqueezeStepDistances};
+use super::error::StepSimulationError;
 use super::robust::{
     breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
 };
@@ -103,14 +104,14 @@ impl KindMechanics for SqueezeKind {
         false
     }
 
-    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, String> {
+    fn simulate_step(&self, input: &StepInput<'_>) -> Result<SimulatedStep, StepSimulationError> {
         match simulate_squeeze(input.part.hull(), input.psi) {
             Some((closure, dpsi)) => Ok(SimulatedStep {
                 travel: closure,
                 rotation: -dpsi,
                 trace: None,
             }),
-            None => Err("the squeeze found no stable width".into()),
+            None => Err(StepSimulationError::NoStableWidth),
         }
     }
 }
