@@ -177,10 +177,12 @@ fn plan_near_symmetric(
     );
     for (step, r) in pp.plan.steps.iter_mut().zip(&re.steps) {
         step.margin = r.margin;
-        step.guaranteed_distance = r
-            .guaranteed_distance
-            .clone()
-            .map_err(|reason| PlanError::Unorientable { reason })?;
+        step.guaranteed_distance =
+            r.guaranteed_distance
+                .clone()
+                .map_err(|e| PlanError::Unorientable {
+                    reason: e.to_string(),
+                })?;
     }
     // Where the part itself ends (its copies end within `off` of these).
     if let (Some(&base), Some(normal)) = (pp.report.final_orientations.first(), re.final_normal) {

@@ -17,6 +17,7 @@
 
 use std::f64::consts::PI;
 
+use super::error::DistanceError;
 use super::recompute::{first_step, worsen, Recomputed};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::Branching;
@@ -33,10 +34,10 @@ fn distance(
     psi: f64,
     result: f64,
     tol: &Tolerances,
-) -> Result<f64, String> {
+) -> Result<f64, DistanceError> {
     if b.is_knife_normal(result) {
         b.knife_step_distance(part, psi, result, tol)
-            .map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
+            .map_err(|reason| DistanceError { psi, reason })
     } else {
         super::recompute::direct_distance(b.kind, part, psi, result, tol)
     }

@@ -41,6 +41,7 @@
 //! worse of the two covered ends of each step.
 
 mod branches;
+pub mod error;
 pub mod fences;
 mod recompute;
 mod replay;

@@ -9,6 +9,7 @@
 
 use std::f64::consts::PI;
 
+use super::error::DistanceError;
 use crate::action::kind::PlanKind;
 use crate::angle;
 use crate::geometry::polygon::Part;
@@ -24,7 +25,7 @@ pub struct RecomputedStep {
     pub margin: Option<f64>,
     /// The worst guaranteed distance over the orientations entering the step (`+∞`:
     /// unbounded), or why one of them could not be computed.
-    pub guaranteed_distance: Result<f64, String>,
+    pub guaranteed_distance: Result<f64, DistanceError>,
 }
 
 /// The recomputed steps of a plan and where it leaves the part.
@@ -39,7 +40,7 @@ pub struct Recomputed {
 
 impl Recomputed {
     /// The sum of the steps' distances, or the first reason one could not be computed.
-    pub fn total_distance(&self) -> Result<f64, String> {
+    pub fn total_distance(&self) -> Result<f64, DistanceError> {
         self.steps
             .iter()
             .map(|s| s.guaranteed_distance.clone())
@@ -58,15 +59,15 @@ pub(super) fn direct_distance(
     psi: f64,
     result: f64,
     tol: &Tolerances,
-) -> Result<f64, String> {
+) -> Result<f64, DistanceError> {
     let d = kind.mechanics().direct_distance(part, psi, result, tol);
-    d.map_err(|e| format!("at ψ = {:.6}°: {e}", psi.to_degrees()))
+    d.map_err(|reason| DistanceError { psi, reason })
 }
 
 /// The worst of `worst` and the distance from `psi` (any angle) turning by `rotation`.
 pub(super) fn worsen(
-    worst: &mut Result<f64, String>,
-    distance: impl Fn(f64, f64) -> Result<f64, String>,
+    worst: &mut Result<f64, DistanceError>,
+    distance: impl Fn(f64, f64) -> Result<f64, DistanceError>,
     psi: f64,
     rotation: f64,
 ) {
@@ -85,7 +86,7 @@ pub(super) fn first_step(
     n: usize,
     start_margin: f64,
     tol: &Tolerances,
-    distance: impl Fn(f64, f64) -> Result<f64, String>,
+    distance: impl Fn(f64, f64) -> Result<f64, DistanceError>,
 ) -> Vec<RecomputedStep> {
     let mut steps: Vec<RecomputedStep> = (0..n)
         .map(|_| RecomputedStep {

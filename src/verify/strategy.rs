@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::branches::verify_branching;
+use super::error::DistanceError;
 use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
@@ -298,7 +299,7 @@ impl Comparison<'_> {
 
     /// Compares a stated distance with a recomputed one (see [`verify_strategy`]'s
     /// tolerances; `inf` matches only `inf`).
-    fn distance(&mut self, field: String, stated: f64, got: &Result<f64, String>) {
+    fn distance(&mut self, field: String, stated: f64, got: &Result<f64, DistanceError>) {
         let floor = STATED_DISTANCE_FLOOR * self.part.radius();
         match got {
             Ok(d) if d.is_infinite() || stated.is_infinite() => {
