@@ -47,6 +47,7 @@
 
 use std::f64::consts::TAU;
 
+use super::error::BranchingError;
 use super::robust::PartTolerances;
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
@@ -84,21 +85,21 @@ impl Branching {
     ///
     /// # Errors
     ///
-    /// The reason, when the knife edges cannot be told apart from each other or from the
-    /// breakpoints (two within [`SPLIT_OFFSET`] angle tolerances), or when every edge a
+    /// [`BranchingError`], when the knife edges cannot be told apart from each other or from
+    /// the breakpoints (two within [`SPLIT_OFFSET`] angle tolerances), or when every edge a
     /// part may turn onto is a knife edge.
     pub fn new(
         part: &Part,
         kind: PlanKind,
         tols: &PartTolerances,
         tol: &Tolerances,
-    ) -> Result<Option<Self>, String> {
+    ) -> Result<Option<Self>, BranchingError> {
         let knives = kind.knife_edges(part, tols);
         if knives.is_empty() {
             return Ok(None);
         }
         if let Some(why) = kind.mechanics().refuses_branches() {
-            return Err(why.into());
+            return Err(BranchingError::Refused { why });
         }
         let f = kind.function(part, tol);
         let eps = SPLIT_OFFSET * tol.angle;
@@ -125,15 +126,14 @@ impl Branching {
                     let x = s.from + (n - s.from).rem_euclid(TAU);
                     x < s.to
                 })
-                .ok_or_else(|| format!("knife normal {:.6}° lies in no step", n.to_degrees()))?;
+                .ok_or(BranchingError::OutsideSteps { normal: n })?;
             let (s, knife, _) = steps[at];
             let x = s.from + (n - s.from).rem_euclid(TAU);
             if x - s.from <= eps || s.to - x <= eps {
-                return Err(format!(
-                    "the knife edge at normal {:.6}° lies on a breakpoint of the {} function",
-                    n.to_degrees(),
-                    kind.name()
-                ));
+                return Err(BranchingError::OnBreakpoint {
+                    normal: n,
+                    kind: kind.name(),
+                });
             }
             if (x - s.result).abs() <= eps {
                 if knife {
@@ -143,11 +143,10 @@ impl Branching {
                 let up = s.to - s.result < s.result - s.from;
                 steps[at] = (s, true, up);
             } else if knife {
-                return Err(format!(
-                    "two knife edges, at normals {:.6}° and {:.6}°, share a capture interval",
-                    s.result.rem_euclid(TAU).to_degrees(),
-                    n.to_degrees()
-                ));
+                return Err(BranchingError::SharedCapture {
+                    first: s.result.rem_euclid(TAU),
+                    second: n,
+                });
             } else if x < s.result {
                 // Turning up onto the edge on the way to the result: may stop on it.
                 let lower = Step {
@@ -161,10 +160,7 @@ impl Branching {
                     result: s.result,
                 };
                 if upper.to - upper.result <= eps && upper.result - upper.from <= eps {
-                    return Err(format!(
-                        "the knife edge at normal {:.6}° lies too close to a stable normal",
-                        n.to_degrees()
-                    ));
+                    return Err(BranchingError::NearStable { normal: n });
                 }
                 steps.splice(at..=at, [(lower, true, true), (upper, false, false)]);
             } else {
@@ -196,12 +192,10 @@ impl Branching {
             let mut end = s.result;
             for walked in 0.. {
                 if walked >= n {
-                    return Err(format!(
-                        "every stable edge of the {} function past the knife edge at \
-                         normal {:.6}° is a knife edge",
-                        kind.name(),
-                        s.result.to_degrees()
-                    ));
+                    return Err(BranchingError::OnlyKnives {
+                        kind: kind.name(),
+                        normal: s.result,
+                    });
                 }
                 if up {
                     j += 1;
@@ -229,7 +223,10 @@ impl Branching {
         };
         function
             .check_invariants(tol.angle)
-            .map_err(|e| format!("the {} function with knife edges: {e}", kind.name()))?;
+            .map_err(|reason| BranchingError::Invariants {
+                kind: kind.name(),
+                reason,
+            })?;
         Ok(Some(Self {
             kind,
             function,

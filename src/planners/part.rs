@@ -216,7 +216,7 @@ fn plan_branches(
         }
     };
     let branching = Branching::new(part, kind, tols, &opts.tolerances)
-        .map_err(refuse)?
+        .map_err(|e| refuse(e.to_string()))?
         .expect("a part with knife edges has branches");
     let model = branching.model(part, &opts.tolerances);
     let robust = PlanOptions {

@@ -169,8 +169,11 @@ pub fn verify_strategy(
         _ => None,
     };
     let branching = match stated_tols {
-        Some(t) => Branching::new(part, file.kind, &t, tol)
-            .map_err(|reason| PlanError::Unorientable { reason })?,
+        Some(t) => {
+            Branching::new(part, file.kind, &t, tol).map_err(|e| PlanError::Unorientable {
+                reason: e.to_string(),
+            })?
+        }
         None => None,
     };
     // How far the breakpoints and normals move within the stated tolerances.

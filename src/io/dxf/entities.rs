@@ -1,6 +1,7 @@
 //! DXF entities as pieces of outline: lines, arcs and polylines flattened to chords.
 
 use dxf::entities::EntityType;
+use thiserror::Error as ThisError;
 
 use crate::io::dxf::options::MAX_CHORDS_PER_ARC;
 use crate::math::Vec2;
@@ -12,6 +13,33 @@ pub(super) struct Piece {
     pub(super) what: &'static str,
     pub(super) points: Vec<Vec2>,
     pub(super) closed: bool,
+}
+
+/// Why an entity cannot be a piece of outline (a problem of the part file, named by the
+/// entity's handle).
+#[derive(Debug, Clone, PartialEq, ThisError)]
+pub(super) enum EntityError {
+    /// Its extrusion direction has a coordinate that is not finite.
+    #[error("its extrusion direction is not finite")]
+    ExtrusionNotFinite,
+    /// Its extrusion direction is not along the Z axis.
+    #[error("it is not in the XY plane (extrusion direction off the Z axis)")]
+    NotInPlane,
+    /// A 3D polyline or a mesh.
+    #[error("a 3D polyline or mesh, not a 2D outline")]
+    NotPlanar,
+    /// An arc or circle whose radius is not a positive number.
+    #[error("radius {radius} is not a positive number")]
+    Radius {
+        /// The radius.
+        radius: f64,
+    },
+    /// A point of the flattened entity is not finite.
+    #[error("point {index} is not finite")]
+    PointNotFinite {
+        /// The point's index in the piece.
+        index: usize,
+    },
 }
 
 /// Points of the arc from angle `a0` sweeping `sweep` (radians, signed) about `c` with
@@ -67,14 +95,17 @@ pub(super) fn bulged(vertices: &[(f64, f64, f64)], closed: bool, chord_tol: f64)
 }
 
 /// The entity's outline piece, or `None` for an entity that is not outline.
-pub(super) fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<Piece>, String> {
+pub(super) fn piece(
+    e: &dxf::entities::Entity,
+    chord_tol: f64,
+) -> Result<Option<Piece>, EntityError> {
     let handle = e.common.handle.as_string();
-    let normal = |z: f64, x: f64, y: f64| -> Result<f64, String> {
+    let normal = |z: f64, x: f64, y: f64| -> Result<f64, EntityError> {
         if !(x.is_finite() && y.is_finite() && z.is_finite()) {
-            return Err("its extrusion direction is not finite".into());
+            return Err(EntityError::ExtrusionNotFinite);
         }
         if x.abs() > 1e-9 || y.abs() > 1e-9 || z == 0.0 {
-            return Err("it is not in the XY plane (extrusion direction off the Z axis)".into());
+            return Err(EntityError::NotInPlane);
         }
         Ok(z.signum()) // -1: the object coordinates mirror X
     };
@@ -98,7 +129,7 @@ pub(super) fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<
         }
         EntityType::Polyline(p) => {
             if p.is_3d_polyline() || p.is_3d_polygon_mesh() || p.is_polyface_mesh() {
-                return Err("a 3D polyline or mesh, not a 2D outline".into());
+                return Err(EntityError::NotPlanar);
             }
             let s = normal(p.normal.z, p.normal.x, p.normal.y)?;
             let v: Vec<(f64, f64, f64)> = p
@@ -119,7 +150,7 @@ pub(super) fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<
         EntityType::Arc(a) => {
             let s = normal(a.normal.z, a.normal.x, a.normal.y)?;
             if !(a.radius.is_finite() && a.radius > 0.0) {
-                return Err(format!("radius {} is not a positive number", a.radius));
+                return Err(EntityError::Radius { radius: a.radius });
             }
             let (a0, a1) = (a.start_angle.to_radians(), a.end_angle.to_radians());
             let mut sweep = (a1 - a0).rem_euclid(2.0 * std::f64::consts::PI);
@@ -136,7 +167,7 @@ pub(super) fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<
         EntityType::Circle(ci) => {
             let s = normal(ci.normal.z, ci.normal.x, ci.normal.y)?;
             if !(ci.radius.is_finite() && ci.radius > 0.0) {
-                return Err(format!("radius {} is not a positive number", ci.radius));
+                return Err(EntityError::Radius { radius: ci.radius });
             }
             let c = Vec2::new(s * ci.center.x, ci.center.y);
             let mut pts = vec![c + Vec2::new(ci.radius, 0.0)];
@@ -158,7 +189,7 @@ pub(super) fn piece(e: &dxf::entities::Entity, chord_tol: f64) -> Result<Option<
         .iter()
         .position(|p| !(p.x.is_finite() && p.y.is_finite()))
     {
-        return Err(format!("point {i} is not finite"));
+        return Err(EntityError::PointNotFinite { index: i });
     }
     Ok(Some(Piece {
         handle,

@@ -141,7 +141,7 @@ pub fn parse_dxf(
             Ok(None) => {}
             Err(m) => problems.push(PartProblem::new(
                 format!("entity {}", e.common.handle.as_string()),
-                m,
+                m.to_string(),
             )),
         }
     }
