@@ -54,6 +54,8 @@ pub mod planners;
 pub mod render;
 pub mod report;
 pub mod strategy;
+#[cfg(test)]
+mod testing;
 pub mod tol;
 pub mod verify;
 

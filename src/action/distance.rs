@@ -250,12 +250,8 @@ impl<'p> PushStepDistances<'p> {
 mod tests {
     use super::*;
     use crate::math::Vec2;
+    use crate::testing::rect;
     use std::f64::consts::FRAC_PI_2;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
-    }
 
     /// The squeeze distance equals the closure of a rigid rectangle rotated in small steps
     /// between two parallel lines, measured from its vertices directly.

@@ -485,7 +485,7 @@ mod tests {
     #[test]
     fn a_step_costs_the_push_and_the_closure() {
         let tol = Tolerances::default();
-        let p = part(&[(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)]);
+        let p = crate::testing::rect();
         let m = push_grasp_model(&p, &tol);
         let psi = 270f64.to_radians() + 0.3;
         let d = m.phases(psi, 270f64.to_radians()).unwrap();

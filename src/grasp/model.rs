@@ -516,12 +516,8 @@ pub fn contains(ranges: &[GuaranteedRange], theta: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::rect;
     use approx::assert_relative_eq;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
-    }
 
     #[test]
     fn the_max_width_is_the_brute_force_maximum() {

@@ -93,13 +93,9 @@ impl<'m, 'p> TolerantGrasp<'m, 'p> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::rect;
     use crate::tol::Tolerances;
     use std::f64::consts::FRAC_PI_2;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
-    }
 
     const EXACT: PartTolerances = PartTolerances {
         cm: 0.0,

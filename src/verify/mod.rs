@@ -52,15 +52,3 @@ pub(crate) use recompute::recompute_steps;
 pub use recompute::{Recomputed, RecomputedStep};
 pub use replay::{verify_plan, verify_plan_modulo, ClassFailure, VerifyReport};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};
-
-#[cfg(test)]
-mod test_parts {
-    use crate::geometry::polygon::Part;
-    use crate::tol::Tolerances;
-
-    /// The 60 × 25 rectangle of the unit tests.
-    pub(super) fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
-    }
-}

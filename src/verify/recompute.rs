@@ -169,7 +169,7 @@ pub(crate) fn recompute_steps(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::verify::test_parts::rect;
+    use crate::testing::rect;
 
     /// A 60 × 25 rectangle squeezed once: the worst covered start lies 1° from a diagonal
     /// (the breakpoint between the two wide and the two narrow sides), and the jaws close

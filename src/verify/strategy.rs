@@ -458,7 +458,7 @@ mod tests {
     use super::*;
     use crate::action::kind::PlanKind;
     use crate::planners::{options::PlanOptions, part::plan_part};
-    use crate::verify::test_parts::rect;
+    use crate::testing::rect;
 
     #[test]
     fn a_planned_file_verifies_and_a_tampered_one_does_not() {
