@@ -3,6 +3,9 @@
 //! must return without a panic, whatever they are; an error is the expected answer to most
 //! inputs.
 //!
+//! Behind the `testing` feature: not part of the library's API. `fuzz/Cargo.toml` enables
+//! it, and so does the crate's dev-dependency on itself for the integration tests.
+//!
 //! Run the targets for a bounded time with a nightly toolchain and cargo-fuzz:
 //!
 //! ```text

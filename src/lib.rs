@@ -42,6 +42,7 @@ pub mod error;
 pub mod evidence;
 pub mod fences;
 pub mod fsutil;
+#[cfg(feature = "testing")]
 pub mod fuzzing;
 pub mod geometry;
 pub mod grasp;
