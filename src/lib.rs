@@ -30,6 +30,41 @@
 //! | a catalog: plan every part of a folder, keep its strategy files in sync | [`catalog`] |
 //! | part files (RON): load, validate, every problem at once | [`io`] |
 //! | a part's derived mechanics in one place, and its JSON summary | [`analysis`] |
+//!
+//! # Where to start
+//!
+//! The crate root re-exports what a user starts from; everything else is reached through
+//! its module.
+//!
+//! | item | what it is | home |
+//! | --- | --- | --- |
+//! | [`Part`] | a validated flat part: outline, hull, centre of mass | [`geometry::polygon`] |
+//! | [`load_part`] | reads and validates a part file (RON or DXF) | [`io`] |
+//! | [`Tolerances`] | the numeric tolerances, passed explicitly | [`tol`] |
+//! | [`Vec2`] | a point or vector of the plane | [`math`] |
+//! | [`PlanKind`] | the kinds of plan: push, squeeze, push-grasp | [`action`] |
+//! | [`PlanOptions`] | what a planner may do: margins, state limits, tolerances | [`planners`] |
+//! | [`plan_part`] | plans a part for a kind and replays the plan | [`planners::part`] |
+//! | [`StrategyFile`] | a plan as written to `strategies/` | [`plan`] |
+//! | [`verify_strategy`] | checks a strategy file against its part, every stated field | [`verify`] |
+//! | [`FenceDesign`] | a conveyor fence design as written to `strategies/` | [`fences`] |
+//! | [`Error`], [`Result`], [`PlanError`] | the umbrella error, and the planners' own | [`error`], [`plan::error`] |
+//!
+//! ```
+//! use pushplan::{load_part, plan_part, verify_strategy, PlanKind, PlanOptions, Tolerances};
+//! let part = load_part("parts/rectangle.ron")?;
+//! let planned = plan_part(&part, PlanKind::Squeeze, &PlanOptions::default())?;
+//! let file = planned.strategy_file(&part);
+//! assert!(verify_strategy(&file, &part, &Tolerances::default())?.is_verified());
+//! # Ok::<(), pushplan::Error>(())
+//! ```
+//!
+//! # Features
+//!
+//! - `cli` (default): the `pushplan` binary and the crates only it uses (clap, anyhow,
+//!   indicatif); a library user builds with `default-features = false`.
+//! - `testing`: the fuzz targets' bodies (`fuzzing`), for `fuzz/` and the integration
+//!   tests; not part of the API.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
@@ -60,7 +95,15 @@ mod testing;
 pub mod tol;
 pub mod verify;
 
+pub use action::PlanKind;
 pub use error::{Error, Result};
+pub use fences::FenceDesign;
+pub use geometry::polygon::Part;
+pub use io::load_part;
 pub use math::Vec2;
 pub use plan::error::PlanError;
+pub use plan::StrategyFile;
+pub use planners::part::plan_part;
+pub use planners::PlanOptions;
 pub use tol::Tolerances;
+pub use verify::verify_strategy;
