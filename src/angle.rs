@@ -28,7 +28,7 @@ pub fn normalize(theta: f64) -> f64 {
 }
 
 /// Normalizes an angle to `[-π, π)`.
-pub fn normalize_signed(theta: f64) -> f64 {
+pub(crate) fn normalize_signed(theta: f64) -> f64 {
     let t = normalize(theta + PI);
     t - PI
 }

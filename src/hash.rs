@@ -6,17 +6,8 @@ const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 /// The FNV-1a prime.
 const PRIME: u64 = 0x0000_0100_0000_01b3;
 
-/// An FNV-1a state fed byte by byte.
-///
-/// # Examples
-///
-/// ```
-/// use pushplan::hash::{stable_hash, StableHasher};
-/// let mut h = StableHasher::new();
-/// h.write(b"squ");
-/// h.write(b"are");
-/// assert_eq!(h.finish(), stable_hash(b"square"));
-/// ```
+/// An FNV-1a state fed byte by byte: feeding in pieces gives the hash of the whole (see
+/// the tests).
 #[derive(Debug, Clone, Copy)]
 pub struct StableHasher(u64);
 
@@ -63,5 +54,13 @@ mod tests {
         assert_eq!(stable_hash(b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(stable_hash(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(stable_hash(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn feeding_in_pieces_is_feeding_at_once() {
+        let mut h = StableHasher::new();
+        h.write(b"squ");
+        h.write(b"are");
+        assert_eq!(h.finish(), stable_hash(b"square"));
     }
 }

@@ -81,7 +81,7 @@ pub mod fsutil;
 pub mod fuzzing;
 pub mod geometry;
 pub mod grasp;
-pub mod hash;
+pub(crate) mod hash;
 pub mod io;
 pub mod math;
 pub mod mechanics;

@@ -35,7 +35,7 @@ impl Default for Tolerances {
 /// Iteration cap of the bracketed root searches and golden-section refinements of the COR
 /// locus (bisection-like methods halve the bracket at least every other step, so 200 steps
 /// reach f64 resolution from any bracket).
-pub const MAX_ROOT_ITERATIONS: usize = 200;
+pub(crate) const MAX_ROOT_ITERATIONS: usize = 200;
 
 /// Iteration cap of the safeguarded Newton method for the energy-minimizing COR. Newton
 /// converges quadratically near the minimum; 100 steps leave room for the damped phase from a
@@ -45,50 +45,50 @@ pub const MAX_NEWTON_ITERATIONS: usize = 100;
 /// Relative slack (times the disk radius `a`) added to a COR-locus polyline's own sagitta
 /// before a sampled COR counts as outside the boundary: covers the root-search and Newton
 /// tolerances (`solver`), far below any physical effect. Default `1e-7`.
-pub const LOCUS_OUTSIDE_SLACK: f64 = 1e-7;
+pub(crate) const LOCUS_OUTSIDE_SLACK: f64 = 1e-7;
 
 /// Stationarity threshold of the energy-minimizing COR: Newton has converged when its step
 /// is below `solver · scale` and `|L ∇E| = |∇d + E e|` (dimensionless, of order 1 far from
 /// the minimum) is below this. Default `1e-7`: quadratic convergence takes it to round-off
 /// one step later, while a stall at a kink leaves it of order 1.
-pub const COR_STATIONARITY: f64 = 1e-7;
+pub(crate) const COR_STATIONARITY: f64 = 1e-7;
 
 /// Relative distance (times the support's scale) within which a Newton iterate is "at" a
 /// support point's kink, where the Hessian blows up; the iterate then leaves along the
 /// point's steepest-descent direction. Default `1e-9`.
-pub const COR_KINK_RADIUS: f64 = 1e-9;
+pub(crate) const COR_KINK_RADIUS: f64 = 1e-9;
 
 /// Relative floor (times the sum of the eigenvalues' magnitudes) under the absolute
 /// eigenvalues of the saddle-free Newton Hessian of the energy-minimizing COR, default
 /// `1e-12`: keeps the step finite where one curvature vanishes (every support point
 /// collinear with the iterate) while leaving any resolvable curvature untouched, about
 /// 10⁴ ulp.
-pub const COR_EIGENVALUE_FLOOR: f64 = 1e-12;
+pub(crate) const COR_EIGENVALUE_FLOOR: f64 = 1e-12;
 
 /// Sufficient-decrease constant of the Armijo line search of the energy-minimizing COR
 /// (dimensionless, times the directional derivative), default `1e-4`, the customary value:
 /// any real decrease is accepted, only a rise (or a stall) backtracks.
-pub const ARMIJO_DECREASE: f64 = 1e-4;
+pub(crate) const ARMIJO_DECREASE: f64 = 1e-4;
 
 /// Halvings of a backtracking line search or of a kink-escape ray before it gives up
 /// (dimensionless): 60 halvings shrink a step by 2⁻⁶⁰ ≈ 10⁻¹⁸, below f64 resolution.
-pub const HALVING_STEPS: usize = 60;
+pub(crate) const HALVING_STEPS: usize = 60;
 
 /// Relative distance (times the support's scale) beyond which Newton iterates of the
 /// energy-minimizing COR have run off to infinity; a further `scale² / (k · tol.length)`
 /// is added, the COR distance of the smallest lever a rotation can have. Default `1e6`:
 /// a valid support's locus is bounded, so only a degenerate support gets there.
-pub const COR_RUNAWAY_RATIO: f64 = 1e6;
+pub(crate) const COR_RUNAWAY_RATIO: f64 = 1e6;
 
 /// Largest turning angle (radians) between consecutive chords of the preliminary COR-locus
 /// polyline before its intervals are bisected, default `0.05` (a chord's sagitta is then
 /// below 1/160 of its length; the final polyline is re-spaced by turning and arc length
 /// anyway, so this only has to resolve where the turning is).
-pub const LOCUS_TURN: f64 = 0.05;
+pub(crate) const LOCUS_TURN: f64 = 0.05;
 
 /// Bisection passes of the preliminary COR-locus polyline (each can double the resolution
 /// where the boundary turns sharply).
-pub const LOCUS_REFINE_PASSES: usize = 24;
+pub(crate) const LOCUS_REFINE_PASSES: usize = 24;
 /// Smallest accepted ratio `area / scale²` of a part, where `scale` is the diagonal of the
 /// vertices' bounding box. Below it a polygon is a sliver with no usable area (a 100 mm part
 /// would need less than 10⁻⁴ mm² of area): its CM and stable edges are ill-conditioned, and
@@ -109,42 +109,42 @@ pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;
 /// [`crate::mechanics::align::AdvanceTable`] to look its bound up; nearer starts, where
 /// the contact walk's tolerance-based decisions (a flush edge, an unstable equilibrium)
 /// apply, go to the walk itself.
-pub const ADVANCE_TABLE_GUARD: f64 = 8.0;
+pub(crate) const ADVANCE_TABLE_GUARD: f64 = 8.0;
 
 /// Relative bound on the round-off of the exact fence-advance bound's closed form, as a
 /// multiple of the sum of the magnitudes of its terms (dimensionless, times that sum):
 /// `32 ε`, with `ε` the f64 machine epsilon, covers the few operations per term (a `tan`,
 /// a `ln`, products and a quotient, each within an ulp or two) with room to spare.
-pub const ADVANCE_ROUND_OFF: f64 = 32.0 * f64::EPSILON;
+pub(crate) const ADVANCE_ROUND_OFF: f64 = 32.0 * f64::EPSILON;
 
 /// Absolute convergence threshold of the Newton iteration for Gauss–Legendre nodes on
 /// `[−1, 1]`, default `1e-16`: below half an ulp of the nodes' magnitude, so Newton stops
 /// only when it no longer moves (the iteration cap ends it otherwise).
-pub const GAUSS_LEGENDRE_NODE: f64 = 1e-16;
+pub(crate) const GAUSS_LEGENDRE_NODE: f64 = 1e-16;
 
 /// Relative margin (times the larger of `a` and `r_tip`, and at least times `a`) of the first
 /// upper bracket of the equation 36 root search beyond the disk, default `1e-3`: the root
 /// is at most `max(a, r_tip)` from the CM, so the first bracket usually holds, and the
 /// bracket doubles otherwise.
-pub const LOCUS_BRACKET_MARGIN: f64 = 1e-3;
+pub(crate) const LOCUS_BRACKET_MARGIN: f64 = 1e-3;
 
 /// Relative half-width (times the hinted radius) of the bracket tried first when an
 /// equation 36 root is sought at the midpoint of two neighbouring boundary points while
 /// the preliminary COR-locus polyline is refined, default `1e-2`: the chords are short, so
 /// the midpoint radius is within a percent; a bracket that fails falls back to the full
 /// search, so the value only affects speed.
-pub const LOCUS_HINT_MIDPOINT: f64 = 1e-2;
+pub(crate) const LOCUS_HINT_MIDPOINT: f64 = 1e-2;
 
 /// Relative half-width (times the hinted radius) of the first bracket when the final
 /// COR-locus polyline is resampled from the preliminary one, default `1e-4`: the hint is
 /// interpolated along a refined polyline, so it is much closer than at refinement; a
 /// bracket that fails falls back to the full search, so the value only affects speed.
-pub const LOCUS_HINT_RESAMPLE: f64 = 1e-4;
+pub(crate) const LOCUS_HINT_RESAMPLE: f64 = 1e-4;
 
 /// Relative shortfall (times the requested total rotation) below which a simulation that
 /// ran out of steps counts as not having turned far enough, default `1e-12`: the steps
 /// sum to the total up to round-off of the summation, far below this.
-pub const SIMULATION_ROTATION_SHORTFALL: f64 = 1e-12;
+pub(crate) const SIMULATION_ROTATION_SHORTFALL: f64 = 1e-12;
 
 /// Relative change of the simulated advance (times the advance) allowed when the
 /// simulation step is halved from 1/200 of the rotation, default `1e-4`: the step error is
@@ -158,12 +158,12 @@ pub const SIMULATION_STEP: f64 = 1e-4;
 /// radians): the largest value of a series is at least this before it scales an axis, so an
 /// all-zero series draws flat instead of dividing by zero. `1e-12`, far below any extent worth
 /// drawing.
-pub const PLOT_EXTENT_FLOOR: f64 = 1e-12;
+pub(crate) const PLOT_EXTENT_FLOOR: f64 = 1e-12;
 
 /// Relative tolerance (times the tick spacing) within which an axis tick sits at zero and is
 /// left out, the axis itself standing there. `1e-12`: accumulated tick positions drift from
 /// multiples of the spacing by round-off only, far less than this.
-pub const TICK_AT_ZERO: f64 = 1e-12;
+pub(crate) const TICK_AT_ZERO: f64 = 1e-12;
 
 /// Absolute angle tolerance in degrees for comparing a strategy file's stated final
 /// orientation and period with the replay's: the files keep 9 decimals (5·10⁻¹⁰ °
@@ -233,96 +233,96 @@ pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;
 /// Slack (degrees) of comparisons of fence angles with their limits: a design file's
 /// limits against a belt's, a fence's angle against the file's limits, one range of
 /// fence angles inside another. The values went through a decimal round trip.
-pub const FENCE_ANGLE_LIMIT_SLACK_DEG: f64 = 1e-9;
+pub(crate) const FENCE_ANGLE_LIMIT_SLACK_DEG: f64 = 1e-9;
 
 /// Relative shortfall of an entry lane below the part's diameter that still counts as a
 /// fit: `lane ≥ D (1 − 1e-12)`.
-pub const LANE_FIT_RELATIVE: f64 = 1e-12;
+pub(crate) const LANE_FIT_RELATIVE: f64 = 1e-12;
 
 /// A fence's length is rounded up to a multiple of this many part radii, so that a file's
 /// rounded value still covers it.
-pub const FENCE_LENGTH_QUANTUM: f64 = 1e-9;
+pub(crate) const FENCE_LENGTH_QUANTUM: f64 = 1e-9;
 
 /// Radians within which a resting normal or an orientation matches the push function's
 /// or a hull edge's (the search's, the replay's and the belt simulation's matches, on top
 /// of a near-symmetric part's slack).
-pub const FENCE_NORMAL_MATCH: f64 = 1e-6;
+pub(crate) const FENCE_NORMAL_MATCH: f64 = 1e-6;
 
 /// Relative width at which the bisection for the smallest belt width that fits a design
 /// stops.
-pub const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-7;
+pub(crate) const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-7;
 
 /// Radians within which two orientations (or results, modulo the period) of a fence design
 /// are one.
-pub const FENCE_ORIENTATION_DEDUP: f64 = 1e-9;
+pub(crate) const FENCE_ORIENTATION_DEDUP: f64 = 1e-9;
 
 /// Radians below the largest fence angle at which the angle grid's last point counts as
 /// the largest angle itself (otherwise the largest is added).
-pub const FENCE_ANGLE_GRID_END: f64 = 1e-12;
+pub(crate) const FENCE_ANGLE_GRID_END: f64 = 1e-12;
 
 /// The belt simulation's length tolerance, in part radii: positions within it of a rail,
 /// a fence or its ends count as on them, and a belt travel or a support's mean within it
 /// counts as zero.
-pub const BELT_SIM_LENGTH: f64 = 1e-9;
+pub(crate) const BELT_SIM_LENGTH: f64 = 1e-9;
 
 /// How far beyond a fence's line (in [`BELT_SIM_LENGTH`]s) a hull vertex must be to count
 /// as through it, and how far short of the tip a vertex or the tip's path may meet the
 /// fence or the part after the exit.
-pub const BELT_SIM_CROSSING_FACTOR: f64 = 1e3;
+pub(crate) const BELT_SIM_CROSSING_FACTOR: f64 = 1e3;
 
 /// Where the simulated exit starts, as a fraction of the way from the CM's foot to the
 /// flush edge's trailing end: every third pass at the smallest, [`EXIT_START_FRACTION_MIN`],
 /// the others uniform up to [`EXIT_START_FRACTION_MAX`].
-pub const EXIT_START_FRACTION_MIN: f64 = 1e-4;
+pub(crate) const EXIT_START_FRACTION_MIN: f64 = 1e-4;
 
 /// The largest start fraction of a simulated exit ([`EXIT_START_FRACTION_MIN`]).
-pub const EXIT_START_FRACTION_MAX: f64 = 1e-2;
+pub(crate) const EXIT_START_FRACTION_MAX: f64 = 1e-2;
 
 /// Part radii by which the simulated exit may start away from where the slide ends.
-pub const EXIT_START_GAP: f64 = 1e-6;
+pub(crate) const EXIT_START_GAP: f64 = 1e-6;
 
 /// Radians of exit turn against the rail's sense that the belt simulation lets pass as
 /// round-off.
-pub const EXIT_TURN_SENSE_SLACK: f64 = 1e-9;
+pub(crate) const EXIT_TURN_SENSE_SLACK: f64 = 1e-9;
 
 /// Magnitudes below which a quantity is not divided by (a determinant, a cross product, a
 /// COR's distance): far below anything a valid part gives (its size is at least
 /// [`MIN_PART_SIZE`]), just above the subnormal range (below `2.2e-308`).
-pub const DIVISION_FLOOR: f64 = 1e-300;
+pub(crate) const DIVISION_FLOOR: f64 = 1e-300;
 
 /// How far inside the part's rim the adversarial supports of the belt simulation sit, as a
 /// fraction of the distance from the CM.
-pub const SUPPORT_RIM_INSET: f64 = 1e-3;
+pub(crate) const SUPPORT_RIM_INSET: f64 = 1e-3;
 
 /// The exit simulator's tip meets the edge's line only when the edge's normal has more than
 /// this component along the tip's motion.
-pub const EXIT_MEET_DENOMINATOR: f64 = 1e-15;
+pub(crate) const EXIT_MEET_DENOMINATOR: f64 = 1e-15;
 
 /// An edge whose normal has less than this component along the belt's motion is parallel
 /// to it: at the exit the tip slides to the trailing end without pushing.
-pub const EXIT_PARALLEL_EDGE: f64 = 1e-9;
+pub(crate) const EXIT_PARALLEL_EDGE: f64 = 1e-9;
 
 /// A torque about the CM below this many length tolerances times the part's size counts as
 /// zero at the exit (the contact at the CM's foot).
-pub const EXIT_TORQUE_FACTOR: f64 = 1e-3;
+pub(crate) const EXIT_TORQUE_FACTOR: f64 = 1e-3;
 
 /// Part sizes by which the exit simulator nudges the contact off the CM's foot.
-pub const EXIT_FOOT_NUDGE: f64 = 1e-9;
+pub(crate) const EXIT_FOOT_NUDGE: f64 = 1e-9;
 
 /// Smallest rotation step (radians) of the exit simulator before it gives up halving.
-pub const EXIT_MIN_STEP: f64 = 1e-12;
+pub(crate) const EXIT_MIN_STEP: f64 = 1e-12;
 
 /// Relative width (of the step) at which the exit simulator's bisection for the release
 /// stops.
-pub const EXIT_BISECTION_RELATIVE: f64 = 1e-15;
+pub(crate) const EXIT_BISECTION_RELATIVE: f64 = 1e-15;
 
 /// Relative tolerance with which the check of a design file compares a stated field with
 /// its recomputed value (lengths scaled by the part's radius, angles by a degree).
-pub const DESIGN_FIELD_RELATIVE: f64 = 1e-6;
+pub(crate) const DESIGN_FIELD_RELATIVE: f64 = 1e-6;
 
 /// Absolute floor of that comparison, in the same scale ([`DESIGN_FIELD_RELATIVE`]).
-pub const DESIGN_FIELD_FLOOR: f64 = 1e-9;
+pub(crate) const DESIGN_FIELD_FLOOR: f64 = 1e-9;
 
 /// Radians within which a design file's stated push angle matches its fence's rail and
 /// angle.
-pub const DESIGN_PUSH_ANGLE_MATCH: f64 = 1e-8;
+pub(crate) const DESIGN_PUSH_ANGLE_MATCH: f64 = 1e-8;

@@ -237,7 +237,7 @@ impl Branching {
     }
 
     /// Whether `normal` (radians, any unwrapping) is a knife edge's.
-    pub fn is_knife_normal(&self, normal: f64) -> bool {
+    pub(crate) fn is_knife_normal(&self, normal: f64) -> bool {
         let eps = SPLIT_OFFSET * self.angle_tol;
         self.knife_normals
             .iter()
@@ -256,7 +256,7 @@ impl Branching {
 
     /// The far end of the arc outcome of the knife edge with normal `result` (radians,
     /// unwrapped next to it): the surely stable normal the part may go on to.
-    pub fn arc_end(&self, result: f64) -> Option<f64> {
+    pub(crate) fn arc_end(&self, result: f64) -> Option<f64> {
         let eps = SPLIT_OFFSET * self.angle_tol;
         self.function
             .steps
@@ -287,7 +287,7 @@ impl Branching {
     /// # Errors
     ///
     /// As [`crate::mechanics::align::exact_advance_until`].
-    pub fn knife_step_distance(
+    pub(crate) fn knife_step_distance(
         &self,
         part: &Part,
         psi_start: f64,

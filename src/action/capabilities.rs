@@ -2,7 +2,7 @@
 //! names, its robustness to the part's tolerances (knife edges and the angle allowance),
 //! the direct distance that verification recomputes, the distance of a step onto a knife
 //! edge, and one step of the Monte-Carlo evidence. Each kind's file implements
-//! [`KindMechanics`]; [`super::kind::PlanKind::mechanics`] is the one list that names them.
+//! `KindMechanics`; `PlanKind::mechanics` is the one list that names them.
 
 use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
@@ -14,7 +14,7 @@ use super::error::StepSimulationError;
 use super::robust::{KnifeEdge, PartTolerances};
 
 /// How a knife-edge refusal names what sits at the edge's end (see
-/// [`KindMechanics::knife_words`]).
+/// `KindMechanics::knife_words`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KnifeWords {
     /// What lies near the edge's end: "the CM's foot", "the other jaw's contact".
@@ -25,13 +25,13 @@ pub struct KnifeWords {
     pub room_factor: f64,
 }
 
-/// What one simulated step of the evidence sees ([`KindMechanics::simulate_step`]).
+/// What one simulated step of the evidence sees (`KindMechanics::simulate_step`).
 #[derive(Debug, Clone, Copy)]
 pub struct StepInput<'a> {
     /// The part.
     pub part: &'a Part,
     /// The run's support distribution, for a kind that samples one
-    /// ([`KindMechanics::samples_supports`]).
+    /// (`KindMechanics::samples_supports`).
     pub support: Option<&'a Support>,
     /// The part-frame normal facing the action when it starts (radians).
     pub psi: f64,

@@ -5,12 +5,12 @@ use thiserror::Error as ThisError;
 use crate::mechanics::error::MechanicsError;
 
 /// Why one simulated step of the evidence
-/// ([`super::capabilities::KindMechanics::simulate_step`]) could not finish.
+/// (`KindMechanics::simulate_step`) could not finish.
 ///
 /// The messages include the mechanics error they wrap, so it is not also given as a
 /// [`std::error::Error::source`] (a chain printer would say it twice).
 #[derive(Debug, Clone, PartialEq, ThisError)]
-pub enum StepSimulationError {
+pub(crate) enum StepSimulationError {
     /// The kind pushes, and the run has no support distribution to push with.
     #[error("a {kind} needs a support distribution")]
     NoSupport {
@@ -41,7 +41,7 @@ pub enum StepSimulationError {
 #[derive(Debug, Clone, PartialEq, ThisError)]
 pub enum BranchingError {
     /// The kind plans no set-valued outcomes
-    /// ([`super::capabilities::KindMechanics::refuses_branches`]).
+    /// (`KindMechanics::refuses_branches`).
     #[error("{why}")]
     Refused {
         /// Why, in words.

@@ -20,7 +20,7 @@ impl PlanKind {
     pub const ALL: [PlanKind; 3] = [PlanKind::Push, PlanKind::Squeeze, PlanKind::PushGrasp];
 
     /// The kind whose angle key is `key`, if any.
-    pub fn from_angle_key(key: &str) -> Option<PlanKind> {
+    pub(crate) fn from_angle_key(key: &str) -> Option<PlanKind> {
         PlanKind::ALL.into_iter().find(|k| k.angle_key() == key)
     }
 }

@@ -25,9 +25,9 @@
 //!   [`crate::plan::error::PlanError::Distance`]).
 //!
 //! [`PlanKind`] is the one list of kinds: its variant is the tag in strategy files, and
-//! [`PlanKind::mechanics`], [`PlanKind::model`] and [`PlanKind::function`] (in this file)
+//! `PlanKind::mechanics`, [`PlanKind::model`] and [`PlanKind::function`] (in this file)
 //! wire it to the kind's own file. Everything else a kind does is a method of its
-//! [`capabilities::KindMechanics`] implementation, in that file: its names, its knife edges
+//! `KindMechanics` implementation, in that file: its names, its knife edges
 //! and angle allowance within the part's tolerances, the direct distance that verification
 //! recomputes, the distance of a step onto a knife edge, and its simulated step for the
 //! evidence.
@@ -52,7 +52,7 @@
 //!      distance holds for every support distribution, and which simulation checks it. A
 //!      kind with free angles whose distance depends only on `(ψ_start, result)` needs only
 //!      a [`StepDistances`] table and a [`FunctionModel`] (as `push.rs` and `squeeze.rs`);
-//!    - a unit type implementing [`capabilities::KindMechanics`] (as `PushKind`,
+//!    - a unit type implementing `KindMechanics` (as `PushKind`,
 //!      `SqueezeKind`, `PushGraspKind`).
 //! 2. Add the variant to [`PlanKind`] and [`PlanKind::ALL`] in `src/action/kind.rs`, and its
 //!    arms to the three `match`es of `src/action/mod.rs`. The compiler lists every arm that
@@ -67,7 +67,7 @@
 //! functions that do not come from a part (tests, benches, other programs).
 
 pub mod branches;
-pub mod capabilities;
+pub(crate) mod capabilities;
 pub mod distance;
 pub mod error;
 pub(crate) mod kind;
@@ -97,7 +97,7 @@ use robust::{KnifeEdge, PartTolerances};
 impl PlanKind {
     /// The kind's capabilities (names, robustness, direct and branch distances, simulated
     /// step), implemented in the kind's own file.
-    pub fn mechanics(self) -> &'static dyn KindMechanics {
+    pub(crate) fn mechanics(self) -> &'static dyn KindMechanics {
         match self {
             PlanKind::Push => &push::PushKind,
             PlanKind::Squeeze => &squeeze::SqueezeKind,
@@ -127,13 +127,13 @@ impl PlanKind {
     }
 
     /// The hull edges of `part` whose stability for this kind can flip within `tols`
-    /// ([`KindMechanics::knife_edges`]).
+    /// (`KindMechanics::knife_edges`).
     pub fn knife_edges(self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {
         self.mechanics().knife_edges(part, tols)
     }
 
     /// How far this kind's breakpoints and stable normals of `part` can move within
-    /// `tols` ([`KindMechanics::angle_allowance`]).
+    /// `tols` (`KindMechanics::angle_allowance`).
     pub fn angle_allowance(self, part: &Part, tols: &PartTolerances) -> f64 {
         self.mechanics().angle_allowance(part, tols)
     }

@@ -43,9 +43,9 @@ impl StepDistances for PushStepDistances<'_> {
     }
 }
 
-/// The capabilities of fence pushes ([`KindMechanics`]).
+/// The capabilities of fence pushes (`KindMechanics`).
 #[derive(Debug, Clone, Copy)]
-pub struct PushKind;
+pub(crate) struct PushKind;
 
 impl KindMechanics for PushKind {
     fn name(&self) -> &'static str {

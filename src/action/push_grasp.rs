@@ -14,7 +14,7 @@
 //! the squeeze carries a push result out of the merged step (the part pivots off its
 //! pushed edge onto a pose no start of that step pushes to) is refused by
 //! [`crate::planners::part::plan_part`] as having no push-grasp plan, with the reason
-//! ([`unrepresentable`]): a limit of the representation, not of the mechanics.
+//! (`unrepresentable`): a limit of the representation, not of the mechanics.
 //!
 //! # The step distance
 //!
@@ -65,7 +65,7 @@ use crate::tol::Tolerances;
 
 /// The result of `f` for `psi` (any angle), unwrapped next to `psi`; `None` at a
 /// breakpoint (within `angle_tol`).
-pub fn unwrapped_result(f: &StepFunction, psi: f64, angle_tol: f64) -> Option<f64> {
+pub(crate) fn unwrapped_result(f: &StepFunction, psi: f64, angle_tol: f64) -> Option<f64> {
     match f.locate(psi, angle_tol) {
         StepOutcome::Inside(i) => {
             let s = &f.steps[i];
@@ -150,7 +150,7 @@ fn compose(push: &StepFunction, squeeze: &StepFunction, tol: &Tolerances) -> Ste
 /// Why the push-grasp function of `part` cannot be planned on, if it cannot: a push
 /// result that the squeeze carries out of the push steps leading to it (a step whose
 /// result lies outside it, which the planners' step functions do not allow).
-pub fn unrepresentable(part: &Part, tol: &Tolerances) -> Option<String> {
+pub(crate) fn unrepresentable(part: &Part, tol: &Tolerances) -> Option<String> {
     let g = push_grasp_function(part, tol);
     let s = g
         .steps
@@ -195,7 +195,7 @@ pub fn push_grasp_model<'p>(part: &'p Part, tol: &Tolerances) -> PushGraspModel<
 
 /// The two phases of one push-grasp step's distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PushGraspDistance {
+pub(crate) struct PushGraspDistance {
     /// The push-stable normal the pushing jaw leaves the part on (unwrapped next to the
     /// start).
     pub pushed: f64,
@@ -213,7 +213,11 @@ impl PushGraspModel<'_> {
     /// # Errors
     ///
     /// A start at an unstable equilibrium of the push ([`MechanicsError`]).
-    pub fn phases(&self, psi_start: f64, result: f64) -> Result<PushGraspDistance, MechanicsError> {
+    pub(crate) fn phases(
+        &self,
+        psi_start: f64,
+        result: f64,
+    ) -> Result<PushGraspDistance, MechanicsError> {
         let Some(r1) = unwrapped_result(&self.push_fn, psi_start, self.tol.angle) else {
             return Err(unstable(psi_start));
         };
@@ -238,7 +242,7 @@ impl PushGraspModel<'_> {
     ///
     /// # Errors
     ///
-    /// As [`PushGraspModel::phases`].
+    /// As `PushGraspModel::phases`.
     pub fn guaranteed(&self, psi_start: f64, result: f64) -> Result<f64, MechanicsError> {
         let g = &self.function;
         let StepOutcome::Inside(i) = g.locate(psi_start, self.tol.angle) else {
@@ -301,8 +305,8 @@ fn unstable(psi: f64) -> MechanicsError {
 ///
 /// # Errors
 ///
-/// As [`PushGraspModel::phases`].
-pub fn push_grasp_step_distance(
+/// As `PushGraspModel::phases`.
+pub(crate) fn push_grasp_step_distance(
     part: &Part,
     psi_start: f64,
     result: f64,
@@ -334,10 +338,10 @@ impl ActionModel for PushGraspModel<'_> {
     }
 }
 
-/// The capabilities of push-grasps ([`KindMechanics`]): a push, then a squeeze from where
+/// The capabilities of push-grasps (`KindMechanics`): a push, then a squeeze from where
 /// it left the part, so each capability combines the push's and the squeeze's.
 #[derive(Debug, Clone, Copy)]
-pub struct PushGraspKind;
+pub(crate) struct PushGraspKind;
 
 impl KindMechanics for PushGraspKind {
     fn name(&self) -> &'static str {

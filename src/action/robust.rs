@@ -12,7 +12,7 @@
 //! - **Stable normals** (edge normals) turn by at most `asin(2δ_v/|e|)` for an edge of
 //!   length `|e|`; the CM does not move them.
 //!
-//! [`breakpoint_allowance`] is the largest breakpoint turn plus the largest normal turn over the
+//! `breakpoint_allowance` is the largest breakpoint turn plus the largest normal turn over the
 //! part (a resting normal and a breakpoint may turn towards each other), added to the fence
 //! or jaw angle tolerance: a plan whose every step keeps that margin to every breakpoint
 //! acts the same on every part within the tolerances, provided no edge changes its
@@ -23,7 +23,7 @@
 //!   asin(2δ_v/|e|)` of the edge's end (push; `h` the edge's distance from the CM: turning
 //!   the edge slides the foot), or where the two jaws' contacts overlap by less than `2δ_v +
 //!   w tan asin(2δ_v/|e|)` (squeeze, `w` the width): the part may stop on that edge or go on. Such an edge is a *knife edge*
-//!   ([`edge_knives`]); so is a stable edge whose well is shallower than
+//!   (`edge_knives`); so is a stable edge whose well is shallower than
 //!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
 //!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
 //!   of such wells). A plan through a knife edge would hold for one side only, so
@@ -143,7 +143,7 @@ fn contacts_below(
 /// What holds a part on a hull edge, whose place along the edge decides the edge's
 /// stability.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EdgeContact {
+pub(crate) enum EdgeContact {
     /// The CM's foot on the edge (a fence push).
     CenterOfMass,
     /// The other jaw's contacts, projected onto the edge (a squeeze).
@@ -152,7 +152,7 @@ pub enum EdgeContact {
 
 /// Which pairs of points the breakpoints of a step function are directions between.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Breakpoints {
+pub(crate) enum Breakpoints {
     /// The directions of the hull vertices from the CM (the push function).
     FromCenterOfMass,
     /// The directions between antipodal vertex pairs (the squeeze function).
@@ -161,8 +161,12 @@ pub enum Breakpoints {
 
 /// The hull edges of `part` whose stability under `contact` can flip within `tols`, or
 /// whose well is too shallow to count (see the module docs): what a kind's
-/// [`super::capabilities::KindMechanics::knife_edges`] is made of.
-pub fn edge_knives(part: &Part, contact: EdgeContact, tols: &PartTolerances) -> Vec<KnifeEdge> {
+/// `KindMechanics::knife_edges` is made of.
+pub(crate) fn edge_knives(
+    part: &Part,
+    contact: EdgeContact,
+    tols: &PartTolerances,
+) -> Vec<KnifeEdge> {
     let a = part.radius();
     let min_depth = MIN_WELL_DEPTH_RATIO * a;
     let hull = part.hull();
@@ -229,8 +233,12 @@ pub fn edge_knives(part: &Part, contact: EdgeContact, tols: &PartTolerances) -> 
 
 /// The largest angle (radians) by which a breakpoint of the given kind or a stable normal
 /// of `part` can move within `tols` (see the module docs): what a kind's
-/// [`super::capabilities::KindMechanics::angle_allowance`] is made of.
-pub fn breakpoint_allowance(part: &Part, breakpoints: Breakpoints, tols: &PartTolerances) -> f64 {
+/// `KindMechanics::angle_allowance` is made of.
+pub(crate) fn breakpoint_allowance(
+    part: &Part,
+    breakpoints: Breakpoints,
+    tols: &PartTolerances,
+) -> f64 {
     let turn = |d: f64, r: f64| if d >= r { 0.5 * PI } else { (d / r).asin() };
     // The stable normals' largest turn, then the breakpoints': an orientation resting on a
     // normal meets the next action at `r + δ`, so its distance to a breakpoint shrinks by

@@ -38,9 +38,9 @@ impl StepDistances for SqueezeStepDistances<'_> {
     }
 }
 
-/// The capabilities of parallel-jaw squeezes ([`KindMechanics`]).
+/// The capabilities of parallel-jaw squeezes (`KindMechanics`).
 #[derive(Debug, Clone, Copy)]
-pub struct SqueezeKind;
+pub(crate) struct SqueezeKind;
 
 impl KindMechanics for SqueezeKind {
     fn name(&self) -> &'static str {

@@ -147,7 +147,7 @@ impl Outcomes<'_> {
 /// - [`PlanError::SearchLimit`] past `opts.max_states` states;
 /// - [`PlanError::InvalidOption`], [`PlanError::InvalidFunction`], and the distance errors
 ///   of [`super::dispatch::plan`].
-pub fn plan_branching(
+pub(crate) fn plan_branching(
     branching: &Branching,
     model: &dyn ActionModel,
     opts: &PlanOptions,
