@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::branches::verify_branching;
+use super::error::DistanceError;
 use super::recompute::{recompute_steps, Recomputed};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
@@ -168,8 +169,11 @@ pub fn verify_strategy(
         _ => None,
     };
     let branching = match stated_tols {
-        Some(t) => Branching::new(part, file.kind, &t, tol)
-            .map_err(|reason| PlanError::Unorientable { reason })?,
+        Some(t) => {
+            Branching::new(part, file.kind, &t, tol).map_err(|e| PlanError::Unorientable {
+                reason: e.to_string(),
+            })?
+        }
         None => None,
     };
     // How far the breakpoints and normals move within the stated tolerances.
@@ -298,7 +302,7 @@ impl Comparison<'_> {
 
     /// Compares a stated distance with a recomputed one (see [`verify_strategy`]'s
     /// tolerances; `inf` matches only `inf`).
-    fn distance(&mut self, field: String, stated: f64, got: &Result<f64, String>) {
+    fn distance(&mut self, field: String, stated: f64, got: &Result<f64, DistanceError>) {
         let floor = STATED_DISTANCE_FLOOR * self.part.radius();
         match got {
             Ok(d) if d.is_infinite() || stated.is_infinite() => {
@@ -454,7 +458,7 @@ mod tests {
     use super::*;
     use crate::action::kind::PlanKind;
     use crate::planners::{options::PlanOptions, part::plan_part};
-    use crate::verify::test_parts::rect;
+    use crate::testing::rect;
 
     #[test]
     fn a_planned_file_verifies_and_a_tampered_one_does_not() {
