@@ -366,6 +366,74 @@ fn the_library_module_graph_has_no_cycle() {
     assert!(found.is_empty(), "file cycles in the library: {found:#?}");
 }
 
+/// The library's layers, from the ground up (`docs/development.md`): a file may import
+/// files of its own layer or below, never above. The first matching prefix decides.
+const LAYERS: &[(&str, usize)] = &[
+    ("math", 0),
+    ("tol", 0),
+    ("angle", 0),
+    ("hash", 0),
+    ("fsutil", 0),
+    ("geometry", 1),
+    ("io", 2),
+    ("mechanics", 3),
+    ("action", 4),
+    ("plan", 5),
+    ("strategy", 6),
+    ("verify/fences", 10),
+    ("verify", 7),
+    ("planners", 8),
+    ("evidence", 9),
+    ("fences", 9),
+    ("grasp", 9),
+    ("analysis", 11),
+    ("render", 11),
+    ("job", 12),
+    ("catalog", 13),
+    ("batch", 14),
+    ("report", 15),
+    ("error", 16),
+    ("fuzzing", 16),
+    ("testing", 17),
+    ("", 18),
+];
+
+fn layer(m: &Module) -> usize {
+    let path = m.join("/");
+    LAYERS
+        .iter()
+        .find(|(prefix, _)| {
+            path == *prefix || path.starts_with(&format!("{prefix}/")) || prefix.is_empty()
+        })
+        .map(|&(_, l)| l)
+        .expect("the empty prefix matches every module")
+}
+
+#[test]
+fn library_imports_point_down_the_layers() {
+    let graph = module_graph(&src(), &["bin"]);
+    let mut up = Vec::new();
+    for (m, deps) in &graph {
+        for d in deps {
+            if layer(d) > layer(m) {
+                up.push(format!("{} -> {}", m.join("/"), d.join("/")));
+            }
+        }
+    }
+    assert!(
+        up.is_empty(),
+        "imports from a lower layer to a higher one: {up:#?}"
+    );
+    // Every top-level module has a layer of its own (a new one must be placed).
+    for m in graph.keys().filter(|m| m.len() == 1) {
+        assert!(
+            LAYERS.iter().any(|(p, _)| *p == m[0]),
+            "module {} has no layer in LAYERS",
+            m[0]
+        );
+    }
+}
+
 #[test]
 fn the_binary_module_graph_has_no_cycle() {
     let graph = module_graph(&src().join("bin/pushplan"), &[]);
