@@ -54,6 +54,7 @@ use crate::action::capabilities::StepInput;
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
+use crate::mechanics::error::MechanicsError;
 use crate::mechanics::families::{draw_cycling, Family};
 use crate::mechanics::sample::chunk_rng;
 use crate::mechanics::simulate::STEP_TOLERANCE;
@@ -98,9 +99,8 @@ fn draw_support(
     family: usize,
     rng: &mut rand_chacha::ChaCha8Rng,
     out: &mut RunOutcome,
-) -> Result<Support, String> {
-    let (s, drawn) = draw_cycling(sampler, corners, family, rng)
-        .map_err(|e| format!("drawing a support: {e}"))?;
+) -> Result<Support, DrawSupportError> {
+    let (s, drawn) = draw_cycling(sampler, corners, family, rng).map_err(DrawSupportError)?;
     match drawn {
         Family::Tripod => out.tripods += 1,
         Family::KPoint => out.k_point += 1,
@@ -108,6 +108,11 @@ fn draw_support(
     }
     Ok(s)
 }
+
+/// No support of any family could be drawn inside the part.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("drawing a support: {0}")]
+struct DrawSupportError(MechanicsError);
 
 fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
     let d = (a - b).rem_euclid(p);
@@ -198,7 +203,7 @@ fn run_once(
         (true, Some(s)) => match draw_support(s, corners, r % 4, &mut rng, &mut out) {
             Ok(s) => Some(s),
             Err(m) => {
-                fail(&mut out, m);
+                fail(&mut out, m.to_string());
                 return out;
             }
         },
@@ -406,23 +411,28 @@ impl EvidenceCheck {
 /// simulation at the ceiling).
 pub const MAX_RUNS: usize = 100_000;
 
+/// A file states more simulated runs than [`check`] recomputes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("field `evidence.runs`: {runs} is more than the {MAX_RUNS} runs verify recomputes")]
+pub struct TooManyRuns {
+    /// The runs the file states.
+    pub runs: usize,
+}
+
 /// Recomputes the evidence of a plan from its stated seed and runs.
 ///
 /// # Errors
 ///
-/// A message naming the field `evidence.runs` when the file states more than [`MAX_RUNS`]
-/// (a hostile file must not keep `pushplan verify` busy for ever).
+/// [`TooManyRuns`], naming the field `evidence.runs`, when the file states more than
+/// [`MAX_RUNS`] (a hostile file must not keep `pushplan verify` busy for ever).
 pub fn check(
     stated: &Evidence,
     part: &Part,
     plan: &Plan,
     tol: &Tolerances,
-) -> Result<EvidenceCheck, String> {
+) -> Result<EvidenceCheck, TooManyRuns> {
     if stated.runs > MAX_RUNS {
-        return Err(format!(
-            "field `evidence.runs`: {} is more than the {MAX_RUNS} runs verify recomputes",
-            stated.runs
-        ));
+        return Err(TooManyRuns { runs: stated.runs });
     }
     Ok(EvidenceCheck {
         stated: stated.clone(),

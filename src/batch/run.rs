@@ -44,23 +44,33 @@ pub struct BatchOutcome {
     pub failures: Vec<PartRecord>,
 }
 
+/// Why a part name cannot name output files ([`check_name`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum BadName {
+    #[error("the name is empty")]
+    Empty,
+    #[error("{0:?} contains a path separator or NUL")]
+    Separator(String),
+    #[error("{0:?} starts with `.`")]
+    Hidden(String),
+    #[error("the name is {0} bytes long (at most 200)")]
+    TooLong(usize),
+}
+
 /// Checks that a part name is one file-name component that stays inside the output folder:
 /// not empty, no `/`, `\` or NUL, not starting with `.`, at most 200 bytes.
-fn check_name(name: &str) -> Result<(), String> {
+fn check_name(name: &str) -> Result<(), BadName> {
     if name.is_empty() {
-        return Err("the name is empty".into());
+        return Err(BadName::Empty);
     }
     if name.contains(['/', '\\', '\0']) {
-        return Err(format!("{name:?} contains a path separator or NUL"));
+        return Err(BadName::Separator(name.to_string()));
     }
     if name.starts_with('.') {
-        return Err(format!("{name:?} starts with `.`"));
+        return Err(BadName::Hidden(name.to_string()));
     }
     if name.len() > 200 {
-        return Err(format!(
-            "the name is {} bytes long (at most 200)",
-            name.len()
-        ));
+        return Err(BadName::TooLong(name.len()));
     }
     Ok(())
 }

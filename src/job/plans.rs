@@ -264,15 +264,16 @@ pub fn check_plan_file(
         }
     };
     // The simulated evidence, recomputed from the file's seed and runs.
-    let evidence = match &file.evidence {
-        Some(stated) => Some(crate::evidence::check(stated, &part, &plan, tol).map_err(
-            |message| VerifyFileError::Evidence {
-                file: path.to_path_buf(),
-                message,
-            },
-        )?),
-        None => None,
-    };
+    let evidence =
+        match &file.evidence {
+            Some(stated) => Some(crate::evidence::check(stated, &part, &plan, tol).map_err(
+                |e| VerifyFileError::Evidence {
+                    file: path.to_path_buf(),
+                    message: e.to_string(),
+                },
+            )?),
+            None => None,
+        };
     Ok(PlanFileCheck {
         file,
         part_path,

@@ -158,7 +158,7 @@ impl AdvanceStats {
     /// assert_eq!((s.count, s.failed, s.max, s.mean), (0, 0, None, None));
     /// ```
     pub fn from_simulations(
-        sims: Vec<Result<Simulation, String>>,
+        sims: Vec<Result<Simulation, MechanicsError>>,
         bound: f64,
         step: f64,
         seed: u64,
@@ -171,7 +171,7 @@ impl AdvanceStats {
                 Ok(s) => ok.push(s),
                 Err(e) => {
                     failed += 1;
-                    first_error.get_or_insert(e);
+                    first_error.get_or_insert_with(|| e.to_string());
                 }
             }
         }
@@ -211,15 +211,12 @@ fn simulate_each(
     step: f64,
     record: bool,
     simulate: impl Fn(&Support, &SimOptions) -> Result<Simulation, MechanicsError> + Sync,
-) -> Vec<Result<Simulation, String>> {
+) -> Vec<Result<Simulation, MechanicsError>> {
     let opts = SimOptions {
         max_step: step,
         record,
     };
-    supports
-        .par_iter()
-        .map(|s| simulate(s, &opts).map_err(|e| e.to_string()))
-        .collect()
+    supports.par_iter().map(|s| simulate(s, &opts)).collect()
 }
 
 /// Simulates `req.samples` supports of a part (hull `hull`, CM at the origin) pushed from
@@ -340,16 +337,23 @@ mod tests {
 
     #[test]
     fn statistics_of_three_advances_and_a_failure() {
+        let fail = |why: &str| MechanicsError::NoConvergence {
+            solver: "test",
+            reason: why.to_string(),
+        };
         let sims = vec![
             Ok(sim(1.0)),
-            Err("first".to_string()),
+            Err(fail("first")),
             Ok(sim(3.0)),
-            Err("second".to_string()),
+            Err(fail("second")),
             Ok(sim(2.0)),
         ];
         let s = AdvanceStats::from_simulations(sims, 2.5, 0.01, 9);
         assert_eq!((s.count, s.failed), (3, 2));
-        assert_eq!(s.first_error.as_deref(), Some("first"));
+        assert_eq!(
+            s.first_error.as_deref(),
+            Some("test did not converge: first")
+        );
         assert_eq!((s.max, s.min, s.mean), (Some(3.0), Some(1.0), Some(2.0)));
         assert_eq!(s.max_over_bound, Some(1.2));
         assert_eq!(s.exceeding_bound, 1);
