@@ -7,7 +7,7 @@
 //! ```
 //!
 //! The 10,000-part run and its peak memory against 1,000 parts are measured with the
-//! command line (README, "Batch planning"), where the process's peak memory is its own.
+//! command line (`docs/batch.md`, "Batch planning"), where the process's peak memory is its own.
 
 use std::hint::black_box;
 

@@ -42,8 +42,8 @@
 //! # Cost and the default number of runs
 //!
 //! A simulated push takes about 0.1–1 ms (hundreds of steps of a Newton solve for the
-//! COR); a run of a plan costs its steps' sum. [`DEFAULT_RUNS`] is 16: see the README
-//! ("Batch planning") for the measured cost per plan.
+//! COR); a run of a plan costs its steps' sum. [`DEFAULT_RUNS`] is 16: the measured cost per
+//! plan is in `docs/batch.md` ("Cost") and `docs/measurements.md`, with its commands.
 
 use std::f64::consts::PI;
 
@@ -66,7 +66,7 @@ use crate::plan::{Plan, PlanKind};
 use crate::tol::Tolerances;
 
 /// The default number of simulated runs per plan (`--evidence`), chosen from the measured
-/// cost (module docs, README): enough to meet each support family four times and to start
+/// cost (module docs, `docs/batch.md`): enough to meet each support family four times and to start
 /// from many orientation classes, cheap enough that evidence does not dominate a batch.
 pub const DEFAULT_RUNS: usize = 16;
 
@@ -443,11 +443,7 @@ pub fn check(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
-    }
+    use crate::testing::rect;
 
     #[test]
     fn evidence_is_reproducible_and_independent_of_threads() {

@@ -322,11 +322,7 @@ mod tests {
     use super::*;
     use crate::mechanics::sample::chunk_rng;
     use crate::mechanics::support::SupportSampler;
-
-    fn rect() -> crate::geometry::polygon::Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
-    }
+    use crate::testing::rect;
 
     /// The exit turn of every edge of a rectangle, both rails, uniform and corner supports,
     /// starts near the foot: in the rail's sense, never beyond `β`, never caught.

@@ -142,12 +142,7 @@ pub fn simulate_squeeze(hull: &[Vec2], psi: f64) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tol::Tolerances;
-
-    fn rect() -> crate::geometry::polygon::Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("r", &v, &Tolerances::default())
-    }
+    use crate::testing::rect;
 
     #[test]
     fn a_squeeze_of_a_rectangle_turns_to_its_narrow_width() {

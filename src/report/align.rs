@@ -10,7 +10,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use crate::angle;
 use crate::geometry::polygon::Part;
-use crate::math::Vec2;
+use crate::math::{rotate, Vec2};
 use crate::mechanics::align::{disk_bound_trace, AdvanceBound, Alignment};
 use crate::mechanics::align_stats::AdvanceStats;
 use crate::mechanics::distance::DiskFence;
@@ -282,12 +282,6 @@ impl DiskAlignment {
             simulated: SimulatedAdvances::from(stats),
         }
     }
-}
-
-/// `v` turned by `t` radians about the origin.
-fn rotate(v: Vec2, t: f64) -> Vec2 {
-    let (s, c) = t.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
 /// The COR loci (boundaries of 128 points) of a disk of radius `a` pushed at each of

@@ -155,15 +155,10 @@ mod tests {
     use super::*;
     use crate::fences::belt::Side;
     use crate::fences::sim::steps::ALIGN_STEP;
-    use crate::geometry::polygon::Part;
     use crate::mechanics::sample::chunk_rng;
     use crate::mechanics::simulate::{simulate_part, SimOptions};
     use crate::mechanics::support::SupportSampler;
-
-    fn rect() -> Part {
-        let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
-        crate::geometry::polygon::test_part("rect", &v, &Tolerances::default())
-    }
+    use crate::testing::rect;
 
     /// The one stepper in the belt frame against the same stepper in the paper frame
     /// ([`simulate_part`]) from the same start, both rails, random tripods: the same

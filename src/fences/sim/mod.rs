@@ -83,14 +83,9 @@
 //!
 //! # Speed
 //!
-//! 10,000 passes of the rectangle's design take 3.0 s of CPU (`/usr/bin/time` on the
-//! `fence_sim` example; 2.3 s before the checks at every step, the adversarial supports and
-//! the bisected exit), so about 1.5 s on two idle cores. Criterion (`cargo bench --bench
-//! fences -- --warm-up-time 1 --measurement-time 3 --noplot simulation`, on two cores shared
-//! with other builds, load about 5): 1,000 passes of the rectangle's design 487 ms, of the
-//! 24-tooth gear's 158 ms. The largest rectangle exit turn over 10,000 passes is 0.9995 of
-//! its bound; before, 0.99995, with corner tripods on half the passes instead of a quarter
-//! and the exit's last step carried past the release.
+//! The belt simulation's cost and its largest exit-turn ratio are measured in
+//! `docs/measurements.md` ("Conveyor fences"), with the commands that give them: the
+//! `fence_sim` example under `/usr/bin/time`, and `cargo bench --bench fences -- simulation`.
 //!
 //! # Step sizes
 //!
