@@ -317,8 +317,7 @@ fn run_once(
 /// ```
 pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerances) -> Evidence {
     let function = plan.kind.function(part, tol);
-    let cm = part.center_of_mass();
-    let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+    let polygon: Vec<Vec2> = part.vertices_about_cm();
     let push_function = PlanKind::Push.function(part, tol);
     let samples = plan.kind.mechanics().samples_supports();
     let sampler = match samples {

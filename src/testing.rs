@@ -9,3 +9,9 @@ pub(crate) fn rect() -> Part {
     let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
     test_part("rect", &v, &Tolerances::default())
 }
+
+/// The 30 × 30 square of the unit tests, named `square`, corner at the origin.
+pub(crate) fn square() -> Part {
+    let v = [(0.0, 0.0), (30.0, 0.0), (30.0, 30.0), (0.0, 30.0)];
+    test_part("square", &v, &Tolerances::default())
+}

@@ -25,6 +25,20 @@ pub struct KnifeWords {
     pub room_factor: f64,
 }
 
+/// A kind's names and the words that describe it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KindNames {
+    /// The name in file names, the command line and messages (`push`, `squeeze`,
+    /// `push-grasp`).
+    pub name: &'static str,
+    /// The key of a step's angle in strategy files (`push_angle_deg`).
+    pub angle_key: &'static str,
+    /// What the kind's actions are, in a few words (command-line help).
+    pub summary: &'static str,
+    /// What the kind's guaranteed distances measure, in words.
+    pub distance_meaning: &'static str,
+}
+
 /// What one simulated step of the evidence sees (`KindMechanics::simulate_step`).
 #[derive(Debug, Clone, Copy)]
 pub struct StepInput<'a> {
@@ -62,18 +76,8 @@ pub struct SimulatedStep {
 /// The capabilities of one plan kind (module docs). Implemented by a unit type in the
 /// kind's own file.
 pub trait KindMechanics: Sync {
-    /// The kind's name in file names, the command line and messages (`push`, `squeeze`,
-    /// `push-grasp`).
-    fn name(&self) -> &'static str;
-
-    /// The key of a step's angle in strategy files (`push_angle_deg`).
-    fn angle_key(&self) -> &'static str;
-
-    /// What the kind's actions are, in a few words (command-line help).
-    fn summary(&self) -> &'static str;
-
-    /// What the kind's guaranteed distances measure, in words.
-    fn distance_meaning(&self) -> &'static str;
+    /// The kind's names and words ([`KindNames`]).
+    fn names(&self) -> KindNames;
 
     /// The hull edges of `part` whose stability for this kind can flip within `tols`, or
     /// whose well is too shallow to count ([`crate::action::robust`]).

@@ -247,11 +247,7 @@ mod tests {
     #[test]
     fn squeeze_distance_matches_rotated_vertices() {
         let p = rect();
-        let verts: Vec<Vec2> = p
-            .vertices()
-            .iter()
-            .map(|v| v - p.center_of_mass())
-            .collect();
+        let verts: Vec<Vec2> = p.vertices_about_cm();
         let sep = |psi: f64| {
             let u = Vec2::new(psi.cos(), psi.sin());
             let d: Vec<f64> = verts.iter().map(|v| v.dot(&u)).collect();

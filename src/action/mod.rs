@@ -108,22 +108,22 @@ impl PlanKind {
     /// The kind's name in file names, the command line and messages: `push`, `squeeze`,
     /// `push-grasp` (its tag in strategy files is `push_grasp`, a RON identifier).
     pub fn name(self) -> &'static str {
-        self.mechanics().name()
+        self.mechanics().names().name
     }
 
     /// The key of a step's angle in strategy files: `push_angle_deg`, `squeeze_angle_deg`.
     pub fn angle_key(self) -> &'static str {
-        self.mechanics().angle_key()
+        self.mechanics().names().angle_key
     }
 
     /// What the kind's actions are, in a few words (command-line help).
     pub fn summary(self) -> &'static str {
-        self.mechanics().summary()
+        self.mechanics().names().summary
     }
 
     /// What the kind's guaranteed distances measure, in words.
     pub fn distance_meaning(self) -> &'static str {
-        self.mechanics().distance_meaning()
+        self.mechanics().names().distance_meaning
     }
 
     /// The hull edges of `part` whose stability for this kind can flip within `tols`

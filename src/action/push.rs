@@ -3,7 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
+use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{push_step_distance, PushStepDistances};
 use super::error::StepSimulationError;
 use super::robust::{
@@ -48,20 +48,13 @@ impl StepDistances for PushStepDistances<'_> {
 pub(crate) struct PushKind;
 
 impl KindMechanics for PushKind {
-    fn name(&self) -> &'static str {
-        "push"
-    }
-
-    fn angle_key(&self) -> &'static str {
-        "push_angle_deg"
-    }
-
-    fn summary(&self) -> &'static str {
-        "Fence pushes"
-    }
-
-    fn distance_meaning(&self) -> &'static str {
-        "fence advance, exact COR-locus bound for any support distribution"
+    fn names(&self) -> KindNames {
+        KindNames {
+            name: "push",
+            angle_key: "push_angle_deg",
+            summary: "Fence pushes",
+            distance_meaning: "fence advance, exact COR-locus bound for any support distribution",
+        }
     }
 
     fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {

@@ -46,7 +46,7 @@
 
 use std::f64::consts::PI;
 
-use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
+use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{push_step_distance, width, PushStepDistances};
 use super::error::StepSimulationError;
 use super::push::PushKind;
@@ -344,21 +344,15 @@ impl ActionModel for PushGraspModel<'_> {
 pub(crate) struct PushGraspKind;
 
 impl KindMechanics for PushGraspKind {
-    fn name(&self) -> &'static str {
-        "push-grasp"
-    }
-
-    fn angle_key(&self) -> &'static str {
-        "push_grasp_angle_deg"
-    }
-
-    fn summary(&self) -> &'static str {
-        "Push-grasps: one jaw pushes the part flush, then the jaws squeeze"
-    }
-
-    fn distance_meaning(&self) -> &'static str {
-        "pushing jaw's normal push until flush (exact COR-locus bound) plus the jaw \
-         closure once both jaws touch"
+    fn names(&self) -> KindNames {
+        KindNames {
+            name: "push-grasp",
+            angle_key: "push_grasp_angle_deg",
+            summary: "Push-grasps: one jaw pushes the part flush, then the jaws squeeze",
+            distance_meaning:
+                "pushing jaw's normal push until flush (exact COR-locus bound) plus the jaw \
+                 closure once both jaws touch",
+        }
     }
 
     fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {

@@ -1,7 +1,7 @@
 //! Parallel-jaw squeezes: the squeeze function and the jaw closure of
 //! [`SqueezeStepDistances`].
 
-use super::capabilities::{KindMechanics, KnifeWords, SimulatedStep, StepInput};
+use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
 use super::distance::{squeeze_step_distance, SqueezeStepDistances};
 use super::error::StepSimulationError;
 use super::robust::{
@@ -43,20 +43,13 @@ impl StepDistances for SqueezeStepDistances<'_> {
 pub(crate) struct SqueezeKind;
 
 impl KindMechanics for SqueezeKind {
-    fn name(&self) -> &'static str {
-        "squeeze"
-    }
-
-    fn angle_key(&self) -> &'static str {
-        "squeeze_angle_deg"
-    }
-
-    fn summary(&self) -> &'static str {
-        "Frictionless parallel-jaw squeezes"
-    }
-
-    fn distance_meaning(&self) -> &'static str {
-        "jaw closure once both jaws touch (exact for frictionless jaws)"
+    fn names(&self) -> KindNames {
+        KindNames {
+            name: "squeeze",
+            angle_key: "squeeze_angle_deg",
+            summary: "Frictionless parallel-jaw squeezes",
+            distance_meaning: "jaw closure once both jaws touch (exact for frictionless jaws)",
+        }
     }
 
     fn knife_edges(&self, part: &Part, tols: &PartTolerances) -> Vec<KnifeEdge> {

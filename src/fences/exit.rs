@@ -330,11 +330,7 @@ mod tests {
     fn exit_turn_stays_within_the_fence_angle() {
         let p = rect();
         let tol = Tolerances::default();
-        let poly: Vec<Vec2> = p
-            .vertices()
-            .iter()
-            .map(|v| v - p.center_of_mass())
-            .collect();
+        let poly: Vec<Vec2> = p.vertices_about_cm();
         let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
         let mut worst: f64 = 0.0;
         for (j, beta) in [20f64, 35.0].into_iter().enumerate() {

@@ -101,6 +101,15 @@ impl Part {
         &self.vertices
     }
 
+    /// The vertices as given, translated so that the CM is the origin (the frame of the
+    /// support samplers and simulators).
+    pub fn vertices_about_cm(&self) -> Vec<Vec2> {
+        self.vertices
+            .iter()
+            .map(|v| v - self.center_of_mass)
+            .collect()
+    }
+
     /// The center of mass in file coordinates (given, or the area centroid).
     pub fn center_of_mass(&self) -> Vec2 {
         self.center_of_mass

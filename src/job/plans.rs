@@ -285,11 +285,7 @@ pub fn check_plan_file(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn square() -> Part {
-        let v = [(0.0, 0.0), (30.0, 0.0), (30.0, 30.0), (0.0, 30.0)];
-        crate::geometry::polygon::test_part("square", &v, &Tolerances::default())
-    }
+    use crate::testing::square;
 
     #[test]
     fn a_square_gets_a_verified_rounded_file_with_its_evidence() {

@@ -79,15 +79,10 @@ impl From<&PlanLimits> for ClosureLimits {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::polygon::Part;
     use crate::job::plans::PlanJob;
     use crate::plan::PlanKind;
+    use crate::testing::square;
     use crate::tol::Tolerances;
-
-    fn square() -> Part {
-        let v = [(0.0, 0.0), (30.0, 0.0), (30.0, 30.0), (0.0, 30.0)];
-        crate::geometry::polygon::test_part("square", &v, &Tolerances::default())
-    }
 
     #[test]
     fn the_report_adds_the_closure_limits_to_the_file() {

@@ -25,11 +25,7 @@ fn the_exit_turn_never_exceeds_the_fence_angle() {
     ] {
         let p = pushplan::io::load_part_with(part_file(name), &tol).unwrap();
         let h = p.hull();
-        let poly: Vec<Vec2> = p
-            .vertices()
-            .iter()
-            .map(|v| v - p.center_of_mass())
-            .collect();
+        let poly: Vec<Vec2> = p.vertices_about_cm();
         let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
         let f = push_function(&p, &tol);
         let edges: Vec<usize> = f
@@ -101,11 +97,7 @@ fn adversarial_supports_near_the_tip_never_exceed_the_bound() {
         let h = p.hull();
         let m = h.len();
         let a = p.radius();
-        let poly: Vec<Vec2> = p
-            .vertices()
-            .iter()
-            .map(|v| v - p.center_of_mass())
-            .collect();
+        let poly: Vec<Vec2> = p.vertices_about_cm();
         let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
         let inscribed = (0..m)
             .map(|j| {

@@ -104,8 +104,7 @@ fn simulated_grasps_inside_the_guaranteed_ranges_never_close_first() {
         let path = format!("{}/parts/{}.ron", env!("CARGO_MANIFEST_DIR"), c.name);
         let part = load_part(&path).expect("part loads");
         let model = GraspModel::new(&part, PI / 2.0, &tol).unwrap();
-        let cm = part.center_of_mass();
-        let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+        let polygon: Vec<Vec2> = part.vertices_about_cm();
         let sups = supports(&polygon, &tol, SEED);
         let hull = part.hull();
         let ranges = model.ranges(c.opening, c.kappa);

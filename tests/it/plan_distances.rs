@@ -53,8 +53,7 @@ fn simulated_pushes_never_exceed_the_plans_guaranteed_distances() {
         let part = load_part(&path).expect("part loads");
         let pp = plan_part(&part, PlanKind::Push, &opts).expect("push plan");
         let f = &pp.function;
-        let cm = part.center_of_mass();
-        let polygon: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+        let polygon: Vec<Vec2> = part.vertices_about_cm();
         let sups = supports(&polygon, &tol, 7);
         // Starts of the first push: every class middle, and the covered edges of each step
         // (the start margin inside each breakpoint), where the first step's bound is worst.

@@ -169,11 +169,7 @@ mod tests {
     fn the_belt_frame_and_the_paper_frame_agree() {
         let p = rect();
         let tol = Tolerances::default();
-        let poly: Vec<Vec2> = p
-            .vertices()
-            .iter()
-            .map(|v| v - p.center_of_mass())
-            .collect();
+        let poly: Vec<Vec2> = p.vertices_about_cm();
         let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
         let mut compared = 0;
         for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {

@@ -60,8 +60,7 @@ pub fn simulate_design_with(
             });
         }
     }
-    let cm = part.center_of_mass();
-    let poly: Vec<Vec2> = part.vertices().iter().map(|v| v - cm).collect();
+    let poly: Vec<Vec2> = part.vertices_about_cm();
     let sampler = SupportSampler::polygon(&poly, tol)?;
     let f = push_function(part, tol);
     // Whether corner tripods exist (a square's have the CM on an edge: none does), tried
