@@ -294,14 +294,23 @@ mod tests {
             .plan(&p)
             .unwrap();
         assert_eq!(planned.file.kind, PlanKind::Push);
-        assert_eq!(planned.file, {
-            let mut f = round_for_file(planned.plan.strategy_file(&p));
-            f.evidence = planned.file.evidence.clone();
-            f
-        });
+        // Independent of how `plan` built it: the file replays and its distances are
+        // recomputed by verification, its numbers are already rounded as files state
+        // them, and its evidence is what `verify` recomputes from the stated seed.
+        let tol = Tolerances::default();
+        assert!(verify_strategy(&planned.file, &p, &tol)
+            .unwrap()
+            .is_verified());
+        let mut unrounded = planned.file.clone();
+        unrounded.evidence = None;
+        let again = round_for_file(unrounded.clone());
+        assert_eq!(again, unrounded, "rounding the file again changed it");
         let ev = planned.file.evidence.as_ref().unwrap();
         assert_eq!(ev.runs, 5);
-        assert!(ev.holds());
+        let stated = planned.file.to_plan().unwrap();
+        assert!(crate::evidence::check(ev, &p, &stated, &tol)
+            .unwrap()
+            .matches());
         let none = PlanJob::new(PlanKind::Push, PlanOptions::default(), 0)
             .plan(&p)
             .unwrap();

@@ -209,10 +209,24 @@ mod tests {
         let r = DesignVerification::new(
             Path::new("d.ron"),
             Path::new("parts/square.ron"),
-            design,
+            design.clone(),
             Vec::new(),
         );
         assert!(r.verified);
+        // One differing field and the report says so, listing it.
+        let differs = DesignVerification::new(
+            Path::new("d.ron"),
+            Path::new("parts/square.ron"),
+            design,
+            vec![crate::verify::fences::DesignMismatch {
+                field: "belt_length".into(),
+                stated: "1".into(),
+                recomputed: "2".into(),
+            }],
+        );
+        assert!(!differs.verified);
+        let w: serde_json::Value = serde_json::from_str(&differs.to_json().unwrap()).unwrap();
+        assert_eq!(w["verified"], false);
         let v: serde_json::Value = serde_json::from_str(&r.to_json().unwrap()).unwrap();
         assert_eq!(v["kind"], "fences");
         assert_eq!(v["design"]["part"], "square");
