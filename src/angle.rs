@@ -43,6 +43,12 @@ pub fn unit(theta: f64) -> crate::math::Vec2 {
     crate::math::Vec2::new(theta.cos(), theta.sin())
 }
 
+/// The distance between the angles `a` and `b` modulo the period `p` (in `[0, p/2]`).
+pub fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
+    let d = (a - b).rem_euclid(p);
+    d.min(p - d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

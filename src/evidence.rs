@@ -114,11 +114,6 @@ fn draw_support(
 #[error("drawing a support: {0}")]
 struct DrawSupportError(MechanicsError);
 
-fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
-    let d = (a - b).rem_euclid(p);
-    d.min(p - d)
-}
-
 /// The turn (radians, positive) at which a push from `psi` turning by `rotation` (the
 /// simulator's sign: the normal facing the fence goes from `psi` to `psi − rotation`) meets
 /// the first knife normal strictly inside its turn, if any.
@@ -279,7 +274,7 @@ fn run_once(
     let near = plan
         .final_orientations
         .iter()
-        .map(|&t| dist_mod(theta, t, plan.period))
+        .map(|&t| angle::dist_mod(theta, t, plan.period))
         .fold(f64::INFINITY, f64::min);
     // A part symmetric only to within its tolerances ends within the difference between
     // its copies of the orientation claimed modulo the smaller period.

@@ -23,6 +23,7 @@
 //! Each fence's guaranteed distance is the worst exact bound over what enters it: the
 //! first fence, every start at least the start margin from a breakpoint (the bound grows
 //! from a step's result towards both breakpoints, so the covered ends of each step); later
+//! fences, both ends of every window.
 
 use std::f64::consts::PI;
 

@@ -48,13 +48,33 @@ pub fn locate_point(poly: &[Vec2], q: Vec2, eps: f64) -> PointLocation {
     if n == 0 {
         return PointLocation::Outside;
     }
+    let mut j = n - 1;
+    for i in 0..n {
+        if point_segment_distance(q, poly[i], poly[j]) <= eps {
+            return PointLocation::Boundary;
+        }
+        j = i;
+    }
+    if even_odd(poly, q) {
+        PointLocation::Inside
+    } else {
+        PointLocation::Outside
+    }
+}
+
+/// The even-odd rule alone (a ray from `q` along `+x` crosses the boundary an odd number
+/// of times), without the boundary band of [`locate_point`]: a point on an edge gets
+/// whichever side the rounding gives. For the support sampler's rejection test, whose
+/// boundary has measure zero and which draws many points per support.
+pub(crate) fn even_odd(poly: &[Vec2], q: Vec2) -> bool {
+    let n = poly.len();
+    if n == 0 {
+        return false;
+    }
     let mut inside = false;
     let mut j = n - 1;
     for i in 0..n {
         let (a, b) = (poly[i], poly[j]);
-        if point_segment_distance(q, a, b) <= eps {
-            return PointLocation::Boundary;
-        }
         if (a.y > q.y) != (b.y > q.y) {
             let x = a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y);
             if q.x < x {
@@ -63,11 +83,7 @@ pub fn locate_point(poly: &[Vec2], q: Vec2, eps: f64) -> PointLocation {
         }
         j = i;
     }
-    if inside {
-        PointLocation::Inside
-    } else {
-        PointLocation::Outside
-    }
+    inside
 }
 
 #[cfg(test)]

@@ -44,7 +44,7 @@ pub struct Part {
     radius: f64,
 }
 
-pub use crate::geometry::area::signed_area_and_centroid;
+use crate::geometry::area::signed_area_and_centroid;
 
 impl Part {
     /// Validates and builds a part. `center_of_mass: None` means the area centroid.

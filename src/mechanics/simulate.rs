@@ -371,10 +371,7 @@ pub const MIN_SIM_STEP: f64 = 2e-6;
 pub fn push_step_options(function: &StepFunction, psi: f64) -> SimOptions {
     let delta = function
         .breakpoints()
-        .map(|b| {
-            let d = (psi - b).rem_euclid(2.0 * PI);
-            d.min(2.0 * PI - d)
-        })
+        .map(|b| crate::angle::dist_mod(psi, b, 2.0 * PI))
         .fold(f64::INFINITY, f64::min);
     let default = SimOptions::default();
     SimOptions {

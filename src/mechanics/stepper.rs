@@ -107,8 +107,6 @@ pub struct Stepped {
     pub contacts: Vec<usize>,
     /// The number of steps.
     pub steps: usize,
-    /// Whether a stable edge was already flush at the start (nothing moved).
-    pub flush_at_start: bool,
 }
 
 /// Pushes the part of `frame`, supported by `support` (body frame), from CM `p` and
@@ -149,7 +147,6 @@ pub fn push<F: Frame>(
         advance: 0.0,
         contacts: Vec::new(),
         steps: 0,
-        flush_at_start: false,
     };
     // First contact: the vertex (or flush edge) lowest above the fence.
     let heights = frame.heights(p, th);
@@ -169,7 +166,6 @@ pub fn push<F: Frame>(
             if se * sf < 0.0 {
                 // The two ends turn the part opposite ways: the CM projects inside the edge,
                 // a stable edge already flush (either order along the hull).
-                out.flush_at_start = true;
                 return Ok(out);
             }
             if sf < 0.0 || (se < 0.0 && sf <= 0.0) {

@@ -15,7 +15,7 @@
 use rand::Rng;
 
 use crate::angle;
-use crate::geometry::contains::locate_point;
+use crate::geometry::contains::even_odd;
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;
@@ -238,9 +238,9 @@ impl SupportSampler {
     fn contains(&self, p: Vec2) -> bool {
         match &self.region {
             Region::Disk(a) => p.norm_squared() <= a * a,
-            // The region is closed; no tolerance band (its boundary has measure zero, and a
-            // band would change which seeded draws are accepted).
-            Region::Polygon(v) => locate_point(v, p, 0.0).in_closed(),
+            // The even-odd rule alone: the boundary has measure zero, and a band would
+            // change which seeded draws are accepted.
+            Region::Polygon(v) => even_odd(v, p),
         }
     }
 

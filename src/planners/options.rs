@@ -55,14 +55,7 @@ pub struct PlanOptions {
     pub part_tolerances: Option<crate::action::robust::PartTolerances>,
 }
 
-/// Default [`PlanOptions::angle_tolerance`]: 0.5°, a fence or jaw set with an ordinary
-/// protractor or indexing plate (a fixture is set to a fraction of a degree, never to a
-/// thousandth).
-pub const DEFAULT_ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
-
-/// Default [`PlanOptions::start_margin`]: 1° (0.01745 rad), well inside any real part's
-/// orientation uncertainty, and where the bound for a push is still finite and moderate.
-pub const DEFAULT_START_MARGIN: f64 = std::f64::consts::PI / 180.0;
+pub use crate::tol::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
 
 impl PlanOptions {
     /// The defaults with no tolerance but the numerical one: exact fence or jaw angles

@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::math::Vec2;
+use crate::render::escape::escape;
 use crate::tol::PLOT_EXTENT_FLOOR;
 
 /// At most this many simulated curves are drawn.
@@ -184,10 +185,4 @@ pub fn align_svg(p: &AlignPicture) -> String {
     );
     let _ = writeln!(o, "</svg>");
     o
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

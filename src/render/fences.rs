@@ -16,13 +16,8 @@ use crate::angle;
 use crate::fences::{FenceDesign, Side};
 use crate::geometry::polygon::Part;
 use crate::math::{rotate, Vec2};
+use crate::render::escape::escape;
 use crate::tol::Tolerances;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 /// The SVG document of `design` for `part`.
 pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String {
@@ -54,11 +49,11 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
     let _ = writeln!(
         s,
         r#"<text x="{mx}" y="20" font-size="14">{} on a belt {} {u} wide: {} fences, belt {:.1} {u}; motion →</text>"#,
-        esc(&design.part),
+        escape(&design.part),
         design.belt_width,
         design.fences.len(),
         design.belt_length,
-        u = esc(&design.units)
+        u = escape(&design.units)
     );
     // Belt and rails.
     let (a0, b0) = map(Vec2::new(0.0, y0));
@@ -175,7 +170,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
             fence.position,
             fence.length,
             fence.guaranteed_distance,
-            u = esc(&design.units)
+            u = escape(&design.units)
         );
         let _ = writeln!(
             s,
@@ -186,7 +181,7 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
                 .margin_deg
                 .map(|m| format!("the windows entering it keep {m:.2}° from its breakpoints; "))
                 .unwrap_or_default(),
-            esc(&windows.join(", ")),
+            escape(&windows.join(", ")),
             if per < 360.0 - 1e-9 {
                 format!(" (modulo the part's period {per:.1}°)")
             } else {

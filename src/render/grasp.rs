@@ -13,15 +13,10 @@ use std::fmt::Write;
 use crate::angle;
 use crate::grasp::{theta_of, GraspModel, GuaranteedRange, Verdict};
 use crate::math::{rotate_sc, Vec2};
+use crate::render::escape::escape;
 
 const W: f64 = 1000.0;
 const H: f64 = 440.0;
-
-fn escape(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 /// The SVG document: the part at the verdict's orientation (or at the outer end of the
 /// widest guaranteed range when there is none), its ranges for `opening` and `kappa`.

@@ -1,6 +1,7 @@
 //! SVG pictures.
 
 pub mod align;
+mod escape;
 pub mod fences;
 pub mod grasp;
 pub mod locus;

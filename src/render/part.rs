@@ -13,6 +13,7 @@ use crate::analysis::PartAnalysis;
 use crate::angle;
 use crate::geometry::{polygon::Part, radius::PiecewiseSinusoid};
 use crate::mechanics::StepFunction;
+use crate::render::escape::escape;
 use crate::tol::Tolerances;
 
 const W: f64 = 1000.0;
@@ -56,12 +57,6 @@ pub fn part_svg(part: &Part, analysis: &PartAnalysis, tol: &Tolerances) -> Strin
     );
     s.push_str("</svg>\n");
     s
-}
-
-fn escape(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 fn draw_part(s: &mut String, part: &Part, analysis: &PartAnalysis) {

@@ -244,16 +244,11 @@ pub fn default_part_path(plan: &Path, name: &str) -> PathBuf {
 }
 
 /// Distance of `a` to `b` modulo `p`.
-fn dist_mod(a: f64, b: f64, p: f64) -> f64 {
-    let d = (a - b).rem_euclid(p);
-    d.min(p - d)
-}
-
 /// Whether two lists of angles (degrees) hold the same angles modulo `p`, in any order.
 fn same_angles(a: &[f64], b: &[f64], p: f64) -> bool {
     let near = |x: f64, v: &[f64]| {
         v.iter()
-            .any(|&y| dist_mod(x, y, p) <= STATED_ANGLE_TOLERANCE_DEG)
+            .any(|&y| crate::angle::dist_mod(x, y, p) <= STATED_ANGLE_TOLERANCE_DEG)
     };
     a.len() == b.len() && a.iter().all(|&x| near(x, b)) && b.iter().all(|&y| near(y, a))
 }
@@ -290,7 +285,7 @@ impl Comparison<'_> {
         let same = match (stated, got) {
             (None, None) => true,
             (Some(a), Some(b)) => match p {
-                Some(p) => dist_mod(a, b, p) <= STATED_ANGLE_TOLERANCE_DEG,
+                Some(p) => crate::angle::dist_mod(a, b, p) <= STATED_ANGLE_TOLERANCE_DEG,
                 None => (a - b).abs() <= STATED_ANGLE_TOLERANCE_DEG,
             },
             _ => false,

@@ -37,7 +37,7 @@ pub(super) fn signed_area(p: &[Vec2]) -> f64 {
 }
 
 pub(super) fn centroid(p: &[Vec2]) -> Vec2 {
-    crate::geometry::polygon::signed_area_and_centroid(p).1
+    crate::geometry::area::signed_area_and_centroid(p).1
 }
 
 /// Joins the open pieces end to end into loops. `eps`: the join distance.
