@@ -1,22 +1,21 @@
-//! The library's main use, end to end: load a part file, plan a squeeze (or push) sequence,
-//! gather simulated evidence, write the strategy file, read it back and verify it.
+//! The library's main use, end to end: load a part file, plan a squeeze (or push) sequence
+//! with its simulated evidence, write the strategy file, read it back and verify it.
 //!
 //! ```text
 //! cargo run --release --example plan_part -- parts/rectangle.ron [push|squeeze|push-grasp] [OUT.ron]
 //! ```
 //!
-//! `OUT.ron` defaults to a file in a temporary folder. This is what `pushplan plan` does,
-//! less its flags and messages.
+//! `OUT.ron` defaults to a file in a temporary folder. The job ([`PlanJob`]) is the one
+//! `pushplan plan` and `pushplan strategies` run, and [`check_plan_file`] the check of
+//! `pushplan verify`; the command line adds its flags and messages.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use pushplan::evidence;
+use pushplan::evidence::DEFAULT_RUNS;
 use pushplan::io::load_part;
-use pushplan::plan::PlanKind;
-use pushplan::planners::{part::plan_part, PlanOptions};
-use pushplan::strategy::{read, round_for_file, write};
-use pushplan::verify::verify_strategy;
-use pushplan::{PlanError, Tolerances};
+use pushplan::job::plans::{check_plan_file, PlanJob, PlanStrategyError};
+use pushplan::{PlanError, PlanKind, PlanOptions, Tolerances};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -25,16 +24,12 @@ fn main() -> ExitCode {
         eprintln!("{usage}");
         return ExitCode::from(2);
     };
-    let kind = match args.get(1).map(String::as_str).unwrap_or("squeeze") {
-        "push" => PlanKind::Push,
-        "squeeze" => PlanKind::Squeeze,
-        "push-grasp" => PlanKind::PushGrasp,
-        other => {
-            eprintln!("unknown kind {other:?}; {usage}");
-            return ExitCode::from(2);
-        }
+    let name = args.get(1).map(String::as_str).unwrap_or("squeeze");
+    let Some(kind) = PlanKind::ALL.into_iter().find(|k| k.name() == name) else {
+        eprintln!("unknown kind {name:?}; {usage}");
+        return ExitCode::from(2);
     };
-    match run(path, kind, args.get(2)) {
+    match run(Path::new(path), kind, args.get(2).map(PathBuf::from)) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
@@ -44,60 +39,59 @@ fn main() -> ExitCode {
 }
 
 fn run(
-    path: &str,
+    path: &Path,
     kind: PlanKind,
-    out: Option<&String>,
+    out: Option<PathBuf>,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
-    let tol = Tolerances::default();
     // 1. Load and validate the part (every problem of the file at once, if any).
     let part = load_part(path)?;
-    // 2. Plan: the kind's model, the search cross-checked with Goldberg's algorithm, and an
-    //    exact replay over every initial orientation.
-    let planned = match plan_part(&part, kind, &PlanOptions::default()) {
+    // 2. Plan: the kind's model, the search cross-checked with Goldberg's algorithm, an
+    //    exact replay over every initial orientation, the file rounded as written, and the
+    //    quasi-static simulator playing the stated plan with random supports.
+    let job = PlanJob::new(kind, PlanOptions::default(), DEFAULT_RUNS);
+    let planned = match job.plan(&part) {
         Ok(p) => p,
-        Err(PlanError::Unorientable { reason }) => {
+        Err(PlanStrategyError::Plan(PlanError::Unorientable { reason })) => {
             println!("no {kind} plan exists for {}: {reason}", part.name());
             return Ok(ExitCode::from(1));
         }
         Err(e) => return Err(e.into()),
     };
+    let ev = planned
+        .file
+        .evidence
+        .as_ref()
+        .expect("evidence was asked for");
     println!(
-        "{}: {} steps, verified by replay: {}",
+        "{}: {} steps; evidence: {} runs, {} failures, largest simulated/guaranteed travel {}",
         part.name(),
-        planned.plan.steps.len(),
-        planned.report.is_verified()
+        planned.file.steps.len(),
+        ev.runs,
+        ev.failures,
+        ev.max_ratio
     );
-    // 3. Evidence: the quasi-static simulator plays the plan with random supports and checks
-    //    every stated distance.
-    let seed = evidence::default_seed(&part, kind);
-    let ev = evidence::compute(&part, &planned.plan, evidence::DEFAULT_RUNS, seed, &tol);
-    println!(
-        "evidence: {} runs, {} failures, largest simulated/guaranteed travel {}",
-        ev.runs, ev.failures, ev.max_ratio
-    );
-    // 4. The file: rounded as written, with its evidence; written atomically.
-    let mut file = round_for_file(planned.strategy_file(&part));
-    file.evidence = Some(ev);
+    // 3. The file, written atomically.
     let dir = tempfile::tempdir()?;
-    let target = match out {
-        Some(p) => std::path::PathBuf::from(p),
-        None => dir
-            .path()
-            .join(format!("{}.{}.ron", part.name(), kind.name())),
-    };
-    write(&target, &file, "written by examples/plan_part.rs")?;
-    // 5. Read it back and verify every field it states against the part.
-    let check = verify_strategy(&read(&target)?, &part, &tol)?;
+    let target = out.unwrap_or_else(|| {
+        dir.path()
+            .join(format!("{}.{}.ron", part.name(), kind.name()))
+    });
+    let text = job.render(&planned, "written by examples/plan_part.rs")?;
+    pushplan::fsutil::write_atomically(&target, text.as_bytes())?;
+    // 4. Read it back and verify every field it states, evidence included, against the part.
+    let check = check_plan_file(
+        &target,
+        Some(path),
+        &Default::default(),
+        &Tolerances::default(),
+    )?;
+    let verified = check.is_verified();
     println!(
         "{}: {}",
         target.display(),
-        if check.is_verified() {
-            "VERIFIED"
-        } else {
-            "NOT VERIFIED"
-        }
+        if verified { "VERIFIED" } else { "NOT VERIFIED" }
     );
-    Ok(if check.is_verified() {
+    Ok(if verified {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
