@@ -110,7 +110,23 @@ pub fn check_file(
     dxf: &DxfOptions,
     tol: &Tolerances,
 ) -> Result<FileCheck, VerifyFileError> {
-    match kind_of_file(path) {
+    check_as(kind_of_file(path), path, part, dxf, tol)
+}
+
+/// [`check_file`] for a caller that has read the file's kind already ([`kind_of_file`]),
+/// so the file is not read for it again.
+///
+/// # Errors
+///
+/// [`VerifyFileError`] of that kind's check.
+pub fn check_as(
+    kind: FileKind,
+    path: &Path,
+    part: Option<&Path>,
+    dxf: &DxfOptions,
+    tol: &Tolerances,
+) -> Result<FileCheck, VerifyFileError> {
+    match kind {
         FileKind::Plan(_) => {
             check_plan_file(path, part, dxf, tol).map(|c| FileCheck::Plan(Box::new(c)))
         }

@@ -18,6 +18,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use pushplan::action::FileKind;
 use pushplan::batch::fences::FenceJob;
 use pushplan::batch::{run_batch, BatchOptions, BatchOutcome, BatchProgress, Shard};
 use pushplan::catalog::CatalogOptions;
@@ -26,30 +27,21 @@ use pushplan::plan::PlanKind;
 
 use crate::output::warn_line;
 
-/// A job of `--kinds`: a plan kind, or conveyor fence designs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BatchKind {
-    /// A plan kind (`NAME.KIND.ron`).
-    Plan(PlanKind),
-    /// Fence designs on the belt of `--belt-width` (`NAME.fences.ron`).
-    Fences,
-}
-
-/// The parser of `--kinds`: the plan kinds' names and `fences`.
-fn batch_kind_parser() -> impl clap::builder::TypedValueParser<Value = BatchKind> {
+/// The parser of `--kinds`: the file kinds' names (the plan kinds and `fences`).
+fn batch_kind_parser() -> impl clap::builder::TypedValueParser<Value = FileKind> {
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
     let mut values: Vec<PossibleValue> = PlanKind::ALL
         .map(|k| PossibleValue::new(k.name()).help(k.summary()))
         .to_vec();
     values.push(
-        PossibleValue::new(pushplan::batch::fences::KIND)
+        PossibleValue::new(FileKind::Fences.name())
             .help("conveyor fence designs (needs --belt-width)"),
     );
     PossibleValuesParser::new(values).map(|name| {
-        PlanKind::ALL
+        FileKind::ALL
             .into_iter()
             .find(|k| k.name() == name)
-            .map_or(BatchKind::Fences, BatchKind::Plan)
+            .expect("the parser accepts only the file kinds' names")
     })
 }
 
@@ -67,7 +59,7 @@ pub struct BatchArgs {
     /// The plan kinds, comma-separated, and `fences` (conveyor fence designs, which need
     /// --belt-width). Default: every plan kind, plus fences when --belt-width is given.
     #[arg(long, value_delimiter = ',', value_parser = batch_kind_parser(), value_name = "KIND,...")]
-    pub kinds: Vec<BatchKind>,
+    pub kinds: Vec<FileKind>,
     /// Worker threads. Default: one per core.
     #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub jobs: Option<u16>,
@@ -102,7 +94,7 @@ pub struct BatchArgs {
 /// A usage error naming the flag: `fences` in `--kinds` without `--belt-width`, a belt flag
 /// without `fences` in `--kinds`, a belt field out of range.
 pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
-    let asked = args.kinds.contains(&BatchKind::Fences);
+    let asked = args.kinds.contains(&FileKind::Fences);
     let mut belt_flags: Vec<&str> = args.belt.given();
     if args.belt_width.is_some() {
         belt_flags.insert(0, "--belt-width");
@@ -180,12 +172,12 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     };
     let mut catalog = CatalogOptions::new(HEADER);
     catalog.evidence_runs = args.evidence;
-    catalog.dxf.chord_tol = args.dxf.chord_tol;
+    catalog.dxf = args.dxf.options();
     let fences = fence_job(args)?;
     if !args.kinds.is_empty() {
         let mut kinds = Vec::new();
         for &k in &args.kinds {
-            if let BatchKind::Plan(k) = k {
+            if let Some(k) = k.plan_kind() {
                 if !kinds.contains(&k) {
                     kinds.push(k);
                 }

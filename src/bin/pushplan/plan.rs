@@ -190,7 +190,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
             crate::output::warn_line(format_args!(
                 "{}: no {} plan exists: {reason}",
                 args.part.display(),
-                kind_word(kind)
+                kind.name()
             ));
             return Ok(ExitCode::from(1));
         }
@@ -210,7 +210,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         }) => anyhow::bail!(
             "internal error: the {} plan for {} did not verify ({failures} failing classes, \
              {final_orientations} final orientations); nothing written",
-            kind_word(kind),
+            kind.name(),
             args.part.display(),
         ),
         Err(PlanStrategyError::StatedPlan(e)) => return Err(e.into()),
@@ -218,7 +218,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
             "{}: the {} plan's simulated evidence fails ({} of {} runs; largest \
              simulated/guaranteed {}): {}; nothing written",
             args.part.display(),
-            kind_word(kind),
+            kind.name(),
             ev.failures,
             ev.runs,
             ev.max_ratio,
@@ -243,11 +243,6 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
     print(args, pp, file, part.units(), limits.as_ref())
         .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// `push` or `squeeze`.
-pub fn kind_word(kind: PlanKind) -> &'static str {
-    kind.name()
 }
 
 /// The cross-check of the search against Goldberg's algorithm, in words.
@@ -291,7 +286,7 @@ fn print(
         "part {} ({}): {} plan of {} step{} ({})",
         file.part,
         args.part.display(),
-        kind_word(file.kind),
+        file.kind.name(),
         file.steps.len(),
         if file.steps.len() == 1 { "" } else { "s" },
         cross_check(pp)

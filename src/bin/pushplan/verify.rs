@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use pushplan::evidence::EvidenceCheck;
 use pushplan::job::error::VerifyFileError;
 use pushplan::job::fences::DesignFileCheck;
-use pushplan::job::verify::{check_file, kind_of_file, FileCheck};
+use pushplan::job::verify::{check_as, kind_of_file, FileCheck};
 use pushplan::plan::StrategyFile;
 use pushplan::verify::{FieldMismatch, VerifyReport};
 use pushplan::Tolerances;
@@ -40,12 +40,19 @@ pub struct VerifyArgs {
     pub dxf: crate::flags::DxfArgs,
 }
 
-/// Runs the command: the check of the job of the file's own `kind` tag ([`check_file`]).
+/// Runs the command: the check of the job of the file's own `kind` tag ([`check_as`]).
 pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
     let tol = Tolerances::default();
-    let design = kind_of_file(&args.plan) == pushplan::action::FileKind::Fences;
-    let c = check_file(&args.plan, args.part.as_deref(), &args.dxf.options(), &tol)
-        .map_err(|e| verify_error(e, design))?;
+    let kind = kind_of_file(&args.plan);
+    let design = kind == pushplan::action::FileKind::Fences;
+    let c = check_as(
+        kind,
+        &args.plan,
+        args.part.as_deref(),
+        &args.dxf.options(),
+        &tol,
+    )
+    .map_err(|e| verify_error(e, design))?;
     let c = match c {
         FileCheck::Plan(c) => *c,
         FileCheck::Design(c) => return verify_design(args, &c),
@@ -122,7 +129,7 @@ fn print_table(
         out,
         "{}: {} plan of {} steps for part {} ({})",
         args.plan.display(),
-        crate::plan::kind_word(file.kind),
+        file.kind.name(),
         file.steps.len(),
         file.part,
         part_path.display()
