@@ -44,6 +44,44 @@ pub struct BatchOutcome {
     pub failures: Vec<PartRecord>,
 }
 
+/// The name clashes of a walk ([`CatalogScan::clashes`](crate::batch::walk::CatalogScan)),
+/// followed part by part in walk order: the first input of each clashing stem is planned,
+/// the later ones are refused naming it.
+struct Clashes<'c> {
+    /// Stem hash → the part index (counting parts only, as the scan does) of its first input.
+    firsts: &'c HashMap<u64, usize>,
+    /// The first input's path of each clash met so far.
+    seen: HashMap<u64, PathBuf>,
+    /// Parts met so far.
+    parts: usize,
+}
+
+impl<'c> Clashes<'c> {
+    fn new(firsts: &'c HashMap<u64, usize>) -> Self {
+        Self {
+            firsts,
+            seen: HashMap::new(),
+            parts: 0,
+        }
+    }
+
+    /// The next part of the walk: `None` for a part that clashes with no earlier one, else
+    /// the path of the first input of its stem.
+    fn first_of(&mut self, path: &Path) -> Option<PathBuf> {
+        let i = self.parts;
+        self.parts += 1;
+        let h = stable_hash(stem_bytes(path));
+        match self.firsts.get(&h) {
+            Some(&first) if first == i => {
+                self.seen.insert(h, path.to_path_buf());
+                None
+            }
+            Some(_) => self.seen.get(&h).cloned(),
+            None => None,
+        }
+    }
+}
+
 /// Why a part name cannot name output files ([`check_name`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 enum BadName {
@@ -279,21 +317,12 @@ pub fn run_batch(
     ));
     let unreadable = Mutex::new(Vec::<(String, String)>::new());
     let done = AtomicUsize::new(0);
-    let mut first_of_clash: HashMap<u64, PathBuf> = HashMap::new();
+    let mut clashes = Clashes::new(&catalog.clashes);
     let walker = Walker::new(inputs)?;
     walker
-        .enumerate()
-        .filter_map(|(i, item)| match item {
+        .filter_map(|item| match item {
             WalkItem::Part(path) => {
-                let h = stable_hash(stem_bytes(&path));
-                let clash = match catalog.clashes.get(&h) {
-                    Some(&first) if first == i => {
-                        first_of_clash.insert(h, path.clone());
-                        None
-                    }
-                    Some(_) => first_of_clash.get(&h).cloned(),
-                    None => None,
-                };
+                let clash = clashes.first_of(&path);
                 opts.shard.contains(&path).then_some((path, clash))
             }
             WalkItem::Unreadable { path, message } => {
@@ -400,4 +429,48 @@ fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Res
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::shard::Shard;
+
+    /// Two inputs named `x` in a walk that also meets an unreadable folder before them:
+    /// the clash indices count parts only (as [`scan`] does), so the first `x` is planned
+    /// and the second is refused naming it, whatever else the walk meets in between. (A
+    /// walk that counted the unreadable folder too found no first input and planned both,
+    /// the second overwriting the first's files.)
+    #[test]
+    fn a_name_clash_is_found_whatever_else_the_walk_meets() {
+        let dir = tempfile::tempdir().unwrap();
+        for sub in ["a", "b"] {
+            std::fs::create_dir(dir.path().join(sub)).unwrap();
+            std::fs::write(dir.path().join(sub).join("x.ron"), "").unwrap();
+        }
+        let inputs = vec![dir.path().to_path_buf()];
+        let catalog = scan(Walker::new(&inputs).unwrap(), Shard::ALL);
+        assert_eq!(catalog.files, 2);
+        let unreadable = || WalkItem::Unreadable {
+            path: dir.path().join("locked"),
+            message: "permission denied".into(),
+        };
+        let walk: Vec<WalkItem> = std::iter::once(unreadable())
+            .chain(Walker::new(&inputs).unwrap())
+            .chain(std::iter::once(unreadable()))
+            .collect();
+        let mut clashes = Clashes::new(&catalog.clashes);
+        let found: Vec<(PathBuf, Option<PathBuf>)> = walk
+            .into_iter()
+            .filter_map(|item| match item {
+                WalkItem::Part(p) => {
+                    let c = clashes.first_of(&p);
+                    Some((p, c))
+                }
+                WalkItem::Unreadable { .. } => None,
+            })
+            .collect();
+        let (a, b) = (dir.path().join("a/x.ron"), dir.path().join("b/x.ron"));
+        assert_eq!(found, vec![(a.clone(), None), (b, Some(a))]);
+    }
 }
