@@ -209,12 +209,13 @@ pub fn plan_job(
 
 fn plan_failure(path: &Path, kind: PlanKind, e: PlanStrategyError) -> JobFailure {
     let path = path.to_path_buf();
+    let unorientable = e.is_no_plan();
     match e {
         PlanStrategyError::Plan(e) => JobFailure::Plan {
             path,
             kind,
             message: e.to_string(),
-            unorientable: matches!(e, crate::plan::error::PlanError::Unorientable { .. }),
+            unorientable,
         },
         PlanStrategyError::NotVerified { .. } => JobFailure::NotVerified { path, kind },
         PlanStrategyError::StatedPlan(e) => JobFailure::Render {
