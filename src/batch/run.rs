@@ -17,6 +17,7 @@ use crate::batch::options::BatchOptions;
 use crate::batch::record::{reason_of, FailureReason, PartRecord, PlanRecord, PlanState};
 use crate::batch::report::{BatchReport, BatchSummary, REPORT_FORMAT};
 use crate::batch::walk::{scan, WalkItem, Walker};
+use crate::fsutil::write_atomically;
 use crate::geometry::polygon::Part;
 use crate::hash::stable_hash;
 use crate::job::envelope::{check_part_name, file_name};
@@ -231,7 +232,8 @@ fn plan_record(
     }
     let mut rec = PlanRecord::new(kind.name(), file, PlanState::Failed);
     match plan_job(source, part, &Job::Plan(job.clone()), header) {
-        Ok(planned) => match sync_file(&out, Wanted::Text(&planned.text), SyncMode::Write) {
+        // The file is not current (read above): written whole, without reading it again.
+        Ok(planned) => match write_atomically(&out, planned.text.as_bytes()) {
             Ok(_) => {
                 rec.state = PlanState::Written;
                 rec.steps = Some(planned.steps());

@@ -7,6 +7,7 @@ use crate::action::kind::FileKind;
 use crate::batch::fences::stats::FenceStats;
 use crate::batch::record::{FailureReason, PlanRecord, PlanState};
 use crate::fences::file;
+use crate::fsutil::write_atomically;
 use crate::geometry::polygon::Part;
 use crate::job::envelope;
 use crate::job::fences::FenceJob;
@@ -54,7 +55,8 @@ pub fn design_part(
                 .map(|back| FenceStats::of(&back))
                 .map_err(|e| format!("reading the design back: {e}"))
                 .and_then(|stats| {
-                    sync_file(&out, Wanted::Text(&planned.text), SyncMode::Write)
+                    // Not current (read above): written whole, not read again.
+                    write_atomically(&out, planned.text.as_bytes())
                         .map_err(|e| format!("writing {}: {e}", out.display()))?;
                     Ok(stats)
                 });
