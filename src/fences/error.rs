@@ -20,6 +20,28 @@ pub enum FenceError {
         /// Why, and what would fit.
         reason: String,
     },
+    /// The exact bound of a fence failed (a bug, not a refusal).
+    #[error("no plan exists: the exact bound failed: {0}")]
+    Bound(MechanicsError),
+    /// The planned fences did not replay exactly (a bug, not a refusal).
+    #[error("no plan exists: the planned fences do not replay: {problems}")]
+    NotReplayed {
+        /// The replay's problems, joined.
+        problems: String,
+    },
+    /// The replayed distances did not fit the planned layout (a bug, not a refusal).
+    #[error("no plan exists: the replayed distances do not fit the planned layout: {reason}")]
+    LayoutMismatch {
+        /// Why: the layout error in words (`fences::layout` depends on this module through
+        /// the belt, so it is not wrapped).
+        reason: String,
+    },
+    /// The belt simulation of a planned design failed (a bug, not a refusal).
+    #[error("no plan exists: the belt simulation failed: {summary}")]
+    SimulationFailed {
+        /// Failures and ratios, and the first failure.
+        summary: String,
+    },
     /// The planner failed for another reason.
     #[error(transparent)]
     Plan(#[from] PlanError),

@@ -15,7 +15,6 @@ use crate::fences::sim::evidence::SimEvidence;
 use crate::fences::sim::simulate_design;
 use crate::geometry::polygon::Part;
 use crate::mechanics::StepFunction;
-use crate::plan::error::PlanError;
 use crate::tol::{
     BELT_WIDTH_BISECTION_RELATIVE, FENCE_ANGLE_LIMIT_SLACK_DEG, FENCE_NORMAL_MATCH,
     LANE_FIT_RELATIVE,
@@ -157,12 +156,9 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     let replay = replay(part, &provisional, &tol);
     provisional.symmetry_slack_deg = replay.symmetry_slack_deg;
     if !replay.verified {
-        return Err(FenceError::Plan(PlanError::Unorientable {
-            reason: format!(
-                "the planned fences do not replay: {}",
-                replay.problems.join("; ")
-            ),
-        }));
+        return Err(FenceError::NotReplayed {
+            problems: replay.problems.join("; "),
+        });
     }
     let replayed: Vec<PlannedFence> = sides
         .iter()
@@ -173,10 +169,10 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             distance: r.distance,
         })
         .collect();
-    let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|reason| {
-        FenceError::Plan(PlanError::Unorientable {
-            reason: format!("the replayed distances do not fit the planned layout: {reason}"),
-        })
+    let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|e| {
+        FenceError::LayoutMismatch {
+            reason: e.to_string(),
+        }
     })?;
     let evidence = simulate_design(
         part,
@@ -189,9 +185,9 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         || evidence.max_travel_ratio > 1.0
         || evidence.max_exit_turn_ratio > 1.0
     {
-        return Err(FenceError::Plan(PlanError::Unorientable {
-            reason: format!(
-                "the belt simulation failed: {} failures, largest travel ratio {:.4}, largest exit \
+        return Err(FenceError::SimulationFailed {
+            summary: format!(
+                "{} failures, largest travel ratio {:.4}, largest exit \
                  turn ratio {:.4}{}",
                 evidence.failures,
                 evidence.max_travel_ratio,
@@ -202,7 +198,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
                     .map(|s| format!(" (first: {s})"))
                     .unwrap_or_default()
             ),
-        }));
+        });
     }
     design.verification.simulation = evidence;
     Ok(design)
@@ -242,11 +238,7 @@ impl Planner<'_> {
             a: part.radius(),
             d: self.diameter,
         };
-        search::search(part, self.f, &opts.tolerances, params, geometry).map_err(|reason| {
-            FenceError::Plan(PlanError::Unorientable {
-                reason: format!("the exact bound failed: {reason}"),
-            })
-        })
+        search::search(part, self.f, &opts.tolerances, params, geometry).map_err(FenceError::Bound)
     }
 
     /// The smallest belt width (the entry lane scaled with it when it is the default) at
