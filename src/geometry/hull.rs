@@ -263,8 +263,8 @@ mod tests {
             let mut got = h.clone();
             got.sort_unstable();
             if extreme.len() < 3 {
-                // All collinear: the hull degenerates to at most two points.
-                assert!(h.len() <= 2, "{pts:?}: {h:?}");
+                // All collinear: the hull degenerates to the extreme points themselves.
+                assert_eq!(got, extreme, "{pts:?}: {h:?}");
                 continue;
             }
             assert_eq!(got, extreme, "{pts:?}");
