@@ -28,6 +28,7 @@ pub mod file;
 pub mod replay;
 pub mod search;
 pub mod sim;
+pub mod tail;
 
 mod belt;
 mod design;
