@@ -256,9 +256,13 @@ pub(crate) const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-7;
 /// are one.
 pub(crate) const FENCE_ORIENTATION_DEDUP: f64 = 1e-9;
 
-/// Radians below the largest fence angle at which the angle grid's last point counts as
-/// the largest angle itself (otherwise the largest is added).
-pub(crate) const FENCE_ANGLE_GRID_END: f64 = 1e-12;
+/// Two critical fence angles closer than this (radians) are one: the classes between them
+/// are empty ([`crate::fences::search`]).
+pub(crate) const FENCE_CRITICAL_DEDUP: f64 = 1e-12;
+
+/// How far inside a class of fence angles (degrees, at most a quarter of the class) the
+/// layout tries its ends: a fence there clears the margin by about as much.
+pub(crate) const FENCE_CELL_INSET_DEG: f64 = 0.25;
 
 /// The belt simulation's length tolerance, in part radii: positions within it of a rail,
 /// a fence or its ends count as on them, and a belt travel or a support's mean within it

@@ -7,15 +7,14 @@ use serde::{Deserialize, Serialize};
 use crate::angle;
 use crate::fences::error::FenceError;
 
-/// Default smallest fence angle to the belt's motion, degrees: 15°. Shallower fences push
+/// Default smallest fence angle to the belt's motion, degrees: 5°. Shallower fences push
 /// the part with `sin β` of the belt's speed and need long travel (the bound grows as
-/// `1/sin β`).
-pub const DEFAULT_MIN_ANGLE_DEG: f64 = 15.0;
+/// `1/sin β`); the search takes the shortest belt, so it uses them only when it must.
+pub const DEFAULT_MIN_ANGLE_DEG: f64 = 5.0;
 
-/// Default largest fence angle, degrees: 45°. A fence hands the next one a window as wide
-/// as its angle (the exit turn), and the planner's margins stay below 45°; steeper fences
-/// also stall parts on the belt in practice.
-pub const DEFAULT_MAX_ANGLE_DEG: f64 = 45.0;
+/// Default largest fence angle, degrees: 60°. Steeper fences stall parts on the belt in
+/// practice (contact friction, not modelled, caps the angle; a later limit comes from it).
+pub const DEFAULT_MAX_ANGLE_DEG: f64 = 60.0;
 
 /// How far (in part diameters) the first fence must catch the part from its anchor rail:
 /// a part arriving against the rail meets the fence next to its anchor, in the corner

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::action::kind::FileKind;
 use crate::fences::belt::Side;
 use crate::fences::sim::evidence::SimEvidence;
+use crate::fences::tail::Tail;
 
 /// One fence of a design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,6 +35,10 @@ pub struct Fence {
     /// The smallest distance (degrees) from any orientation of the windows entering this
     /// fence to a breakpoint of its push function; `None` for the first fence.
     pub margin_deg: Option<f64>,
+    /// The fence's curved tail after its straight section, `None` for a straight fence
+    /// ([`crate::fences::tail`]).
+    #[serde(default)]
+    pub tail: Option<Tail>,
 }
 
 /// A fence design for a part on a belt (also the content of `*.fences.ron`).
@@ -56,6 +61,10 @@ pub struct FenceDesign {
     pub min_angle_deg: f64,
     /// Largest fence angle allowed, degrees.
     pub max_angle_deg: f64,
+    /// The tails' end angle to the belt's motion, degrees (`None`: a design of straight
+    /// fences only, from before tails).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tail_end_deg: Option<f64>,
     /// The entry lane `(x₀, x₁)`.
     pub entry: (f64, f64),
     /// The error of a fence angle as set, degrees: each exit window is widened by it at its
@@ -88,10 +97,15 @@ pub struct FenceDesign {
     pub part_diameter: f64,
     /// The fences, upstream first.
     pub fences: Vec<Fence>,
-    /// From the first fence's anchor to `D` past the last tip.
+    /// From the first fence's anchor to `D` past the last fence's end (tip or tail end).
     pub belt_length: f64,
-    /// The final orientations after the last fence is flush, degrees, one per period.
+    /// The final orientations, degrees, one per period: the middle of the window the part
+    /// leaves the last fence in.
     pub final_orientations_deg: Vec<f64>,
+    /// The width of that window, degrees: the last fence's exit turn bound (its tail's end
+    /// angle) plus the angle tolerance.
+    #[serde(default)]
+    pub final_window_deg: f64,
     /// The period of the push function, degrees.
     pub period_deg: f64,
     /// The evidence: exact replay and belt simulation.

@@ -2,10 +2,11 @@
 //! ([`layout`]; `docs/fences.md`, *Geometry*).
 
 use crate::fences::belt::Side;
+use crate::fences::tail::TailShape;
 use crate::tol::{FENCE_LENGTH_QUANTUM, LANE_FIT_RELATIVE};
 
 /// One fence as planned, before its geometry.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct PlannedFence {
     /// The rail.
     pub side: Side,
@@ -13,6 +14,8 @@ pub struct PlannedFence {
     pub beta: f64,
     /// Guaranteed belt travel.
     pub distance: f64,
+    /// The fence's curved tail, `None` for a straight fence.
+    pub tail: Option<TailShape>,
 }
 
 /// Where the layout of a sequence of fences stands after some of them (`docs/fences.md`,
@@ -60,7 +63,8 @@ impl Layout {
             Side::Right => (width - self.xl) / sb,
         };
         let len = length_needed(s_first, a, f.distance, f.beta);
-        let proj = len * sb;
+        let (tail_across, tail_along) = f.tail.as_ref().map_or((0.0, 0.0), |t| t.extent());
+        let proj = len * sb + tail_across;
         if check && proj + d > width {
             return Err(LayoutError::NoTipGap {
                 fence: index + 1,
@@ -76,7 +80,7 @@ impl Layout {
             Side::Right => width - proj,
         };
         let y = self.next_y;
-        let tip_y = y + len * cb;
+        let tip_y = y + len * cb + tail_along;
         Ok((
             Layout {
                 xl: (tip_x - d).max(0.0),

@@ -3,13 +3,10 @@
 use crate::action::robust::PartTolerances;
 use crate::fences::error::FenceError;
 use crate::fences::sim::evidence::DEFAULT_PASSES;
+use crate::fences::tail::DEFAULT_TAIL_END_DEG;
 use crate::geometry::polygon::Part;
 use crate::tol::Tolerances;
 use crate::tol::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
-
-/// The default grid step (degrees) of the fence angles the planner tries: 0.5°, about the
-/// precision a fence bracket is set to by hand (the angle tolerance covers the rest).
-pub const ANGLE_STEP_DEG: f64 = 0.5;
 
 /// The most fences the planner tries before it gives up.
 pub const MAX_FENCES: usize = 12;
@@ -31,8 +28,10 @@ pub struct DesignOptions {
     /// Simulated passes (each a random entry, support and orientation through the whole
     /// design).
     pub sim_passes: usize,
-    /// Grid step of the fence angles tried (radians), default [`ANGLE_STEP_DEG`].
-    pub angle_step: f64,
+    /// The tails' end angle to the belt's motion (radians), default
+    /// [`DEFAULT_TAIL_END_DEG`]: the design's final window is at most this plus the angle
+    /// tolerance wide.
+    pub tail_end: f64,
     /// The part tolerances (`None`: [`PartTolerances::default_for`] the part).
     pub part_tolerances: Option<PartTolerances>,
     /// Most fences tried, default [`MAX_FENCES`].
@@ -63,11 +62,13 @@ impl DesignOptions {
                 format!("must be at least 0 and below 10 degrees, got {deg}"),
             );
         }
-        let step = self.angle_step.to_degrees();
-        if !(step.is_finite() && (0.01..=10.0).contains(&step)) {
+        let end = self.tail_end.to_degrees();
+        if !(end.is_finite() && end > deg && end < 45.0) {
             return bad(
-                "angle step",
-                format!("must be between 0.01 and 10 degrees, got {step}"),
+                "tail end",
+                format!(
+                    "must be above the angle tolerance ({deg}°) and below 45 degrees, got {end}°"
+                ),
             );
         }
         if let Some(pt) = self.part_tolerances {
@@ -92,7 +93,7 @@ impl Default for DesignOptions {
             start_margin: DEFAULT_START_MARGIN,
             sim_seed: 1,
             sim_passes: DEFAULT_PASSES,
-            angle_step: ANGLE_STEP_DEG.to_radians(),
+            tail_end: DEFAULT_TAIL_END_DEG.to_radians(),
             part_tolerances: None,
             max_fences: MAX_FENCES,
             max_states: MAX_STATES,

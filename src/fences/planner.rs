@@ -13,7 +13,9 @@ use crate::fences::replay::{replay, FenceReplayReport};
 use crate::fences::search;
 use crate::fences::sim::evidence::SimEvidence;
 use crate::fences::sim::simulate_design;
+use crate::fences::tail::Tail;
 use crate::geometry::polygon::Part;
+use crate::math::Vec2;
 use crate::mechanics::StepFunction;
 use crate::tol::{
     BELT_WIDTH_BISECTION_RELATIVE, FENCE_ANGLE_LIMIT_SLACK_DEG, FENCE_NORMAL_MATCH,
@@ -32,6 +34,16 @@ use crate::tol::{
 pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDesign, FenceError> {
     belt.validate()?;
     opts.validate()?;
+    if opts.tail_end >= belt.min_angle {
+        return Err(FenceError::InvalidBelt {
+            field: "tail end",
+            reason: format!(
+                "must be below the smallest fence angle {}°, got {}°",
+                belt.min_angle.to_degrees(),
+                opts.tail_end.to_degrees()
+            ),
+        });
+    }
     let d = diameter(part);
     let pt = opts.part_tolerances_for(part);
     let knives = PlanKind::Push.knife_edges(part, &pt);
@@ -142,7 +154,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         };
         return Err(FenceError::Infeasible {
             reason: format!(
-                "no sequence of alternating fences with angles {:.1}°..{:.1}° orients the part: \
+                "no sequence of fences with angles {:.1}°..{:.1}° orients the part: \
                  {}{closest}; {}",
                 belt.min_angle.to_degrees(),
                 belt.max_angle.to_degrees(),
@@ -151,8 +163,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             ),
         });
     };
-    let sides: Vec<(Side, f64)> = planned.iter().map(|p| (p.side, p.beta)).collect();
-    let mut provisional = provisional_design(part, belt, &sides, opts, &pt, allowance);
+    let mut provisional = provisional_design(part, belt, &planned, opts, &pt, allowance);
     let replay = replay(part, &provisional, &tol);
     provisional.symmetry_slack_deg = replay.symmetry_slack_deg;
     if !replay.verified {
@@ -160,13 +171,14 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             problems: replay.problems.join("; "),
         });
     }
-    let replayed: Vec<PlannedFence> = sides
+    let replayed: Vec<PlannedFence> = planned
         .iter()
         .zip(&replay.fences)
-        .map(|(&(side, beta), r)| PlannedFence {
-            side,
-            beta,
+        .map(|(p, r)| PlannedFence {
+            side: p.side,
+            beta: p.beta,
             distance: r.distance,
+            tail: r.tail.clone(),
         })
         .collect();
     let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|e| {
@@ -224,13 +236,14 @@ impl Planner<'_> {
         let params = search::SearchParams {
             min_angle: belt.min_angle,
             max_angle: belt.max_angle,
-            step: opts.angle_step,
             angle_tolerance: opts.angle_tolerance,
             allowance: self.allowance,
             start_margin: opts.start_margin,
             max_fences: opts.max_fences,
             max_states: opts.max_states,
             normal_match: FENCE_NORMAL_MATCH + self.slack,
+            tail_end: opts.tail_end,
+            part_tolerances: opts.part_tolerances_for(part),
         };
         let geometry = search::BeltGeometry {
             width: belt.width,
@@ -332,7 +345,7 @@ impl Planner<'_> {
 fn provisional_design(
     part: &Part,
     belt: &Belt,
-    sides: &[(Side, f64)],
+    planned: &[PlannedFence],
     opts: &DesignOptions,
     pt: &PartTolerances,
     allowance: f64,
@@ -345,6 +358,7 @@ fn provisional_design(
         belt_width: belt.width,
         min_angle_deg: belt.min_angle.to_degrees(),
         max_angle_deg: belt.max_angle.to_degrees(),
+        tail_end_deg: Some(opts.tail_end.to_degrees()),
         entry: belt.lane(diameter(part)),
         angle_tolerance_deg: opts.angle_tolerance.to_degrees(),
         cm_tolerance: pt.cm,
@@ -354,22 +368,32 @@ fn provisional_design(
         start_margin_deg: opts.start_margin.to_degrees(),
         part_radius: part.radius(),
         part_diameter: diameter(part),
-        fences: sides
+        fences: planned
             .iter()
-            .map(|&(side, beta)| Fence {
-                side,
-                angle_deg: beta.to_degrees(),
-                push_angle_deg: side.push_angle(beta).to_degrees(),
+            .map(|p| Fence {
+                side: p.side,
+                angle_deg: p.beta.to_degrees(),
+                push_angle_deg: p.side.push_angle(p.beta).to_degrees(),
                 position: 0.0,
                 length: 0.0,
                 guaranteed_distance: 0.0,
-                exit_turn_bound_deg: exit_turn_bound(beta).to_degrees(),
+                exit_turn_bound_deg: exit_turn_bound(p.beta).to_degrees(),
                 exit_window_deg: Vec::new(),
                 margin_deg: None,
+                // Marks the fence tailed for the replay, which recomputes the tail.
+                tail: p.tail.as_ref().map(|_| Tail {
+                    end_angle_deg: opts.tail_end.to_degrees(),
+                    length: 0.0,
+                    across: 0.0,
+                    along: 0.0,
+                    polyline: Vec::new(),
+                    tangent_deg: Vec::new(),
+                }),
             })
             .collect(),
         belt_length: 0.0,
         final_orientations_deg: Vec::new(),
+        final_window_deg: 0.0,
         period_deg: 0.0,
         verification: FenceEvidence {
             replay_verified: false,
@@ -406,12 +430,27 @@ fn complete(
         f.guaranteed_distance = p.distance;
         f.exit_window_deg = r.exit_windows_deg.clone();
         f.margin_deg = r.margin_deg;
+        f.exit_turn_bound_deg = r.exit_turn_bound.to_degrees();
+        f.tail = p
+            .tail
+            .as_ref()
+            .map(|t| t.to_tail(straight_end(f, belt.width)));
     }
     design.belt_length = belt_length;
     design.final_orientations_deg = replay.final_orientations_deg.clone();
+    design.final_window_deg = replay.final_window_deg;
     design.period_deg = replay.period_deg;
     design.verification.replay_verified = true;
     design.verification.classes_checked = replay.classes_checked;
     design.verification.min_margin_deg = replay.min_margin_deg;
     Ok(design)
+}
+
+/// The end of a fence's straight section (where its tail starts), belt coordinates.
+pub fn straight_end(f: &Fence, width: f64) -> Vec2 {
+    let (sb, cb) = f.angle_deg.to_radians().sin_cos();
+    match f.side {
+        Side::Left => Vec2::new(f.length * sb, f.position + f.length * cb),
+        Side::Right => Vec2::new(width - f.length * sb, f.position + f.length * cb),
+    }
 }

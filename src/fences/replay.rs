@@ -27,10 +27,12 @@
 
 use std::f64::consts::PI;
 
+use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::fences::design::FenceDesign;
 use crate::fences::part::{edge_of_normal, releases_cleanly};
+use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
 use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::push::push_function;
@@ -47,6 +49,11 @@ pub struct FenceReplay {
     pub margin_deg: Option<f64>,
     /// The worst guaranteed distance over what enters the fence.
     pub distance: f64,
+    /// The bound on the turn after the part leaves the fence (radians): the fence's angle,
+    /// or its tail's end angle.
+    pub exit_turn_bound: f64,
+    /// The fence's tail recomputed for the edges it holds, when the design gives it one.
+    pub tail: Option<TailShape>,
 }
 
 /// The result of [`replay`].
@@ -62,6 +69,9 @@ pub struct FenceReplayReport {
     pub classes_checked: usize,
     /// Final orientations modulo the period, degrees.
     pub final_orientations_deg: Vec<f64>,
+    /// The width of the window (degrees) the part leaves the design in, about each final
+    /// orientation.
+    pub final_window_deg: f64,
     /// The push function's period, degrees (the larger period of a near-symmetric part).
     pub period_deg: f64,
     /// How far the copies of a near-symmetric part differ, degrees (`0` otherwise).
@@ -76,7 +86,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
     let f = push_function(part, tol);
     let mut problems = Vec::new();
     let eps = design.angle_tolerance_deg.to_radians();
-    let pt = crate::action::robust::PartTolerances {
+    let pt = PartTolerances {
         cm: design.cm_tolerance,
         vertex: design.vertex_tolerance,
     };
@@ -91,6 +101,11 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         let phi = fence.push_angle_deg.to_radians();
         let beta = fence.angle_deg.to_radians();
         let alpha = fence.side.alpha(beta);
+        // The part leaves a tailed fence at the tail's end angle, a straight one at its tip.
+        let gamma = fence
+            .tail
+            .as_ref()
+            .map_or(beta, |t| t.end_angle_deg.to_radians());
         let mut distance: f64 = 0.0;
         let mut margin: Option<f64> = None;
         let mut next = Vec::new();
@@ -161,13 +176,16 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
             next.pop();
         }
         let sense = fence.side.exit_sense();
-        let mut windows: Vec<(f64, f64)> = next
+        // A tail turns the part from flush at the fence's angle to flush at the tail's end
+        // angle before it leaves: the window starts there.
+        let flush_at_exit: Vec<f64> = next.iter().map(|&t| t + sense * (beta - gamma)).collect();
+        let mut windows: Vec<(f64, f64)> = flush_at_exit
             .iter()
             .map(|&t| {
                 let (a, b) = if sense > 0.0 {
-                    (t - eps, t + beta)
+                    (t - eps, t + gamma)
                 } else {
-                    (t - beta, t + eps)
+                    (t - gamma, t + eps)
                 };
                 let a0 = angle::normalize(a);
                 (a0.to_degrees(), (a0 + (b - a)).to_degrees())
@@ -184,7 +202,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                         part,
                         e,
                         fence.side,
-                        beta + eps,
+                        gamma + eps,
                         tol.angle + allowance,
                     ) => {}
                 Some(_) => problems.push(format!(
@@ -199,13 +217,25 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                 )),
             }
         }
+        let tail = match &fence.tail {
+            None => None,
+            Some(_) => match replay_tail(part, design, i, &next, &pt, tol) {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    problems.push(format!("fence {}: {e}", i + 1));
+                    None
+                }
+            },
+        };
         fences.push(FenceReplay {
             exit_windows_deg: windows,
             margin_deg: margin.map(f64::to_degrees),
             distance,
+            exit_turn_bound: gamma,
+            tail,
         });
-        thetas = next;
-        prev = Some((fence.side, beta));
+        thetas = flush_at_exit;
+        prev = Some((fence.side, gamma));
     }
     // A part symmetric only to within its tolerances counts as symmetric: its finals are
     // one modulo the larger period when they spread over no more than the near symmetry's
@@ -214,7 +244,13 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         .near_symmetry(eps + allowance)
         .filter(|(_, off)| *off > tol.angle);
     let p = near.as_ref().map_or(f.period, |(g, _)| g.period);
-    let mut finals: Vec<f64> = thetas.iter().map(|t| t.rem_euclid(p)).collect();
+    // The part leaves the last fence within its exit window: flush, widened by `eps` at the
+    // flush end, turning by less than `γ` of the last fence; the finals are the windows'
+    // middles.
+    let (last_side, last_gamma) = prev.unwrap_or((Side::Left, 0.0));
+    let shift = last_side.exit_sense() * 0.5 * (last_gamma - eps);
+    let final_window = last_gamma + eps;
+    let mut finals: Vec<f64> = thetas.iter().map(|t| (t + shift).rem_euclid(p)).collect();
     finals.sort_by(f64::total_cmp);
     finals.dedup_by(|a, b| (*a - *b).abs() <= FENCE_ORIENTATION_DEDUP);
     if finals.len() > 1
@@ -258,8 +294,57 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         classes_checked: f.steps.len(),
         fences,
         final_orientations_deg,
+        final_window_deg: final_window.to_degrees(),
         period_deg: p.to_degrees(),
         symmetry_slack_deg: slack.to_degrees(),
         min_margin_deg,
     }
+}
+
+/// The tail of fence `i` of `design` recomputed for the flush orientations `flush` (world,
+/// radians) it leaves the part in: designed for the design's steepest angle and its tail
+/// end over every hull edge those orientations rest on, and cut at the fence's angle (as
+/// the designer builds it, [`crate::fences::search`]).
+///
+/// # Errors
+///
+/// Why no tail can be recomputed: the design states no tail end, an orientation rests on
+/// no hull edge, or [`design_tail`] fails.
+pub fn replay_tail(
+    part: &Part,
+    design: &FenceDesign,
+    i: usize,
+    flush: &[f64],
+    pt: &PartTolerances,
+    tol: &Tolerances,
+) -> Result<TailShape, String> {
+    let fence = &design.fences[i];
+    let end = design
+        .tail_end_deg
+        .ok_or("the design gives a tail but no tail_end_deg")?;
+    let phi = fence.push_angle_deg.to_radians();
+    let mut edges = Vec::new();
+    for &t in flush {
+        let normal = angle::normalize(phi + PI - t);
+        let e = edge_of_normal(part, normal, FENCE_NORMAL_MATCH).ok_or_else(|| {
+            format!(
+                "no hull edge has the resting normal {:.4}°",
+                normal.to_degrees()
+            )
+        })?;
+        edges.push(e);
+    }
+    edges.sort_unstable();
+    edges.dedup();
+    let spec = TailSpec {
+        beta: design.max_angle_deg.to_radians(),
+        end: end.to_radians(),
+        angle_tolerance: design.angle_tolerance_deg.to_radians(),
+        part_tolerances: *pt,
+        pieces: TAIL_PIECES,
+    };
+    let master = design_tail(part, &edges, fence.side, &spec, tol).map_err(|e| e.to_string())?;
+    master
+        .cut(fence.angle_deg.to_radians())
+        .ok_or_else(|| "the fence's angle is outside the design's angle range".to_string())
 }

@@ -1,62 +1,66 @@
-//! The fence planner: a layered search over what a belt can know about the part after each
-//! fence, with every fence's own angle.
+//! The fence planner: a breadth-first search over what a belt can know about the part after
+//! each fence, with every fence's angle chosen among the classes its critical angles bound.
 //!
 //! # States
 //!
-//! Fences have absolute angles, so the search works in the world frame. After a fence
-//! (rail `s`, angle `β`) the part has left the tip at an orientation in one of the fence's
-//! exit windows, one per push-function result `r` that fence can end on:
+//! Every fence of the search ends in a curved tail ([`super::tail`]), so the part leaves it
+//! from the tail's end, its edge at `γ_end` to the belt's motion, turning by less than
+//! `γ_end` towards the belt's direction: after a fence on rail `s` that left the part on
+//! result `r` (an outward normal, part frame) the orientation lies in
 //!
 //! ```text
-//! left rail:   [3π − β − r − ε,  3π − r]        (flush at 3π − β − r, turning up to β)
-//! right rail:  [2π − r,          2π + β − r + ε]
+//! left rail:   [3π − γ_end − r − ε,  3π − r]
+//! right rail:  [2π − r,               2π + γ_end − r + ε]
 //! ```
 //!
-//! The end `3π − r` (left) or `2π − r` (right) is the orientation whose edge `r` is parallel
-//! to the belt's motion, where the exit turn stops ([`super::exit`]): it does not depend on
-//! the fence's angle, so an error of the fence's angle moves only the flush end, by at most
-//! `ε` (the angle tolerance), and the window is widened there. A state is `(s, β, R)`, `R`
-//! the set of results modulo the push function's period (a symmetric part's congruent edges
-//! are one result).
-//!
-//! # Moves
-//!
-//! The next fence is on the other rail, at an angle `β'` of the grid
-//! `β_min, β_min + h, …, β_max` (`h` = [`DesignOptions::angle_step`](super::DesignOptions),
-//! `β_max` always included). It meets a window at `ψ = φ' + π − θ` (`φ'` its equivalent push
-//! angle); the move is allowed only when every window of `R` lies inside one step of the
-//! push function with more than `ε + λ` to spare at both ends (`ε` the next fence's own
-//! angle error, `λ` the part tolerances' angle allowance,
-//! [`PlanKind::angle_allowance`](crate::action::PlanKind::angle_allowance)), and when the part leaves the new fence's tip
-//! cleanly from each of its results ([`super::releases_cleanly`] at `β' + ε`). The new state
-//! holds those steps' results. The first fence meets every orientation: its state holds
+//! (`ε` the angle tolerance: the fence, tail included, may be set `ε` off). The window does
+//! not depend on the fence's angle, so a state is `(s, R)`, `R` the set of results modulo
+//! the push function's period. The first fence meets every orientation: its state holds
 //! every result. A state with one result is a goal.
+//!
+//! # Moves: critical angles
+//!
+//! The next fence, on either rail `s'`, at angle `β'`, meets window `w` at
+//! `ψ = φ'(β') + π − θ`, `φ'` its equivalent push angle, linear in `β'` (slope `−1` on the
+//! left rail, `+1` on the right). The move is allowed when every window of `R` lies inside
+//! one step of the push function with more than `ε + λ` to spare at both ends (`λ` the part
+//! tolerances' angle allowance). Which step each window lands in, and whether it clears the
+//! margin, changes only where an end of a window, widened by the margin, crosses a
+//! breakpoint: the *critical angles* `β'` of the pair. Between consecutive critical angles
+//! (and the range's ends) the outcome is constant, so one evaluation per class decides it:
+//! the set of next states is exact, not sampled, and the breadth-first search finds the
+//! fewest fences of the tailed model, or proves that no sequence within
+//! [`SearchParams::max_fences`] exists (every reachable state expanded). A move also needs a
+//! tail for its results on its rail ([`super::tail::design_tail`]) and a clean release at the
+//! tail's end ([`super::releases_cleanly`] at `γ_end + ε`).
 //!
 //! # Cost
 //!
-//! The search is breadth-first, so the first layer with a goal has the fewest fences
-//! possible on the grid. Among that layer's designs the planner keeps the shortest belt:
-//! a forward pass over the moves that lead to a goal lays each fence out
-//! ([`super::Layout`]) with its guaranteed distance (the worst exact bound over the windows
-//! that enter it) and keeps, for each state, the way into it with the least belt so far. The
-//! layout of a fence depends on where the previous tip is, so this is the shortest belt
-//! among the designs that are shortest into every state, not an exhaustive minimum; when
-//! no design of that layer fits the belt, the next layer is tried.
+//! Among the designs of the fewest fences, the planner keeps the shortest belt: a forward
+//! pass over the moves that lead to a goal lays each fence out ([`super::Layout`]) at a few
+//! angles of each class (inset from its critical ends, its middle, a range end that bounds
+//! it), with its guaranteed distance (the worst exact bound over the windows that enter it)
+//! and its tail, and keeps, for each state, the way into it with the least belt so far. The
+//! layout of a fence depends on where the previous one released the part, so this is the
+//! shortest belt among the designs shortest into every state, not an exhaustive minimum.
+//! [`super::design`] then makes a fence straight where that keeps the design valid and the
+//! belt shorter.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
+use crate::action::robust::PartTolerances;
 use crate::angle;
+use crate::fences::belt::Side;
+use crate::fences::layout::{layout, Layout, PlannedFence};
+use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
+use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
 use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
-
-use crate::fences::belt::Side;
-use crate::fences::layout::{layout, Layout, PlannedFence};
-use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
-use crate::tol::{FENCE_ANGLE_GRID_END, FENCE_ORIENTATION_DEDUP};
+use crate::tol::{FENCE_CELL_INSET_DEG, FENCE_CRITICAL_DEDUP, FENCE_ORIENTATION_DEDUP};
 
 /// What the search needs to know.
 #[derive(Debug, Clone, Copy)]
@@ -65,8 +69,6 @@ pub struct SearchParams {
     pub min_angle: f64,
     /// Largest fence angle (radians).
     pub max_angle: f64,
-    /// Grid step of fence angles (radians).
-    pub step: f64,
     /// Angle error of a fence as set (radians).
     pub angle_tolerance: f64,
     /// Angle allowance of the part tolerances (radians).
@@ -80,6 +82,10 @@ pub struct SearchParams {
     /// How far (radians) a result of the push function may be from its hull edge's normal:
     /// a near-symmetric part's averaged function moves them by up to its symmetry slack.
     pub normal_match: f64,
+    /// The tails' end angle `γ_end` (radians).
+    pub tail_end: f64,
+    /// The part tolerances the tails hold for.
+    pub part_tolerances: PartTolerances,
 }
 
 /// The belt the layout is checked on.
@@ -101,15 +107,17 @@ pub struct Found {
     /// The fences of the shortest design that fits, upstream first.
     pub best: Option<Vec<PlannedFence>>,
     /// Designs of the fewest fences that orient the part but do not fit the belt, with
-    /// the reason (the shortest of each layer tried).
+    /// the reason (the shortest for each rail of the first fence).
     pub misfits: Vec<(Vec<PlannedFence>, String)>,
-    /// The fewest fences that orient the part on this grid, fitting or not.
+    /// The fewest fences that orient the part, fitting or not.
     pub fewest: Option<usize>,
     /// Why no sequence orients the part, when none does.
     pub reason: Option<String>,
     /// States expanded in all.
     pub states: usize,
-    /// At every fence angle of the range the tip would catch the part on some edge.
+    /// Classes of fence angles evaluated in all.
+    pub classes: usize,
+    /// The tail's end catches the part on some edge on both rails.
     pub caught: bool,
     /// The fewest resting edges any sequence leaves the part on, with their outward
     /// normals (part frame, radians, one per class modulo the period) and the number of
@@ -117,27 +125,38 @@ pub struct Found {
     pub closest: Option<(Vec<f64>, usize)>,
 }
 
-/// A state: rail, grid index of the angle, set of canonical results (sorted).
+/// A state: the rail of the last fence and its set of canonical results (sorted).
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 struct Key {
     side: Side,
-    j: usize,
     results: Vec<u32>,
 }
+
+/// A class of fence angles between critical angles, on a rail, with its outcome.
+#[derive(Debug, Clone, Copy)]
+struct Class {
+    lo: f64,
+    hi: f64,
+}
+
+/// What makes a state's fence buildable: its tail, cut per angle from one designed for the
+/// steepest fence.
+type TailCache = HashMap<(Side, Vec<u32>), Option<TailShape>>;
 
 struct Ctx<'a> {
     part: &'a Part,
     f: &'a StepFunction,
     tol: Tolerances,
     p: SearchParams,
-    betas: Vec<f64>,
     /// Canonical result id of each step.
     id_of_step: Vec<u32>,
     /// The result angle of each canonical id, in `[0, period)`.
     results: Vec<f64>,
-    /// Whether the part leaves each rail's fence of each angle cleanly from each result:
-    /// `[side][j][id]`.
-    clean: [Vec<Vec<bool>>; 2],
+    /// The hull edge of each result.
+    edge_of: Vec<Option<usize>>,
+    /// Whether the part leaves each rail's tail end cleanly from each result.
+    clean: [Vec<bool>; 2],
+    tails: std::cell::RefCell<TailCache>,
 }
 
 fn side_index(s: Side) -> usize {
@@ -148,11 +167,12 @@ fn side_index(s: Side) -> usize {
 }
 
 /// The exit window (world orientations, `lo ≤ hi`) of result `r` after a fence on `side`
-/// at angle `beta`, widened by `eps` at its flush end (module docs).
-pub fn exit_window(side: Side, beta: f64, r: f64, eps: f64) -> (f64, f64) {
+/// whose part leaves at angle `gamma` (the fence's angle for a straight fence, the tail's
+/// end angle for a tailed one), widened by `eps` at its flush end (module docs).
+pub fn exit_window(side: Side, gamma: f64, r: f64, eps: f64) -> (f64, f64) {
     match side {
-        Side::Left => (3.0 * PI - beta - r - eps, 3.0 * PI - r),
-        Side::Right => (2.0 * PI - r, 2.0 * PI + beta - r + eps),
+        Side::Left => (3.0 * PI - gamma - r - eps, 3.0 * PI - r),
+        Side::Right => (2.0 * PI - r, 2.0 * PI + gamma - r + eps),
     }
 }
 
@@ -185,17 +205,6 @@ pub fn meet(
 
 impl<'a> Ctx<'a> {
     fn new(part: &'a Part, f: &'a StepFunction, tol: &Tolerances, p: SearchParams) -> Self {
-        let mut betas = Vec::new();
-        let n = ((p.max_angle - p.min_angle) / p.step).floor().max(0.0) as usize;
-        for j in 0..=n {
-            betas.push(p.min_angle + j as f64 * p.step);
-        }
-        if betas
-            .last()
-            .is_none_or(|&b| b < p.max_angle - FENCE_ANGLE_GRID_END)
-        {
-            betas.push(p.max_angle);
-        }
         let period = f.period;
         let mut results: Vec<f64> = Vec::new();
         let mut id_of_step = Vec::with_capacity(f.steps.len());
@@ -214,20 +223,18 @@ impl<'a> Ctx<'a> {
             };
             id_of_step.push(id as u32);
         }
+        let edge_of: Vec<Option<usize>> = results
+            .iter()
+            .map(|&r| edge_of_normal(part, r, p.normal_match))
+            .collect();
         let margin = tol.angle + p.allowance;
-        let clean_for = |side: Side| -> Vec<Vec<bool>> {
-            betas
+        let clean_for = |side: Side| -> Vec<bool> {
+            edge_of
                 .iter()
-                .map(|&b| {
-                    results
-                        .iter()
-                        .map(|&r| match edge_of_normal(part, r, p.normal_match) {
-                            Some(e) => {
-                                releases_cleanly(part, e, side, b + p.angle_tolerance, margin)
-                            }
-                            None => false,
-                        })
-                        .collect()
+                .map(|e| {
+                    e.is_some_and(|e| {
+                        releases_cleanly(part, e, side, p.tail_end + p.angle_tolerance, margin)
+                    })
                 })
                 .collect()
         };
@@ -237,35 +244,76 @@ impl<'a> Ctx<'a> {
             f,
             tol: *tol,
             p,
-            betas,
             id_of_step,
             results,
+            edge_of,
             clean,
+            tails: std::cell::RefCell::new(HashMap::new()),
         }
     }
 
-    fn is_clean(&self, side: Side, j: usize, results: &[u32]) -> bool {
-        results
-            .iter()
-            .all(|&c| self.clean[side_index(side)][j][c as usize])
+    fn phi(side: Side, beta: f64) -> f64 {
+        side.push_angle(beta)
     }
 
-    /// The state after the next fence `(side', j')` from state `key`, or `None` when a
-    /// window meets a breakpoint within the margin or the tip catches the part.
-    fn step(&self, key: &Key, j2: usize) -> Option<Key> {
-        let side2 = key.side.other();
-        let beta = self.betas[key.j];
-        let beta2 = self.betas[j2];
-        let phi2 = side2.push_angle(beta2);
+    /// The tail (designed for the steepest fence) of a fence on `side` holding `results`,
+    /// `None` when no tail holds them all.
+    fn master_tail(&self, side: Side, results: &[u32]) -> Option<TailShape> {
+        let key = (side, results.to_vec());
+        if let Some(t) = self.tails.borrow().get(&key) {
+            return t.clone();
+        }
+        let edges: Option<Vec<usize>> = results.iter().map(|&c| self.edge_of[c as usize]).collect();
+        let t = edges.and_then(|edges| {
+            let spec = TailSpec {
+                beta: self.p.max_angle,
+                end: self.p.tail_end,
+                angle_tolerance: self.p.angle_tolerance,
+                part_tolerances: self.p.part_tolerances,
+                pieces: TAIL_PIECES,
+            };
+            design_tail(self.part, &edges, side, &spec, &self.tol).ok()
+        });
+        self.tails.borrow_mut().insert(key, t.clone());
+        t
+    }
+
+    /// Whether a fence on `side` may hold `results`: a tail exists and the part leaves its
+    /// end cleanly.
+    fn buildable(&self, side: Side, results: &[u32]) -> bool {
+        results
+            .iter()
+            .all(|&c| self.clean[side_index(side)][c as usize])
+            && self.master_tail(side, results).is_some()
+    }
+
+    /// The tail of a fence on `side` at `beta` holding `results`.
+    pub fn tail(&self, side: Side, beta: f64, results: &[u32]) -> Option<TailShape> {
+        self.master_tail(side, results)?.cut(beta)
+    }
+
+    /// The windows a state hands to the next fence.
+    fn windows(&self, key: &Key) -> Vec<(f64, f64)> {
+        key.results
+            .iter()
+            .map(|&c| {
+                exit_window(
+                    key.side,
+                    self.p.tail_end,
+                    self.results[c as usize],
+                    self.p.angle_tolerance,
+                )
+            })
+            .collect()
+    }
+
+    /// The next state's results for the fence `(side2, beta2)` after `windows`, `None`
+    /// when a window meets a breakpoint within the margin.
+    fn outcome(&self, windows: &[(f64, f64)], side2: Side, beta2: f64) -> Option<Vec<u32>> {
+        let phi2 = Self::phi(side2, beta2);
         let need = self.p.angle_tolerance + self.p.allowance;
-        let mut out: Vec<u32> = Vec::with_capacity(key.results.len());
-        for &c in &key.results {
-            let w = exit_window(
-                key.side,
-                beta,
-                self.results[c as usize],
-                self.p.angle_tolerance,
-            );
+        let mut out: Vec<u32> = Vec::with_capacity(windows.len());
+        for &w in windows {
             match meet(self.f, phi2, w, self.tol.angle).0 {
                 Some((k, m)) if m > need => out.push(self.id_of_step[k]),
                 _ => return None,
@@ -273,29 +321,94 @@ impl<'a> Ctx<'a> {
         }
         out.sort_unstable();
         out.dedup();
-        if !self.is_clean(side2, j2, &out) {
-            return None;
-        }
-        Some(Key {
-            side: side2,
-            j: j2,
-            results: out,
-        })
+        Some(out)
     }
 
-    /// The guaranteed distance of the fence of state `to` when it is entered from `from`
-    /// (`None`: the first fence).
-    fn distance(&self, from: Option<&Key>, to: &Key) -> Result<f64, MechanicsError> {
-        let beta2 = self.betas[to.j];
-        let alpha = to.side.alpha(beta2);
-        let phi2 = to.side.push_angle(beta2);
+    /// The classes of fence angles on `side2` after `windows` (module docs), with each
+    /// class's outcome.
+    fn classes(&self, windows: &[(f64, f64)], side2: Side) -> Vec<(Class, Vec<u32>)> {
+        let (b0, b1) = (self.p.min_angle, self.p.max_angle);
+        let m = self.p.angle_tolerance + self.p.allowance;
+        let tau = 2.0 * PI;
+        let mut crit = vec![b0, b1];
+        let mut push = |v: f64| {
+            let x = b0 + (v - b0).rem_euclid(tau);
+            if x < b1 {
+                crit.push(x);
+            }
+        };
+        for &(lo, hi) in windows {
+            for b in self.f.breakpoints() {
+                match side2 {
+                    Side::Left => {
+                        push(3.0 * PI - hi - m - b);
+                        push(3.0 * PI - lo + m - b);
+                    }
+                    Side::Right => {
+                        push(b + hi + m);
+                        push(b + lo - m);
+                    }
+                }
+            }
+        }
+        crit.sort_by(f64::total_cmp);
+        crit.dedup_by(|a, b| (*a - *b).abs() <= FENCE_CRITICAL_DEDUP);
+        let mut out: Vec<(Class, Vec<u32>)> = Vec::new();
+        for w in crit.windows(2) {
+            let (lo, hi) = (w[0], w[1]);
+            if hi - lo <= FENCE_CRITICAL_DEDUP {
+                continue;
+            }
+            let Some(r) = self.outcome(windows, side2, 0.5 * (lo + hi)) else {
+                continue;
+            };
+            match out.last_mut() {
+                Some((c, last)) if *last == r && (c.hi - lo).abs() <= FENCE_CRITICAL_DEDUP => {
+                    c.hi = hi;
+                }
+                _ => out.push((Class { lo, hi }, r)),
+            }
+        }
+        out
+    }
+
+    /// The angles of a class the layout tries: inset from critical ends, the middle, and a
+    /// range end that bounds it when the outcome holds there.
+    fn candidates(&self, c: Class, windows: Option<&[(f64, f64)]>, side: Side) -> Vec<f64> {
+        let q = FENCE_CELL_INSET_DEG.to_radians().min(0.25 * (c.hi - c.lo));
+        let mut out = vec![0.5 * (c.lo + c.hi)];
+        for (end, inset) in [(c.lo, c.lo + q), (c.hi, c.hi - q)] {
+            let at_range = (end - self.p.min_angle).abs() <= FENCE_CRITICAL_DEDUP
+                || (end - self.p.max_angle).abs() <= FENCE_CRITICAL_DEDUP;
+            let exact_ok = at_range
+                && match windows {
+                    None => true,
+                    Some(w) => self.outcome(w, side, end).is_some(),
+                };
+            out.push(if exact_ok { end } else { inset });
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() <= FENCE_CRITICAL_DEDUP);
+        out
+    }
+
+    /// The guaranteed distance of a fence `(side, beta)` entered through `windows`
+    /// (`None`: the first fence, every start at least the start margin from a breakpoint).
+    pub fn distance(
+        &self,
+        windows: Option<&[(f64, f64)]>,
+        side: Side,
+        beta: f64,
+    ) -> Result<f64, MechanicsError> {
+        let alpha = side.alpha(beta);
+        let phi = Self::phi(side, beta);
         let mut worst: f64 = 0.0;
         let mut bound = |psi: f64| -> Result<(), MechanicsError> {
             let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)?;
             worst = worst.max(b.exact);
             Ok(())
         };
-        match from {
+        match windows {
             None => {
                 let sm = self.p.start_margin;
                 for s in &self.f.steps {
@@ -303,16 +416,9 @@ impl<'a> Ctx<'a> {
                     bound(s.to - sm)?;
                 }
             }
-            Some(k) => {
-                let beta = self.betas[k.j];
-                for &c in &k.results {
-                    let w = exit_window(
-                        k.side,
-                        beta,
-                        self.results[c as usize],
-                        self.p.angle_tolerance,
-                    );
-                    let (_, (lo, hi)) = meet(self.f, phi2, w, self.tol.angle);
+            Some(ws) => {
+                for &w in ws {
+                    let (_, (lo, hi)) = meet(self.f, phi, w, self.tol.angle);
                     bound(lo)?;
                     bound(hi)?;
                 }
@@ -320,6 +426,13 @@ impl<'a> Ctx<'a> {
         }
         Ok(worst)
     }
+}
+
+/// A move into a state: the predecessor (in the layer before) and the class of angles.
+#[derive(Debug, Clone, Copy)]
+struct Move {
+    pred: usize,
+    class: Class,
 }
 
 /// Searches fence sequences for `part` (module docs).
@@ -337,53 +450,35 @@ pub fn search(
     let ctx = Ctx::new(part, f, tol, p);
     let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
     let mut found = Found::default();
-    // Layers of states; for each state of a layer, the indices of its predecessors in the
-    // layer before.
+    let whole = Class {
+        lo: p.min_angle,
+        hi: p.max_angle,
+    };
     let mut layers: Vec<Vec<Key>> = Vec::new();
-    let mut preds: Vec<Vec<Vec<usize>>> = Vec::new();
+    let mut moves: Vec<Vec<Vec<Move>>> = Vec::new();
     let mut first = Vec::new();
     for side in [Side::Left, Side::Right] {
-        for j in 0..ctx.betas.len() {
-            if ctx.is_clean(side, j, &all) {
-                first.push(Key {
-                    side,
-                    j,
-                    results: all.clone(),
-                });
-            }
+        if ctx.buildable(side, &all) {
+            first.push(Key {
+                side,
+                results: all.clone(),
+            });
         }
     }
     if first.is_empty() {
-        // The steepest fence that releases the part from every edge it may rest on.
-        let margin = tol.angle + p.allowance + p.angle_tolerance;
-        let steepest = ctx
-            .results
+        found.reason = Some(first_fence_refusal(&ctx, &all));
+        found.caught = [Side::Left, Side::Right]
             .iter()
-            .filter_map(|&r| edge_of_normal(part, r, p.normal_match))
-            .flat_map(|e| [Side::Left, Side::Right].map(|side| release_limit(part, e, side)))
-            .fold(f64::INFINITY, f64::min)
-            - margin;
-        found.caught = true;
-        found.reason = Some(if steepest > 0.0 {
-            format!(
-                "at every fence angle of the range the tip would catch the part on the next \
-                 edge (a hull corner wider than 180° minus the fence angle): only fences below \
-                 {:.2}° release it from every edge, with the angle tolerance and the part \
-                 tolerances",
-                steepest.to_degrees()
-            )
-        } else {
-            format!(
-                "no fence angle releases the part from every edge: a hull corner next to a \
-                 resting edge is within {:.3}° of straight, less than the angle tolerance and \
-                 the part tolerances ({:.3}°), so the tip would catch the next edge",
-                (steepest + margin).to_degrees(),
-                margin.to_degrees()
-            )
-        });
+            .all(|&s| all.iter().any(|&c| !ctx.clean[side_index(s)][c as usize]));
         return Ok(found);
     }
-    preds.push(vec![Vec::new(); first.len()]);
+    moves.push(vec![
+        vec![Move {
+            pred: usize::MAX,
+            class: whole,
+        }];
+        first.len()
+    ]);
     let mut seen: std::collections::HashSet<Key> = first.iter().cloned().collect();
     layers.push(first);
     loop {
@@ -404,7 +499,7 @@ pub fn search(
             .collect();
         if !goals.is_empty() {
             found.fewest.get_or_insert(l + 1);
-            match cheapest(&ctx, &layers, &preds, &goals, belt)? {
+            match cheapest(&ctx, &layers, &moves, &goals, belt)? {
                 (Some(best), _) => {
                     found.best = Some(best);
                     return Ok(found);
@@ -423,21 +518,30 @@ pub fn search(
         }
         let mut index: HashMap<Key, usize> = HashMap::new();
         let mut next: Vec<Key> = Vec::new();
-        let mut next_preds: Vec<Vec<usize>> = Vec::new();
+        let mut next_moves: Vec<Vec<Move>> = Vec::new();
         for (i, key) in layers[l].iter().enumerate() {
             if key.results.len() == 1 {
                 continue;
             }
-            for j2 in 0..ctx.betas.len() {
-                let Some(k2) = ctx.step(key, j2) else {
-                    continue;
-                };
-                match index.get(&k2) {
-                    Some(&n) => next_preds[n].push(i),
-                    None => {
-                        index.insert(k2.clone(), next.len());
-                        next.push(k2);
-                        next_preds.push(vec![i]);
+            let windows = ctx.windows(key);
+            for side2 in [Side::Left, Side::Right] {
+                for (class, results) in ctx.classes(&windows, side2) {
+                    found.classes += 1;
+                    if !ctx.buildable(side2, &results) {
+                        continue;
+                    }
+                    let k2 = Key {
+                        side: side2,
+                        results,
+                    };
+                    let mv = Move { pred: i, class };
+                    match index.get(&k2) {
+                        Some(&n) => next_moves[n].push(mv),
+                        None => {
+                            index.insert(k2.clone(), next.len());
+                            next.push(k2);
+                            next_moves.push(vec![mv]);
+                        }
                     }
                 }
             }
@@ -453,8 +557,9 @@ pub fn search(
         if next.is_empty() {
             if found.fewest.is_none() {
                 found.reason = Some(format!(
-                    "after {} fence(s) no next fence within the angle range holds every exit \
-                     window inside one capture interval with {:.2}° to spare",
+                    "after {} fence(s) no next fence on either rail within the angle range holds \
+                     every exit window inside one capture interval with {:.2}° to spare and a \
+                     tail for its edges",
                     l + 1,
                     (p.angle_tolerance + p.allowance).to_degrees()
                 ));
@@ -476,8 +581,58 @@ pub fn search(
         }
         seen.extend(next.iter().cloned());
         layers.push(next);
-        preds.push(next_preds);
+        moves.push(next_moves);
     }
+}
+
+/// Why no first fence can be built: the tail's end catches the part, or no tail holds an
+/// edge.
+fn first_fence_refusal(ctx: &Ctx<'_>, all: &[u32]) -> String {
+    let p = &ctx.p;
+    let margin = ctx.tol.angle + p.allowance + p.angle_tolerance;
+    let mut why = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        let caught: Vec<f64> = all
+            .iter()
+            .filter(|&&c| !ctx.clean[side_index(side)][c as usize])
+            .map(|&c| ctx.results[c as usize])
+            .collect();
+        if let Some(&r) = caught.first() {
+            let limit = ctx.edge_of[ctx.results.iter().position(|&x| x == r).expect("a result")]
+                .map(|e| release_limit(ctx.part, e, side))
+                .unwrap_or(0.0);
+            why.push(format!(
+                "on the {} rail the tail's end ({:.2}° with the angle tolerance) would catch the \
+                 part on the edge after the one with normal {:.3}° (its corner is {:.3}° from \
+                 straight, and needs more than {:.3}° with the part tolerances)",
+                side.name(),
+                (p.tail_end + p.angle_tolerance).to_degrees(),
+                r.to_degrees(),
+                limit.to_degrees(),
+                (p.tail_end + margin).to_degrees()
+            ));
+            continue;
+        }
+        let edges: Option<Vec<usize>> = all.iter().map(|&c| ctx.edge_of[c as usize]).collect();
+        let reason = match edges {
+            None => "a resting normal has no hull edge".to_string(),
+            Some(edges) => {
+                let spec = TailSpec {
+                    beta: p.max_angle,
+                    end: p.tail_end,
+                    angle_tolerance: p.angle_tolerance,
+                    part_tolerances: p.part_tolerances,
+                    pieces: TAIL_PIECES,
+                };
+                match design_tail(ctx.part, &edges, side, &spec, &ctx.tol) {
+                    Ok(_) => "no tail".to_string(),
+                    Err(e) => e.to_string(),
+                }
+            }
+        };
+        why.push(format!("on the {} rail {reason}", side.name()));
+    }
+    format!("no first fence can be built: {}", why.join("; "))
 }
 
 /// A way into a state: the belt laid out so far and the fences.
@@ -485,6 +640,7 @@ pub fn search(
 struct Way {
     layout: Layout,
     fences: Vec<PlannedFence>,
+    keys: Vec<Key>,
 }
 
 /// The shortest design that fits among the ways into `goals` (module docs, *Cost*), and
@@ -493,7 +649,7 @@ struct Way {
 fn cheapest(
     ctx: &Ctx<'_>,
     layers: &[Vec<Key>],
-    preds: &[Vec<Vec<usize>>],
+    moves: &[Vec<Vec<Move>>],
     goals: &[usize],
     belt: BeltGeometry,
 ) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
@@ -506,72 +662,75 @@ fn cheapest(
     for l in (1..=last).rev() {
         for i in 0..layers[l].len() {
             if useful[l][i] {
-                for &p in &preds[l][i] {
-                    useful[l - 1][p] = true;
+                for mv in &moves[l][i] {
+                    useful[l - 1][mv.pred] = true;
                 }
             }
         }
     }
-    // The guaranteed distance of every useful move, once.
-    let mut first_dist: Vec<f64> = vec![0.0; layers[0].len()];
-    for (i, key) in layers[0].iter().enumerate() {
-        if useful[0][i] {
-            first_dist[i] = ctx.distance(None, key)?;
-        }
-    }
-    let mut dist: Vec<Vec<Vec<f64>>> = vec![Vec::new()];
-    for l in 1..=last {
-        let mut dl = Vec::with_capacity(layers[l].len());
+    // Every useful move at each of its candidate angles, with the fence's distance and
+    // tail, once.
+    let mut options: Vec<Vec<Vec<(usize, PlannedFence)>>> = Vec::with_capacity(last + 1);
+    for l in 0..=last {
+        let mut ol = Vec::with_capacity(layers[l].len());
         for (i, key) in layers[l].iter().enumerate() {
-            let mut di = Vec::with_capacity(preds[l][i].len());
-            for &p in &preds[l][i] {
-                di.push(if useful[l][i] {
-                    ctx.distance(Some(&layers[l - 1][p]), key)?
-                } else {
-                    f64::NAN
-                });
+            let mut oi = Vec::new();
+            if useful[l][i] {
+                for mv in &moves[l][i] {
+                    let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
+                    for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
+                        let Some(tail) = ctx.tail(key.side, beta, &key.results) else {
+                            continue;
+                        };
+                        let distance = ctx.distance(windows.as_deref(), key.side, beta)?;
+                        oi.push((
+                            mv.pred,
+                            PlannedFence {
+                                side: key.side,
+                                beta,
+                                distance,
+                                tail: Some(tail),
+                            },
+                        ));
+                    }
+                }
             }
-            dl.push(di);
+            ol.push(oi);
         }
-        dist.push(dl);
+        options.push(ol);
     }
-    let planned = |key: &Key, distance: f64| PlannedFence {
-        side: key.side,
-        beta: ctx.betas[key.j],
-        distance,
-    };
     // Forward: the best way into each useful state, fitting the belt (`check`) or not
     // (for the smallest-width report, once for each rail of the first fence, since which
     // rail starts decides whether any width fits).
     let forward = |check: bool, first_side: Option<Side>| -> Vec<Option<Way>> {
         let start = Layout::start(belt.entry);
-        let mut ways: Vec<Option<Way>> = layers[0]
-            .iter()
-            .enumerate()
-            .map(|(i, key)| {
-                if !useful[0][i] || first_side.is_some_and(|s| s != key.side) {
-                    return None;
-                }
-                let pf = planned(key, first_dist[i]);
-                start
-                    .place(0, &pf, belt.width, belt.a, belt.d, check)
-                    .ok()
-                    .map(|(layout, _)| Way {
+        let mut ways: Vec<Option<Way>> = vec![None; layers[0].len()];
+        for (i, key) in layers[0].iter().enumerate() {
+            if first_side.is_some_and(|s| s != key.side) {
+                continue;
+            }
+            for (_, pf) in &options[0][i] {
+                let Ok((layout, _)) = start.place(0, pf, belt.width, belt.a, belt.d, check) else {
+                    continue;
+                };
+                if ways[i]
+                    .as_ref()
+                    .is_none_or(|b| layout.next_y < b.layout.next_y)
+                {
+                    ways[i] = Some(Way {
                         layout,
-                        fences: vec![pf],
-                    })
-            })
-            .collect();
+                        fences: vec![pf.clone()],
+                        keys: vec![key.clone()],
+                    });
+                }
+            }
+        }
         for l in 1..=last {
             let mut next: Vec<Option<Way>> = vec![None; layers[l].len()];
-            for (i, key) in layers[l].iter().enumerate() {
-                if !useful[l][i] {
-                    continue;
-                }
-                for (n, &p) in preds[l][i].iter().enumerate() {
-                    let Some(w) = &ways[p] else { continue };
-                    let pf = planned(key, dist[l][i][n]);
-                    let Ok((layout, _)) = w.layout.place(l, &pf, belt.width, belt.a, belt.d, check)
+            for (i, opts) in options[l].iter().enumerate() {
+                for (pred, pf) in opts {
+                    let Some(w) = &ways[*pred] else { continue };
+                    let Ok((layout, _)) = w.layout.place(l, pf, belt.width, belt.a, belt.d, check)
                     else {
                         continue;
                     };
@@ -580,8 +739,14 @@ fn cheapest(
                         .is_none_or(|b| layout.next_y < b.layout.next_y)
                     {
                         let mut fences = w.fences.clone();
-                        fences.push(pf);
-                        next[i] = Some(Way { layout, fences });
+                        fences.push(pf.clone());
+                        let mut keys = w.keys.clone();
+                        keys.push(layers[l][i].clone());
+                        next[i] = Some(Way {
+                            layout,
+                            fences,
+                            keys,
+                        });
                     }
                 }
             }
@@ -598,7 +763,7 @@ fn cheapest(
             .cloned()
     };
     if let Some(w) = best_of(&fit) {
-        return Ok((Some(w.fences), Vec::new()));
+        return Ok((Some(straighten(ctx, w, belt)?), Vec::new()));
     }
     let misfits = [Side::Left, Side::Right]
         .into_iter()
@@ -614,4 +779,55 @@ fn cheapest(
         })
         .collect();
     Ok((None, misfits))
+}
+
+/// Makes fences straight, upstream first, where the part still reaches the same results
+/// at the next fence with the margin, leaves the straight tip cleanly, and the belt gets
+/// shorter. The last fence keeps its tail (the design's final window is the tail's).
+fn straighten(
+    ctx: &Ctx<'_>,
+    way: Way,
+    belt: BeltGeometry,
+) -> Result<Vec<PlannedFence>, MechanicsError> {
+    let Way {
+        mut fences, keys, ..
+    } = way;
+    let length = |fs: &[PlannedFence]| {
+        layout(fs, belt.width, belt.entry, belt.a, belt.d)
+            .ok()
+            .map(|(_, y)| y)
+    };
+    let mut best = length(&fences).unwrap_or(f64::INFINITY);
+    let margin = ctx.tol.angle + ctx.p.allowance;
+    for i in 0..fences.len().saturating_sub(1) {
+        let (side, beta) = (fences[i].side, fences[i].beta);
+        let key = &keys[i];
+        let clean = key.results.iter().all(|&c| {
+            ctx.edge_of[c as usize].is_some_and(|e| {
+                releases_cleanly(ctx.part, e, side, beta + ctx.p.angle_tolerance, margin)
+            })
+        });
+        if !clean {
+            continue;
+        }
+        let windows: Vec<(f64, f64)> = key
+            .results
+            .iter()
+            .map(|&c| exit_window(side, beta, ctx.results[c as usize], ctx.p.angle_tolerance))
+            .collect();
+        let next = &fences[i + 1];
+        if ctx.outcome(&windows, next.side, next.beta).as_ref() != Some(&keys[i + 1].results) {
+            continue;
+        }
+        let mut trial = fences.clone();
+        trial[i].tail = None;
+        trial[i + 1].distance = ctx.distance(Some(&windows), next.side, next.beta)?;
+        if let Some(y) = length(&trial) {
+            if y < best {
+                best = y;
+                fences = trial;
+            }
+        }
+    }
+    Ok(fences)
 }

@@ -174,6 +174,24 @@ impl TailShape {
         }
     }
 
+    /// The part of the tail from tangent angle `beta` down (the tail of a fence at `beta`
+    /// cut from one designed for a steeper fence: each piece keeps its radius, which bounds
+    /// `R*` over the whole piece). `None` when `beta` is not within the tail's angles.
+    pub fn cut(&self, beta: f64) -> Option<TailShape> {
+        let end = self.end_angle();
+        if !(beta > end && beta <= self.start_angle()) {
+            return None;
+        }
+        let i = (0..self.radii.len()).find(|&i| self.nodes[i + 1] < beta)?;
+        let mut nodes = vec![beta];
+        nodes.extend_from_slice(&self.nodes[i + 1..]);
+        Some(TailShape {
+            side: self.side,
+            nodes,
+            radii: self.radii[i..].to_vec(),
+        })
+    }
+
     /// The file's description of this shape starting at `start` (belt coordinates).
     pub fn to_tail(&self, start: Vec2) -> Tail {
         let (across, along) = self.extent();

@@ -133,14 +133,26 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
                 phi.to_string(),
             );
         }
-        if i > 0 && design.fences[i - 1].side == f.side {
+        let bound = match &f.tail {
+            Some(t) => t.end_angle_deg,
+            None => crate::fences::exit_turn_bound(f.angle_deg.to_radians()).to_degrees(),
+        };
+        if let (Some(t), Some(end)) = (&f.tail, design.tail_end_deg) {
+            if !close(t.end_angle_deg, end, 1.0) {
+                push(
+                    format!("fences[{i}].tail.end_angle_deg"),
+                    t.end_angle_deg.to_string(),
+                    end.to_string(),
+                );
+            }
+        }
+        if f.tail.is_some() && design.tail_end_deg.is_none() {
             push(
-                format!("fences[{i}].side"),
-                f.side.name().into(),
-                format!("{} (rails alternate)", f.side.other().name()),
+                format!("fences[{i}].tail"),
+                "a tail".into(),
+                "none: the design states no tail_end_deg".into(),
             );
         }
-        let bound = crate::fences::exit_turn_bound(f.angle_deg.to_radians()).to_degrees();
         if !close(f.exit_turn_bound_deg, bound, 1.0) {
             push(
                 format!("fences[{i}].exit_turn_bound_deg"),
@@ -166,6 +178,7 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             side: f.side,
             beta: f.angle_deg.to_radians(),
             distance: rf.distance,
+            tail: rf.tail.clone(),
         })
         .collect();
     match layout(&planned, design.belt_width, design.entry, a, d) {
@@ -211,6 +224,16 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
                         format!("{:?}", rf.exit_windows_deg),
                     );
                 }
+                if let (Some(t), Some(shape)) = (&f.tail, &rf.tail) {
+                    let placed = crate::fences::Fence {
+                        position: y,
+                        length: len,
+                        ..f.clone()
+                    };
+                    let want =
+                        shape.to_tail(crate::fences::straight_end(&placed, design.belt_width));
+                    check_tail(i, t, &want, a, &mut push);
+                }
                 let same_margin = match (f.margin_deg, rf.margin_deg) {
                     (None, None) => true,
                     (Some(x), Some(y)) => close(x, y, 1.0),
@@ -244,6 +267,20 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             "final_orientations_deg".into(),
             format!("{:?}", design.final_orientations_deg),
             format!("{:?}", r.final_orientations_deg),
+        );
+    }
+    if !close(design.final_window_deg, r.final_window_deg, 1.0) {
+        push(
+            "final_window_deg".into(),
+            design.final_window_deg.to_string(),
+            r.final_window_deg.to_string(),
+        );
+    }
+    if design.tail_end_deg.is_some() && design.fences.last().is_some_and(|f| f.tail.is_none()) {
+        push(
+            format!("fences[{}].tail", design.fences.len() - 1),
+            "none".into(),
+            "a tail (the last fence of a design with tails has one)".into(),
         );
     }
     if !close(design.symmetry_slack_deg, r.symmetry_slack_deg, 1.0) {
@@ -335,4 +372,53 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         }
     }
     out
+}
+
+/// Compares a stated tail with the recomputed one, field by field.
+fn check_tail(
+    i: usize,
+    got: &crate::fences::Tail,
+    want: &crate::fences::Tail,
+    a: f64,
+    push: &mut impl FnMut(String, String, String),
+) {
+    for (name, x, y, scale) in [
+        ("length", got.length, want.length, a),
+        ("across", got.across, want.across, a),
+        ("along", got.along, want.along, a),
+    ] {
+        if !close(x, y, scale) {
+            push(
+                format!("fences[{i}].tail.{name}"),
+                x.to_string(),
+                y.to_string(),
+            );
+        }
+    }
+    let same_points = got.polyline.len() == want.polyline.len()
+        && got
+            .polyline
+            .iter()
+            .zip(&want.polyline)
+            .all(|(p, q)| close(p.0, q.0, a) && close(p.1, q.1, a));
+    if !same_points {
+        push(
+            format!("fences[{i}].tail.polyline"),
+            format!("{} points", got.polyline.len()),
+            format!("{} points, recomputed", want.polyline.len()),
+        );
+    }
+    let same_tangents = got.tangent_deg.len() == want.tangent_deg.len()
+        && got
+            .tangent_deg
+            .iter()
+            .zip(&want.tangent_deg)
+            .all(|(x, y)| close(*x, *y, 1.0));
+    if !same_tangents {
+        push(
+            format!("fences[{i}].tail.tangent_deg"),
+            format!("{:?}", got.tangent_deg),
+            format!("{:?}", want.tangent_deg),
+        );
+    }
 }

@@ -121,6 +121,7 @@ pub fn fence_job(args: &BatchArgs) -> anyhow::Result<Option<FenceJob>> {
     let belt = args.belt.belt(width)?;
     let design = DesignOptions {
         sim_passes: args.belt.sim_passes(),
+        tail_end: args.belt.tail_end(),
         ..DesignOptions::default()
     };
     Ok(Some(FenceJob {

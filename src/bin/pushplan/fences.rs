@@ -35,9 +35,10 @@ pub struct FencesArgs {
     pub belt: crate::flags::BeltArgs,
     #[command(flatten)]
     pub tolerances: crate::flags::ToleranceArgs,
-    /// The grid step of the fence angles the planner tries, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = pushplan::fences::ANGLE_STEP_DEG)]
-    pub angle_step: f64,
+    /// Ignored: fence angles are searched exactly over their critical values, not on a
+    /// grid (kept so that old scripts run).
+    #[arg(long, value_name = "DEG", hide = true)]
+    pub angle_step: Option<f64>,
     /// Seed of the simulation.
     #[arg(long, value_name = "SEED", default_value_t = 1)]
     pub seed: u64,
@@ -67,11 +68,11 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
         "--angle-tol must be below 10 degrees for fences, got {}",
         args.tolerances.angle_tol
     );
-    anyhow::ensure!(
-        args.angle_step.is_finite() && (0.01..=10.0).contains(&args.angle_step),
-        "--angle-step must be between 0.01 and 10 degrees, got {}",
-        args.angle_step
-    );
+    if args.angle_step.is_some() {
+        crate::output::warn_line(format_args!(
+            "--angle-step is ignored: fence angles are searched over their critical values"
+        ));
+    }
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
     let width = args
@@ -81,7 +82,7 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
     let part_tolerances = args.tolerances.part_tolerances(&part)?;
     let opts = DesignOptions {
         angle_tolerance: args.tolerances.angle_tol.to_radians(),
-        angle_step: args.angle_step.to_radians(),
+        tail_end: args.belt.tail_end(),
         part_tolerances: Some(part_tolerances),
         sim_seed: args.seed,
         sim_passes: args.belt.sim_passes(),

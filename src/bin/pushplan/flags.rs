@@ -300,11 +300,10 @@ pub struct OutputArgs {
 /// simulation. The same flags in every command; unset, each is the designer's default.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BeltArgs {
-    /// Smallest fence angle to the belt's motion, degrees (default 15).
+    /// Smallest fence angle to the belt's motion, degrees (default 5).
     #[arg(long = "fence-min-angle", alias = "min-angle", value_name = "DEG")]
     pub min_angle: Option<f64>,
-    /// Largest fence angle to the belt's motion, degrees (default 45: a fence hands the next
-    /// an orientation window as wide as its angle).
+    /// Largest fence angle to the belt's motion, degrees (default 60).
     #[arg(long = "fence-max-angle", alias = "max-angle", value_name = "DEG")]
     pub max_angle: Option<f64>,
     /// The lane X0,X1 (across the belt, from the left rail) every point of an arriving part
@@ -322,6 +321,11 @@ pub struct BeltArgs {
         value_parser = clap::value_parser!(u32).range(1..=1_000_000)
     )]
     pub sim_passes: Option<u32>,
+    /// The angle to the belt's motion, degrees, at which every fence's curved tail ends
+    /// (default 1): the part leaves the design in a window this wide plus the angle
+    /// tolerance. Smaller is narrower and longer (a tail's length grows as ln(1/angle)).
+    #[arg(long = "tail-end", value_name = "DEG")]
+    pub tail_end: Option<f64>,
 }
 
 impl BeltArgs {
@@ -332,6 +336,7 @@ impl BeltArgs {
             ("--fence-max-angle", self.max_angle.is_some()),
             ("--entry", self.entry.is_some()),
             ("--fence-sim-passes", self.sim_passes.is_some()),
+            ("--tail-end", self.tail_end.is_some()),
         ]
         .into_iter()
         .filter_map(|(f, given)| given.then_some(f))
@@ -355,6 +360,13 @@ impl BeltArgs {
         Ok(belt)
     }
 
+    /// The tails' end angle (radians): `--tail-end`, or the default.
+    pub fn tail_end(&self) -> f64 {
+        self.tail_end
+            .unwrap_or(pushplan::fences::DEFAULT_TAIL_END_DEG)
+            .to_radians()
+    }
+
     /// The designer's simulated passes: `--fence-sim-passes`, or the default.
     pub fn sim_passes(&self) -> usize {
         self.sim_passes
@@ -370,7 +382,10 @@ pub fn belt_error(e: pushplan::fences::FenceError) -> anyhow::Error {
                 "belt width" => "--belt-width",
                 "min angle" => "--fence-min-angle",
                 "max angle" => "--fence-max-angle",
-                _ => "--entry",
+                "tail end" => "--tail-end",
+                "angle tolerance" => "--angle-tol",
+                "entry" => "--entry",
+                _ => return anyhow::anyhow!("{field} {reason}"),
             };
             anyhow::anyhow!("{flag}: {field} {reason}")
         }
