@@ -264,6 +264,10 @@ pub(crate) const FENCE_CRITICAL_DEDUP: f64 = 1e-12;
 /// layout tries its ends: a fence there clears the margin by about as much.
 pub(crate) const FENCE_CELL_INSET_DEG: f64 = 0.25;
 
+/// The widest spacing (degrees) of the fence angles the layout tries inside a class: the
+/// outcome is the class's everywhere in it, the belt's length and fit are not.
+pub(crate) const FENCE_CANDIDATE_SPACING_DEG: f64 = 2.5;
+
 /// The belt simulation's length tolerance, in part radii: positions within it of a rail,
 /// a fence or its ends count as on them, and a belt travel or a support's mean within it
 /// counts as zero.
@@ -319,6 +323,11 @@ pub(crate) const EXIT_MIN_STEP: f64 = 1e-12;
 /// Relative width (of the step) at which the exit simulator's bisection for the release
 /// stops.
 pub(crate) const EXIT_BISECTION_RELATIVE: f64 = 1e-15;
+
+/// Iterations of the secant search for the backward-Euler step of the tail simulator
+/// ([`crate::fences::sim::tail`]) before the step is halved instead: 60, far more than the
+/// few a smooth residual needs.
+pub(crate) const TAIL_IMPLICIT_ITERATIONS: usize = 60;
 
 /// Relative tolerance with which the check of a design file compares a stated field with
 /// its recomputed value (lengths scaled by the part's radius, angles by a degree).

@@ -31,6 +31,7 @@ pub mod sim;
 pub mod tail;
 
 mod belt;
+mod cost;
 mod design;
 mod error;
 mod layout;

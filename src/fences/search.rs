@@ -37,14 +37,16 @@
 //! # Cost
 //!
 //! Among the designs of the fewest fences, the planner keeps the shortest belt: a forward
-//! pass over the moves that lead to a goal lays each fence out ([`super::Layout`]) at a few
-//! angles of each class (inset from its critical ends, its middle, a range end that bounds
-//! it), with its guaranteed distance (the worst exact bound over the windows that enter it)
-//! and its tail, and keeps, for each state, the way into it with the least belt so far. The
-//! layout of a fence depends on where the previous one released the part, so this is the
-//! shortest belt among the designs shortest into every state, not an exhaustive minimum.
-//! [`super::design`] then makes a fence straight where that keeps the design valid and the
-//! belt shorter.
+//! pass over the moves that lead to a goal lays each fence out ([`super::Layout`]) at
+//! angles of each class at most 2.5° apart (inset from its critical ends, or a range end
+//! that bounds it), with its guaranteed distance (the worst exact bound over the windows that enter it)
+//! and its tail, and keeps, for each state, the way into it with the least belt so far.
+//! Each move also tries the way before it with its last fence straight (no tail), when the
+//! part leaves that fence's tip cleanly and the wider window it hands on (as wide as the
+//! fence's angle) still reaches the same results with the margin: each fence but the last
+//! is tailed or straight, whichever gives the shorter belt. The layout of a fence depends
+//! on where the previous one released the part, so this is the shortest belt among the
+//! designs shortest into every state, not an exhaustive minimum.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -52,7 +54,7 @@ use std::f64::consts::PI;
 use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
-use crate::fences::layout::{layout, Layout, PlannedFence};
+use crate::fences::layout::PlannedFence;
 use crate::fences::part::{edge_of_normal, release_limit, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
@@ -60,7 +62,10 @@ use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
-use crate::tol::{FENCE_CELL_INSET_DEG, FENCE_CRITICAL_DEDUP, FENCE_ORIENTATION_DEDUP};
+use crate::tol::{
+    FENCE_CANDIDATE_SPACING_DEG, FENCE_CELL_INSET_DEG, FENCE_CRITICAL_DEDUP,
+    FENCE_ORIENTATION_DEDUP,
+};
 
 /// What the search needs to know.
 #[derive(Debug, Clone, Copy)]
@@ -127,14 +132,14 @@ pub struct Found {
 
 /// A state: the rail of the last fence and its set of canonical results (sorted).
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-struct Key {
-    side: Side,
-    results: Vec<u32>,
+pub(super) struct Key {
+    pub(super) side: Side,
+    pub(super) results: Vec<u32>,
 }
 
 /// A class of fence angles between critical angles, on a rail, with its outcome.
 #[derive(Debug, Clone, Copy)]
-struct Class {
+pub(super) struct Class {
     lo: f64,
     hi: f64,
 }
@@ -143,20 +148,20 @@ struct Class {
 /// steepest fence.
 type TailCache = HashMap<(Side, Vec<u32>), Option<TailShape>>;
 
-struct Ctx<'a> {
-    part: &'a Part,
-    f: &'a StepFunction,
-    tol: Tolerances,
-    p: SearchParams,
+pub(super) struct Ctx<'a> {
+    pub(super) part: &'a Part,
+    pub(super) f: &'a StepFunction,
+    pub(super) tol: Tolerances,
+    pub(super) p: SearchParams,
     /// Canonical result id of each step.
-    id_of_step: Vec<u32>,
+    pub(super) id_of_step: Vec<u32>,
     /// The result angle of each canonical id, in `[0, period)`.
-    results: Vec<f64>,
+    pub(super) results: Vec<f64>,
     /// The hull edge of each result.
-    edge_of: Vec<Option<usize>>,
+    pub(super) edge_of: Vec<Option<usize>>,
     /// Whether the part leaves each rail's tail end cleanly from each result.
-    clean: [Vec<bool>; 2],
-    tails: std::cell::RefCell<TailCache>,
+    pub(super) clean: [Vec<bool>; 2],
+    pub(super) tails: std::cell::RefCell<TailCache>,
 }
 
 fn side_index(s: Side) -> usize {
@@ -288,12 +293,12 @@ impl<'a> Ctx<'a> {
     }
 
     /// The tail of a fence on `side` at `beta` holding `results`.
-    pub fn tail(&self, side: Side, beta: f64, results: &[u32]) -> Option<TailShape> {
+    pub(super) fn tail(&self, side: Side, beta: f64, results: &[u32]) -> Option<TailShape> {
         self.master_tail(side, results)?.cut(beta)
     }
 
     /// The windows a state hands to the next fence.
-    fn windows(&self, key: &Key) -> Vec<(f64, f64)> {
+    pub(super) fn windows(&self, key: &Key) -> Vec<(f64, f64)> {
         key.results
             .iter()
             .map(|&c| {
@@ -309,7 +314,7 @@ impl<'a> Ctx<'a> {
 
     /// The next state's results for the fence `(side2, beta2)` after `windows`, `None`
     /// when a window meets a breakpoint within the margin.
-    fn outcome(&self, windows: &[(f64, f64)], side2: Side, beta2: f64) -> Option<Vec<u32>> {
+    pub(super) fn outcome(&self, windows: &[(f64, f64)], side2: Side, beta2: f64) -> Option<Vec<u32>> {
         let phi2 = Self::phi(side2, beta2);
         let need = self.p.angle_tolerance + self.p.allowance;
         let mut out: Vec<u32> = Vec::with_capacity(windows.len());
@@ -326,7 +331,7 @@ impl<'a> Ctx<'a> {
 
     /// The classes of fence angles on `side2` after `windows` (module docs), with each
     /// class's outcome.
-    fn classes(&self, windows: &[(f64, f64)], side2: Side) -> Vec<(Class, Vec<u32>)> {
+    pub(super) fn classes(&self, windows: &[(f64, f64)], side2: Side) -> Vec<(Class, Vec<u32>)> {
         let (b0, b1) = (self.p.min_angle, self.p.max_angle);
         let m = self.p.angle_tolerance + self.p.allowance;
         let tau = 2.0 * PI;
@@ -372,11 +377,17 @@ impl<'a> Ctx<'a> {
         out
     }
 
-    /// The angles of a class the layout tries: inset from critical ends, the middle, and a
-    /// range end that bounds it when the outcome holds there.
-    fn candidates(&self, c: Class, windows: Option<&[(f64, f64)]>, side: Side) -> Vec<f64> {
+    /// The angles of a class the layout tries: inset from critical ends (or a range end that
+    /// bounds it, when the outcome holds there) and evenly between, at most
+    /// [`FENCE_CANDIDATE_SPACING_DEG`] apart.
+    pub(super) fn candidates(&self, c: Class, windows: Option<&[(f64, f64)]>, side: Side) -> Vec<f64> {
         let q = FENCE_CELL_INSET_DEG.to_radians().min(0.25 * (c.hi - c.lo));
-        let mut out = vec![0.5 * (c.lo + c.hi)];
+        let n = ((c.hi - c.lo) / FENCE_CANDIDATE_SPACING_DEG.to_radians())
+            .ceil()
+            .max(2.0) as usize;
+        let mut out: Vec<f64> = (1..n)
+            .map(|j| c.lo + (c.hi - c.lo) * j as f64 / n as f64)
+            .collect();
         for (end, inset) in [(c.lo, c.lo + q), (c.hi, c.hi - q)] {
             let at_range = (end - self.p.min_angle).abs() <= FENCE_CRITICAL_DEDUP
                 || (end - self.p.max_angle).abs() <= FENCE_CRITICAL_DEDUP;
@@ -394,7 +405,7 @@ impl<'a> Ctx<'a> {
 
     /// The guaranteed distance of a fence `(side, beta)` entered through `windows`
     /// (`None`: the first fence, every start at least the start margin from a breakpoint).
-    pub fn distance(
+    pub(super) fn distance(
         &self,
         windows: Option<&[(f64, f64)]>,
         side: Side,
@@ -430,9 +441,9 @@ impl<'a> Ctx<'a> {
 
 /// A move into a state: the predecessor (in the layer before) and the class of angles.
 #[derive(Debug, Clone, Copy)]
-struct Move {
-    pred: usize,
-    class: Class,
+pub(super) struct Move {
+    pub(super) pred: usize,
+    pub(super) class: Class,
 }
 
 /// Searches fence sequences for `part` (module docs).
@@ -499,7 +510,7 @@ pub fn search(
             .collect();
         if !goals.is_empty() {
             found.fewest.get_or_insert(l + 1);
-            match cheapest(&ctx, &layers, &moves, &goals, belt)? {
+            match crate::fences::cost::cheapest(&ctx, &layers, &moves, &goals, belt)? {
                 (Some(best), _) => {
                     found.best = Some(best);
                     return Ok(found);
@@ -635,199 +646,3 @@ fn first_fence_refusal(ctx: &Ctx<'_>, all: &[u32]) -> String {
     format!("no first fence can be built: {}", why.join("; "))
 }
 
-/// A way into a state: the belt laid out so far and the fences.
-#[derive(Clone)]
-struct Way {
-    layout: Layout,
-    fences: Vec<PlannedFence>,
-    keys: Vec<Key>,
-}
-
-/// The shortest design that fits among the ways into `goals` (module docs, *Cost*), and
-/// when none fits, the shortest ignoring the belt's width for each rail of the first fence.
-#[allow(clippy::type_complexity)]
-fn cheapest(
-    ctx: &Ctx<'_>,
-    layers: &[Vec<Key>],
-    moves: &[Vec<Vec<Move>>],
-    goals: &[usize],
-    belt: BeltGeometry,
-) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
-    let last = layers.len() - 1;
-    // States that lead to a goal, layer by layer backwards.
-    let mut useful: Vec<Vec<bool>> = layers.iter().map(|l| vec![false; l.len()]).collect();
-    for &g in goals {
-        useful[last][g] = true;
-    }
-    for l in (1..=last).rev() {
-        for i in 0..layers[l].len() {
-            if useful[l][i] {
-                for mv in &moves[l][i] {
-                    useful[l - 1][mv.pred] = true;
-                }
-            }
-        }
-    }
-    // Every useful move at each of its candidate angles, with the fence's distance and
-    // tail, once.
-    let mut options: Vec<Vec<Vec<(usize, PlannedFence)>>> = Vec::with_capacity(last + 1);
-    for l in 0..=last {
-        let mut ol = Vec::with_capacity(layers[l].len());
-        for (i, key) in layers[l].iter().enumerate() {
-            let mut oi = Vec::new();
-            if useful[l][i] {
-                for mv in &moves[l][i] {
-                    let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
-                    for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
-                        let Some(tail) = ctx.tail(key.side, beta, &key.results) else {
-                            continue;
-                        };
-                        let distance = ctx.distance(windows.as_deref(), key.side, beta)?;
-                        oi.push((
-                            mv.pred,
-                            PlannedFence {
-                                side: key.side,
-                                beta,
-                                distance,
-                                tail: Some(tail),
-                            },
-                        ));
-                    }
-                }
-            }
-            ol.push(oi);
-        }
-        options.push(ol);
-    }
-    // Forward: the best way into each useful state, fitting the belt (`check`) or not
-    // (for the smallest-width report, once for each rail of the first fence, since which
-    // rail starts decides whether any width fits).
-    let forward = |check: bool, first_side: Option<Side>| -> Vec<Option<Way>> {
-        let start = Layout::start(belt.entry);
-        let mut ways: Vec<Option<Way>> = vec![None; layers[0].len()];
-        for (i, key) in layers[0].iter().enumerate() {
-            if first_side.is_some_and(|s| s != key.side) {
-                continue;
-            }
-            for (_, pf) in &options[0][i] {
-                let Ok((layout, _)) = start.place(0, pf, belt.width, belt.a, belt.d, check) else {
-                    continue;
-                };
-                if ways[i]
-                    .as_ref()
-                    .is_none_or(|b| layout.next_y < b.layout.next_y)
-                {
-                    ways[i] = Some(Way {
-                        layout,
-                        fences: vec![pf.clone()],
-                        keys: vec![key.clone()],
-                    });
-                }
-            }
-        }
-        for l in 1..=last {
-            let mut next: Vec<Option<Way>> = vec![None; layers[l].len()];
-            for (i, opts) in options[l].iter().enumerate() {
-                for (pred, pf) in opts {
-                    let Some(w) = &ways[*pred] else { continue };
-                    let Ok((layout, _)) = w.layout.place(l, pf, belt.width, belt.a, belt.d, check)
-                    else {
-                        continue;
-                    };
-                    if next[i]
-                        .as_ref()
-                        .is_none_or(|b| layout.next_y < b.layout.next_y)
-                    {
-                        let mut fences = w.fences.clone();
-                        fences.push(pf.clone());
-                        let mut keys = w.keys.clone();
-                        keys.push(layers[l][i].clone());
-                        next[i] = Some(Way {
-                            layout,
-                            fences,
-                            keys,
-                        });
-                    }
-                }
-            }
-            ways = next;
-        }
-        ways
-    };
-    let fit = forward(true, None);
-    let best_of = |ways: &[Option<Way>]| {
-        goals
-            .iter()
-            .filter_map(|&g| ways[g].as_ref())
-            .min_by(|x, y| x.layout.next_y.total_cmp(&y.layout.next_y))
-            .cloned()
-    };
-    if let Some(w) = best_of(&fit) {
-        return Ok((Some(straighten(ctx, w, belt)?), Vec::new()));
-    }
-    let misfits = [Side::Left, Side::Right]
-        .into_iter()
-        .filter_map(|side| best_of(&forward(false, Some(side))))
-        .map(|w| {
-            let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
-                .err()
-                .map_or_else(
-                    || "the design does not fit the belt".into(),
-                    |e| e.to_string(),
-                );
-            (w.fences, reason)
-        })
-        .collect();
-    Ok((None, misfits))
-}
-
-/// Makes fences straight, upstream first, where the part still reaches the same results
-/// at the next fence with the margin, leaves the straight tip cleanly, and the belt gets
-/// shorter. The last fence keeps its tail (the design's final window is the tail's).
-fn straighten(
-    ctx: &Ctx<'_>,
-    way: Way,
-    belt: BeltGeometry,
-) -> Result<Vec<PlannedFence>, MechanicsError> {
-    let Way {
-        mut fences, keys, ..
-    } = way;
-    let length = |fs: &[PlannedFence]| {
-        layout(fs, belt.width, belt.entry, belt.a, belt.d)
-            .ok()
-            .map(|(_, y)| y)
-    };
-    let mut best = length(&fences).unwrap_or(f64::INFINITY);
-    let margin = ctx.tol.angle + ctx.p.allowance;
-    for i in 0..fences.len().saturating_sub(1) {
-        let (side, beta) = (fences[i].side, fences[i].beta);
-        let key = &keys[i];
-        let clean = key.results.iter().all(|&c| {
-            ctx.edge_of[c as usize].is_some_and(|e| {
-                releases_cleanly(ctx.part, e, side, beta + ctx.p.angle_tolerance, margin)
-            })
-        });
-        if !clean {
-            continue;
-        }
-        let windows: Vec<(f64, f64)> = key
-            .results
-            .iter()
-            .map(|&c| exit_window(side, beta, ctx.results[c as usize], ctx.p.angle_tolerance))
-            .collect();
-        let next = &fences[i + 1];
-        if ctx.outcome(&windows, next.side, next.beta).as_ref() != Some(&keys[i + 1].results) {
-            continue;
-        }
-        let mut trial = fences.clone();
-        trial[i].tail = None;
-        trial[i + 1].distance = ctx.distance(Some(&windows), next.side, next.beta)?;
-        if let Some(y) = length(&trial) {
-            if y < best {
-                best = y;
-                fences = trial;
-            }
-        }
-    }
-    Ok(fences)
-}

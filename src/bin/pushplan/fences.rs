@@ -172,7 +172,7 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
     )?;
     writeln!(
         out,
-        "  {:>5}  {:>5}  {:>9}  {:>14}  {:>10}  {:>10}  {:>19}  {:>10}  exit windows (deg)",
+        "  {:>5}  {:>5}  {:>9}  {:>14}  {:>10}  {:>10}  {:>19}  {:>10}  {:>25}  exit windows (deg)",
         "fence",
         "rail",
         "angle_deg",
@@ -180,12 +180,13 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
         "position",
         "length",
         "guaranteed_distance",
-        "margin_deg"
+        "margin_deg",
+        "tail (length, to end_deg)"
     )?;
     for (i, f) in d.fences.iter().enumerate() {
         writeln!(
             out,
-            "  {:>5}  {:>5}  {:>9.3}  {:>14.3}  {:>10.3}  {:>10.3}  {:>19.4}  {:>10}  {}",
+            "  {:>5}  {:>5}  {:>9.3}  {:>14.3}  {:>10.3}  {:>10.3}  {:>19.4}  {:>10}  {:>25}  {}",
             i + 1,
             f.side.name(),
             f.angle_deg,
@@ -194,12 +195,21 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
             f.length,
             f.guaranteed_distance,
             crate::output::opt_deg(f.margin_deg),
+            f.tail.as_ref().map_or_else(
+                || "straight".to_string(),
+                |t| format!(
+                    "{:.3}, to {}°",
+                    t.length,
+                    crate::output::deg3(t.end_angle_deg)
+                )
+            ),
             windows_text(&f.exit_window_deg)
         )?;
     }
     writeln!(
         out,
-        "  final orientation{}: {} (period {:.3}°), before the last exit turn",
+        "  final orientation{}: {} (period {:.3}°), each the middle of the window the part \
+         leaves the design in, {}° wide",
         if d.final_orientations_deg.len() == 1 {
             ""
         } else {
@@ -210,7 +220,8 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
             .map(|t| format!("{}°", crate::output::deg3(*t)))
             .collect::<Vec<_>>()
             .join(", "),
-        d.period_deg
+        d.period_deg,
+        crate::output::deg3(d.final_window_deg)
     )?;
     if d.symmetry_slack_deg > 0.0 {
         writeln!(

@@ -36,6 +36,11 @@ pub struct SimEvidence {
     /// foot when flush, over the fence's length: how much of each fence the passes used.
     #[serde(default)]
     pub max_length_ratio: f64,
+    /// Largest lever ratio `k / e` on a tail: the contact's distance behind the CM's foot
+    /// over the foot's distance from the edge's trailing end (below 1: every pass kept its
+    /// edge along every tail).
+    #[serde(default)]
+    pub max_tail_lever_ratio: f64,
     /// Failures by kind: how many passes failed each way, and the first. The kinds: `left
     /// rail`, `right rail`, `fence crossed`, `contact off the fence` (first contact,
     /// alignment or flush beyond the fence's ends), `met again` (the part meets a fence

@@ -12,8 +12,10 @@ pub(crate) enum Step {
     Alignment,
     /// The slide along a fence.
     Slide,
-    /// The exit at a fence's tip.
+    /// The exit at a fence's tip or tail end.
     Exit,
+    /// Following a fence's curved tail.
+    Tail,
 }
 
 impl std::fmt::Display for Step {
@@ -23,6 +25,7 @@ impl std::fmt::Display for Step {
             Step::Alignment => "alignment",
             Step::Slide => "slide",
             Step::Exit => "exit",
+            Step::Tail => "tail",
         })
     }
 }
@@ -183,6 +186,16 @@ pub(crate) enum SimFailure {
     /// The exit simulator failed.
     #[error("exit simulator: {0}")]
     ExitSimulator(MechanicsError),
+    /// The tail simulator failed.
+    #[error("tail simulator: {0}")]
+    TailSimulator(MechanicsError),
+    /// The design file's tail is not a chain of arcs.
+    #[error("the fence's tail: {0}")]
+    BadTail(String),
+    /// On the tail the contact reached the flush edge's trailing end: the part left the
+    /// edge before the tail's end.
+    #[error("the part loses its edge on the tail (the contact reaches the edge's trailing end)")]
+    TailLosesEdge,
     /// The exit turn is against the rail's sense.
     #[error("exit turn {turn_deg:.4}° against the rail's sense")]
     ExitAgainstSense {
@@ -260,7 +273,8 @@ impl SimFailure {
             MetAgain { .. } | TipMeetsEdge { .. } => "met again",
             Upstream { .. } => "upstream",
             ExitAgainstSense { .. } | TipCatches | ExitBeyondBound { .. } => "exit",
-            AlignmentCor(_) | ExitSimulator(_) => "solver",
+            TailLosesEdge => "tail",
+            AlignmentCor(_) | ExitSimulator(_) | TailSimulator(_) => "solver",
             Lane { .. } => "lane",
             Breakpoint | WrongNormal { .. } | NoEdge { .. } | FinalOrientation { .. } => {
                 "orientation"
@@ -271,7 +285,8 @@ impl SimFailure {
             | NoTorque
             | NoStableEdge
             | TravelWithoutGuarantee { .. }
-            | ExitStartGap { .. } => "other",
+            | ExitStartGap { .. }
+            | BadTail(_) => "other",
         }
     }
 }
@@ -283,7 +298,8 @@ mod tests {
     /// The kinds as they were told from the messages' words, before the failures were
     /// typed: every failure's kind must be the one its message gives.
     fn failure_kind(message: &str) -> &'static str {
-        const KINDS: [(&str, &str); 14] = [
+        const KINDS: [(&str, &str); 15] = [
+            ("loses its edge on the tail", "tail"),
             ("crosses the left rail", "left rail"),
             ("crosses the right rail", "right rail"),
             ("crosses fence", "fence crossed"),
@@ -416,6 +432,12 @@ mod tests {
                 along: 4.0,
             },
             TipMeetsEdge { edge: 1 },
+            TailLosesEdge,
+            TailSimulator(MechanicsError::NoConvergence {
+                solver: "tail simulator",
+                reason: "the tail did not end after 9 steps".into(),
+            }),
+            BadTail("tangent 2 (3°) is not below tangent 1 (2°)".into()),
         ];
         v.extend(at_fence.into_iter().map(|f| SimFailure::at(1, f)));
         v

@@ -8,12 +8,14 @@ use rand::Rng;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::fences::design::FenceDesign;
-use crate::fences::exit::{exit_turn_bound, simulate_exit_observed};
+use crate::fences::exit::simulate_exit_observed;
 use crate::fences::part::edge_of_normal;
 use crate::fences::sim::align::align;
 use crate::fences::sim::failure::{SimFailure, Step};
 use crate::fences::sim::steps::{SimSteps, MAX_SLIDE_STEPS, SLIDE_STEP};
+use crate::fences::sim::tail::simulate_tail_observed;
 use crate::fences::sim::world::Belt;
+use crate::fences::tail::TailShape;
 use crate::geometry::hull::edge_normal;
 use crate::geometry::polygon::Part;
 use crate::math::{rotate, Vec2};
@@ -35,6 +37,8 @@ pub(super) struct Pass {
     pub(super) length_ratio: f64,
     pub(super) exit_turn: f64,
     pub(super) exit_ratio: f64,
+    /// The largest lever ratio `k / e` on a tail (below 1: the edge kept).
+    pub(super) tail_lever_ratio: f64,
 }
 
 pub(super) struct Ctx<'a> {
@@ -58,6 +62,7 @@ pub(super) fn one_pass(ctx: &Ctx, pass: usize) -> Pass {
         length_ratio: 0.0,
         exit_turn: 0.0,
         exit_ratio: 0.0,
+        tail_lever_ratio: 0.0,
     };
     match run_pass(ctx, pass, &mut out) {
         Ok(()) => {}
@@ -197,13 +202,24 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             return Err(at(SimFailure::FootBehindAnchor { along: s_foot }));
         }
         // Slide: the part translates along the fence until the exit's start point (a
-        // fraction `start` of the way from F to the trailing end A) is at the tip.
+        // fraction `start` of the way from F to the trailing end A) is at the tip, or, on a
+        // tailed fence, until F is at the tail's start.
         let start = if pass % 3 == 0 {
             EXIT_START_FRACTION_MIN
         } else {
             rng.random_range(EXIT_START_FRACTION_MIN..EXIT_START_FRACTION_MAX)
         };
-        let c0 = foot + dir * (start * len_fa);
+        let tail = match &fence.tail {
+            Some(t) => {
+                Some(TailShape::from_tail(fence.side, t).map_err(|e| at(SimFailure::BadTail(e)))?)
+            }
+            None => None,
+        };
+        let c0 = if tail.is_some() {
+            foot
+        } else {
+            foot + dir * (start * len_fa)
+        };
         let dist = line.len - line.s(cm + rotate(c0, theta_end));
         if dist < -belt.eps {
             return Err(at(SimFailure::ExitPointPastTip));
@@ -217,8 +233,56 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             cm += line.t * (dist / k_slide as f64);
             belt.check(cm, theta_end, i, Step::Slide)?;
         }
+        let junction = line.anchor + line.t * line.len;
+        // The tail, the part's geometry checked at every step: then the exit starts at the
+        // tail's end, flush at its end angle, the contact where the tail left it.
+        let (tip, exit_beta, exit_start, theta_exit) = match &tail {
+            None => (junction, beta, start, theta_end),
+            Some(shape) => {
+                let mut tail_err: Option<SimFailure> = None;
+                let mut first_step = true;
+                let ts = simulate_tail_observed(
+                    hull,
+                    &support,
+                    edge,
+                    shape,
+                    ctx.steps.exit,
+                    tol,
+                    &mut |turned, rel| {
+                        if tail_err.is_some() {
+                            return;
+                        }
+                        let c = junction + rel;
+                        if std::mem::take(&mut first_step) && (c - cm).norm() > EXIT_START_GAP * a {
+                            tail_err = Some(at(SimFailure::ExitStartGap {
+                                gap: (c - cm).norm(),
+                            }));
+                            return;
+                        }
+                        if let Err(e) = belt.check(c, theta_end + turned, i, Step::Tail) {
+                            tail_err = Some(e);
+                        }
+                    },
+                )
+                .map_err(|e| at(SimFailure::TailSimulator(e)))?;
+                if let Some(e) = tail_err {
+                    return Err(e);
+                }
+                if ts.lost {
+                    return Err(at(SimFailure::TailLosesEdge));
+                }
+                out.tail_lever_ratio = out.tail_lever_ratio.max(ts.max_lever_ratio);
+                let end = shape.point_at(junction, shape.end_angle());
+                cm = end + ts.cm_from_end;
+                (
+                    end,
+                    shape.end_angle(),
+                    ts.exit_start.max(EXIT_START_FRACTION_MIN),
+                    theta_end + ts.turn * fence.side.exit_sense(),
+                )
+            }
+        };
         // Exit, the part's geometry checked at every step.
-        let tip = line.anchor + line.t * line.len;
         let mut exit_err: Option<SimFailure> = None;
         let mut first_step = true;
         let ex = simulate_exit_observed(
@@ -226,8 +290,8 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             &support,
             edge,
             fence.side,
-            beta,
-            start,
+            exit_beta,
+            exit_start,
             ctx.steps.exit,
             tol,
             &mut |turned, rel| {
@@ -235,7 +299,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                     return;
                 }
                 let c = tip + rel;
-                let th = theta_end + turned;
+                let th = theta_exit + turned;
                 if std::mem::take(&mut first_step) && (c - cm).norm() > EXIT_START_GAP * a {
                     exit_err = Some(at(SimFailure::ExitStartGap {
                         gap: (c - cm).norm(),
@@ -251,7 +315,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         if let Some(e) = exit_err {
             return Err(e);
         }
-        let bound = exit_turn_bound(beta);
+        let bound = fence.exit_turn_bound_deg.to_radians();
         if ex.turn < -EXIT_TURN_SENSE_SLACK {
             return Err(at(SimFailure::ExitAgainstSense {
                 turn_deg: ex.turn.to_degrees(),
@@ -268,6 +332,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 bound_deg: bound.to_degrees(),
             }));
         }
+        let theta_out = theta_exit + ex.turn * fence.side.exit_sense();
         if i + 1 == n {
             let per = design.period_deg.to_radians();
             let fin = design
@@ -275,12 +340,15 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 .first()
                 .map(|d| d.to_radians())
                 .unwrap_or(0.0);
-            // A near-symmetric part's finals are one to within the stated slack.
-            let within = FENCE_NORMAL_MATCH + design.symmetry_slack_deg.to_radians();
-            let d = (theta_end - fin).rem_euclid(per);
+            // The part leaves within the final window about its middle; a near-symmetric
+            // part's finals are one to within the stated slack.
+            let within = 0.5 * design.final_window_deg.to_radians()
+                + FENCE_NORMAL_MATCH
+                + design.symmetry_slack_deg.to_radians();
+            let d = (theta_out - fin).rem_euclid(per);
             if d.min(per - d) > within {
                 return Err(SimFailure::FinalOrientation {
-                    got_deg: angle::normalize(theta_end).to_degrees(),
+                    got_deg: angle::normalize(theta_out).to_degrees(),
                     want_deg: fin.to_degrees(),
                     period_deg: design.period_deg,
                 });
@@ -291,7 +359,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         // must not meet this fence again on the way: no hull vertex reaches the fence's
         // segment, and the tip's path relative to the part (−y from the tip) misses the
         // part.
-        theta = theta_end + ex.turn * fence.side.exit_sense();
+        theta = theta_out;
         let cm_free = tip + ex.cm_from_tip;
         let world = belt.world(cm_free, theta);
         let (sb, cb) = beta.sin_cos();
@@ -308,12 +376,20 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 }));
             }
         }
-        for k in 0..m {
-            let (u, v) = (world[k], world[(k + 1) % m]);
-            if (u.x - tip.x) * (v.x - tip.x) < 0.0 {
-                let y = u.y + (tip.x - u.x) / (v.x - u.x) * (v.y - u.y);
-                if y < tip.y - BELT_SIM_CROSSING_FACTOR * belt.eps {
-                    return Err(at(SimFailure::TipMeetsEdge { edge: k }));
+        // On a tailed fence every point of the tail's polyline as well as its end: the part
+        // must pass all of them.
+        let mut ends = vec![tip];
+        if let Some(t) = &fence.tail {
+            ends.extend(t.polyline.iter().map(|&(x, y)| Vec2::new(x, y)));
+        }
+        for q in ends {
+            for k in 0..m {
+                let (u, v) = (world[k], world[(k + 1) % m]);
+                if (u.x - q.x) * (v.x - q.x) < 0.0 {
+                    let y = u.y + (q.x - u.x) / (v.x - u.x) * (v.y - u.y);
+                    if y < q.y - BELT_SIM_CROSSING_FACTOR * belt.eps {
+                        return Err(at(SimFailure::TipMeetsEdge { edge: k }));
+                    }
                 }
             }
         }

@@ -111,6 +111,7 @@ pub fn simulate_design_with(
         }
         ev.max_travel_ratio = ev.max_travel_ratio.max(r.travel_ratio);
         ev.max_length_ratio = ev.max_length_ratio.max(r.length_ratio);
+        ev.max_tail_lever_ratio = ev.max_tail_lever_ratio.max(r.tail_lever_ratio);
         ev.max_exit_turn_deg = ev.max_exit_turn_deg.max(r.exit_turn.to_degrees());
         ev.max_exit_turn_ratio = ev.max_exit_turn_ratio.max(r.exit_ratio);
         if r.adversarial {

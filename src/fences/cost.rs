@@ -1,0 +1,287 @@
+//! The cost pass of the fence planner ([`super::search`], *Cost*): among the designs of
+//! the fewest fences, the shortest belt that fits, each fence tailed or straight.
+
+use std::collections::HashMap;
+
+use crate::fences::belt::Side;
+use crate::fences::layout::{layout, Layout, PlannedFence};
+use crate::fences::part::releases_cleanly;
+use crate::fences::search::{exit_window, BeltGeometry, Ctx, Key, Move};
+use crate::mechanics::error::MechanicsError;
+
+/// A way into a state: the belt laid out so far and the fences, with the layout before
+/// the last fence (so that the next move may make it straight).
+#[derive(Clone)]
+struct Way {
+    layout: Layout,
+    before_last: Layout,
+    fences: Vec<PlannedFence>,
+    keys: Vec<Key>,
+}
+
+/// The shortest design that fits among the ways into `goals` (module docs, *Cost*), and
+/// when none fits, the shortest ignoring the belt's width for each rail of the first fence.
+#[allow(clippy::type_complexity)]
+pub(super) fn cheapest(
+    ctx: &Ctx<'_>,
+    layers: &[Vec<Key>],
+    moves: &[Vec<Vec<Move>>],
+    goals: &[usize],
+    belt: BeltGeometry,
+) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
+    let last = layers.len() - 1;
+    // States that lead to a goal, layer by layer backwards.
+    let mut useful: Vec<Vec<bool>> = layers.iter().map(|l| vec![false; l.len()]).collect();
+    for &g in goals {
+        useful[last][g] = true;
+    }
+    for l in (1..=last).rev() {
+        for i in 0..layers[l].len() {
+            if useful[l][i] {
+                for mv in &moves[l][i] {
+                    useful[l - 1][mv.pred] = true;
+                }
+            }
+        }
+    }
+    // Every useful move at each of its candidate angles, with the fence's distance (after
+    // a tailed predecessor) and tail, once.
+    let mut options: Vec<Vec<Vec<(usize, PlannedFence)>>> = Vec::with_capacity(last + 1);
+    for l in 0..=last {
+        let mut ol = Vec::with_capacity(layers[l].len());
+        for (i, key) in layers[l].iter().enumerate() {
+            let mut oi = Vec::new();
+            if useful[l][i] {
+                for mv in &moves[l][i] {
+                    let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
+                    for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
+                        let Some(tail) = ctx.tail(key.side, beta, &key.results) else {
+                            continue;
+                        };
+                        let distance = ctx.distance(windows.as_deref(), key.side, beta)?;
+                        oi.push((
+                            mv.pred,
+                            PlannedFence {
+                                side: key.side,
+                                beta,
+                                distance,
+                                tail: Some(tail),
+                            },
+                        ));
+                    }
+                }
+            }
+            ol.push(oi);
+        }
+        options.push(ol);
+    }
+    let index: Vec<HashMap<Key, usize>> = layers
+        .iter()
+        .map(|l| l.iter().cloned().enumerate().map(|(i, k)| (k, i)).collect())
+        .collect();
+    let margin = ctx.tol.angle + ctx.p.allowance;
+    // The straight version of a way's last fence, when the part leaves its tip cleanly:
+    // the windows it hands on.
+    let straight_windows = |w: &Way| -> Option<Vec<(f64, f64)>> {
+        let f = w.fences.last()?;
+        let key = w.keys.last()?;
+        let clean = key.results.iter().all(|&c| {
+            ctx.edge_of[c as usize].is_some_and(|e| {
+                releases_cleanly(ctx.part, e, f.side, f.beta + ctx.p.angle_tolerance, margin)
+            })
+        });
+        clean.then(|| {
+            key.results
+                .iter()
+                .map(|&c| {
+                    exit_window(
+                        f.side,
+                        f.beta,
+                        ctx.results[c as usize],
+                        ctx.p.angle_tolerance,
+                    )
+                })
+                .collect()
+        })
+    };
+    // Forward: the best ways into each useful state (the Pareto set of belt so far and the
+    // lane the next fence must catch), fitting the belt (`check`) or not (for the
+    // smallest-width report, once for each rail of the first fence, since which rail starts
+    // decides whether any width fits).
+    let forward = |check: bool,
+                   first_side: Option<Side>|
+     -> Result<Vec<Vec<Way>>, MechanicsError> {
+        let start = Layout::start(belt.entry);
+        let mut ways: Vec<Vec<Way>> = vec![Vec::new(); layers[0].len()];
+        for (i, key) in layers[0].iter().enumerate() {
+            if first_side.is_some_and(|s| s != key.side) {
+                continue;
+            }
+            for (_, pf) in &options[0][i] {
+                let Ok((layout, _)) = start.place(0, pf, belt.width, belt.a, belt.d, check) else {
+                    continue;
+                };
+                offer(
+                    &mut ways[i],
+                    Way {
+                        layout,
+                        before_last: start,
+                        fences: vec![pf.clone()],
+                        keys: vec![key.clone()],
+                    },
+                );
+            }
+        }
+        for l in 1..=last {
+            let mut next: Vec<Vec<Way>> = vec![Vec::new(); layers[l].len()];
+            // The straight variant of each way of the layer before, once.
+            let straight: Vec<Vec<(Way, Vec<(f64, f64)>)>> = ways
+                .iter()
+                .map(|set| {
+                    set.iter()
+                        .filter_map(|w| {
+                            let windows = straight_windows(w)?;
+                            let mut fences = w.fences.clone();
+                            let f = fences.last_mut()?;
+                            f.tail = None;
+                            let (layout, _) = w
+                                .before_last
+                                .place(l - 1, f, belt.width, belt.a, belt.d, check)
+                                .ok()?;
+                            Some((
+                                Way {
+                                    layout,
+                                    before_last: w.before_last,
+                                    fences,
+                                    keys: w.keys.clone(),
+                                },
+                                windows,
+                            ))
+                        })
+                        .collect()
+                })
+                .collect();
+            for (i, opts) in options[l].iter().enumerate() {
+                for (pred, pf) in opts {
+                    let mut consider = |w: &Way, pf: &PlannedFence| {
+                        let Ok((layout, _)) =
+                            w.layout.place(l, pf, belt.width, belt.a, belt.d, check)
+                        else {
+                            return;
+                        };
+                        let mut fences = w.fences.clone();
+                        fences.push(pf.clone());
+                        let mut keys = w.keys.clone();
+                        keys.push(layers[l][i].clone());
+                        offer(
+                            &mut next[i],
+                            Way {
+                                layout,
+                                before_last: w.layout,
+                                fences,
+                                keys,
+                            },
+                        );
+                    };
+                    for w in &ways[*pred] {
+                        consider(w, pf);
+                    }
+                }
+            }
+            // The straight variants, at the classes of angles their wider windows allow.
+            for (p, set) in straight.iter().enumerate() {
+                for (w, windows) in set {
+                    for side2 in [Side::Left, Side::Right] {
+                        for (class, results) in ctx.classes(windows, side2) {
+                            let key = Key {
+                                side: side2,
+                                results,
+                            };
+                            let Some(&i) = index[l].get(&key) else {
+                                continue;
+                            };
+                            if !useful[l][i] || !moves[l][i].iter().any(|m| m.pred == p) {
+                                continue;
+                            }
+                            for beta in ctx.candidates(class, Some(windows), side2) {
+                                let Some(tail) = ctx.tail(side2, beta, &key.results) else {
+                                    continue;
+                                };
+                                let pf = PlannedFence {
+                                    side: side2,
+                                    beta,
+                                    distance: ctx.distance(Some(windows), side2, beta)?,
+                                    tail: Some(tail),
+                                };
+                                let Ok((layout, _)) =
+                                    w.layout.place(l, &pf, belt.width, belt.a, belt.d, check)
+                                else {
+                                    continue;
+                                };
+                                let mut fences = w.fences.clone();
+                                fences.push(pf);
+                                let mut keys = w.keys.clone();
+                                keys.push(key.clone());
+                                offer(
+                                    &mut next[i],
+                                    Way {
+                                        layout,
+                                        before_last: w.layout,
+                                        fences,
+                                        keys,
+                                    },
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            ways = next;
+        }
+        Ok(ways)
+    };
+    let fit = forward(true, None)?;
+    let best_of = |ways: &[Vec<Way>]| {
+        goals
+            .iter()
+            .flat_map(|&g| ways[g].iter())
+            .min_by(|x, y| x.layout.next_y.total_cmp(&y.layout.next_y))
+            .cloned()
+    };
+    if let Some(w) = best_of(&fit) {
+        return Ok((Some(w.fences), Vec::new()));
+    }
+    let mut misfits = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        let Some(w) = best_of(&forward(false, Some(side))?) else {
+            continue;
+        };
+        let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
+            .err()
+            .map_or_else(
+                || "the design does not fit the belt".into(),
+                |e| e.to_string(),
+            );
+        misfits.push((w.fences, reason));
+    }
+    Ok((None, misfits))
+}
+
+/// Adds `w` to a state's set of ways unless one there is at least as good in belt so far
+/// and in the lane it hands on (`x` range the next fence must catch), dropping those `w`
+/// beats; at most [`WAYS_PER_STATE`] kept, the shortest.
+fn offer(set: &mut Vec<Way>, w: Way) {
+    let dominates = |a: &Layout, b: &Layout| a.next_y <= b.next_y && a.xh <= b.xh && a.xl >= b.xl;
+    if set.iter().any(|b| dominates(&b.layout, &w.layout)) {
+        return;
+    }
+    set.retain(|b| !dominates(&w.layout, &b.layout));
+    set.push(w);
+    if set.len() > WAYS_PER_STATE {
+        set.sort_by(|x, y| x.layout.next_y.total_cmp(&y.layout.next_y));
+        set.truncate(WAYS_PER_STATE);
+    }
+}
+
+/// How many ways into each state the layout keeps (module docs, *Cost*).
+const WAYS_PER_STATE: usize = 6;
