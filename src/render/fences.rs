@@ -1,23 +1,40 @@
-//! SVG top view of a fence design: the belt and its rails to scale, the fences, and the part
-//! for a few entry orientations at first contact (grey), flush against each fence as it
-//! reaches the tip (blue) and turned by the full exit bound as it leaves (orange); each
-//! fence is numbered at its tip and described under the belt (rail, angle, position,
-//! length, guaranteed distance, margin and exit windows).
+//! SVG top view of a fence design: the belt and its rails to scale, the fences (the straight
+//! section and the curved tail in one stroke, a dot at the tail's end), and the part for a
+//! few entry orientations at first contact (grey), flush against each fence at the end of
+//! its straight section (blue), flush at its tail's end (violet), and turned by the full exit
+//! bound as it leaves the fence's end (orange); a red wedge at each fence's end, a part
+//! diameter long, spans its exit window (the directions the held edge may point in as the
+//! part leaves: narrow after a tail). Each fence is numbered at the end of its straight section and described
+//! under the belt (rail, angle, position, length, guaranteed distance, its tail or that it
+//! is straight, margin and exit windows), the last with the window the part leaves the
+//! design in.
 //!
-//! The positions are constructions, not a simulation: first contact is where the part,
-//! carried along `+y` from the middle of the lane (or of the previous fence's hand-over),
-//! first touches the fence line; the flush and leaving poses put the CM's foot on the tip
-//! (the start of the exit turn) and turn the part about the tip by `0` and by the exit
-//! bound. Hand-written SVG, no dependency.
+//! The positions are constructions, not a simulation (`fence_pose.rs`): first contact
+//! is where the part, carried along `+y` from the middle of the lane (or of the previous
+//! fence's end), first touches the fence line; the flush poses put the CM's foot on the
+//! end of the straight section and, for a tailed fence, on the tail's end with the edge
+//! tangent to the tail there; the leaving pose turns the last flush pose about the fence's
+//! end (tip or tail end) by the exit bound. Hand-written SVG, no dependency.
 
 use std::fmt::Write;
 
 use crate::angle;
-use crate::fences::{FenceDesign, Side};
+use crate::fences::{Fence, FenceDesign, Side};
 use crate::geometry::polygon::Part;
-use crate::math::{rotate, Vec2};
+use crate::math::Vec2;
 use crate::render::escape::escape;
+use crate::render::fence_pose::{wedge, FencePoses, Outline, Pose};
 use crate::tol::Tolerances;
+
+/// Height of a text line, pixels.
+const LINE: f64 = 14.0;
+
+/// A generous average width of a character of the 11 px text, pixels: the page is as wide
+/// as its longest line.
+const CHAR_WIDTH: f64 = 6.4;
+
+/// Indent of a fence's lines after its first, pixels.
+const INDENT: f64 = 14.0;
 
 /// The SVG document of `design` for `part`.
 pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String {
@@ -25,19 +42,52 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
     let d = design.part_diameter;
     let y0 = -2.0 * d;
     let y1 = design.belt_length;
-    let px = 900.0;
-    let scale = (px / (y1 - y0)).min(500.0 / w);
+    let scale = (900.0 / (y1 - y0)).min(500.0 / w);
     let (mx, my) = (40.0, 60.0);
-    let width = 2.0 * mx + w * scale + 260.0;
-    let height = 2.0 * my + (y1 - y0) * scale;
     // Belt y runs left to right on the page (downstream to the right), x runs down the page.
     let map = |p: Vec2| (mx + (p.y - y0) * scale, my + p.x * scale);
-    let mut s = String::new();
+    let n_fences = design.fences.len();
+    let outlines: Vec<Outline> = design.fences.iter().map(|f| Outline::of(f, w)).collect();
+    // The text under the belt: (x, y, line, bold).
+    let mut text: Vec<(f64, f64, String, bool)> = Vec::new();
+    let mut y = my + w * scale + 24.0;
+    for (i, (fence, outline)) in design.fences.iter().zip(&outlines).enumerate() {
+        for (k, (line, bold)) in fence_lines(design, fence, outline, i)
+            .into_iter()
+            .enumerate()
+        {
+            let x = if k == 0 { mx } else { mx + INDENT };
+            text.push((x, y, line, bold));
+            y += LINE;
+        }
+        y += 6.0;
+    }
+    y += LINE;
+    for line in [
+        "grey: first contact; blue: flush, the CM's foot at the end of the straight section; \
+         violet: flush at the tail's end (the dot), the edge tangent to the tail there;"
+            .to_string(),
+        "orange: turned about the fence's end (tip or tail end) by the exit bound; red wedge: \
+         the exit window, the directions the held edge may leave the fence's end in."
+            .to_string(),
+        format!(
+            "Exact replay and belt simulation: {} passes, {} failures.",
+            design.verification.simulation.passes, design.verification.simulation.failures
+        ),
+    ] {
+        text.push((mx, y, line, false));
+        y += LINE;
+    }
+    let longest = text
+        .iter()
+        .map(|(x, _, l, _)| x + CHAR_WIDTH * l.chars().count() as f64)
+        .fold(0.0, f64::max);
     let (pw, ph) = (
-        mx + (y1 - y0) * scale + mx + 40.0,
-        my + w * scale + 24.0 + 32.0 * design.fences.len() as f64 + 40.0,
+        (mx + (y1 - y0) * scale + mx + 40.0).max(longest + mx),
+        y + 24.0,
     );
-    let _ = (width, height);
+    let units = escape(&design.units);
+    let mut s = String::new();
     let _ = writeln!(
         s,
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {pw:.1} {ph:.1}" width="{pw:.0}" height="{ph:.0}" font-family="sans-serif" font-size="11">"#
@@ -46,14 +96,13 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
         s,
         r#"<rect width="{pw:.1}" height="{ph:.1}" fill="white"/>"#
     );
+    let tailed = design.fences.iter().filter(|f| f.tail.is_some()).count();
     let _ = writeln!(
         s,
-        r#"<text x="{mx}" y="20" font-size="14">{} on a belt {} {u} wide: {} fences, belt {:.1} {u}; motion →</text>"#,
+        r#"<text x="{mx}" y="20" font-size="14">{} on a belt {} {units} wide: {n_fences} fences ({tailed} tailed), belt {:.1} {units}; motion →</text>"#,
         escape(&design.part),
         design.belt_width,
-        design.fences.len(),
         design.belt_length,
-        u = escape(&design.units)
     );
     // Belt and rails.
     let (a0, b0) = map(Vec2::new(0.0, y0));
@@ -86,19 +135,20 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
         e0.0 + 4.0,
         e1.1 + 12.0
     );
-    let hull = part.hull();
-    let poly = |s: &mut String, cm: Vec2, th: f64, color: &str, op: f64| {
-        let pts: Vec<String> = hull
-            .iter()
-            .map(|h| {
-                let (x, y) = map(cm + rotate(*h, th));
+    let points = |pts: &[Vec2]| -> String {
+        pts.iter()
+            .map(|p| {
+                let (x, y) = map(*p);
                 format!("{x:.2},{y:.2}")
             })
-            .collect();
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let poly = |s: &mut String, pose: &Pose, color: &str, op: f64| {
         let _ = writeln!(
             s,
             r#"<polygon points="{}" fill="{color}" fill-opacity="{op}" stroke="{color}" stroke-width="1"/>"#,
-            pts.join(" ")
+            points(&pose.hull(part))
         );
     };
     let f = crate::mechanics::push::push_function(part, tol);
@@ -116,28 +166,16 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
         .map(|_| 0.5 * (design.entry.0 + design.entry.1))
         .collect();
     let mut thetas = entries.clone();
-    for (i, fence) in design.fences.iter().enumerate() {
-        let b = fence.angle_deg.to_radians();
-        let (sb, cb) = b.sin_cos();
-        let (anchor, t, n) = match fence.side {
-            Side::Left => (
-                Vec2::new(0.0, fence.position),
-                Vec2::new(sb, cb),
-                Vec2::new(cb, -sb),
-            ),
-            Side::Right => (
-                Vec2::new(w, fence.position),
-                Vec2::new(-sb, cb),
-                Vec2::new(-cb, -sb),
-            ),
-        };
-        let tip = anchor + t * fence.length;
-        let (p, q) = (map(anchor), map(tip));
+    for (i, (fence, outline)) in design.fences.iter().zip(&outlines).enumerate() {
+        // The straight section and the tail, one stroke.
+        let mut stroke = vec![outline.anchor, outline.tip];
+        stroke.extend(outline.tail.iter().skip(1));
         let _ = writeln!(
             s,
-            r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#000" stroke-width="3"/>"##,
-            p.0, p.1, q.0, q.1
+            r##"<polyline points="{}" fill="none" stroke="#000" stroke-width="3" stroke-linejoin="round"/>"##,
+            points(&stroke)
         );
+        let q = map(outline.tip);
         let _ = writeln!(
             s,
             r#"<text x="{:.2}" y="{:.2}" font-size="13" font-weight="bold">{}</text>"#,
@@ -149,76 +187,191 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
             },
             i + 1
         );
-        // The windows of one period (the others are congruent).
-        let per = design.period_deg;
-        let one: Vec<&(f64, f64)> = fence
-            .exit_window_deg
-            .iter()
-            .filter(|w| w.0 < per - 1e-9)
-            .collect();
-        let windows: Vec<String> = one
-            .iter()
-            .map(|w| format!("{:.1}°..{:.1}°", w.0, w.1))
-            .collect();
-        let line0 = my + w * scale + 24.0 + 32.0 * i as f64;
-        let _ = writeln!(
-            s,
-            r#"<text x="{mx}" y="{line0:.2}">fence {}: {} rail, {:.2}° to the motion, at {:.1} {u} along the belt, length {:.1} {u}, aligned within {:.1} {u} of belt travel</text>"#,
-            i + 1,
-            fence.side.name(),
-            fence.angle_deg,
-            fence.position,
-            fence.length,
-            fence.guaranteed_distance,
-            u = escape(&design.units)
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.2}" y="{:.2}">{}leaves the tip at θ in {}{}</text>"#,
-            mx + 14.0,
-            line0 + 14.0,
-            fence
-                .margin_deg
-                .map(|m| format!("the windows entering it keep {m:.2}° from its breakpoints; "))
-                .unwrap_or_default(),
-            escape(&windows.join(", ")),
-            if per < 360.0 - 1e-9 {
-                format!(" (modulo the part's period {per:.1}°)")
-            } else {
-                String::new()
-            }
-        );
         let phi = fence.push_angle_deg.to_radians();
+        let n = crate::render::fence_pose::part_normal(fence.side, fence.angle_deg.to_radians());
+        let hull = part.hull();
         for (k, th) in thetas.iter_mut().enumerate() {
             // First contact from x = xs[k].
-            let heights: Vec<f64> = hull.iter().map(|h| n.dot(&rotate(*h, *th))).collect();
-            let mh = heights.iter().copied().fold(f64::INFINITY, f64::min);
+            let mh = hull
+                .iter()
+                .map(|h| n.dot(&crate::math::rotate(*h, *th)))
+                .fold(f64::INFINITY, f64::min);
             let cx = xs[k];
-            let y = anchor.y + (-mh - n.x * (cx - anchor.x)) / n.y;
-            poly(&mut s, Vec2::new(cx, y), *th, "#888", 0.15);
-            // Flush, the CM's foot at the tip.
+            let a = outline.anchor;
+            let y = a.y + (-mh - n.x * (cx - a.x)) / n.y;
+            poly(
+                &mut s,
+                &Pose {
+                    cm: Vec2::new(cx, y),
+                    theta: *th,
+                },
+                "#888",
+                0.15,
+            );
             let psi = angle::normalize(phi + std::f64::consts::PI - *th);
             let Some(r) = f.eval(psi, tol.angle) else {
                 continue;
             };
-            let flush = angle::normalize(phi + std::f64::consts::PI - r);
-            let rho = part.radius_function().eval(r);
-            let cm_flush = tip + n * rho;
-            poly(&mut s, cm_flush, flush, "#1f5fbf", 0.25);
-            let turn = fence.exit_turn_bound_deg.to_radians() * fence.side.exit_sense();
-            let cm_out = tip + rotate(cm_flush - tip, turn);
-            poly(&mut s, cm_out, flush + turn, "#e08000", 0.2);
-            *th = flush;
-            xs[k] = tip.x;
+            let poses = FencePoses::new(part, fence, outline, r);
+            poly(&mut s, &poses.flush, "#1f5fbf", 0.25);
+            if let Some(p) = &poses.flush_at_end {
+                poly(&mut s, p, "#7b3fc4", 0.25);
+            }
+            poly(&mut s, &poses.leaving, "#e08000", 0.2);
+            *th = poses.exit_theta();
+            xs[k] = outline.end.x;
+        }
+        exit_wedge(&mut s, design, fence, outline, &map);
+        // The tail's end, over the parts.
+        if outline.tailed() {
+            let e = map(outline.end);
+            let _ = writeln!(
+                s,
+                r##"<circle cx="{:.2}" cy="{:.2}" r="4" fill="#000" stroke="white" stroke-width="1"/>"##,
+                e.0, e.1
+            );
         }
     }
-    let _ = writeln!(
-        s,
-        r##"<text x="{mx}" y="{:.2}">grey: first contact; blue: flush, CM's foot at the tip; orange: turned by the exit bound. Exact replay and belt simulation: {} passes, {} failures.</text>"##,
-        ph - 20.0,
-        design.verification.simulation.passes,
-        design.verification.simulation.failures
-    );
+    for (x, y, line, bold) in &text {
+        let _ = writeln!(
+            s,
+            r#"<text x="{x:.2}" y="{y:.2}"{}>{}</text>"#,
+            if *bold { r#" font-weight="bold""# } else { "" },
+            escape(line)
+        );
+    }
     s.push_str("</svg>\n");
     s
 }
+
+/// The exit window's wedge at the end of `fence`, with its width.
+fn exit_wedge(
+    s: &mut String,
+    design: &FenceDesign,
+    fence: &Fence,
+    outline: &Outline,
+    map: &impl Fn(Vec2) -> (f64, f64),
+) {
+    let Some(width) = fence.exit_window_deg.first().map(|w| w.1 - w.0) else {
+        return;
+    };
+    let pts = wedge(
+        fence.side,
+        outline.end,
+        outline.end_angle,
+        design.angle_tolerance_deg.to_radians(),
+        width.to_radians(),
+        design.part_diameter,
+    );
+    let text: Vec<String> = pts
+        .iter()
+        .map(|p| {
+            let (x, y) = map(*p);
+            format!("{x:.2},{y:.2}")
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        r##"<polygon points="{}" fill="#d02020" fill-opacity="0.35" stroke="#d02020" stroke-width="1"/>"##,
+        text.join(" ")
+    );
+    let mid = pts[1 + (pts.len() - 1) / 2];
+    let far = outline.end + (mid - outline.end) * 1.15;
+    let (x, y) = map(far);
+    let _ = writeln!(
+        s,
+        r##"<text x="{x:.2}" y="{:.2}" fill="#d02020" stroke="white" stroke-width="3" paint-order="stroke">{width:.1}°</text>"##,
+        y + 4.0
+    );
+}
+
+/// The lines under the belt describing fence `i` (drawn as `outline`), with whether each
+/// is bold.
+fn fence_lines(
+    design: &FenceDesign,
+    fence: &Fence,
+    outline: &Outline,
+    i: usize,
+) -> Vec<(String, bool)> {
+    let u = &design.units;
+    let mut out = Vec::new();
+    out.push((
+        format!(
+            "fence {}: {} rail, {:.2}° to the motion, at {:.1} {u} along the belt, {} {:.1} {u}, \
+             aligned within {:.1} {u} of belt travel",
+            i + 1,
+            fence.side.name(),
+            fence.angle_deg,
+            fence.position,
+            if outline.tailed() {
+                "straight section"
+            } else {
+                "length"
+            },
+            fence.length,
+            fence.guaranteed_distance,
+        ),
+        false,
+    ));
+    let (end, shape) = match &fence.tail {
+        Some(t) => (
+            "tail's end",
+            format!(
+                "tailed: a curved tail {:.1} {u} long, {:.1} {u} across and {:.1} {u} along the \
+                 belt, ending at {:.2}° to the motion; the part leaves its end turning by less \
+                 than {:.2}°",
+                t.length, t.across, t.along, t.end_angle_deg, fence.exit_turn_bound_deg
+            ),
+        ),
+        None => (
+            "tip",
+            format!(
+                "straight: the part leaves the tip turning by less than {:.2}°",
+                fence.exit_turn_bound_deg
+            ),
+        ),
+    };
+    out.push((shape, false));
+    // The windows of one period (the others are congruent).
+    let per = design.period_deg;
+    let windows: Vec<String> = fence
+        .exit_window_deg
+        .iter()
+        .filter(|w| w.0 < per - 1e-9)
+        .map(|w| format!("{:.1}°..{:.1}°", w.0, w.1))
+        .collect();
+    let modulo = if per < 360.0 - 1e-9 {
+        format!(" (modulo the part's period {per:.1}°)")
+    } else {
+        String::new()
+    };
+    out.push((
+        format!(
+            "{}leaves the {end} at θ in {}{modulo}",
+            fence
+                .margin_deg
+                .map(|m| format!("the windows entering it keep {m:.2}° from its breakpoints; "))
+                .unwrap_or_default(),
+            windows.join(", "),
+        ),
+        false,
+    ));
+    if i + 1 == design.fences.len() {
+        let finals: Vec<String> = design
+            .final_orientations_deg
+            .iter()
+            .map(|t| format!("{t:.2}°"))
+            .collect();
+        out.push((
+            format!(
+                "the part leaves the design in a window {:.2}° wide: within {:.2}° of {}",
+                design.final_window_deg,
+                0.5 * design.final_window_deg,
+                finals.join(" or "),
+            ),
+            true,
+        ));
+    }
+    out
+}
+

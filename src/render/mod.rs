@@ -2,6 +2,7 @@
 
 pub mod align;
 mod escape;
+mod fence_pose;
 pub mod fences;
 pub mod grasp;
 pub mod locus;
