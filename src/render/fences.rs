@@ -375,3 +375,227 @@ fn fence_lines(
     out
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::action::robust::PartTolerances;
+    use crate::fences::sim::SimEvidence;
+    use crate::fences::tail::{design_tail, TailSpec, TAIL_PIECES};
+    use crate::fences::{design, straight_end, Belt, DesignOptions, FenceEvidence};
+    use crate::testing::rect;
+
+    /// Panics unless `svg` is one `<svg>` element whose tags all close, in order, with
+    /// quoted attributes, no stray `<` or `&` in text, and no number in an attribute that
+    /// is NaN or infinite.
+    fn assert_well_formed(svg: &str) {
+        let mut open: Vec<&str> = Vec::new();
+        let mut rest = svg;
+        let mut roots = 0;
+        while let Some(i) = rest.find('<') {
+            let text = &rest[..i];
+            for (k, _) in text.match_indices('&') {
+                let ent = &text[k..];
+                assert!(
+                    ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"]
+                        .iter()
+                        .any(|e| ent.starts_with(e)),
+                    "a bare & in {text:?}"
+                );
+            }
+            assert!(
+                !open.is_empty() || text.trim().is_empty(),
+                "text outside the root"
+            );
+            let j = rest[i..].find('>').expect("an unclosed tag") + i;
+            let tag = &rest[i + 1..j];
+            assert!(!tag.contains('<'), "a '<' inside the tag {tag:?}");
+            assert_eq!(
+                tag.matches('"').count() % 2,
+                0,
+                "unbalanced quotes in {tag:?}"
+            );
+            for value in tag.split('"').skip(1).step_by(2) {
+                for token in value.split(|c: char| c.is_whitespace() || c == ',') {
+                    if let Ok(x) = token.parse::<f64>() {
+                        assert!(x.is_finite(), "{token} in {tag:?}");
+                    }
+                }
+            }
+            if let Some(name) = tag.strip_prefix('/') {
+                assert_eq!(open.pop(), Some(name.trim()), "mismatched </{name}>");
+            } else {
+                let name = tag
+                    .split(|c: char| c.is_whitespace() || c == '/')
+                    .next()
+                    .unwrap();
+                assert!(!name.is_empty(), "an empty tag name");
+                if open.is_empty() {
+                    roots += 1;
+                    assert_eq!(name, "svg");
+                }
+                if !tag.ends_with('/') {
+                    open.push(name);
+                }
+            }
+            rest = &rest[j + 1..];
+        }
+        assert!(open.is_empty(), "unclosed: {open:?}");
+        assert!(rest.trim().is_empty());
+        assert_eq!(roots, 1);
+    }
+
+    #[test]
+    fn the_checker_accepts_well_formed_svg_and_refuses_the_rest() {
+        assert_well_formed(r#"<svg a="1"><g><text x="2">a &amp; b</text></g><rect/></svg>"#);
+        for bad in [
+            "<svg><g></svg>",
+            "<svg></g>",
+            r#"<svg><rect x="NaN"/></svg>"#,
+            r#"<svg><polygon points="1,inf"/></svg>"#,
+            "<svg><text>a & b</text></svg>",
+            "<svg/><svg/>",
+        ] {
+            let caught = std::panic::catch_unwind(|| assert_well_formed(bad)).is_err();
+            assert!(caught, "{bad}");
+        }
+    }
+
+    /// The point lists of the elements `<tag points="...">` of `svg`.
+    fn point_lists(svg: &str, tag: &str) -> Vec<Vec<(f64, f64)>> {
+        let head = format!("<{tag} points=\"");
+        svg.match_indices(&head)
+            .map(|(i, _)| {
+                let body = &svg[i + head.len()..];
+                let body = &body[..body.find('"').unwrap()];
+                body.split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// A two-fence design for `rect` built by hand: a tailed left fence (its tail from
+    /// [`design_tail`]) and a straight right one, with windows as the replay states them.
+    fn hand_built() -> (Part, FenceDesign) {
+        let part = rect();
+        let tol = Tolerances::default();
+        let (beta, end, eps) = (32.5f64, 1.0f64, 0.5f64);
+        let pt = PartTolerances::default_for(&part);
+        let spec = TailSpec {
+            beta: beta.to_radians(),
+            end: end.to_radians(),
+            angle_tolerance: eps.to_radians(),
+            part_tolerances: pt,
+            pieces: TAIL_PIECES,
+        };
+        let shape = design_tail(&part, &[0, 1, 2, 3], Side::Left, &spec, &tol).unwrap();
+        let fence = |side: Side, beta: f64, position: f64, length: f64| Fence {
+            side,
+            angle_deg: beta,
+            push_angle_deg: side.push_angle(beta.to_radians()).to_degrees(),
+            position,
+            length,
+            guaranteed_distance: 250.0,
+            exit_turn_bound_deg: beta,
+            exit_window_deg: Vec::new(),
+            margin_deg: None,
+            tail: None,
+        };
+        let width = 800.0;
+        let mut first = fence(Side::Left, beta, 0.0, 900.0);
+        first.tail = Some(shape.to_tail(straight_end(&first, width)));
+        first.exit_turn_bound_deg = end;
+        first.exit_window_deg = vec![(88.5, 90.0), (178.5, 180.0), (268.5, 270.0), (358.5, 360.0)];
+        let (_, along) = shape.extent();
+        let mut second = fence(Side::Right, 60.0, 900.0 + along + 200.0, 400.0);
+        second.exit_window_deg = vec![(30.0, 90.5), (210.0, 270.5)];
+        second.margin_deg = Some(5.0);
+        let belt_length = second.position + 400.0 * 0.5 + 60.0;
+        let d = FenceDesign {
+            kind: crate::action::kind::FileKind::Fences,
+            part: "rect <&>".into(),
+            geometry_hash: part.geometry_hash(),
+            units: "mm".into(),
+            belt_width: width,
+            min_angle_deg: 5.0,
+            max_angle_deg: 60.0,
+            tail_end_deg: Some(end),
+            entry: (60.0, 400.0),
+            angle_tolerance_deg: eps,
+            cm_tolerance: pt.cm,
+            vertex_tolerance: pt.vertex,
+            angle_allowance_deg: 0.0,
+            symmetry_slack_deg: 0.0,
+            start_margin_deg: 1.0,
+            part_radius: part.radius(),
+            part_diameter: 2.0 * part.radius(),
+            fences: vec![first, second],
+            belt_length,
+            final_orientations_deg: vec![60.25, 240.25],
+            final_window_deg: 60.5,
+            period_deg: 180.0,
+            verification: FenceEvidence {
+                replay_verified: true,
+                classes_checked: 4,
+                min_margin_deg: Some(5.0),
+                simulation: SimEvidence::default(),
+            },
+        };
+        (part, d)
+    }
+
+    #[test]
+    fn a_tailed_and_a_straight_fence_are_drawn_and_described() {
+        let (part, d) = hand_built();
+        let svg = design_svg(&part, &d, &Tolerances::default());
+        assert_well_formed(&svg);
+        assert!(svg.contains("rect &lt;&amp;&gt;"));
+        // One stroke per fence: the tailed one through every sample of its tail.
+        let strokes = point_lists(&svg, "polyline");
+        assert_eq!(strokes.len(), 2);
+        assert_eq!(strokes[0].len(), 2 + TAIL_PIECES * 4);
+        assert_eq!(strokes[1].len(), 2);
+        // The tail's end is marked, where the stroke ends.
+        assert_eq!(svg.matches("<circle").count(), 1);
+        let last = strokes[0].last().unwrap();
+        assert!(svg.contains(&format!(r#"<circle cx="{:.2}" cy="{:.2}""#, last.0, last.1)));
+        // Both wedges, with their widths.
+        assert_eq!(svg.matches(r##"fill="#d02020" fill-opacity"##).count(), 2);
+        assert!(svg.contains(">1.5°</text>") && svg.contains(">60.5°</text>"));
+        assert!(svg.contains("tailed: a curved tail"));
+        assert!(svg.contains("ending at 1.00° to the motion"));
+        assert!(svg.contains("leaves the tail's end at θ in 88.5°..90.0°, 178.5°..180.0°"));
+        assert!(svg.contains("straight: the part leaves the tip turning by less than 60.00°"));
+        assert!(svg.contains(
+            "leaves the design in a window 60.50° wide: within 30.25° of 60.25° or 240.25°"
+        ));
+        // Flush at the straight end and at the tail's end, and leaving, for the tailed fence.
+        assert!(svg.contains(r##"fill="#7b3fc4""##));
+        for poly in point_lists(&svg, "polygon") {
+            assert!(poly.iter().all(|p| p.0.is_finite() && p.1.is_finite()));
+        }
+    }
+
+    #[test]
+    fn a_designed_design_draws() {
+        // The belt simulation is skipped: the picture does not depend on it.
+        let part = rect();
+        let opts = DesignOptions {
+            sim_passes: 0,
+            ..DesignOptions::default()
+        };
+        let d = design(&part, &Belt::new(800.0), &opts).unwrap();
+        let svg = design_svg(&part, &d, &opts.tolerances);
+        assert_well_formed(&svg);
+        let tailed = d.fences.iter().filter(|f| f.tail.is_some()).count();
+        assert_eq!(svg.matches("<circle").count(), tailed);
+        assert_eq!(svg.matches("<polyline").count(), d.fences.len());
+        assert!(svg.contains(&format!(
+            "leaves the design in a window {:.2}° wide",
+            d.final_window_deg
+        )));
+    }
+}
