@@ -99,9 +99,10 @@ pub fn design_svg(part: &Part, design: &FenceDesign, tol: &Tolerances) -> String
     let tailed = design.fences.iter().filter(|f| f.tail.is_some()).count();
     let _ = writeln!(
         s,
-        r#"<text x="{mx}" y="20" font-size="14">{} on a belt {} {units} wide: {n_fences} fences ({tailed} tailed), belt {:.1} {units}; motion →</text>"#,
+        r#"<text x="{mx}" y="20" font-size="14">{} on a belt {} {units} wide: {n_fences} fence{} ({tailed} tailed), belt {:.1} {units}; motion →</text>"#,
         escape(&design.part),
         design.belt_width,
+        if n_fences == 1 { "" } else { "s" },
         design.belt_length,
     );
     // Belt and rails.
