@@ -1,10 +1,13 @@
 //! The planner's "fewest fences" checked by brute force: every sequence of one or two
-//! alternating fences on the planner's angle grid is replayed here with the exit windows
-//! (widened by the angle tolerance at the flush end, kept more than the angle tolerance
-//! plus the part tolerances' allowance from every breakpoint, the tip releasing the part),
-//! on the push function, with no planner or library replay code. A part the planner designs
-//! with `n` fences has no shorter sequence; a part it refuses, or designs with more than
-//! two, has no sequence of one or two.
+//! tailed fences, on either rail, at angles on a 0.25° grid, is replayed here with the exit
+//! windows (the part leaves the tail's end flush at the tail's end angle and turns by less
+//! than it; widened by the angle tolerance at the flush end, kept more than the angle
+//! tolerance plus the part tolerances' allowance from every breakpoint, the tail's end
+//! releasing the part, a tail existing for the edges held), on the push function, with no
+//! planner or library replay code. The planner searches the critical angles exactly, so a
+//! part it designs with `n` fences has no shorter sequence on the grid, and its design is
+//! one of the brute force's own sequences when `n ≤ 2`; a part it refuses has no sequence
+//! of one or two.
 
 use std::f64::consts::PI;
 
@@ -12,9 +15,9 @@ use proptest::prelude::*;
 use pushplan::action::robust::PartTolerances;
 use pushplan::action::PlanKind;
 use pushplan::angle;
+use pushplan::fences::tail::{design_tail, TailSpec, TAIL_PIECES};
 use pushplan::fences::{
     design, diameter, edge_of_normal, releases_cleanly, Belt, DesignOptions, FenceError, Side,
-    ANGLE_STEP_DEG,
 };
 use pushplan::geometry::Part;
 use pushplan::mechanics::push::push_function;
@@ -30,6 +33,11 @@ struct Check<'a> {
     need: f64,
     release_margin: f64,
     betas: Vec<f64>,
+    gamma: f64,
+    spec: TailSpec,
+    /// Whether a tail exists for a rail and a set of edges (it does not depend on the
+    /// fence's angle).
+    tails: std::cell::RefCell<std::collections::HashMap<(Side, Vec<usize>), bool>>,
 }
 
 impl<'a> Check<'a> {
@@ -38,7 +46,7 @@ impl<'a> Check<'a> {
         let opts = DesignOptions::default();
         let lambda = PlanKind::Push.angle_allowance(part, &PartTolerances::default_for(part));
         let eps = opts.angle_tolerance;
-        let step = ANGLE_STEP_DEG.to_radians();
+        let step = 0.25f64.to_radians();
         let mut betas = Vec::new();
         let mut b = belt.min_angle;
         while b <= belt.max_angle + 1e-12 {
@@ -55,6 +63,15 @@ impl<'a> Check<'a> {
             need: eps + lambda,
             release_margin: tol.angle + lambda,
             betas,
+            gamma: opts.tail_end,
+            spec: TailSpec {
+                beta: belt.max_angle,
+                end: opts.tail_end,
+                angle_tolerance: eps,
+                part_tolerances: PartTolerances::default_for(part),
+                pieces: TAIL_PIECES,
+            },
+            tails: Default::default(),
         }
     }
 
@@ -85,26 +102,64 @@ impl<'a> Check<'a> {
                 }
             }
         }
+        // Flush at the tail's end: the edge at `γ` to the belt's motion.
+        let at_end = match side {
+            Side::Left => 3.0 * PI - self.gamma,
+            Side::Right => 2.0 * PI + self.gamma,
+        };
+        let _ = phi;
         let mut thetas = Vec::new();
+        let mut edges = Vec::new();
         for r in results {
             let e = edge_of_normal(self.part, angle::normalize(r), 1e-6)?;
-            if !releases_cleanly(self.part, e, side, beta + self.eps, self.release_margin) {
+            if !releases_cleanly(
+                self.part,
+                e,
+                side,
+                self.gamma + self.eps,
+                self.release_margin,
+            ) {
                 return None;
             }
-            thetas.push(phi + PI - r);
+            edges.push(e);
+            thetas.push(at_end - r);
         }
-        Some(thetas)
+        edges.sort_unstable();
+        edges.dedup();
+        let tail = *self
+            .tails
+            .borrow_mut()
+            .entry((side, edges.clone()))
+            .or_insert_with(|| {
+                design_tail(self.part, &edges, side, &self.spec, &Tolerances::default()).is_ok()
+            });
+        tail.then_some(thetas)
     }
 
-    /// The exit windows of flush orientations `thetas` after a fence `(side, beta)`.
-    fn windows(&self, side: Side, beta: f64, thetas: &[f64]) -> Vec<(f64, f64)> {
+    /// The exit windows of flush orientations `thetas` (at the tail's end) after a fence on
+    /// `side`.
+    fn windows(&self, side: Side, thetas: &[f64]) -> Vec<(f64, f64)> {
         thetas
             .iter()
             .map(|&t| match side {
-                Side::Left => (t - self.eps, t + beta),
-                Side::Right => (t - beta, t + self.eps),
+                Side::Left => (t - self.eps, t + self.gamma),
+                Side::Right => (t - self.gamma, t + self.eps),
             })
             .collect()
+    }
+
+    /// Whether the sequence `fences` (rail, angle) leaves the part in one orientation.
+    fn orients(&self, fences: &[(Side, f64)]) -> bool {
+        let mut windows: Option<Vec<(f64, f64)>> = None;
+        let mut thetas = Vec::new();
+        for &(side, beta) in fences {
+            let Some(t) = self.fence(side, beta, windows.as_deref()) else {
+                return false;
+            };
+            windows = Some(self.windows(side, &t));
+            thetas = t;
+        }
+        !thetas.is_empty() && self.one(&thetas)
     }
 
     /// Whether the flush orientations are one modulo the period.
@@ -130,12 +185,14 @@ impl<'a> Check<'a> {
                 if two {
                     continue;
                 }
-                let w1 = self.windows(side, b1, &t1);
-                for &b2 in &self.betas {
-                    if let Some(t2) = self.fence(side.other(), b2, Some(&w1)) {
-                        if self.one(&t2) {
-                            two = true;
-                            break;
+                let w1 = self.windows(side, &t1);
+                'second: for side2 in [Side::Left, Side::Right] {
+                    for &b2 in &self.betas {
+                        if let Some(t2) = self.fence(side2, b2, Some(&w1)) {
+                            if self.one(&t2) {
+                                two = true;
+                                break 'second;
+                            }
                         }
                     }
                 }
@@ -146,17 +203,42 @@ impl<'a> Check<'a> {
 }
 
 fn agrees(p: &Part, belt: &Belt) -> Result<(), TestCaseError> {
+    // The belt simulation is checked elsewhere (`fences_sim`); here the search.
     let quick = DesignOptions {
-        sim_passes: 20,
+        sim_passes: 0,
         ..DesignOptions::default()
     };
-    let brute = Check::new(p, belt).fewest();
+    let check = Check::new(p, belt);
+    let brute = check.fewest();
     match design(p, belt, &quick) {
         Ok(d) => {
             let n = d.fences.len();
-            match brute {
-                Some(b) => prop_assert_eq!(n, b, "planner {} fences, brute force {}", n, b),
-                None => prop_assert!(n > 2, "planner {} fences, brute force none of 1 or 2", n),
+            if let Some(b) = brute {
+                prop_assert!(n <= b, "planner {} fences, brute force {}", n, b);
+            }
+            if n <= 2 {
+                // The planner's design is one of the brute force's sequences (its fences
+                // all tailed here: a straight fence's wider window only fits where the
+                // tailed one does).
+                let seq: Vec<(Side, f64)> = d
+                    .fences
+                    .iter()
+                    .map(|f| (f.side, f.angle_deg.to_radians()))
+                    .collect();
+                prop_assert!(
+                    check.orients(&seq),
+                    "the planner's {:?} does not orient the part in the brute force's replay",
+                    seq
+                );
+                // The grid may miss a class narrower than its step, never a shorter design.
+                prop_assert!(
+                    brute.is_none_or(|b| b == n),
+                    "planner {} fences, brute force {:?}",
+                    n,
+                    brute
+                );
+            } else {
+                prop_assert!(brute.is_none(), "planner {} fences, brute force {:?}", n, brute);
             }
         }
         Err(FenceError::Infeasible { reason }) => {
@@ -191,7 +273,8 @@ fn the_parts_library_agrees_with_brute_force() {
         "offset-cm-plate.ron",
     ] {
         let p = pushplan::io::load_part_with(part_file(name), &tol).unwrap();
-        let belt = Belt::new(12.0 * diameter(&p));
+        // A belt wide enough that its geometry never refuses a sequence.
+        let belt = Belt::new(200.0 * diameter(&p));
         agrees(&p, &belt).unwrap_or_else(|e| panic!("{name}: {e}"));
         checked += 1;
     }
@@ -215,7 +298,7 @@ proptest! {
         let tol = Tolerances::default();
         let v: Vec<Vec2> = v.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
         if let Ok(p) = Part::new("random", "mm", v, None, &tol) {
-            agrees(&p, &Belt::new(12.0 * diameter(&p)))?;
+            agrees(&p, &Belt::new(200.0 * diameter(&p)))?;
         }
     }
 
@@ -223,6 +306,6 @@ proptest! {
     fn random_rectangles_agree_with_brute_force(ratio in 1.05f64..4.0, turn in 0.0f64..std::f64::consts::TAU) {
         let tol = Tolerances::default();
         let p = Part::new("rect", "mm", rect(ratio, turn), None, &tol).unwrap();
-        agrees(&p, &Belt::new(12.0 * diameter(&p)))?;
+        agrees(&p, &Belt::new(200.0 * diameter(&p)))?;
     }
 }
