@@ -295,7 +295,7 @@ pub(crate) const DIVISION_FLOOR: f64 = 1e-300;
 pub(crate) const SUPPORT_RIM_INSET: f64 = 1e-3;
 
 /// The exit simulator's tip meets the edge's line only when the edge's normal has more than
-/// this component along the tip's motion.
+/// this component along the tip's motion (the tail simulator's tail likewise).
 pub(crate) const EXIT_MEET_DENOMINATOR: f64 = 1e-15;
 
 /// An edge whose normal has less than this component along the belt's motion is parallel
@@ -303,18 +303,29 @@ pub(crate) const EXIT_MEET_DENOMINATOR: f64 = 1e-15;
 pub(crate) const EXIT_PARALLEL_EDGE: f64 = 1e-9;
 
 /// A torque about the CM below this many length tolerances times the part's size counts as
-/// zero at the exit (the contact at the CM's foot).
+/// zero at the exit and on a tail (the contact at the CM's foot).
 pub(crate) const EXIT_TORQUE_FACTOR: f64 = 1e-3;
 
 /// Part sizes by which the exit simulator nudges the contact off the CM's foot.
 pub(crate) const EXIT_FOOT_NUDGE: f64 = 1e-9;
 
-/// Smallest rotation step (radians) of the exit simulator before it gives up halving.
+/// Smallest rotation step (radians) of the exit and tail simulators before they give up
+/// halving.
 pub(crate) const EXIT_MIN_STEP: f64 = 1e-12;
 
 /// Relative width (of the step) at which the exit simulator's bisection for the release
-/// stops.
+/// stops (the tail simulator's for the contact at the trailing end likewise).
 pub(crate) const EXIT_BISECTION_RELATIVE: f64 = 1e-15;
+
+/// Iterations of the secant search for the backward-Euler step of the tail simulator
+/// ([`crate::fences::sim::tail`]) before the step is halved instead: 60, far more than the
+/// few a smooth residual needs.
+pub(crate) const TAIL_IMPLICIT_ITERATIONS: usize = 60;
+
+/// Relative change of the lever (times the lever) at which the tail simulator asks the COR
+/// solver again when it fails at a lever (a dipod whose COR lies on its own line stalls
+/// Newton): `1e-6`, far below the simulation's resolution.
+pub(crate) const TAIL_COR_NUDGE: f64 = 1e-6;
 
 /// Relative tolerance with which the check of a design file compares a stated field with
 /// its recomputed value (lengths scaled by the part's radius, angles by a degree).

@@ -102,6 +102,7 @@ mod failure;
 mod pass;
 mod run;
 mod steps;
+pub mod tail;
 mod world;
 
 pub use evidence::{SimEvidence, DEFAULT_PASSES};
