@@ -565,3 +565,6 @@ pub fn exit_after_tail(
         tol,
     )
 }
+
+#[cfg(test)]
+mod tests;
