@@ -26,6 +26,7 @@ mod fences_designs;
 mod fences_exit;
 mod fences_optimal;
 mod fences_sim;
+mod fences_tail;
 mod fences_tolerance;
 mod fuzz_bodies;
 mod grasp_props;
