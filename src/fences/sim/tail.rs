@@ -47,12 +47,13 @@
 //!
 //! # Step sizes
 //!
-//! At most `max_step` radians of turn per step. At [`super::EXIT_STEP`] (1/800 rad) the
-//! largest lever ratio is low by up to about `1.5 · 10⁻³` against 1/12,800 rad on the
-//! shortest edges (a gear tooth top, `e = 0.6` at `a = 23`: 0.9935 against 0.9948; first
-//! order in the step) and by `10⁻⁴` on the rectangle (unit test
-//! `halving_the_step_changes_the_lever_ratio_little`). A simulation takes about a thousand
-//! steps (`β = 40°` to 1°), a few COR solutions each.
+//! At most `max_step` radians of turn per step. The method is first order: at
+//! [`super::EXIT_STEP`] (1/800 rad) the largest lever ratio is low by up to about
+//! `1.5 · 10⁻³` against 1/12,800 rad on the shortest edges (a gear tooth top, `e = 0.6` at
+//! `a = 23`, a diametral dipod: 0.9935 against 0.9948); halving the step changes it (and
+//! `k_end / e`) by at most `4 · 10⁻⁴` on the rectangle's edges and `9 · 10⁻⁴` on the
+//! 24-gon's (unit test `halving_the_step_changes_the_lever_ratio_little`). A simulation
+//! takes about a thousand steps (`β = 40°` to 1°), a few COR solutions each.
 
 use crate::fences::exit::{simulate_exit, ExitSim};
 use crate::fences::tail::TailShape;
