@@ -7,26 +7,33 @@
 //! As the tip exit ([`crate::fences::exit::simulate_exit_observed`]), in the belt frame:
 //! the tail (the [`TailShape`], from its start point, the end of the fence's straight
 //! section) moves along `−y`. The part starts flush on hull edge `edge` at the tail's start
-//! angle `β` with the CM's foot `F` exactly at the start point (lever `k = 0`). At each step
-//! the contact is the tail's point whose tangent angle equals the edge's angle `γ` to the
-//! belt's motion ([`TailShape::point_at`], clamped to the tail's angles: at `γ ≥ β` the
-//! junction with the straight section, at `γ` below the end angle the tail's end point).
-//! The part turns by a small angle about the energy-minimizing COR of the support for that
-//! contact ([`crate::mechanics::cor::cor_from`]) in the sense of the contact force's torque
-//! about the CM (either sense), then the tail advances along `−y` until it touches the edge
-//! line again, at its point of the edge's new angle (geometry only: no lever-arm or drift
-//! formula). A contact through the CM (at `F`, where the COR is at infinity) translates the
-//! part along the force instead; so does a step that would carry the contact back past `F`.
-//! Steps are halved when the tail would have to move back.
+//! angle `β` with the CM's foot `F` exactly at the start point (lever `k = 0`). The contact
+//! is the tail's point whose tangent angle equals the edge's angle `γ` to the belt's motion
+//! ([`TailShape::point_at`], clamped to the tail's angles: at `γ ≥ β` the junction with the
+//! straight section, below the end angle the tail's end point). Each step turns the part
+//! by a small angle about the energy-minimizing COR of the support
+//! ([`crate::mechanics::cor::cor_from`]) in the sense of the contact force's torque about
+//! the CM (either sense: it reverses with the contact ahead of `F`), then advances the tail
+//! along `−y` until it touches the edge's line again, at its point of the edge's new angle
+//! (geometry only: no lever-arm or drift formula). With the contact through the CM (at `F`,
+//! where the COR is at infinity) the part translates along the force instead, the contact
+//! sliding towards `A`; so it does when a step would carry the contact back past `F`.
+//!
+//! The COR is that of the contact where the step ends (backward Euler, solved for by the
+//! secant method): where the COR is far (small `k`, short edges `e ≪ a`, small `γ`) the
+//! lever relaxes so fast that an explicit step (the COR where the step starts, as the exit
+//! takes it) oscillates unless its turn is about `10⁻⁵` rad. Steps are halved while the tail
+//! would move back or the contact would move along the edge by more than `4 max_step e`,
+//! and end at every piece's end (where the lever peaks: the radius steps up there as `γ`
+//! falls).
 //!
 //! It stops when
 //!
 //! * the contact reaches the edge's trailing end `A` (`k ≥ e = |FA|`, bisected to the turn
 //!   at which it is at `A`): the part pivots on its corner and leaves the edge
 //!   ([`TailSim::lost`]);
-//! * the edge's angle reaches the tail's end angle (the last step is cut to reach it
-//!   exactly): the part is flush at the end angle with the contact at the tail's end point,
-//!   `k_end` behind `F`.
+//! * the edge's angle reaches the tail's end angle: the part is flush at the end angle with
+//!   the contact at the tail's end point, `k_end` behind `F`.
 //!
 //! # Continuing with the tip exit
 //!
@@ -34,20 +41,22 @@
 //! (the tail's end point) at [`TailSim::exit_start`] `= k_end / e` of the way from `F` to
 //! `A`. [`crate::fences::exit::simulate_exit`] with `beta` = the end angle and that `start`
 //! starts from the same orientation and the same CM relative to the tip as the tail
-//! simulation ends with ([`TailSim::orientation`], [`TailSim::cm_from_end`]; to rounding,
-//! unit test `the_exit_starts_where_the_tail_ends`); [`exit_after_tail`] makes that call.
+//! simulation ends with ([`TailSim::orientation`], [`TailSim::cm_from_end`]: to 10⁻⁹ part
+//! radii and 10⁻¹² rad, unit test `the_exit_starts_where_the_tail_ends`);
+//! [`exit_after_tail`] makes that call.
 //!
 //! # Step sizes
 //!
-//! At most `max_step` radians of turn per step, and at most `4 · max_step` part radii of CM
-//! motion (as the exit). At [`super::EXIT_STEP`] (1/800 rad) the largest lever ratio agrees
-//! with the one at half the step to about `10⁻³` (unit test
-//! `halving_the_step_changes_the_lever_ratio_little`).
+//! At most `max_step` radians of turn per step. The method is first order: at
+//! [`super::EXIT_STEP`] (1/800 rad) the largest lever ratio is low by up to about
+//! `1.5 · 10⁻³` against 1/12,800 rad on the shortest edges (a gear tooth top, `e = 0.6` at
+//! `a = 23`, a diametral dipod: 0.9935 against 0.9948); halving the step changes it (and
+//! `k_end / e`) by at most `4 · 10⁻⁴` on the rectangle's edges and `9 · 10⁻⁴` on the
+//! 24-gon's (unit test `halving_the_step_changes_the_lever_ratio_little`). A simulation
+//! takes about a thousand steps (`β = 40°` to 1°), a few COR solutions each.
 
-use crate::angle;
 use crate::fences::exit::{simulate_exit, ExitSim};
 use crate::fences::tail::TailShape;
-use crate::geometry::hull::edge_normal;
 use crate::math::{rotate, Vec2};
 use crate::mechanics::cor::cor_from;
 use crate::mechanics::error::MechanicsError;
@@ -55,8 +64,12 @@ use crate::mechanics::support::Support;
 use crate::tol::Tolerances;
 use crate::tol::{
     EXIT_BISECTION_RELATIVE, EXIT_MEET_DENOMINATOR, EXIT_MIN_STEP, EXIT_TORQUE_FACTOR,
-    TAIL_IMPLICIT_ITERATIONS,
+    TAIL_COR_NUDGE, TAIL_IMPLICIT_ITERATIONS,
 };
+
+mod geometry;
+
+use geometry::{Curve, EdgeGeometry};
 
 /// Most steps of one tail simulation before it gives up.
 const STEP_BUDGET: usize = 400_000;
@@ -86,61 +99,6 @@ pub struct TailSim {
     pub steps: usize,
 }
 
-/// The lever geometry of the flush edge, part frame (about the CM).
-#[derive(Debug, Clone, Copy)]
-struct EdgeGeometry {
-    /// The edge's first vertex (a point of its line).
-    p0: Vec2,
-    /// The edge's outward normal (angle, unit vector).
-    nu: f64,
-    nu_v: Vec2,
-    /// The CM's foot `F`.
-    foot: Vec2,
-    /// The unit vector from `F` to the trailing end `A`.
-    dir: Vec2,
-    /// `e = |FA|`.
-    e: f64,
-    /// The edge's direction angle (from its first vertex to its second).
-    alpha: f64,
-}
-
-impl EdgeGeometry {
-    fn new(hull: &[Vec2], edge: usize, left: bool) -> Result<Self, MechanicsError> {
-        let m = hull.len();
-        if m < 3 || edge >= m {
-            return Err(MechanicsError::InvalidParameter {
-                name: "edge",
-                requirement: "a hull edge index",
-                value: edge as f64,
-            });
-        }
-        let (p0, p1) = (hull[edge], hull[(edge + 1) % m]);
-        let nu = edge_normal(hull, edge);
-        let nu_v = angle::unit(nu);
-        let foot = nu_v * nu_v.dot(&p0);
-        let a_pt = if left { p1 } else { p0 };
-        let fa = a_pt - foot;
-        let e = fa.norm();
-        if !(e > 0.0 && (p1 - p0).dot(&(foot - p0)) > 0.0 && (p0 - p1).dot(&(foot - p1)) > 0.0) {
-            return Err(MechanicsError::InvalidParameter {
-                name: "edge",
-                requirement: "a stable edge (the CM's foot strictly inside it)",
-                value: edge as f64,
-            });
-        }
-        let d = p1 - p0;
-        Ok(Self {
-            p0,
-            nu,
-            nu_v,
-            foot,
-            dir: fa / e,
-            e,
-            alpha: d.y.atan2(d.x),
-        })
-    }
-}
-
 /// A pose in the belt frame: the CM, the orientation, the tail's start point, the travel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Pose {
@@ -153,6 +111,7 @@ struct Pose {
 /// One simulation's fixed data.
 struct Run<'a> {
     shape: &'a TailShape,
+    curve: Curve<'a>,
     support: &'a Support,
     tol: &'a Tolerances,
     g: EdgeGeometry,
@@ -199,6 +158,7 @@ impl<'a> Run<'a> {
         };
         Ok(Self {
             shape,
+            curve: Curve::new(shape),
             support,
             tol,
             g,
@@ -225,7 +185,7 @@ impl<'a> Run<'a> {
 
     /// The contact: the tail's point of the edge's angle.
     fn contact(&self, q: &Pose) -> Vec2 {
-        self.shape.point_at(q.s, self.gamma(q.th))
+        q.s + self.curve.at(self.gamma(q.th))
     }
 
     /// The lever `k`: the contact's distance from `F` towards `A`.
@@ -238,8 +198,24 @@ impl<'a> Run<'a> {
         if k.abs() <= self.tol.length * self.scale * EXIT_TORQUE_FACTOR {
             return Ok(None);
         }
-        let c_b = self.g.foot + self.g.dir * k;
-        Ok(cor_from(self.support, c_b, self.g.alpha, start, self.tol)?.cor)
+        // Warm-started from the last COR; a far one can lead Newton astray, then from the CM;
+        // a dipod whose COR lies on its own line stalls Newton (every support point
+        // collinear with the iterate), then at a lever changed by a relative
+        // `TAIL_COR_NUDGE`.
+        let solve = |k: f64, start| {
+            cor_from(
+                self.support,
+                self.g.foot + self.g.dir * k,
+                self.g.alpha,
+                start,
+                self.tol,
+            )
+        };
+        let sol = solve(k, start)
+            .or_else(|_| solve(k, None))
+            .or_else(|_| solve(k * (1.0 + TAIL_COR_NUDGE), None))
+            .or_else(|_| solve(k * (1.0 - TAIL_COR_NUDGE), None));
+        Ok(sol?.cor)
     }
 
     /// The pose after turning by `dth` (counter-clockwise) about `r_w` (belt frame) and
@@ -253,7 +229,7 @@ impl<'a> Run<'a> {
         if denom.abs() <= EXIT_MEET_DENOMINATOR {
             return None;
         }
-        let c0 = self.shape.point_at(q.s, self.gamma(th1));
+        let c0 = q.s + self.curve.at(self.gamma(th1));
         let x = -n_w.dot(&(c0 - (p1 + rotate(self.g.p0, th1)))) / denom;
         Some(Pose {
             p: p1,
@@ -275,6 +251,9 @@ impl<'a> Run<'a> {
         }
     }
 }
+
+/// A turn's outcome: the pose, its lever and the COR turned about (part frame).
+type Turned = (Pose, f64, Vec2);
 
 /// What one step did.
 enum Step {
@@ -305,12 +284,22 @@ impl Run<'_> {
         }
         // The torque about the CM turns the part in the rail's sense behind `F`.
         let sense = self.sense * k0.signum();
-        let left_to_end = self.gamma(q.th) - self.shape.end_angle();
+        // The next piece's end below the edge's angle (a node within the angle tolerance
+        // counts as reached): a step ends there, where the lever peaks (the radius steps
+        // up at a node as `γ` falls).
+        let g0 = self.gamma(q.th);
+        let nodes = &self.shape.nodes;
+        let next = nodes
+            .partition_point(|&x| x > g0 - self.tol.angle)
+            .min(nodes.len() - 1);
+        let left_to_node = g0 - nodes[next];
         let mut step = max_step;
         while step >= EXIT_MIN_STEP {
-            // A turn in the rail's sense ends at the end angle exactly.
-            let at_end = sense == self.sense && step >= left_to_end;
-            let dth = sense * if at_end { left_to_end } else { step };
+            // A turn in the rail's sense ends at the next node exactly.
+            let at_node = sense == self.sense && step >= left_to_node;
+            let at_end = at_node && next == nodes.len() - 1;
+            let dth = sense * if at_node { left_to_node } else { step };
+            let tried = step;
             step *= 0.5;
             let Some((q1, k1, r)) = self.implicit(q, k0, dth, start)? else {
                 continue;
@@ -320,7 +309,7 @@ impl Run<'_> {
             }
             if k1 < 0.0 {
                 // Back past the foot: there the COR is at infinity; translate.
-                let dx = (2.0 * step * self.scale).min(dk_max);
+                let dx = (tried * self.scale).min(dk_max);
                 return Ok(Step::Moved(self.translate(q, dx), false));
             }
             *start = Some(r);
@@ -346,7 +335,7 @@ impl Run<'_> {
         k: f64,
         dth: f64,
         start: &Option<Vec2>,
-    ) -> Result<Option<(Pose, f64, Vec2)>, MechanicsError> {
+    ) -> Result<Option<Turned>, MechanicsError> {
         let Some(r) = self.cor_at(k, *start)? else {
             return Ok(None);
         };
@@ -360,17 +349,17 @@ impl Run<'_> {
     /// (the residual `k − K(k)`, `K` the lever a turn about the COR of `k` ends at, rises
     /// steeply where the COR is far: there the explicit step is unstable). `None` when no
     /// solution is found.
-    #[allow(clippy::type_complexity)]
     fn implicit(
         &self,
         q: &Pose,
         k0: f64,
         dth: f64,
         start: &Option<Vec2>,
-    ) -> Result<Option<(Pose, f64, Vec2)>, MechanicsError> {
+    ) -> Result<Option<Turned>, MechanicsError> {
         let floor = self.tol.length * self.scale * EXIT_TORQUE_FACTOR * 2.0;
-        let eps = self.tol.solver * self.scale;
-        let eval = |k: f64| -> Result<Option<(f64, (Pose, f64, Vec2))>, MechanicsError> {
+        // Well above the round-off of a lever on a long tail, well below any lever change.
+        let eps = self.tol.length * self.g.e;
+        let eval = |k: f64| -> Result<Option<(f64, Turned)>, MechanicsError> {
             Ok(self
                 .turned_about(q, k.max(floor), dth, start)?
                 .map(|t| (k.max(floor) - t.1, t)))
@@ -389,7 +378,7 @@ impl Run<'_> {
             return Ok(None);
         };
         for _ in 0..TAIL_IMPLICIT_ITERATIONS {
-            if fb.abs() <= eps {
+            if fb.abs() <= eps || (fa.signum() != fb.signum() && (b - a).abs() <= eps) {
                 return Ok(Some(tb));
             }
             let bracket = fa.signum() != fb.signum();
@@ -468,7 +457,7 @@ pub fn simulate_tail(
 }
 
 /// [`simulate_tail`], calling `observe(rotation, cm_from_start)` at the start and after
-/// every step: the part's rotation since the start (radians, counter-clockwise positive,
+/// every step (the last one at the tail's end, or where the contact reached `A`): the part's rotation since the start (radians, counter-clockwise positive,
 /// world; as [`crate::fences::exit::simulate_exit_observed`]) and the CM relative to the
 /// tail's start point (the end of the fence's straight section). The tail moves with that
 /// point in the belt frame and the world differs from the belt frame by a translation along
@@ -579,257 +568,4 @@ pub fn exit_after_tail(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::action::robust::PartTolerances;
-    use crate::fences::belt::Side;
-    use crate::fences::tail::{design_tail, edge_lever, TailSpec, TAIL_PIECES};
-    use crate::geometry::polygon::{test_part, Part};
-    use crate::mechanics::families::adversarial_supports;
-    use crate::mechanics::sample::chunk_rng;
-    use crate::mechanics::support::SupportSampler;
-    use crate::testing::{rect, square};
-
-    const STEP: f64 = 1.0 / 800.0;
-
-    fn cross(a: Vec2, b: Vec2) -> f64 {
-        a.x * b.y - a.y * b.x
-    }
-
-    fn zero() -> PartTolerances {
-        PartTolerances {
-            cm: 0.0,
-            vertex: 0.0,
-        }
-    }
-
-    fn spec(beta_deg: f64, pt: PartTolerances, eps: f64) -> TailSpec {
-        TailSpec {
-            beta: beta_deg.to_radians(),
-            end: 1f64.to_radians(),
-            angle_tolerance: eps,
-            part_tolerances: pt,
-            pieces: TAIL_PIECES,
-        }
-    }
-
-    /// The first point of `poly`'s boundary along the ray from the CM at angle `w`, moved
-    /// in by `inset` of its distance.
-    fn rim(poly: &[Vec2], w: f64, inset: f64) -> Option<Vec2> {
-        let u = angle::unit(w);
-        let n = poly.len();
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            let e = b - a;
-            let den = cross(u, e);
-            if den.abs() < 1e-15 {
-                continue;
-            }
-            let t = cross(a, e) / den;
-            let s = cross(a, u) / den;
-            if t > 0.0 && (0.0..=1.0).contains(&s) {
-                best = best.min(t);
-            }
-        }
-        best.is_finite().then(|| u * (best * (1.0 - inset)))
-    }
-
-    /// Nearly a dipod on the part's rim: a point on the rim along `w`, balanced about the
-    /// CM by two on the rim `spread` either side of the opposite direction.
-    fn rim_tripod(poly: &[Vec2], w: f64, spread: f64, tol: &Tolerances) -> Option<Support> {
-        let pi = std::f64::consts::PI;
-        let q = rim(poly, w, 1e-3)?;
-        let c1 = rim(poly, w + pi + spread, 1e-3)?;
-        let c2 = rim(poly, w + pi - spread, 1e-3)?;
-        // w1 c1 + w2 c2 = −q.
-        let det = cross(c1, c2);
-        let w1 = cross(-q, c2) / det;
-        let w2 = cross(c1, -q) / det;
-        if !(w1 > 0.0 && w2 > 0.0) {
-            return None;
-        }
-        Support::new(vec![q, c1, c2], vec![1.0, w1, w2], tol).ok()
-    }
-
-    fn triangle() -> Part {
-        let h = 30.0 * 3f64.sqrt() / 2.0;
-        test_part(
-            "triangle",
-            &[(0.0, 0.0), (30.0, 0.0), (15.0, h)],
-            &Tolerances::default(),
-        )
-    }
-
-    fn gon24() -> Part {
-        let v: Vec<(f64, f64)> = (0..24)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / 24.0;
-                (20.0 * a.cos(), 20.0 * a.sin())
-            })
-            .collect();
-        test_part("24-gon", &v, &Tolerances::default())
-    }
-
-    #[test]
-    fn explore() {
-        let tol = Tolerances::default();
-        for (name, p) in [
-            ("rect", rect()),
-            ("square", square()),
-            ("tri", triangle()),
-            ("24", gon24()),
-        ] {
-            let poly = p.vertices_about_cm();
-            let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
-            let mut rng = chunk_rng(3, 0);
-            let mut sups = vec![
-                sampler.tripod(&mut rng).unwrap(),
-                sampler.corner_k_point(&mut rng, 4).unwrap(),
-            ];
-            sups.extend(adversarial_supports(&poly, p.hull(), &tol));
-            for i in 0..36 {
-                if let Some(s) = rim_tripod(
-                    &poly,
-                    i as f64 * 10f64.to_radians(),
-                    2f64.to_radians(),
-                    &tol,
-                ) {
-                    sups.push(s);
-                }
-            }
-            for edge in 0..p.hull().len().min(2) {
-                for side in [Side::Left, Side::Right] {
-                    for beta in [20.0, 60.0] {
-                        let shape =
-                            design_tail(&p, &[edge], side, &spec(beta, zero(), 0.0), &tol).unwrap();
-                        let t0 = std::time::Instant::now();
-                        let mut worst: f64 = 0.0;
-                        let mut steps = 0;
-                        let mut lost = 0;
-                        for s in &sups {
-                            let r = match simulate_tail(p.hull(), s, edge, &shape, STEP, &tol) {
-                                Ok(r) => r,
-                                Err(e) => {
-                                    println!("  ERR {:?} {:?} {e:?}", s.points(), s.weights());
-                                    continue;
-                                }
-                            };
-                            worst = worst.max(r.max_lever_ratio);
-                            if r.steps > 6000 {
-                                println!(
-                                    "  slow: {:?} {:?} steps {} ratio {}",
-                                    s.points(),
-                                    s.weights(),
-                                    r.steps,
-                                    r.max_lever_ratio
-                                );
-                            }
-                            steps = steps.max(r.steps);
-                            lost += r.lost as usize;
-                        }
-                        let mut worst8: f64 = 0.0;
-                        let mut lost8 = 0;
-                        for s in &sups {
-                            let Ok(r) =
-                                simulate_tail(p.hull(), s, edge, &shape.scaled(0.8), STEP, &tol)
-                            else {
-                                continue;
-                            };
-                            worst8 = worst8.max(r.max_lever_ratio);
-                            lost8 += r.lost as usize;
-                        }
-                        println!("{name} e{edge} {side:?} b{beta}: n {} worst {worst:.4} lost {lost} steps {steps} | 0.8: worst {worst8:.4} lost {lost8}  {:?} e={:.2}",
-                            sups.len(), t0.elapsed(), edge_lever(&p, edge, side).unwrap().e);
-                    }
-                }
-            }
-        }
-    }
-}
-#[cfg(test)]
-mod debug {
-    use super::*;
-    use crate::action::robust::PartTolerances;
-    use crate::fences::belt::Side;
-    use crate::fences::tail::{design_tail, TailSpec, TAIL_PIECES};
-    use crate::mechanics::sample::chunk_rng;
-    use crate::mechanics::support::SupportSampler;
-    #[test]
-    fn dbg() {
-        let tol = Tolerances::default();
-        let p = crate::testing::rect();
-        let poly = p.vertices_about_cm();
-        let sampler = SupportSampler::polygon(&poly, &tol).unwrap();
-        let mut rng = chunk_rng(3, 0);
-        let _ = sampler.tripod(&mut rng).unwrap();
-        let sups = crate::mechanics::families::adversarial_supports(&poly, p.hull(), &tol);
-        for (i, s) in sups.iter().enumerate() {
-            let r = simulate_tail(
-                p.hull(),
-                s,
-                0,
-                &design_tail(
-                    &p,
-                    &[0],
-                    Side::Left,
-                    &TailSpec {
-                        beta: 20f64.to_radians(),
-                        end: 1f64.to_radians(),
-                        angle_tolerance: 0.0,
-                        part_tolerances: PartTolerances {
-                            cm: 0.0,
-                            vertex: 0.0,
-                        },
-                        pieces: TAIL_PIECES,
-                    },
-                    &tol,
-                )
-                .unwrap(),
-                1.0 / 800.0,
-                &tol,
-            )
-            .unwrap();
-            println!("sup {i} steps {} ratio {}", r.steps, r.max_lever_ratio);
-        }
-        let s = sups[1].clone();
-        let spec = TailSpec {
-            beta: 20f64.to_radians(),
-            end: 1f64.to_radians(),
-            angle_tolerance: 0.0,
-            part_tolerances: PartTolerances {
-                cm: 0.0,
-                vertex: 0.0,
-            },
-            pieces: TAIL_PIECES,
-        };
-        let shape = design_tail(&p, &[0], Side::Left, &spec, &tol).unwrap();
-        let run = Run::new(p.hull(), &s, 0, &shape, &tol).unwrap();
-        let mut q = run.start();
-        let mut st = None;
-        for n in 0..30000 {
-            let k0 = run.lever(&q);
-            match run.step(&q, &mut st, 1.0 / 800.0).unwrap() {
-                Step::Moved(q1, end) => {
-                    if n % 500 == 0 || n < 20 || (n > 1000 && n < 1030) {
-                        println!(
-                            "{n}: k {k0:.5} g {:.5} dth {:.3e} dx {:.4e} cor {:?}",
-                            run.gamma(q.th).to_degrees(),
-                            q1.th - q.th,
-                            q1.travel - q.travel,
-                            st.map(|r: Vec2| r.norm())
-                        );
-                    }
-                    q = q1;
-                    if end {
-                        println!("end {n}");
-                        break;
-                    }
-                }
-                Step::Lost(_) => {
-                    break;
-                }
-            }
-        }
-    }
-}
+mod tests;
