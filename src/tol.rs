@@ -283,6 +283,10 @@ pub(crate) const BELT_SIM_CROSSING_FACTOR: f64 = 1e3;
 /// the others uniform up to [`EXIT_START_FRACTION_MAX`].
 pub(crate) const EXIT_START_FRACTION_MIN: f64 = 1e-4;
 
+/// The smallest start fraction of the exit that continues a tail (the contact at or next to
+/// the CM's foot when the tail ends): far below the exit start gap allowed.
+pub(crate) const EXIT_START_AFTER_TAIL_MIN: f64 = 1e-12;
+
 /// The largest start fraction of a simulated exit ([`EXIT_START_FRACTION_MIN`]).
 pub(crate) const EXIT_START_FRACTION_MAX: f64 = 1e-2;
 

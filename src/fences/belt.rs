@@ -217,7 +217,7 @@ mod tests {
             Err(FenceError::InvalidBelt { field: "entry", .. })
         ));
         let mut b = Belt::new(100.0);
-        b.max_angle = 5f64.to_radians();
+        b.max_angle = 4f64.to_radians();
         assert!(matches!(
             b.validate(),
             Err(FenceError::InvalidBelt {

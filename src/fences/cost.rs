@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use crate::fences::belt::Side;
 use crate::fences::layout::{layout, Layout, PlannedFence};
 use crate::fences::part::releases_cleanly;
-use crate::fences::search::{exit_window, BeltGeometry, Ctx, Key, Move};
+use crate::fences::states::{exit_window, BeltGeometry, Ctx, Key, Move};
 use crate::mechanics::error::MechanicsError;
 
 /// A way into a state: the belt laid out so far and the fences, with the layout before

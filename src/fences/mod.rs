@@ -38,6 +38,7 @@ mod layout;
 mod options;
 mod part;
 mod planner;
+mod states;
 
 pub use belt::{
     Belt, Side, DEFAULT_MAX_ANGLE_DEG, DEFAULT_MIN_ANGLE_DEG, RAIL_CLEARANCE_DIAMETERS,

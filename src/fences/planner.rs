@@ -313,7 +313,7 @@ impl Planner<'_> {
             if let Some(n) = s.fewest {
                 return format!(
                     "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \
-                     (--min-angle {} --max-angle {}; it may need a wider belt)",
+                     (--fence-min-angle {} --fence-max-angle {}; it may need a wider belt)",
                     wider.min_angle.to_degrees(),
                     wider.max_angle.to_degrees(),
                     wider.min_angle.to_degrees(),

@@ -1,6 +1,8 @@
 //! Fence designs for the parts library and random parts: every design verifies by the
-//! exact replay and field by field, its angles and rails keep the limits, a belt too narrow
-//! is refused with the smallest width that works, a part already flush on entry passes.
+//! exact replay and field by field, its angles keep the limits, its last fence has a tail
+//! and its final window is at most the tail's end plus the angle tolerance wide, a belt too
+//! narrow is refused with the smallest width that works, a part already flush on entry
+//! passes.
 
 use std::f64::consts::PI;
 
@@ -25,10 +27,21 @@ fn quick() -> DesignOptions {
     }
 }
 
-/// Rails alternate, angles within the limits, push angles on their rails, lengths fit the
-/// belt with a tip gap of at least the part's diameter.
+/// Angles within the limits, push angles on their rails, lengths (tails included) fit the
+/// belt with a tip gap of at least the part's diameter, the last fence tailed and the final
+/// window at most the tail's end plus the angle tolerance wide.
 fn check_limits(d: &FenceDesign, belt: &Belt) {
-    for (i, f) in d.fences.iter().enumerate() {
+    let end = d.tail_end_deg.expect("a design with tails");
+    assert!(
+        d.fences.last().unwrap().tail.is_some(),
+        "the last fence has a tail"
+    );
+    assert!(
+        d.final_window_deg <= end + d.angle_tolerance_deg + 1e-9,
+        "final window {}° wider than the tail's end {end}° plus the angle tolerance",
+        d.final_window_deg
+    );
+    for f in &d.fences {
         let b = f.angle_deg.to_radians();
         assert!(b >= belt.min_angle - 1e-12 && b <= belt.max_angle + 1e-12);
         assert_eq!(
@@ -37,10 +50,8 @@ fn check_limits(d: &FenceDesign, belt: &Belt) {
                 .0,
             f.side
         );
-        if i > 0 {
-            assert_ne!(d.fences[i - 1].side, f.side, "rails alternate");
-        }
-        assert!(f.length * b.sin() + d.part_diameter <= belt.width * (1.0 + 1e-12));
+        let across = f.length * b.sin() + f.tail.as_ref().map_or(0.0, |t| t.across);
+        assert!(across + d.part_diameter <= belt.width * (1.0 + 1e-12));
         assert!(f.guaranteed_distance > 0.0);
     }
 }
@@ -49,28 +60,53 @@ fn check_limits(d: &FenceDesign, belt: &Belt) {
 fn designs_for_the_parts_library_verify() {
     let tol = Tolerances::default();
     let mut designed = 0;
+    // At a belt 12 part diameters wide with the defaults: these get designs; the others
+    // are refused with their reasons (the T-part for its angle range, the L-bracket for its
+    // knife edge, the blob for a near-straight corner at the tail's end, the trapezoid, the
+    // 3-4-5 triangle and the offset-CM plate for the belt's width).
     for name in [
         "rectangle.ron",
         "square.ron",
         "equilateral-triangle.ron",
-        "t-part.ron",
+        "gear-24.ron",
+        "five-sided.ron",
+        "hinge-plate.ron",
+    ] {
+        let p = load(name);
+        let belt = Belt::new(12.0 * diameter(&p));
+        let d = design(&p, &belt, &quick()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        check_limits(&d, &belt);
+        let m = verify_design(&p, &d, &tol);
+        assert!(m.is_empty(), "{name}: {m:?}");
+        designed += 1;
+    }
+    for (name, why) in [
+        ("t-part.ron", "with fence angles 2.0°..80.0° a sequence"),
+        ("l-bracket.ron", "knife edge"),
+        ("blob-1000.ron", "would catch the part"),
+        (
+            "trapezoid.ron",
+            "the smallest belt width that fits a design is",
+        ),
+        (
+            "right-triangle-345.ron",
+            "the smallest belt width that fits a design is",
+        ),
+        (
+            "offset-cm-plate.ron",
+            "the smallest belt width that fits a design is",
+        ),
     ] {
         let p = load(name);
         let belt = Belt::new(12.0 * diameter(&p));
         match design(&p, &belt, &quick()) {
-            Ok(d) => {
-                check_limits(&d, &belt);
-                let m = verify_design(&p, &d, &tol);
-                assert!(m.is_empty(), "{name}: {m:?}");
-                designed += 1;
-            }
             Err(FenceError::Infeasible { reason }) => {
-                assert!(reason.contains("exit window"), "{name}: {reason}");
+                assert!(reason.contains(why), "{name}: {reason}");
             }
-            Err(e) => panic!("{name}: {e}"),
+            other => panic!("{name}: {other:?}"),
         }
     }
-    assert!(designed >= 3);
+    assert_eq!(designed, 6);
 }
 
 /// Every committed design file reads back and verifies field by field (the simulation
@@ -186,13 +222,23 @@ fn a_part_already_flush_on_entry_passes() {
             "flush: no travel needed, got {}",
             b0.exact
         );
+        // The angle at which the part leaves a fence: its tail's end, or its tip.
+        let gamma = |fence: &pushplan::fences::Fence| {
+            fence
+                .tail
+                .as_ref()
+                .map_or(fence.angle_deg, |t| t.end_angle_deg)
+                .to_radians()
+        };
         for (i, fence) in d.fences.iter().enumerate() {
             let phi = fence.push_angle_deg.to_radians();
             if i > 0 {
                 let prev = &d.fences[i - 1];
-                let beta = prev.angle_deg.to_radians();
-                // Both ends of the exit window reach the same normal.
-                let ends = [theta, theta + prev.side.exit_sense() * beta];
+                // Flush where the part leaves it; both ends of the exit window reach the
+                // same normal.
+                let sense = prev.side.exit_sense();
+                let at_exit = theta + sense * (prev.angle_deg.to_radians() - gamma(prev));
+                let ends = [at_exit, at_exit + sense * gamma(prev)];
                 let r: Vec<f64> = ends
                     .iter()
                     .map(|t| f.eval(phi + PI - t, tol.angle).unwrap())
@@ -203,8 +249,14 @@ fn a_part_already_flush_on_entry_passes() {
                 theta = phi + PI - angle::normalize(s.result);
             }
         }
-        let dd = (theta - fin).rem_euclid(per);
-        assert!(dd.min(per - dd) < 1e-9);
+        // The final orientation is the middle of the last window.
+        let last = d.fences.last().unwrap();
+        let sense = last.side.exit_sense();
+        let eps = d.angle_tolerance_deg.to_radians();
+        let at_exit = theta + sense * (last.angle_deg.to_radians() - gamma(last));
+        let middle = at_exit + sense * 0.5 * (gamma(last) - eps);
+        let dd = (middle - fin).rem_euclid(per);
+        assert!(dd.min(per - dd) < 1e-9, "{middle} vs {fin}");
     }
 }
 
@@ -262,18 +314,22 @@ proptest! {
 /// none up to 2°..80° does.
 #[test]
 fn tight_angle_limits_are_refused_with_the_range_needed() {
-    let p = load("rectangle.ron");
-    let mut belt = Belt::new(800.0);
-    belt.min_angle = 15f64.to_radians();
-    belt.max_angle = 16f64.to_radians();
-    let err = design(&p, &belt, &quick()).unwrap_err().to_string();
-    assert!(err.contains("--min-angle 5 --max-angle 45"), "{err}");
+    let p = load("t-part.ron");
+    let err = design(&p, &Belt::new(800.0), &quick())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("--fence-min-angle 2 --fence-max-angle 80"),
+        "{err}"
+    );
     // And that range does give a design, on a belt wide enough.
-    let mut wider = Belt::new(2000.0);
-    wider.min_angle = 5f64.to_radians();
-    assert!(design(&p, &wider, &quick()).is_ok());
-    let t = load("t-part.ron");
-    let err = design(&t, &Belt::new(800.0), &quick())
+    let mut wider = Belt::new(3000.0);
+    wider.min_angle = 2f64.to_radians();
+    wider.max_angle = 80f64.to_radians();
+    let d = design(&p, &wider, &quick()).unwrap();
+    check_limits(&d, &wider);
+    let blob = load("blob-1000.ron");
+    let err = design(&blob, &Belt::new(800.0), &quick())
         .unwrap_err()
         .to_string();
     assert!(err.contains("no wider range"), "{err}");
@@ -331,13 +387,16 @@ proptest! {
 /// function.
 #[test]
 fn an_unorientable_part_is_refused_with_what_the_fences_can_do() {
-    let p = load("trapezoid.ron");
+    // The T-part rests on two opposite edges (normals 90° and 270°) that fences of 5°..60°
+    // cannot join: after a tailed fence the next one turns the part's normals by ±5°..60°
+    // or ±120°..175° (`docs/fences.md`, *What fences can orient*).
+    let p = load("t-part.ron");
     let err = design(&p, &Belt::new(2000.0), &quick()).unwrap_err();
     let FenceError::Infeasible { reason } = err else {
         panic!("{err}")
     };
     assert!(
-        reason.contains("fewest edges any sequence leaves the part on is"),
+        reason.contains("fewest edges any sequence leaves the part on is 2"),
         "{reason}"
     );
     assert!(reason.contains("states already reached"), "{reason}");

@@ -238,7 +238,12 @@ fn agrees(p: &Part, belt: &Belt) -> Result<(), TestCaseError> {
                     brute
                 );
             } else {
-                prop_assert!(brute.is_none(), "planner {} fences, brute force {:?}", n, brute);
+                prop_assert!(
+                    brute.is_none(),
+                    "planner {} fences, brute force {:?}",
+                    n,
+                    brute
+                );
             }
         }
         Err(FenceError::Infeasible { reason }) => {

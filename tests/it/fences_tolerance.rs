@@ -1,5 +1,6 @@
-//! A fence design holds for fences set up to its angle tolerance off, for every exit turn
-//! from none to the whole fence angle, and for parts whose CM lies anywhere within the CM
+//! A fence design holds for fences set up to its angle tolerance off (tails turned with
+//! them), for every exit turn from none to the whole angle the part leaves at (the tail's
+//! end angle, or the fence's), and for parts whose CM lies anywhere within the CM
 //! tolerance: replayed here from a fine grid of initial orientations on each moved part's
 //! own push function, not with the library's replay. A control shows the replay fails once
 //! a fence is set farther off than the design's margin allows.
@@ -33,7 +34,8 @@ fn moved(p: &Part, shift: Vec2) -> Part {
 }
 
 /// The resting normal after the whole design from `theta0`, with fence `i` set `errs[i]`
-/// (radians) off and turned by `turns[i]` (a fraction of its angle as set) at its tip;
+/// (radians) off (its tail turned with it) and the part turned by `turns[i]` (a fraction of
+/// the angle it leaves at, as set: the tail's end angle or the fence's) where it leaves;
 /// `None` when an orientation meets a breakpoint.
 fn run(f: &StepFunction, d: &FenceDesign, errs: &[f64], turns: &[f64], theta0: f64) -> Option<f64> {
     let tol = Tolerances::default();
@@ -47,7 +49,15 @@ fn run(f: &StepFunction, d: &FenceDesign, errs: &[f64], turns: &[f64], theta0: f
             return None;
         }
         r = f.eval(psi, tol.angle)?;
-        theta = phi + PI - r + fence.side.exit_sense() * turns[i] * beta;
+        let sense = fence.side.exit_sense();
+        theta = match &fence.tail {
+            // Flush at the tail's end, `γ + err` to the belt's motion, then the turn.
+            Some(t) => {
+                let gamma = t.end_angle_deg.to_radians() + errs[i];
+                phi + PI - r + sense * (beta - gamma) + sense * turns[i] * gamma
+            }
+            None => phi + PI - r + sense * turns[i] * beta,
+        };
     }
     Some(r)
 }
@@ -78,9 +88,18 @@ fn replay_moved(p: &Part, d: &FenceDesign, scale: f64) -> (usize, Option<String>
     let n = d.fences.len();
     let eps = scale * d.angle_tolerance_deg.to_radians();
     let last = d.fences.last().unwrap();
-    let nominal = angle::normalize(
-        last.push_angle_deg.to_radians() + PI - d.final_orientations_deg[0].to_radians(),
-    );
+    // The final orientation is the middle of the last window: back to flush on the last
+    // fence's straight section, then its normal.
+    let gamma = last
+        .tail
+        .as_ref()
+        .map_or(last.angle_deg, |t| t.end_angle_deg)
+        .to_radians();
+    let sense = last.side.exit_sense();
+    let flush = d.final_orientations_deg[0].to_radians()
+        - sense * (last.angle_deg.to_radians() - gamma)
+        - sense * 0.5 * (gamma - d.angle_tolerance_deg.to_radians());
+    let nominal = angle::normalize(last.push_angle_deg.to_radians() + PI - flush);
     let period = d.period_deg.to_radians();
     let c = d.cm_tolerance;
     let shifts = [

@@ -25,8 +25,8 @@ use crate::mechanics::support::{Support, SupportSampler};
 use crate::mechanics::StepOutcome;
 use crate::tol::Tolerances;
 use crate::tol::{
-    BELT_SIM_CROSSING_FACTOR, BELT_SIM_LENGTH, EXIT_START_FRACTION_MAX, EXIT_START_FRACTION_MIN,
-    EXIT_START_GAP, EXIT_TURN_SENSE_SLACK, FENCE_NORMAL_MATCH,
+    BELT_SIM_CROSSING_FACTOR, BELT_SIM_LENGTH, EXIT_START_AFTER_TAIL_MIN, EXIT_START_FRACTION_MAX,
+    EXIT_START_FRACTION_MIN, EXIT_START_GAP, EXIT_TURN_SENSE_SLACK, FENCE_NORMAL_MATCH,
 };
 
 pub(super) struct Pass {
@@ -277,7 +277,9 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 (
                     end,
                     shape.end_angle(),
-                    ts.exit_start.max(EXIT_START_FRACTION_MIN),
+                    // The exit from where the tail left the contact; the exit simulator
+                    // needs it strictly behind the foot.
+                    ts.exit_start.max(EXIT_START_AFTER_TAIL_MIN),
                     theta_end + ts.turn * fence.side.exit_sense(),
                 )
             }
