@@ -11,7 +11,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::action::kind::FileKind;
-use crate::fences::catalog::{catalog_belt, CATALOG_SHALLOW_MIN_ANGLE_DEG};
+use crate::fences::catalog::{
+    catalog_belt, CATALOG_SHALLOW_MIN_ANGLE_DEG, CATALOG_WIDE_MAX_ANGLE_DEG,
+};
 use crate::fences::file::{self, DesignFileError};
 use crate::fences::{design, diameter, Belt, DesignOptions, FenceDesign, FenceError};
 use crate::geometry::polygon::Part;
@@ -31,7 +33,7 @@ pub struct FenceJob {
     pub design: DesignOptions,
     /// The catalog's belt for each part instead ([`catalog_belt`]: its diameter times
     /// [`crate::fences::CATALOG_BELT_DIAMETERS`] wide), and, when that gives no design,
-    /// fences down to [`CATALOG_SHALLOW_MIN_ANGLE_DEG`].
+    /// fences of [`CATALOG_SHALLOW_MIN_ANGLE_DEG`]..[`CATALOG_WIDE_MAX_ANGLE_DEG`].
     pub catalog_belt: bool,
 }
 
@@ -41,7 +43,7 @@ pub enum DesignJobError {
     /// No design fits the belt (a normal outcome, like a part with no plan).
     #[error(
         "no fence design on a belt {width} wide{}: {reason}",
-        shallow_min_angle_deg.map_or_else(String::new, |d| format!(" (nor with fences down to {d}°)"))
+        shallow_min_angle_deg.map_or_else(String::new, |d| format!(" (nor with fences of {d}°..{CATALOG_WIDE_MAX_ANGLE_DEG}°)"))
     )]
     NoDesign {
         /// The belt's width.
@@ -130,6 +132,7 @@ impl FenceJob {
         }
         let shallow = Belt {
             min_angle: CATALOG_SHALLOW_MIN_ANGLE_DEG.to_radians(),
+            max_angle: CATALOG_WIDE_MAX_ANGLE_DEG.to_radians(),
             ..belt
         };
         match design(part, &shallow, &self.design) {

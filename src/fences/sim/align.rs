@@ -195,6 +195,7 @@ mod tests {
                     hull: p.hull(),
                     width: w,
                     lines: vec![line],
+                    tail_chords: Vec::new(),
                     eps: crate::tol::BELT_SIM_LENGTH * p.radius(),
                 };
                 let phi = side.push_angle(beta);

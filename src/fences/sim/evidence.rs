@@ -46,8 +46,8 @@ pub struct SimEvidence {
     /// alignment or flush beyond the fence's ends), `met again` (the part meets a fence
     /// after leaving its tip), `upstream` (the next fence would have to catch the part
     /// behind it), `exit` (the exit turn against the sense, beyond its bound, or the tip
-    /// catching the next edge), `orientation` (an edge or final orientation other than the
-    /// design's), `lane` (the part does not fit the lane), `solver` (a simulator error), or
+    /// catching the next edge), `tail` (the part lost its edge on a tail), `orientation` (an
+    /// edge or final orientation other than the design's), `lane` (the part does not fit the lane), `solver` (a simulator error), or
     /// `other`.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub failure_kinds: BTreeMap<String, (usize, String)>,

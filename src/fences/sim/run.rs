@@ -6,7 +6,7 @@ use crate::fences::design::FenceDesign;
 use crate::fences::sim::evidence::SimEvidence;
 use crate::fences::sim::pass::{one_pass, Ctx, Pass};
 use crate::fences::sim::steps::SimSteps;
-use crate::fences::sim::world::{line_of, Belt};
+use crate::fences::sim::world::{line_of, tail_chords_of, Belt};
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
@@ -74,6 +74,9 @@ pub fn simulate_design_with(
         width: design.belt_width,
         lines: (0..design.fences.len())
             .map(|i| line_of(design, i))
+            .collect(),
+        tail_chords: (0..design.fences.len())
+            .flat_map(|i| tail_chords_of(design, i))
             .collect(),
         eps: BELT_SIM_LENGTH * part.radius(),
     };
