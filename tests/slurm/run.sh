@@ -5,10 +5,10 @@
 # (apt-get; needs root), starts munged, slurmctld and slurmd with a generated
 # configuration (state, spool, logs and sockets in a temporary folder; ports on the
 # loopback), submits a 4-task array over a generated catalog of 1,000 parts and three of
-# parts/ (which have conveyor fence designs) with contrib/slurm/pushplan-batch.sbatch,
-# every plan kind and fences on a belt 960 wide, waits for it (sbatch --wait), merges the
-# shard reports with `pushplan report`, and checks them and the plan and fence design files
-# against a one-machine run of the same catalog. Stops the daemons it started, by their process ids, and removes
+# parts/ with contrib/slurm/pushplan-batch.sbatch, every plan kind, waits for it (sbatch
+# --wait), merges the shard reports with `pushplan report`, and checks them and the plan
+# files against a one-machine run of the same catalog; then designs the fences of the three
+# parts of parts/ on a belt 960 wide in a batch and verifies them. Stops the daemons it started, by their process ids, and removes
 # the temporary folder. Exits non-zero with a message on any failure; it never skips.
 #
 #   tests/slurm/run.sh            (run by .ci/run after cargo test)
@@ -125,7 +125,10 @@ done
 echo "== generating a catalog of 1000 parts, and three of parts/"
 "$root/target/release/examples/catalog" "$tmp/catalog" 1000 42 8 64 >/dev/null
 cp parts/square.ron parts/equilateral-triangle.ron parts/rectangle.ron "$tmp/catalog/"
-belt=(--belt-width 960)
+# Fence designs with tails cost seconds a part (a tail per state, a simulation that follows
+# it), so the array plans the plan kinds only; the fence designs of parts/ run in a batch
+# of their own below, on the same belt as before.
+belt=()
 
 echo "== sbatch --wait --array=0-3"
 t0=$(date +%s)
@@ -155,11 +158,17 @@ diff <(grep -E "$rows" "$tmp/merged.txt") <(grep -E "$rows" "$tmp/one.txt") \
 diff -r -q -x 'report*.json' "$tmp/out" "$tmp/one" || fail "plan files differ between the cluster and one machine"
 n=$(find "$tmp/out" -name '*.ron' | wc -l)
 [ "$n" -gt 1500 ] || fail "only $n plan files"
-nf=$(find "$tmp/out" -name '*.fences.ron' | wc -l)
+echo "== fence designs of three parts of parts/ in a batch (belt 960 wide)"
+mkdir -p "$tmp/fence-parts"
+cp parts/square.ron parts/equilateral-triangle.ron parts/rectangle.ron "$tmp/fence-parts/"
+"$pushplan" batch "$tmp/fence-parts" -o "$tmp/fences" --json --kinds fences --belt-width 960 >/dev/null \
+    || fail "the fence batch failed"
+"$pushplan" report "$tmp/fences" >"$tmp/fences.txt" || { cat "$tmp/fences.txt" >&2; fail "the fence report is not clean"; }
+nf=$(find "$tmp/fences" -name '*.fences.ron' | wc -l)
 [ "$nf" -ge 1 ] || fail "no fence design written"
-grep -q "^fence designs: $nf designed" "$tmp/merged.txt" || { cat "$tmp/merged.txt" >&2; fail "the merged report does not count the $nf fence designs"; }
-for f in "$tmp"/out/*.fences.ron; do
+grep -q "^fence designs: $nf designed" "$tmp/fences.txt" || { cat "$tmp/fences.txt" >&2; fail "the fence report does not count the $nf fence designs"; }
+for f in "$tmp"/fences/*.fences.ron; do
     stem=$(basename "$f" .fences.ron)
-    "$pushplan" verify "$f" --part "$tmp/catalog/$stem.ron" >/dev/null || fail "$f does not verify"
+    "$pushplan" verify "$f" --part "$tmp/fence-parts/$stem.ron" >/dev/null || fail "$f does not verify"
 done
 echo "slurm test passed: 1003 parts, $n plans ($nf fence designs) over 4 array tasks, identical to one machine"
