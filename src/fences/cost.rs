@@ -169,18 +169,9 @@ pub(super) fn cheapest(
                         else {
                             return;
                         };
-                        let mut fences = w.fences.clone();
-                        fences.push(pf.clone());
-                        let mut keys = w.keys.clone();
-                        keys.push(layers[l][i].clone());
                         offer(
                             &mut next[i],
-                            Way {
-                                layout,
-                                before_last: w.layout,
-                                fences,
-                                keys,
-                            },
+                            w.then(pf.clone(), layers[l][i].clone(), layout),
                         );
                     };
                     for w in &ways[*pred] {
@@ -218,19 +209,7 @@ pub(super) fn cheapest(
                                 else {
                                     continue;
                                 };
-                                let mut fences = w.fences.clone();
-                                fences.push(pf);
-                                let mut keys = w.keys.clone();
-                                keys.push(key.clone());
-                                offer(
-                                    &mut next[i],
-                                    Way {
-                                        layout,
-                                        before_last: w.layout,
-                                        fences,
-                                        keys,
-                                    },
-                                );
+                                offer(&mut next[i], w.then(pf, key.clone(), layout));
                             }
                         }
                     }
@@ -265,6 +244,22 @@ pub(super) fn cheapest(
         misfits.push((w.fences, reason));
     }
     Ok((None, misfits))
+}
+
+impl Way {
+    /// This way followed by fence `pf` into state `key`, laid out as `layout`.
+    fn then(&self, pf: PlannedFence, key: Key, layout: Layout) -> Way {
+        let mut fences = self.fences.clone();
+        fences.push(pf);
+        let mut keys = self.keys.clone();
+        keys.push(key);
+        Way {
+            layout,
+            before_last: self.layout,
+            fences,
+            keys,
+        }
+    }
 }
 
 /// Adds `w` to a state's set of ways unless one there is at least as good in belt so far
