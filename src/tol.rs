@@ -243,6 +243,10 @@ pub(crate) const LANE_FIT_RELATIVE: f64 = 1e-12;
 /// rounded value still covers it.
 pub(crate) const FENCE_LENGTH_QUANTUM: f64 = 1e-9;
 
+/// Relative difference above which a fence's tail end angle counts as later than the
+/// design's tail end (a tail that ends early, `fences::replay::replay_tail`).
+pub(crate) const TAIL_END_MATCH_RELATIVE: f64 = 1e-9;
+
 /// Radians within which a resting normal or an orientation matches the push function's
 /// or a hull edge's (the search's, the replay's and the belt simulation's matches, on top
 /// of a near-symmetric part's slack).

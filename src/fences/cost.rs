@@ -7,6 +7,7 @@ use crate::fences::belt::Side;
 use crate::fences::layout::{layout, Layout, PlannedFence};
 use crate::fences::part::releases_cleanly;
 use crate::fences::states::{exit_window, BeltGeometry, Ctx, Key, Move};
+use crate::fences::tail::TailShape;
 use crate::mechanics::error::MechanicsError;
 
 /// A way into a state: the belt laid out so far and the fences, with the layout before
@@ -28,6 +29,7 @@ pub(super) fn cheapest(
     moves: &[Vec<Vec<Move>>],
     goals: &[usize],
     belt: BeltGeometry,
+    want_misfits: bool,
 ) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
     let last = layers.len() - 1;
     // States that lead to a goal, layer by layer backwards.
@@ -80,29 +82,49 @@ pub(super) fn cheapest(
         .map(|l| l.iter().cloned().enumerate().map(|(i, k)| (k, i)).collect())
         .collect();
     let margin = ctx.tol.angle + ctx.p.allowance;
-    // The straight version of a way's last fence, when the part leaves its tip cleanly:
-    // the windows it hands on.
-    let straight_windows = |w: &Way| -> Option<Vec<(f64, f64)>> {
-        let f = w.fences.last()?;
-        let key = w.keys.last()?;
-        let clean = key.results.iter().all(|&c| {
-            ctx.edge_of[c as usize].is_some_and(|e| {
-                releases_cleanly(ctx.part, e, f.side, f.beta + ctx.p.angle_tolerance, margin)
-            })
-        });
-        clean.then(|| {
-            key.results
-                .iter()
-                .map(|&c| {
-                    exit_window(
-                        f.side,
-                        f.beta,
-                        ctx.results[c as usize],
-                        ctx.p.angle_tolerance,
-                    )
+    // The early-ended versions of a way's last fence (module docs of `search`, *Cost*):
+    // straight (its tail dropped) and its tail cut at [`EARLY_TAIL_ENDS`] angles between the
+    // tail's end and the fence's, when the part leaves that end cleanly: the shape and the
+    // windows each hands on.
+    let early_variants = |w: &Way| -> Vec<(Option<TailShape>, Vec<(f64, f64)>)> {
+        let (Some(f), Some(key)) = (w.fences.last(), w.keys.last()) else {
+            return Vec::new();
+        };
+        let Some(tail) = &f.tail else {
+            return Vec::new();
+        };
+        let end = tail.end_angle();
+        let mut ends: Vec<(f64, Option<TailShape>)> = vec![(f.beta, None)];
+        for k in 1..=EARLY_TAIL_ENDS {
+            let gamma = end * (f.beta / end).powf(k as f64 / (EARLY_TAIL_ENDS + 1) as f64);
+            if let Some(t) = tail.truncate(gamma) {
+                ends.push((gamma, Some(t)));
+            }
+        }
+        ends.into_iter()
+            .filter(|(gamma, _)| {
+                key.results.iter().all(|&c| {
+                    ctx.edge_of[c as usize].is_some_and(|e| {
+                        releases_cleanly(ctx.part, e, f.side, gamma + ctx.p.angle_tolerance, margin)
+                    })
                 })
-                .collect()
-        })
+            })
+            .map(|(gamma, t)| {
+                let windows = key
+                    .results
+                    .iter()
+                    .map(|&c| {
+                        exit_window(
+                            f.side,
+                            gamma,
+                            ctx.results[c as usize],
+                            ctx.p.angle_tolerance,
+                        )
+                    })
+                    .collect();
+                (t, windows)
+            })
+            .collect()
     };
     // Forward: the best ways into each useful state (the Pareto set of belt so far and the
     // lane the next fence must catch), fitting the belt (`check`) or not (for the
@@ -134,29 +156,30 @@ pub(super) fn cheapest(
         }
         for l in 1..=last {
             let mut next: Vec<Vec<Way>> = vec![Vec::new(); layers[l].len()];
-            // The straight variant of each way of the layer before, once.
+            // The early-ended variants of each way of the layer before, once.
             let straight: Vec<Vec<(Way, Vec<(f64, f64)>)>> = ways
                 .iter()
                 .map(|set| {
                     set.iter()
-                        .filter_map(|w| {
-                            let windows = straight_windows(w)?;
-                            let mut fences = w.fences.clone();
-                            let f = fences.last_mut()?;
-                            f.tail = None;
-                            let (layout, _) = w
-                                .before_last
-                                .place(l - 1, f, belt.width, belt.a, belt.d, check)
-                                .ok()?;
-                            Some((
-                                Way {
-                                    layout,
-                                    before_last: w.before_last,
-                                    fences,
-                                    keys: w.keys.clone(),
-                                },
-                                windows,
-                            ))
+                        .flat_map(|w| {
+                            early_variants(w).into_iter().filter_map(|(tail, windows)| {
+                                let mut fences = w.fences.clone();
+                                let f = fences.last_mut()?;
+                                f.tail = tail;
+                                let (layout, _) = w
+                                    .before_last
+                                    .place(l - 1, f, belt.width, belt.a, belt.d, check)
+                                    .ok()?;
+                                Some((
+                                    Way {
+                                        layout,
+                                        before_last: w.before_last,
+                                        fences,
+                                        keys: w.keys.clone(),
+                                    },
+                                    windows,
+                                ))
+                            })
                         })
                         .collect()
                 })
@@ -179,7 +202,7 @@ pub(super) fn cheapest(
                     }
                 }
             }
-            // The straight variants, at the classes of angles their wider windows allow.
+            // The early-ended variants, at the classes of angles their wider windows allow.
             for (p, set) in straight.iter().enumerate() {
                 for (w, windows) in set {
                     for side2 in [Side::Left, Side::Right] {
@@ -231,6 +254,9 @@ pub(super) fn cheapest(
         return Ok((Some(w.fences), Vec::new()));
     }
     let mut misfits = Vec::new();
+    if !want_misfits {
+        return Ok((None, misfits));
+    }
     for side in [Side::Left, Side::Right] {
         let Some(w) = best_of(&forward(false, Some(side))?) else {
             continue;
@@ -266,17 +292,44 @@ impl Way {
 /// and in the lane it hands on (`x` range the next fence must catch), dropping those `w`
 /// beats; at most [`WAYS_PER_STATE`] kept, the shortest.
 fn offer(set: &mut Vec<Way>, w: Way) {
-    let dominates = |a: &Layout, b: &Layout| a.next_y <= b.next_y && a.xh <= b.xh && a.xl >= b.xl;
-    if set.iter().any(|b| dominates(&b.layout, &w.layout)) {
+    let le = |a: &Layout, b: &Layout| a.next_y <= b.next_y && a.xh <= b.xh && a.xl >= b.xl;
+    // `a` is as good as `b` for every way on: its layout, and the layout before its last
+    // fence with the same last fence (which the next move may end early).
+    let dominates = |a: &Way, b: &Way| {
+        le(&a.layout, &b.layout)
+            && (le(&a.before_last, &b.before_last)
+                && a.fences.last().map(|f| (f.side, f.beta.to_bits()))
+                    == b.fences.last().map(|f| (f.side, f.beta.to_bits()))
+                || b.fences.last().is_none_or(|f| f.tail.is_none()))
+    };
+    if set.iter().any(|b| dominates(b, &w)) {
         return;
     }
-    set.retain(|b| !dominates(&w.layout, &b.layout));
+    set.retain(|b| !dominates(&w, b));
     set.push(w);
     if set.len() > WAYS_PER_STATE {
-        set.sort_by(|x, y| x.layout.next_y.total_cmp(&y.layout.next_y));
-        set.truncate(WAYS_PER_STATE);
+        // Keep the shortest, the one that hands on the lowest lane (best for a next fence
+        // on the left rail) and the highest (the right rail), in turn.
+        let mut keep: Vec<Way> = Vec::with_capacity(WAYS_PER_STATE);
+        let mut rest = std::mem::take(set);
+        let keys: [fn(&Layout) -> f64; 3] = [|l| l.next_y, |l| l.xh, |l| -l.xl];
+        let mut k = 0;
+        while keep.len() < WAYS_PER_STATE && !rest.is_empty() {
+            let key = keys[k % 3];
+            let i = (0..rest.len())
+                .min_by(|&i, &j| key(&rest[i].layout).total_cmp(&key(&rest[j].layout)))
+                .expect("not empty");
+            keep.push(rest.swap_remove(i));
+            k += 1;
+        }
+        *set = keep;
     }
 }
 
+/// How many angles between a tail's end and its fence's angle the cost pass tries as an
+/// early end of a fence before the last (geometric steps; the fence's angle itself is the
+/// straight variant).
+const EARLY_TAIL_ENDS: usize = 3;
+
 /// How many ways into each state the layout keeps (module docs, *Cost*).
-const WAYS_PER_STATE: usize = 6;
+const WAYS_PER_STATE: usize = 12;

@@ -48,7 +48,7 @@ pub use design::{Fence, FenceDesign, FenceEvidence};
 pub use error::FenceError;
 pub use exit::exit_turn_bound;
 pub use layout::{layout, length_needed, Layout, LayoutError, PlannedFence};
-pub use options::{DesignOptions, MAX_FENCES, MAX_STATES};
+pub use options::{DesignOptions, FIT_EXTRA_FENCES, MAX_FENCES, MAX_STATES};
 pub use part::{diameter, edge_of_normal, release_limit, releases_cleanly};
 pub use planner::{design, straight_end};
 pub use tail::{Tail, DEFAULT_TAIL_END_DEG};

@@ -11,6 +11,10 @@ use crate::tol::{DEFAULT_ANGLE_TOLERANCE, DEFAULT_START_MARGIN};
 /// The most fences the planner tries before it gives up.
 pub const MAX_FENCES: usize = 12;
 
+/// How many more fences than the fewest that orient the part the planner tries when no
+/// design of the fewest fits the belt (`docs/fence-design.md`, *Planner*).
+pub const FIT_EXTRA_FENCES: usize = 3;
+
 /// The most states of one layer of the planner's search.
 pub const MAX_STATES: usize = 200_000;
 

@@ -7,7 +7,7 @@ use crate::fences::design::{Fence, FenceDesign, FenceEvidence};
 use crate::fences::error::FenceError;
 use crate::fences::exit::exit_turn_bound;
 use crate::fences::layout::{layout, LayoutError, PlannedFence};
-use crate::fences::options::DesignOptions;
+use crate::fences::options::{DesignOptions, FIT_EXTRA_FENCES};
 use crate::fences::part::diameter;
 use crate::fences::replay::{replay, FenceReplayReport};
 use crate::fences::search;
@@ -22,7 +22,7 @@ use crate::tol::{
     LANE_FIT_RELATIVE,
 };
 
-/// Designs the fences for `part` on `belt`: fewest fences, then shortest belt, verified by
+/// Designs the fences for `part` on `belt`: fewest fences that fit, then shortest belt, verified by
 /// exact replay and by the belt simulation before it is returned.
 ///
 /// # Errors
@@ -132,8 +132,10 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
             };
             return Err(FenceError::Infeasible {
                 reason: format!(
-                    "{} fence(s) orient the part but no design fits the belt ({reason}); {what}",
-                    fences.len()
+                    "{} fence(s) orient the part but no design of up to {} fences fits the \
+                     belt (the shortest of the fewest: {reason}); {what}",
+                    fences.len(),
+                    fences.len() + FIT_EXTRA_FENCES
                 ),
             });
         }
@@ -230,10 +232,10 @@ struct Planner<'a> {
 }
 
 impl Planner<'_> {
-    /// The search ([`search`]) on `belt`.
-    fn search(&self, belt: &Belt) -> Result<search::Found, FenceError> {
+    /// The search's parameters for the angle range of `belt`.
+    fn params(&self, belt: &Belt) -> search::SearchParams {
         let (part, opts) = (self.part, self.opts);
-        let params = search::SearchParams {
+        search::SearchParams {
             min_angle: belt.min_angle,
             max_angle: belt.max_angle,
             angle_tolerance: opts.angle_tolerance,
@@ -244,14 +246,29 @@ impl Planner<'_> {
             normal_match: FENCE_NORMAL_MATCH + self.slack,
             tail_end: opts.tail_end,
             part_tolerances: opts.part_tolerances_for(part),
-        };
-        let geometry = search::BeltGeometry {
+        }
+    }
+
+    /// The belt's geometry as the layout needs it.
+    fn geometry(&self, belt: &Belt) -> search::BeltGeometry {
+        search::BeltGeometry {
             width: belt.width,
             entry: belt.lane(self.diameter),
-            a: part.radius(),
+            a: self.part.radius(),
             d: self.diameter,
-        };
-        search::search(part, self.f, &opts.tolerances, params, geometry).map_err(FenceError::Bound)
+        }
+    }
+
+    /// A search over the angle range of `belt` ([`search::Search`]).
+    fn searcher(&self, belt: &Belt) -> search::Search<'_> {
+        search::Search::new(self.part, self.f, &self.opts.tolerances, self.params(belt))
+    }
+
+    /// The search ([`search`]) on `belt`.
+    fn search(&self, belt: &Belt) -> Result<search::Found, FenceError> {
+        self.searcher(belt)
+            .at(self.geometry(belt), true)
+            .map_err(FenceError::Bound)
     }
 
     /// The smallest belt width (the entry lane scaled with it when it is the default) at
@@ -260,10 +277,18 @@ impl Planner<'_> {
     /// `2²⁰` times the belt's has one.
     fn smallest_width(&self, belt: &Belt) -> Result<Option<f64>, FenceError> {
         let d = self.diameter;
-        let fits = |w: f64| -> Result<bool, FenceError> {
+        // One exploration for every width: only the layout depends on it.
+        let mut search = self.searcher(belt);
+        let mut fits = |w: f64| -> Result<bool, FenceError> {
             let b = Belt { width: w, ..*belt };
             let lane = b.lane(d);
-            Ok(lane.1 <= w && lane.1 - lane.0 >= d && self.search(&b)?.best.is_some())
+            Ok(lane.1 <= w
+                && lane.1 - lane.0 >= d
+                && search
+                    .at(self.geometry(&b), false)
+                    .map_err(FenceError::Bound)?
+                    .best
+                    .is_some())
         };
         let mut lo = belt.width;
         let mut hi = 2.0 * belt.width;
@@ -381,8 +406,8 @@ fn provisional_design(
                 exit_window_deg: Vec::new(),
                 margin_deg: None,
                 // Marks the fence tailed for the replay, which recomputes the tail.
-                tail: p.tail.as_ref().map(|_| Tail {
-                    end_angle_deg: opts.tail_end.to_degrees(),
+                tail: p.tail.as_ref().map(|t| Tail {
+                    end_angle_deg: t.end_angle().to_degrees(),
                     length: 0.0,
                     across: 0.0,
                     along: 0.0,

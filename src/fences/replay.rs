@@ -38,7 +38,7 @@ use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::push::push_function;
 use crate::mechanics::StepOutcome;
 use crate::tol::Tolerances;
-use crate::tol::{FENCE_NORMAL_MATCH, FENCE_ORIENTATION_DEDUP};
+use crate::tol::{FENCE_NORMAL_MATCH, FENCE_ORIENTATION_DEDUP, TAIL_END_MATCH_RELATIVE};
 
 /// What the replay finds for one fence.
 #[derive(Debug, Clone, PartialEq)]
@@ -344,7 +344,19 @@ pub fn replay_tail(
         pieces: TAIL_PIECES,
     };
     let master = design_tail(part, &edges, fence.side, &spec, tol).map_err(|e| e.to_string())?;
-    master
+    let cut = master
         .cut(fence.angle_deg.to_radians())
-        .ok_or_else(|| "the fence's angle is outside the design's angle range".to_string())
+        .ok_or_else(|| "the fence's angle is outside the design's angle range".to_string())?;
+    // A tail that ends early (before the last fence) is the first part of the full one.
+    let own = fence.tail.as_ref().map_or(end, |t| t.end_angle_deg);
+    if own > end * (1.0 + TAIL_END_MATCH_RELATIVE) {
+        return cut.truncate(own.to_radians()).ok_or_else(|| {
+            format!(
+                "the tail's end angle {own}° is not between the design's tail end {end}° and \
+                 the fence's angle {}°",
+                fence.angle_deg
+            )
+        });
+    }
+    Ok(cut)
 }

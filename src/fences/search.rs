@@ -36,7 +36,11 @@
 //!
 //! # Cost
 //!
-//! Among the designs of the fewest fences, the planner keeps the shortest belt: a forward
+//! Among the designs of the fewest fences that fit the belt, the planner keeps the shortest
+//! belt. When a goal is reached but no design of that many fences fits, the search goes on
+//! to sequences of up to [`FIT_EXTRA_FENCES`] more fences (through states already reached
+//! too: more fences of smaller turns need shorter fences, and a narrower belt). For each
+//! number of fences, a forward
 //! pass over the moves that lead to a goal lays each fence out ([`super::Layout`]) at
 //! angles of each class at most 2.5° apart (inset from its critical ends, or a range end
 //! that bounds it), with its guaranteed distance (the worst exact bound over the windows that enter it)
@@ -52,6 +56,7 @@ use std::collections::HashMap;
 
 use crate::fences::belt::Side;
 use crate::fences::layout::PlannedFence;
+use crate::fences::options::FIT_EXTRA_FENCES;
 use crate::fences::part::release_limit;
 use crate::fences::states::{side_index, Class, Ctx, Key, Move};
 use crate::fences::tail::{design_tail, TailSpec, TAIL_PIECES};
@@ -86,7 +91,7 @@ pub struct Found {
     pub closest: Option<(Vec<f64>, usize)>,
 }
 
-/// Searches fence sequences for `part` (module docs).
+/// Searches fence sequences for `part` (module docs) on one belt.
 ///
 /// # Errors
 ///
@@ -98,79 +103,121 @@ pub fn search(
     p: SearchParams,
     belt: BeltGeometry,
 ) -> Result<Found, MechanicsError> {
-    let ctx = Ctx::new(part, f, tol, p);
-    let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
-    let mut found = Found::default();
-    let whole = Class {
-        lo: p.min_angle,
-        hi: p.max_angle,
-    };
-    let mut layers: Vec<Vec<Key>> = Vec::new();
-    let mut moves: Vec<Vec<Vec<Move>>> = Vec::new();
-    let mut first = Vec::new();
-    for side in [Side::Left, Side::Right] {
-        if ctx.buildable(side, &all) {
-            first.push(Key {
-                side,
-                results: all.clone(),
-            });
+    Search::new(part, f, tol, p).at(belt, true)
+}
+
+/// The search's states, layer by layer, kept across belts: which sequences orient the part
+/// does not depend on the belt, only their layout does, so the smallest width's bisection
+/// explores once and lays out at every width it tries ([`Search::at`]).
+pub struct Search<'a> {
+    ctx: Ctx<'a>,
+    layers: Vec<Vec<Key>>,
+    moves: Vec<Vec<Vec<Move>>>,
+    seen: std::collections::HashSet<Key>,
+    /// What exploring found: counts, the reason it ended, the closest, the fewest.
+    explored: Found,
+    /// No layer comes after the last one.
+    ended: bool,
+}
+
+impl<'a> Search<'a> {
+    /// The search's first layer: a first fence on each rail that can be built.
+    pub fn new(part: &'a Part, f: &'a StepFunction, tol: &Tolerances, p: SearchParams) -> Self {
+        let ctx = Ctx::new(part, f, tol, p);
+        let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
+        let mut explored = Found::default();
+        let whole = Class {
+            lo: p.min_angle,
+            hi: p.max_angle,
+        };
+        let mut first = Vec::new();
+        for side in [Side::Left, Side::Right] {
+            if ctx.buildable(side, &all) {
+                first.push(Key {
+                    side,
+                    results: all.clone(),
+                });
+            }
         }
+        let mut search = Search {
+            layers: Vec::new(),
+            moves: Vec::new(),
+            seen: first.iter().cloned().collect(),
+            explored: Found::default(),
+            ended: false,
+            ctx,
+        };
+        if first.is_empty() {
+            explored.reason = Some(first_fence_refusal(&search.ctx, &all));
+            explored.caught = [Side::Left, Side::Right].iter().all(|&s| {
+                all.iter()
+                    .any(|&c| !search.ctx.clean[side_index(s)][c as usize])
+            });
+            search.explored = explored;
+            search.ended = true;
+            return search;
+        }
+        search.moves.push(vec![
+            vec![Move {
+                pred: usize::MAX,
+                class: whole,
+            }];
+            first.len()
+        ]);
+        search.explored = explored;
+        search.push_layer(first);
+        search
     }
-    if first.is_empty() {
-        found.reason = Some(first_fence_refusal(&ctx, &all));
-        found.caught = [Side::Left, Side::Right]
-            .iter()
-            .all(|&s| all.iter().any(|&c| !ctx.clean[side_index(s)][c as usize]));
-        return Ok(found);
-    }
-    moves.push(vec![
-        vec![Move {
-            pred: usize::MAX,
-            class: whole,
-        }];
-        first.len()
-    ]);
-    let mut seen: std::collections::HashSet<Key> = first.iter().cloned().collect();
-    layers.push(first);
-    loop {
-        let l = layers.len() - 1;
-        found.states += layers[l].len();
-        if let Some(k) = layers[l].iter().min_by_key(|k| k.results.len()) {
+
+    /// Adds a layer, with its counts, the closest it comes and whether it has a goal.
+    fn push_layer(&mut self, layer: Vec<Key>) {
+        let ctx = &self.ctx;
+        let found = &mut self.explored;
+        found.states += layer.len();
+        if let Some(k) = layer.iter().min_by_key(|k| k.results.len()) {
             if found
                 .closest
                 .as_ref()
                 .is_none_or(|(r, _)| k.results.len() < r.len())
             {
                 let normals = k.results.iter().map(|&c| ctx.results[c as usize]).collect();
-                found.closest = Some((normals, l + 1));
+                found.closest = Some((normals, self.layers.len() + 1));
             }
         }
-        let goals: Vec<usize> = (0..layers[l].len())
-            .filter(|&i| layers[l][i].results.len() == 1)
-            .collect();
-        if !goals.is_empty() {
-            found.fewest.get_or_insert(l + 1);
-            match crate::fences::cost::cheapest(&ctx, &layers, &moves, &goals, belt)? {
-                (Some(best), _) => {
-                    found.best = Some(best);
-                    return Ok(found);
-                }
-                (None, misfits) => found.misfits.extend(misfits),
-            }
+        if found.fewest.is_none() && layer.iter().any(|k| k.results.len() == 1) {
+            found.fewest = Some(self.layers.len() + 1);
         }
-        if layers.len() >= p.max_fences {
+        self.layers.push(layer);
+    }
+
+    /// Expands the last layer into the next one; `false` (with the reason when no goal was
+    /// reached) when the search ends there.
+    fn grow(&mut self) -> bool {
+        if self.ended {
+            return false;
+        }
+        let p = self.ctx.p;
+        let found = &mut self.explored;
+        let l = self.layers.len() - 1;
+        if self.layers.len() >= p.max_fences
+            || found
+                .fewest
+                .is_some_and(|k| self.layers.len() >= k + FIT_EXTRA_FENCES)
+        {
             if found.fewest.is_none() {
                 found.reason = Some(format!(
                     "no sequence of up to {} fences orients the part",
                     p.max_fences
                 ));
             }
-            return Ok(found);
+            self.ended = true;
+            return false;
         }
+        let ctx = &self.ctx;
         let mut index: HashMap<Key, usize> = HashMap::new();
         let mut next: Vec<Key> = Vec::new();
         let mut next_moves: Vec<Vec<Move>> = Vec::new();
-        for (i, key) in layers[l].iter().enumerate() {
+        for (i, key) in self.layers[l].iter().enumerate() {
             if key.results.len() == 1 {
                 continue;
             }
@@ -202,7 +249,8 @@ pub fn search(
                     next.len(),
                     l + 1
                 ));
-                return Ok(found);
+                self.ended = true;
+                return false;
             }
         }
         if next.is_empty() {
@@ -215,24 +263,76 @@ pub fn search(
                     (p.angle_tolerance + p.allowance).to_degrees()
                 ));
             }
-            return Ok(found);
+            self.ended = true;
+            return false;
         }
         // States reached before lead to states reached before: when the layer brings no
-        // new state, no longer sequence reaches a goal.
-        let new = next.iter().filter(|k| !seen.contains(*k)).count();
-        if new == 0 {
-            if found.fewest.is_none() {
-                found.reason = Some(format!(
-                    "fences after the first {} reach only states already reached, none of them \
-                     one orientation, so no longer sequence helps",
-                    l + 1
-                ));
-            }
-            return Ok(found);
+        // new state, no longer sequence reaches a goal. Once a goal is reached but no design
+        // of that many fences fits, longer sequences through the same states may (shorter
+        // fences, each turning the part less), so the search goes on regardless.
+        let new = next.iter().filter(|k| !self.seen.contains(*k)).count();
+        if new == 0 && found.fewest.is_none() {
+            found.reason = Some(format!(
+                "fences after the first {} reach only states already reached, none of them \
+                 one orientation, so no longer sequence helps",
+                l + 1
+            ));
+            self.ended = true;
+            return false;
         }
-        seen.extend(next.iter().cloned());
-        layers.push(next);
-        moves.push(next_moves);
+        self.seen.extend(next.iter().cloned());
+        self.moves.push(next_moves);
+        self.push_layer(next);
+        true
+    }
+
+    /// The shortest design of the fewest fences that fits `belt` (module docs, *Cost*),
+    /// exploring further layers as needed; with `misfits`, the designs that orient the part
+    /// but do not fit, for the report.
+    ///
+    /// # Errors
+    ///
+    /// [`MechanicsError`] when the exact bound fails.
+    pub fn at(&mut self, belt: BeltGeometry, misfits: bool) -> Result<Found, MechanicsError> {
+        let mut found = self.explored.clone();
+        let mut l = 0;
+        while l < self.layers.len() || self.grow() {
+            let goals: Vec<usize> = (0..self.layers[l].len())
+                .filter(|&i| self.layers[l][i].results.len() == 1)
+                .collect();
+            if !goals.is_empty() {
+                let layers = &self.layers[..=l];
+                let moves = &self.moves[..=l];
+                match crate::fences::cost::cheapest(
+                    &self.ctx, layers, moves, &goals, belt, misfits,
+                )? {
+                    (Some(best), _) => {
+                        found.best = Some(best);
+                        break;
+                    }
+                    (None, m) => found.misfits.extend(m),
+                }
+            }
+            l += 1;
+        }
+        let Found {
+            states,
+            classes,
+            reason,
+            fewest,
+            closest,
+            caught,
+            ..
+        } = self.explored.clone();
+        Ok(Found {
+            states,
+            classes,
+            reason,
+            fewest,
+            closest,
+            caught,
+            ..found
+        })
     }
 }
 

@@ -192,6 +192,24 @@ impl TailShape {
         })
     }
 
+    /// The part of the tail down to tangent angle `end` (a tail that hands the part on
+    /// with its edge at `end` to the belt's motion instead of the full tail's end: each
+    /// piece kept, or cut short, keeps its radius, which bounds `R*` over it). `None`
+    /// unless `end` lies strictly within the tail's angles.
+    pub fn truncate(&self, end: f64) -> Option<TailShape> {
+        if !(end > self.end_angle() && end < self.start_angle()) {
+            return None;
+        }
+        let k = (0..self.radii.len()).find(|&i| self.nodes[i + 1] <= end)?;
+        let mut nodes = self.nodes[..=k].to_vec();
+        nodes.push(end);
+        Some(TailShape {
+            side: self.side,
+            nodes,
+            radii: self.radii[..=k].to_vec(),
+        })
+    }
+
     /// The file's description of this shape starting at `start` (belt coordinates).
     pub fn to_tail(&self, start: Vec2) -> Tail {
         let (across, along) = self.extent();

@@ -138,11 +138,19 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             None => crate::fences::exit_turn_bound(f.angle_deg.to_radians()).to_degrees(),
         };
         if let (Some(t), Some(end)) = (&f.tail, design.tail_end_deg) {
-            if !close(t.end_angle_deg, end, 1.0) {
+            // The last fence's tail ends at the design's tail end; one before it may end
+            // early, at an angle between that and the fence's.
+            let last = i + 1 == design.fences.len();
+            let early = t.end_angle_deg > end && t.end_angle_deg < f.angle_deg;
+            if !close(t.end_angle_deg, end, 1.0) && (last || !early) {
                 push(
                     format!("fences[{i}].tail.end_angle_deg"),
                     t.end_angle_deg.to_string(),
-                    end.to_string(),
+                    if last {
+                        end.to_string()
+                    } else {
+                        format!("{end} to below the fence's angle {}", f.angle_deg)
+                    },
                 );
             }
         }
