@@ -254,7 +254,7 @@ pub(crate) const FENCE_NORMAL_MATCH: f64 = 1e-6;
 
 /// Relative width at which the bisection for the smallest belt width that fits a design
 /// stops.
-pub(crate) const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-7;
+pub(crate) const BELT_WIDTH_BISECTION_RELATIVE: f64 = 1e-4;
 
 /// Radians within which two orientations (or results, modulo the period) of a fence design
 /// are one.

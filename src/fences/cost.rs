@@ -57,19 +57,12 @@ pub(super) fn cheapest(
                 for mv in &moves[l][i] {
                     let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
                     for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
-                        let Some(tail) = ctx.tail(key.side, beta, &key.results) else {
+                        let Some(pf) =
+                            ctx.fence(windows.as_deref(), key.side, beta, &key.results, key.end)?
+                        else {
                             continue;
                         };
-                        let distance = ctx.distance(windows.as_deref(), key.side, beta)?;
-                        oi.push((
-                            mv.pred,
-                            PlannedFence {
-                                side: key.side,
-                                beta,
-                                distance,
-                                tail: Some(tail),
-                            },
-                        ));
+                        oi.push((mv.pred, pf));
                     }
                 }
             }
@@ -165,7 +158,7 @@ pub(super) fn cheapest(
                             early_variants(w).into_iter().filter_map(|(tail, windows)| {
                                 let mut fences = w.fences.clone();
                                 let f = fences.last_mut()?;
-                                f.tail = tail;
+                                *f = f.with_tail(tail);
                                 let (layout, _) = w
                                     .before_last
                                     .place(l - 1, f, belt.width, belt.a, belt.d, check)
@@ -207,32 +200,31 @@ pub(super) fn cheapest(
                 for (w, windows) in set {
                     for side2 in [Side::Left, Side::Right] {
                         for (class, results) in ctx.classes(windows, side2) {
-                            let key = Key {
-                                side: side2,
-                                results,
-                            };
-                            let Some(&i) = index[l].get(&key) else {
-                                continue;
-                            };
-                            if !useful[l][i] || !moves[l][i].iter().any(|m| m.pred == p) {
-                                continue;
-                            }
-                            for beta in ctx.candidates(class, Some(windows), side2) {
-                                let Some(tail) = ctx.tail(side2, beta, &key.results) else {
-                                    continue;
-                                };
-                                let pf = PlannedFence {
+                            for end in 0..ctx.ends.len() as u8 {
+                                let key = Key {
                                     side: side2,
-                                    beta,
-                                    distance: ctx.distance(Some(windows), side2, beta)?,
-                                    tail: Some(tail),
+                                    results: results.clone(),
+                                    end,
                                 };
-                                let Ok((layout, _)) =
-                                    w.layout.place(l, &pf, belt.width, belt.a, belt.d, check)
-                                else {
+                                let Some(&i) = index[l].get(&key) else {
                                     continue;
                                 };
-                                offer(&mut next[i], w.then(pf, key.clone(), layout));
+                                if !useful[l][i] || !moves[l][i].iter().any(|m| m.pred == p) {
+                                    continue;
+                                }
+                                for beta in ctx.candidates(class, Some(windows), side2) {
+                                    let Some(pf) =
+                                        ctx.fence(Some(windows), side2, beta, &key.results, end)?
+                                    else {
+                                        continue;
+                                    };
+                                    let Ok((layout, _)) =
+                                        w.layout.place(l, &pf, belt.width, belt.a, belt.d, check)
+                                    else {
+                                        continue;
+                                    };
+                                    offer(&mut next[i], w.then(pf, key.clone(), layout));
+                                }
                             }
                         }
                     }

@@ -176,12 +176,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     let replayed: Vec<PlannedFence> = planned
         .iter()
         .zip(&replay.fences)
-        .map(|(p, r)| PlannedFence {
-            side: p.side,
-            beta: p.beta,
-            distance: r.distance,
-            tail: r.tail.clone(),
-        })
+        .map(|(p, r)| PlannedFence::new(p.side, p.beta, r.distance, r.tail.clone()))
         .collect();
     let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|e| {
         FenceError::LayoutMismatch {

@@ -14,9 +14,12 @@
 //! ```
 //!
 //! (`ε` the angle tolerance: the fence, tail included, may be set `ε` off). The window does
-//! not depend on the fence's angle, so a state is `(s, R)`, `R` the set of results modulo
-//! the push function's period. The first fence meets every orientation: its state holds
-//! every result. A state with one result is a goal.
+//! not depend on the fence's angle, so a state is `(s, R, e)`, `R` the set of results modulo
+//! the push function's period and `e` where the tail ends: `γ_end`, or for a fence before
+//! the last one of the early ends of the ladder 3°, 8°, 15°, 25°, 35°, 50° (`states.rs`) below the
+//! fence's angle (the tail's first part, handing on a window that wide). The first fence
+//! meets every orientation: its state holds every result. A state with one result and a
+//! tail to `γ_end` is a goal.
 //!
 //! # Moves: critical angles
 //!
@@ -132,11 +135,14 @@ impl<'a> Search<'a> {
         };
         let mut first = Vec::new();
         for side in [Side::Left, Side::Right] {
-            if ctx.buildable(side, &all) {
-                first.push(Key {
-                    side,
-                    results: all.clone(),
-                });
+            for end in 0..ctx.ends.len() as u8 {
+                if ctx.buildable(side, &all, end) && ctx.admits(whole, end) {
+                    first.push(Key {
+                        side,
+                        results: all.clone(),
+                        end,
+                    });
+                }
             }
         }
         let mut search = Search {
@@ -151,7 +157,7 @@ impl<'a> Search<'a> {
             explored.reason = Some(first_fence_refusal(&search.ctx, &all));
             explored.caught = [Side::Left, Side::Right].iter().all(|&s| {
                 all.iter()
-                    .any(|&c| !search.ctx.clean[side_index(s)][c as usize])
+                    .any(|&c| !search.ctx.clean[side_index(s)][0][c as usize])
             });
             search.explored = explored;
             search.ended = true;
@@ -184,7 +190,7 @@ impl<'a> Search<'a> {
                 found.closest = Some((normals, self.layers.len() + 1));
             }
         }
-        if found.fewest.is_none() && layer.iter().any(|k| k.results.len() == 1) {
+        if found.fewest.is_none() && layer.iter().any(Key::is_goal) {
             found.fewest = Some(self.layers.len() + 1);
         }
         self.layers.push(layer);
@@ -218,27 +224,30 @@ impl<'a> Search<'a> {
         let mut next: Vec<Key> = Vec::new();
         let mut next_moves: Vec<Vec<Move>> = Vec::new();
         for (i, key) in self.layers[l].iter().enumerate() {
-            if key.results.len() == 1 {
+            if key.is_goal() {
                 continue;
             }
             let windows = ctx.windows(key);
             for side2 in [Side::Left, Side::Right] {
                 for (class, results) in ctx.classes(&windows, side2) {
                     found.classes += 1;
-                    if !ctx.buildable(side2, &results) {
-                        continue;
-                    }
-                    let k2 = Key {
-                        side: side2,
-                        results,
-                    };
-                    let mv = Move { pred: i, class };
-                    match index.get(&k2) {
-                        Some(&n) => next_moves[n].push(mv),
-                        None => {
-                            index.insert(k2.clone(), next.len());
-                            next.push(k2);
-                            next_moves.push(vec![mv]);
+                    for end in 0..ctx.ends.len() as u8 {
+                        if !ctx.buildable(side2, &results, end) || !ctx.admits(class, end) {
+                            continue;
+                        }
+                        let k2 = Key {
+                            side: side2,
+                            results: results.clone(),
+                            end,
+                        };
+                        let mv = Move { pred: i, class };
+                        match index.get(&k2) {
+                            Some(&n) => next_moves[n].push(mv),
+                            None => {
+                                index.insert(k2.clone(), next.len());
+                                next.push(k2);
+                                next_moves.push(vec![mv]);
+                            }
                         }
                     }
                 }
@@ -298,7 +307,7 @@ impl<'a> Search<'a> {
         let mut l = 0;
         while l < self.layers.len() || self.grow() {
             let goals: Vec<usize> = (0..self.layers[l].len())
-                .filter(|&i| self.layers[l][i].results.len() == 1)
+                .filter(|&i| self.layers[l][i].is_goal())
                 .collect();
             if !goals.is_empty() {
                 let layers = &self.layers[..=l];
@@ -345,7 +354,7 @@ fn first_fence_refusal(ctx: &Ctx<'_>, all: &[u32]) -> String {
     for side in [Side::Left, Side::Right] {
         let caught: Vec<f64> = all
             .iter()
-            .filter(|&&c| !ctx.clean[side_index(side)][c as usize])
+            .filter(|&&c| !ctx.clean[side_index(side)][0][c as usize])
             .map(|&c| ctx.results[c as usize])
             .collect();
         if let Some(&r) = caught.first() {

@@ -4,10 +4,12 @@
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
+use crate::fences::layout::PlannedFence;
 use crate::fences::part::{edge_of_normal, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
@@ -64,7 +66,22 @@ pub struct BeltGeometry {
 pub(super) struct Key {
     pub(super) side: Side,
     pub(super) results: Vec<u32>,
+    /// Where the fence's tail ends: an index into [`Ctx::ends`] (`0`: the design's tail
+    /// end; the others end early, handing on wider windows with more turn to the next fence).
+    pub(super) end: u8,
 }
+
+impl Key {
+    /// One result, and the design's tail end: the part leaves in one narrow window.
+    pub(super) fn is_goal(&self) -> bool {
+        self.results.len() == 1 && self.end == 0
+    }
+}
+
+/// The angles (degrees) at which a fence before the last may end its tail early, besides
+/// the design's tail end (`docs/fence-design.md`, *Planner*): each hands on a window that
+/// wide (plus the angle tolerance), whose far end the next fence turns more.
+pub(super) const EARLY_END_LADDER_DEG: [f64; 6] = [3.0, 8.0, 15.0, 25.0, 35.0, 50.0];
 
 /// A class of fence angles between critical angles, on a rail, with its outcome.
 #[derive(Debug, Clone, Copy)]
@@ -88,10 +105,25 @@ pub(super) struct Ctx<'a> {
     pub(super) results: Vec<f64>,
     /// The hull edge of each result.
     pub(super) edge_of: Vec<Option<usize>>,
-    /// Whether the part leaves each rail's tail end cleanly from each result.
-    pub(super) clean: [Vec<bool>; 2],
+    /// The tail ends a state may have: the design's, then [`EARLY_END_LADDER_DEG`] within
+    /// the angle range (radians).
+    pub(super) ends: Vec<f64>,
+    /// Whether the part leaves each rail's tail cleanly from each result, for each end.
+    pub(super) clean: [Vec<Vec<bool>>; 2],
     pub(super) tails: std::cell::RefCell<TailCache>,
+    /// [`Ctx::fence`]'s tails: the same fence comes back at every width the bisection
+    /// tries and in every way into a state.
+    cut_tails: std::cell::RefCell<CutTailCache>,
+    /// [`Ctx::fence`]'s distances.
+    distances: std::cell::RefCell<DistanceCache>,
 }
+
+/// Tails cut for a fence, with their extent: by rail, results, tail end and angle (bits).
+type CutTailCache = HashMap<(Side, Vec<u32>, u8, u64), Option<(Arc<TailShape>, (f64, f64))>>;
+
+/// Guaranteed distances: by rail, angle (bits) and the windows before (bits; one
+/// `u64::MAX` for the first fence).
+type DistanceCache = HashMap<(Side, u64, Vec<u64>), f64>;
 
 pub(super) fn side_index(s: Side) -> usize {
     match s {
@@ -167,13 +199,24 @@ impl<'a> Ctx<'a> {
             .map(|&r| edge_of_normal(part, r, p.normal_match))
             .collect();
         let margin = tol.angle + p.allowance;
-        let clean_for = |side: Side| -> Vec<bool> {
-            edge_of
+        let mut ends = vec![p.tail_end];
+        ends.extend(
+            EARLY_END_LADDER_DEG
                 .iter()
-                .map(|e| {
-                    e.is_some_and(|e| {
-                        releases_cleanly(part, e, side, p.tail_end + p.angle_tolerance, margin)
-                    })
+                .map(|d| d.to_radians())
+                .filter(|&g| g > p.tail_end && g < p.max_angle),
+        );
+        let clean_for = |side: Side| -> Vec<Vec<bool>> {
+            ends.iter()
+                .map(|&g| {
+                    edge_of
+                        .iter()
+                        .map(|e| {
+                            e.is_some_and(|e| {
+                                releases_cleanly(part, e, side, g + p.angle_tolerance, margin)
+                            })
+                        })
+                        .collect()
                 })
                 .collect()
         };
@@ -186,8 +229,11 @@ impl<'a> Ctx<'a> {
             id_of_step,
             results,
             edge_of,
+            ends,
             clean,
             tails: std::cell::RefCell::new(HashMap::new()),
+            cut_tails: std::cell::RefCell::new(HashMap::new()),
+            distances: std::cell::RefCell::new(HashMap::new()),
         }
     }
 
@@ -219,16 +265,85 @@ impl<'a> Ctx<'a> {
 
     /// Whether a fence on `side` may hold `results`: a tail exists and the part leaves its
     /// end cleanly.
-    pub(super) fn buildable(&self, side: Side, results: &[u32]) -> bool {
+    pub(super) fn buildable(&self, side: Side, results: &[u32], end: u8) -> bool {
         results
             .iter()
-            .all(|&c| self.clean[side_index(side)][c as usize])
+            .all(|&c| self.clean[side_index(side)][end as usize][c as usize])
             && self.master_tail(side, results).is_some()
     }
 
     /// The tail of a fence on `side` at `beta` holding `results`.
-    pub(super) fn tail(&self, side: Side, beta: f64, results: &[u32]) -> Option<TailShape> {
-        self.master_tail(side, results)?.cut(beta)
+    pub(super) fn tail(
+        &self,
+        side: Side,
+        beta: f64,
+        results: &[u32],
+        end: u8,
+    ) -> Option<TailShape> {
+        let t = self.master_tail(side, results)?.cut(beta)?;
+        match end {
+            0 => Some(t),
+            j => t.truncate(self.ends[j as usize]),
+        }
+    }
+
+    /// The tailed fence `(side, beta)` holding `results` with tail end `end`, entered
+    /// through `windows` (`None`: the first fence), with its guaranteed distance; `None`
+    /// when no tail reaches that end (remembered, [`FenceCache`]).
+    ///
+    /// # Errors
+    ///
+    /// [`MechanicsError`] when the exact bound fails.
+    pub(super) fn fence(
+        &self,
+        windows: Option<&[(f64, f64)]>,
+        side: Side,
+        beta: f64,
+        results: &[u32],
+        end: u8,
+    ) -> Result<Option<PlannedFence>, MechanicsError> {
+        let tkey = (side, results.to_vec(), end, beta.to_bits());
+        let cached = self.cut_tails.borrow().get(&tkey).cloned();
+        let tail = match cached {
+            Some(t) => t,
+            None => {
+                let t = self.tail(side, beta, results, end).map(|t| {
+                    let extent = t.extent();
+                    (Arc::new(t), extent)
+                });
+                self.cut_tails.borrow_mut().insert(tkey, t.clone());
+                t
+            }
+        };
+        let Some((tail, extent)) = tail else {
+            return Ok(None);
+        };
+        let bits = match windows {
+            None => vec![u64::MAX],
+            Some(ws) => ws
+                .iter()
+                .flat_map(|w| [w.0.to_bits(), w.1.to_bits()])
+                .collect(),
+        };
+        let dkey = (side, beta.to_bits(), bits);
+        let cached = self.distances.borrow().get(&dkey).copied();
+        let distance = match cached {
+            Some(d) => d,
+            None => {
+                let d = self.distance(windows, side, beta)?;
+                self.distances.borrow_mut().insert(dkey, d);
+                d
+            }
+        };
+        Ok(Some(PlannedFence::shared(
+            side, beta, distance, tail, extent,
+        )))
+    }
+
+    /// Whether a class of angles has a fence steeper than tail end `end` among its
+    /// candidates (its top one lies at least the inset below its end, [`Self::candidates`]).
+    pub(super) fn admits(&self, class: Class, end: u8) -> bool {
+        end == 0 || class.hi - FENCE_CELL_INSET_DEG.to_radians() > self.ends[end as usize]
     }
 
     /// The windows a state hands to the next fence.
@@ -238,7 +353,7 @@ impl<'a> Ctx<'a> {
             .map(|&c| {
                 exit_window(
                     key.side,
-                    self.p.tail_end,
+                    self.ends[key.end as usize],
                     self.results[c as usize],
                     self.p.angle_tolerance,
                 )

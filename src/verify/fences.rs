@@ -182,11 +182,13 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
         .fences
         .iter()
         .zip(&r.fences)
-        .map(|(f, rf)| PlannedFence {
-            side: f.side,
-            beta: f.angle_deg.to_radians(),
-            distance: rf.distance,
-            tail: rf.tail.clone(),
+        .map(|(f, rf)| {
+            PlannedFence::new(
+                f.side,
+                f.angle_deg.to_radians(),
+                rf.distance,
+                rf.tail.clone(),
+            )
         })
         .collect();
     match layout(&planned, design.belt_width, design.entry, a, d) {

@@ -264,7 +264,7 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
         (&square["kind"], &square["state"]),
         (&"fences".into(), &"up-to-date".into())
     );
-    let refused = fence("right-triangle-345.fences.ron");
+    let refused = fence("offset-cm-plate.fences.ron");
     assert_eq!(refused["state"], "no-plan");
     assert!(refused["reason"]
         .as_str()

@@ -62,8 +62,8 @@ fn designs_for_the_parts_library_verify() {
     let mut designed = 0;
     // At a belt 12 part diameters wide with the defaults: these get designs; the others
     // are refused with their reasons (the T-part for its angle range, the L-bracket for its
-    // knife edge, the blob for a near-straight corner at the tail's end, the trapezoid, the
-    // 3-4-5 triangle and the offset-CM plate for the belt's width).
+    // knife edge, the blob for a near-straight corner at the tail's end, the trapezoid and
+    // the offset-CM plate for the belt's width).
     for name in [
         "rectangle.ron",
         "square.ron",
@@ -71,6 +71,7 @@ fn designs_for_the_parts_library_verify() {
         "gear-24.ron",
         "five-sided.ron",
         "hinge-plate.ron",
+        "right-triangle-345.ron",
     ] {
         let p = load(name);
         let belt = Belt::new(12.0 * diameter(&p));
@@ -89,10 +90,6 @@ fn designs_for_the_parts_library_verify() {
             "the smallest belt width that fits a design is",
         ),
         (
-            "right-triangle-345.ron",
-            "the smallest belt width that fits a design is",
-        ),
-        (
             "offset-cm-plate.ron",
             "the smallest belt width that fits a design is",
         ),
@@ -106,7 +103,7 @@ fn designs_for_the_parts_library_verify() {
             other => panic!("{name}: {other:?}"),
         }
     }
-    assert_eq!(designed, 6);
+    assert_eq!(designed, 7);
 }
 
 /// Every committed design file reads back and verifies field by field (the simulation

@@ -511,3 +511,33 @@ fn a_lost_edge_has_no_exit_and_a_foot_outside_no_tail() {
     let one = Support::new(vec![Vec2::zeros()], vec![1.0], &tol).unwrap();
     assert!((0..3).any(|e| simulate_tail(t.hull(), &one, e, &shape, STEP, &tol).is_err()));
 }
+
+/// A tail ended early ([`TailShape::truncate`]) keeps the part flush down to its end, and
+/// the part leaves it turning by less than that end angle: the window an early end hands on.
+#[test]
+fn a_tail_ended_early_keeps_the_edge_and_bounds_the_exit_turn() {
+    let tol = Tolerances::default();
+    let mut worst: f64 = 0.0;
+    for (p, edge) in [(rect(), 0), (rect(), 1), (triangle(), 0)] {
+        let mut sup = part_supports(&p, edge, 3, 2);
+        sup.extend(disk_supports(&p, edge, false));
+        for side in SIDES {
+            let full = design_tail(&p, &[edge], side, &spec(40.0, exact(), 0.0), &tol).unwrap();
+            for end_deg in [8.0, 15.0, 25.0] {
+                let shape = full.truncate(f64::to_radians(end_deg)).unwrap();
+                assert!((shape.end_angle().to_degrees() - end_deg).abs() < 1e-9);
+                assert!(shape.length() < full.length());
+                for s in &sup {
+                    let sim = simulate_tail(p.hull(), s, edge, &shape, STEP, &tol).unwrap();
+                    assert!(!sim.lost, "{} edge {edge} to {end_deg}°", p.name());
+                    let ex = exit_after_tail(p.hull(), s, edge, &shape, &sim, STEP, &tol).unwrap();
+                    assert!(ex.turn >= 0.0 && ex.turn < shape.end_angle(), "{}", ex.turn);
+                    worst = worst.max(ex.turn / shape.end_angle());
+                }
+            }
+        }
+    }
+    // The bound is reached, not just held: some support turns the part most of the way.
+    assert!(worst > 0.9, "{worst}");
+    println!("residual exit turn after an early end at most {worst:.4} of it");
+}
