@@ -57,6 +57,9 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
     if design.part != part.name() {
         push("part".into(), design.part.clone(), part.name().into());
     }
+    if design.units != part.units() {
+        push("units".into(), design.units.clone(), part.units().into());
+    }
     let a = part.radius();
     let d = crate::fences::diameter(part);
     if !close(design.part_radius, a, a) {
@@ -327,6 +330,14 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             format!("{:?}", r.min_margin_deg),
         );
     }
+    if !v.replay_verified {
+        // The replay above verified the design; a file that says otherwise is not this one.
+        push(
+            "verification.replay_verified".into(),
+            "false".into(),
+            "true".into(),
+        );
+    }
     let s = &v.simulation;
     match crate::fences::sim::simulate_design(part, design, s.seed, s.passes, tol) {
         Err(e) => push(
@@ -363,6 +374,17 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
                     s.max_exit_turn_ratio,
                     sim.max_exit_turn_ratio,
                 ),
+                (
+                    "max_exit_turn_ratio_adversarial",
+                    s.max_exit_turn_ratio_adversarial,
+                    sim.max_exit_turn_ratio_adversarial,
+                ),
+                ("max_length_ratio", s.max_length_ratio, sim.max_length_ratio),
+                (
+                    "max_tail_lever_ratio",
+                    s.max_tail_lever_ratio,
+                    sim.max_tail_lever_ratio,
+                ),
             ] {
                 if !close(x, y, 1.0) {
                     push(
@@ -372,11 +394,34 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
                     );
                 }
             }
-            if s.failures != sim.failures {
+            for (name, x, y) in [
+                ("failures", s.failures, sim.failures),
+                (
+                    "adversarial_passes",
+                    s.adversarial_passes,
+                    sim.adversarial_passes,
+                ),
+            ] {
+                if x != y {
+                    push(
+                        format!("verification.simulation.{name}"),
+                        x.to_string(),
+                        y.to_string(),
+                    );
+                }
+            }
+            if s.first_failure != sim.first_failure {
                 push(
-                    "verification.simulation.failures".into(),
-                    s.failures.to_string(),
-                    sim.failures.to_string(),
+                    "verification.simulation.first_failure".into(),
+                    format!("{:?}", s.first_failure),
+                    format!("{:?}", sim.first_failure),
+                );
+            }
+            if s.failure_kinds != sim.failure_kinds {
+                push(
+                    "verification.simulation.failure_kinds".into(),
+                    format!("{:?}", s.failure_kinds),
+                    format!("{:?}", sim.failure_kinds),
                 );
             }
         }

@@ -46,6 +46,7 @@ mod step_distance_tables;
 mod strategies;
 mod synthetic;
 mod tolerances;
+mod verify_fence_fields;
 mod verify_fields;
 
 /// Proptest settings with `cases` cases whose failures are kept beside the test's source
