@@ -8,7 +8,7 @@
 //! each fence hands the next an orientation window, which must lie inside one capture
 //! interval of the next fence's push function with the angle tolerance and the part
 //! tolerances' allowance to spare ([`replay`]). The designer ([`design`]) searches for the
-//! fewest fences, then the shortest belt ([`search`]), lays them out with lengths that hold
+//! fewest fences that fit the belt, then the shortest belt ([`search`]), lays them out with lengths that hold
 //! for every orientation and entry point ([`layout`]), and checks the design by exact replay
 //! and by a belt simulation ([`sim`]) before returning it. A design is not a
 //! [`crate::action::kind::PlanKind`]: it needs a belt (width, angle limits, entry lane), and its
