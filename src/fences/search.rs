@@ -324,23 +324,11 @@ impl<'a> Search<'a> {
             }
             l += 1;
         }
-        let Found {
-            states,
-            classes,
-            reason,
-            fewest,
-            closest,
-            caught,
-            ..
-        } = self.explored.clone();
+        // What exploring found, with what this belt's layout found.
         Ok(Found {
-            states,
-            classes,
-            reason,
-            fewest,
-            closest,
-            caught,
-            ..found
+            best: found.best,
+            misfits: found.misfits,
+            ..self.explored.clone()
         })
     }
 }
