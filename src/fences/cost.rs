@@ -1,5 +1,5 @@
 //! The cost pass of the fence planner ([`super::search`], *Cost*): among the designs of
-//! the fewest fences, the shortest belt that fits, each fence tailed or straight.
+//! the fewest fences, the shortest belt that fits, each fence tailed, ended early or straight.
 
 use std::collections::HashMap;
 
@@ -11,7 +11,7 @@ use crate::fences::tail::TailShape;
 use crate::mechanics::error::MechanicsError;
 
 /// A way into a state: the belt laid out so far and the fences, with the layout before
-/// the last fence (so that the next move may make it straight).
+/// the last fence (so that the next move may end it early or make it straight).
 #[derive(Clone)]
 struct Way {
     layout: Layout,
@@ -150,7 +150,7 @@ pub(super) fn cheapest(
         for l in 1..=last {
             let mut next: Vec<Vec<Way>> = vec![Vec::new(); layers[l].len()];
             // The early-ended variants of each way of the layer before, once.
-            let straight: Vec<Vec<(Way, Vec<(f64, f64)>)>> = ways
+            let variants: Vec<Vec<(Way, Vec<(f64, f64)>)>> = ways
                 .iter()
                 .map(|set| {
                     set.iter()
@@ -196,7 +196,7 @@ pub(super) fn cheapest(
                 }
             }
             // The early-ended variants, at the classes of angles their wider windows allow.
-            for (p, set) in straight.iter().enumerate() {
+            for (p, set) in variants.iter().enumerate() {
                 for (w, windows) in set {
                     for side2 in [Side::Left, Side::Right] {
                         for (class, results) in ctx.classes(windows, side2) {
@@ -281,8 +281,9 @@ impl Way {
 }
 
 /// Adds `w` to a state's set of ways unless one there is at least as good in belt so far
-/// and in the lane it hands on (`x` range the next fence must catch), dropping those `w`
-/// beats; at most [`WAYS_PER_STATE`] kept, the shortest.
+/// and in the lane it hands on (`x` range the next fence must catch), and before its last
+/// fence when that fence may still end early, dropping those `w` beats; at most
+/// [`WAYS_PER_STATE`] kept, taken in turn as the shortest, the lowest lane and the highest.
 fn offer(set: &mut Vec<Way>, w: Way) {
     let le = |a: &Layout, b: &Layout| a.next_y <= b.next_y && a.xh <= b.xh && a.xl >= b.xl;
     // `a` is as good as `b` for every way on: its layout, and the layout before its last

@@ -128,7 +128,6 @@ impl<'a> Search<'a> {
     pub fn new(part: &'a Part, f: &'a StepFunction, tol: &Tolerances, p: SearchParams) -> Self {
         let ctx = Ctx::new(part, f, tol, p);
         let all: Vec<u32> = (0..ctx.results.len() as u32).collect();
-        let mut explored = Found::default();
         let whole = Class {
             lo: p.min_angle,
             hi: p.max_angle,
@@ -154,12 +153,11 @@ impl<'a> Search<'a> {
             ctx,
         };
         if first.is_empty() {
-            explored.reason = Some(first_fence_refusal(&search.ctx, &all));
-            explored.caught = [Side::Left, Side::Right].iter().all(|&s| {
+            search.explored.reason = Some(first_fence_refusal(&search.ctx, &all));
+            search.explored.caught = [Side::Left, Side::Right].iter().all(|&s| {
                 all.iter()
                     .any(|&c| !search.ctx.clean[side_index(s)][0][c as usize])
             });
-            search.explored = explored;
             search.ended = true;
             return search;
         }
@@ -170,7 +168,6 @@ impl<'a> Search<'a> {
             }];
             first.len()
         ]);
-        search.explored = explored;
         search.push_layer(first);
         search
     }
@@ -303,7 +300,7 @@ impl<'a> Search<'a> {
     ///
     /// [`MechanicsError`] when the exact bound fails.
     pub fn at(&mut self, belt: BeltGeometry, misfits: bool) -> Result<Found, MechanicsError> {
-        let mut found = self.explored.clone();
+        let (mut best, mut misfits_found) = (None, Vec::new());
         let mut l = 0;
         while l < self.layers.len() || self.grow() {
             let goals: Vec<usize> = (0..self.layers[l].len())
@@ -315,19 +312,19 @@ impl<'a> Search<'a> {
                 match crate::fences::cost::cheapest(
                     &self.ctx, layers, moves, &goals, belt, misfits,
                 )? {
-                    (Some(best), _) => {
-                        found.best = Some(best);
+                    (Some(b), _) => {
+                        best = Some(b);
                         break;
                     }
-                    (None, m) => found.misfits.extend(m),
+                    (None, m) => misfits_found.extend(m),
                 }
             }
             l += 1;
         }
         // What exploring found, with what this belt's layout found.
         Ok(Found {
-            best: found.best,
-            misfits: found.misfits,
+            best,
+            misfits: misfits_found,
             ..self.explored.clone()
         })
     }

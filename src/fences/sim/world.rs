@@ -121,7 +121,22 @@ impl Belt<'_> {
             .iter()
             .enumerate()
             .chain(self.tail_chords.iter().map(|(k, l)| (*k, l)));
+        // The hull's box: a segment wholly outside it cannot pass through the hull, and
+        // most of the tails' chords are far from the part at any step.
+        let (mut lo, mut hi) = (world[0], world[0]);
+        for q in &world {
+            lo = lo.inf(q);
+            hi = hi.sup(q);
+        }
         for (k, l) in segments {
+            let end = l.anchor + l.t * l.len;
+            if l.anchor.x.max(end.x) < lo.x
+                || l.anchor.x.min(end.x) > hi.x
+                || l.anchor.y.max(end.y) < lo.y
+                || l.anchor.y.min(end.y) > hi.y
+            {
+                continue;
+            }
             let (mut t0, mut t1) = (0.0, l.len);
             for j in 0..m {
                 let (u, v) = (world[j], world[(j + 1) % m]);
