@@ -174,6 +174,17 @@ impl TailShape {
         }
     }
 
+    /// The same shape on a fence turned by `e` about its anchor (positive `e` increases the
+    /// fence's angle to the belt's motion, on either rail): every tangent angle shifted by
+    /// `e`, the radii kept (the curve turned rigidly about its start).
+    pub fn rotated(&self, e: f64) -> TailShape {
+        TailShape {
+            side: self.side,
+            nodes: self.nodes.iter().map(|g| g + e).collect(),
+            radii: self.radii.clone(),
+        }
+    }
+
     /// The part of the tail from tangent angle `beta` down (the tail of a fence at `beta`
     /// cut from one designed for a steeper fence: each piece keeps its radius, which bounds
     /// `R*` over the whole piece). `None` when `beta` is not within the tail's angles.
