@@ -42,6 +42,7 @@ fn main() -> ExitCode {
             align: d.align / div,
             exit: d.exit / div,
             slide: d.slide / div,
+            ..d
         };
         let ev = simulate_design_with(&part, &design, seed, passes, &tol, &steps)
             .map_err(|e| e.to_string())?;

@@ -2,10 +2,13 @@
 //! it passes them (in a lane clear of the first fence's anchor rail), fails them when the
 //! geometry is broken (a fence too short, a belt too narrow, parts entering in the corner
 //! of the anchor rail), is deterministic for a seed, and agrees with itself at half the
-//! step sizes.
+//! step sizes; the fences set off their angles by the design's tolerance turn the parts
+//! differently, and without angle errors the passes are those of the stated angles.
 
 use pushplan::fences::file;
-use pushplan::fences::sim::{simulate_design, simulate_design_with, SimEvidence, SimSteps};
+use pushplan::fences::sim::{
+    simulate_design, simulate_design_with, FenceAngles, SimEvidence, SimSteps,
+};
 use pushplan::fences::FenceDesign;
 use pushplan::geometry::Part;
 use pushplan::Tolerances;
@@ -28,6 +31,26 @@ fn run(part: &Part, d: &FenceDesign, seed: u64, passes: usize) -> SimEvidence {
     simulate_design(part, d, seed, passes, &Tolerances::default()).unwrap()
 }
 
+/// [`run`] with the fences' angle errors set by `fence_angles`.
+fn run_at(
+    part: &Part,
+    d: &FenceDesign,
+    seed: u64,
+    passes: usize,
+    fence_angles: FenceAngles,
+) -> SimEvidence {
+    let steps = SimSteps {
+        fence_angles,
+        ..SimSteps::default()
+    };
+    simulate_design_with(part, d, seed, passes, &Tolerances::default(), &steps).unwrap()
+}
+
+/// [`run`] with every fence at its stated angle.
+fn run_nominal(part: &Part, d: &FenceDesign, seed: u64, passes: usize) -> SimEvidence {
+    run_at(part, d, seed, passes, FenceAngles::Nominal)
+}
+
 fn kinds(ev: &SimEvidence) -> Vec<&str> {
     ev.failure_kinds.keys().map(|k| k.as_str()).collect()
 }
@@ -36,7 +59,7 @@ fn kinds(ev: &SimEvidence) -> Vec<&str> {
 fn the_catalog_designs_pass_in_a_lane_clear_of_the_anchor_rail() {
     for name in ["rectangle", "square", "equilateral-triangle"] {
         let (p, d) = load(name);
-        let ev = run(&p, &d, 5, 400);
+        let ev = run_nominal(&p, &d, 5, 400);
         assert_eq!(ev.failures, 0, "{name}: {:?}", ev.failure_kinds);
         assert!(
             ev.max_travel_ratio > 0.3 && ev.max_travel_ratio <= 1.0,
@@ -58,15 +81,131 @@ fn the_catalog_designs_pass_in_a_lane_clear_of_the_anchor_rail() {
     }
 }
 
+/// The fences set off their angles (the default: drawn per pass within the design's
+/// tolerance): the committed designs state each exit-turn bound at the fence's end angle,
+/// without the tolerance, so a part may turn by up to `ε` more than it states (an `exit`
+/// failure); nothing else fails. Not yet the triangle's: its layout leaves one part
+/// diameter between the nominal tail end and the right rail, and the tail's end, 838 mm
+/// downstream of the anchor, moves about 7.3 mm towards that rail at `+ε`, more than the
+/// 5.9 mm the triangle's height leaves (the belt's right rail crossed on the tail in about
+/// 38% of the passes).
+#[test]
+fn the_catalog_designs_pass_with_their_fences_set_off_their_angles() {
+    for name in ["rectangle", "square"] {
+        let (p, d) = load(name);
+        let ev = run(&p, &d, 5, 400);
+        for k in kinds(&ev) {
+            assert_eq!(k, "exit", "{name}: {:?}", ev.failure_kinds);
+        }
+        let most = d
+            .fences
+            .iter()
+            .map(|f| f.exit_turn_bound_deg)
+            .fold(0.0, f64::max);
+        assert!(
+            ev.max_exit_turn_deg < most + d.angle_tolerance_deg,
+            "{name}: {ev:?}"
+        );
+        assert!(
+            ev.max_travel_ratio > 0.3 && ev.max_travel_ratio <= 1.0,
+            "{name}: {ev:?}"
+        );
+        assert!(
+            ev.max_length_ratio > 0.2 && ev.max_length_ratio <= 1.0,
+            "{name}: {ev:?}"
+        );
+    }
+}
+
+/// Every fence set `+ε` or `−ε` off: the largest exit turn (a corner tripod's, turning its
+/// edge almost to the belt's direction from the last tail's end angle) moves by the error,
+/// the largest travel changes; at `+ε` some turns pass the bound the file states without
+/// the tolerance, and nothing else fails.
+#[test]
+fn a_fence_set_off_its_angle_turns_the_part_by_its_error() {
+    let (p, d) = load("rectangle");
+    let eps = d.angle_tolerance_deg.to_radians();
+    assert!(eps > 0.0);
+    let nominal = run_nominal(&p, &d, 4, 300);
+    assert_eq!(nominal.failures, 0, "{nominal:?}");
+    for sign in [1.0, -1.0] {
+        let off = run_at(&p, &d, 4, 300, FenceAngles::Fixed(sign * eps));
+        let shift = off.max_exit_turn_deg - nominal.max_exit_turn_deg;
+        assert!(
+            (shift - sign * d.angle_tolerance_deg).abs() < 0.05 * d.angle_tolerance_deg,
+            "{sign}: the largest exit turn moves by {shift}°"
+        );
+        assert!(
+            (off.max_travel_ratio - nominal.max_travel_ratio).abs() > 1e-3,
+            "{sign}: {off:?}"
+        );
+        for k in kinds(&off) {
+            assert_eq!(k, "exit", "{sign}: {:?}", off.failure_kinds);
+        }
+    }
+}
+
+/// Without angle errors (every fence at its stated angle, nothing drawn) the passes are
+/// those of the simulation before it set fences off their angles: the evidence of the
+/// designs as written (seed 4, 300 passes) as it measured them.
+#[test]
+fn without_angle_errors_the_passes_are_those_at_the_stated_angles() {
+    let tol = Tolerances::default();
+    for (name, travel, exit_deg, exit_adv, length, lever) in [
+        (
+            "rectangle",
+            0.6000576219124367,
+            28.79875238369441,
+            0.7825181000272208,
+            0.5992118986361739,
+            0.7971799721280206,
+        ),
+        (
+            "equilateral-triangle",
+            0.5276936399917324,
+            0.7297098175441004,
+            0.45602350122388857,
+            0.5660939728008905,
+            0.34516554530324073,
+        ),
+    ] {
+        let p = pushplan::io::load_part_with(part_file(&format!("{name}.ron")), &tol).unwrap();
+        let path = root().join("strategies").join(format!("{name}.fences.ron"));
+        let d = file::read(&path).unwrap();
+        let ev = run_nominal(&p, &d, 4, 300);
+        assert_eq!(ev.failures, 0, "{name}: {ev:?}");
+        assert_eq!(ev.adversarial_passes, 75);
+        for (what, got, want) in [
+            ("travel", ev.max_travel_ratio, travel),
+            ("exit turn", ev.max_exit_turn_deg, exit_deg),
+            (
+                "adversarial exit",
+                ev.max_exit_turn_ratio_adversarial,
+                exit_adv,
+            ),
+            ("length", ev.max_length_ratio, length),
+            ("tail lever", ev.max_tail_lever_ratio, lever),
+        ] {
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{name} {what}: {got} against {want}"
+            );
+        }
+        // The drawn errors change them.
+        let drawn = run(&p, &d, 4, 300);
+        assert_ne!(drawn.max_travel_ratio, ev.max_travel_ratio, "{name}");
+    }
+}
+
 #[test]
 fn a_fence_too_short_fails_with_the_contact_off_the_fence() {
     let (p, d) = load("rectangle");
-    let ev = run(&p, &d, 2, 400);
+    let ev = run_nominal(&p, &d, 2, 400);
     assert_eq!(ev.failures, 0);
     // 20% shorter than the most any pass used of it.
     let mut short = d.clone();
     short.fences[0].length *= 0.8 * ev.max_length_ratio;
-    let bad = run(&p, &short, 2, 400);
+    let bad = run_nominal(&p, &short, 2, 400);
     assert!(bad.failures > 0, "{bad:?}");
     assert!(kinds(&bad).contains(&"contact off the fence"), "{bad:?}");
 }
@@ -99,7 +238,7 @@ fn parts_entering_at_the_anchor_rail_can_cross_it() {
     let p = pushplan::io::load_part_with(part_file("equilateral-triangle.ron"), &tol).unwrap();
     let mut d = file::read(root().join("strategies/equilateral-triangle.fences.ron")).unwrap();
     d.entry.0 = 0.0;
-    let ev = run(&p, &d, 1, 2000);
+    let ev = run_nominal(&p, &d, 1, 2000);
     assert!(ev.failures > 0, "{ev:?}");
     assert!(kinds(&ev).contains(&"left rail"), "{ev:?}");
     assert!(
@@ -124,12 +263,17 @@ fn halving_the_steps_changes_no_stated_digit() {
     let tol = Tolerances::default();
     for name in ["rectangle", "equilateral-triangle"] {
         let (p, d) = load(name);
-        let full = simulate_design_with(&p, &d, 4, 200, &tol, &SimSteps::default()).unwrap();
-        let s = SimSteps::default();
+        // At the stated angles: the steps' convergence, not the errors' draws.
+        let s = SimSteps {
+            fence_angles: FenceAngles::Nominal,
+            ..SimSteps::default()
+        };
+        let full = simulate_design_with(&p, &d, 4, 200, &tol, &s).unwrap();
         let half = SimSteps {
             align: s.align / 2.0,
             exit: s.exit / 2.0,
             slide: s.slide / 2.0,
+            ..s
         };
         let fine = simulate_design_with(&p, &d, 4, 200, &tol, &half).unwrap();
         assert_eq!(full.failures, fine.failures, "{name}");

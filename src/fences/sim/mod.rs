@@ -9,8 +9,15 @@
 //! a tripod on the part's corners (a quarter), or (a quarter, each in turn) an *adversarial*
 //! support concentrated where the tip pushes at the exit: nearly all the weight just inside
 //! one hull vertex, at both ends of one hull edge, or at the CM's foot on one hull edge,
-//! balanced about the CM by two points on the opposite rim. Then, fence by fence, in the
-//! world (fences fixed, the belt carrying the part along `+y`):
+//! balanced about the CM by two points on the opposite rim. It draws, per fence
+//! independently, the error `e ∈ [−ε, ε]` of the fence's angle as set (`ε` the design's
+//! `angle_tolerance_deg`; `−ε`, `+ε` or uniform, each with probability 1/3, after the draws
+//! above; [`FenceAngles`] sets them instead): the fence is turned by `e` about its anchor,
+//! its tail with it (every tangent angle `+ e`), positive `e` increasing its angle `β` to the
+//! belt's motion on either rail. Then, fence by fence, in the world (fences fixed, the belt
+//! carrying the part along `+y`), every geometric check and every motion against the fence
+//! as set (angle `β' = β + e`, push angle `φ' = 360° − β'` on the left rail, `180° + β'` on
+//! the right), what the design claims at its stated angle:
 //!
 //! 1. *first contact*: the part, carried along `+y`, touches the fence's line; the contact
 //!    must lie on the fence (`0 ≤ s ≤ L`) and the part must reach it from upstream (not
@@ -21,8 +28,10 @@
 //!    the contact's force ([`crate::mechanics::cor::cor_from`]), then the belt carries the
 //!    part until it touches the fence again (the belt frame and the paper frame agree to
 //!    rounding: unit test `the_belt_frame_and_the_paper_frame_agree`). At every step the
-//!    contact must lie on the fence; the edge reached must be the push function's; the belt
-//!    travel is compared with the fence's guaranteed distance;
+//!    contact must lie on the fence; the edge reached (its normal read at `φ'`) must be the
+//!    push function's at the *stated* push angle (the design keeps every entering window
+//!    more than `ε` from a breakpoint, so the fence as set gives the same edge); the belt
+//!    travel is compared with the fence's stated guaranteed distance;
 //! 3. *flush*: the CM's foot `F` on the flush edge must lie on the fence (between its
 //!    anchor and its tip: beyond the tip the part would leave before it is aligned, behind
 //!    the anchor it would pivot about it);
@@ -32,9 +41,11 @@
 //!    cover it) until the exit's start point is at the tip;
 //! 5. *exit*: [`crate::fences::exit::simulate_exit_observed`] from there, every step's position
 //!    checked; the last step is bisected so that the exit ends exactly when the tip leaves
-//!    the part at the edge's trailing end `A` (no slack in the hand-over). The turn is
-//!    compared with its bound ([`crate::fences::exit_turn_bound`], `β`; a turn at or beyond it is a
-//!    failure), must be in the rail's sense, and the tip must not catch the next edge;
+//!    the part at the edge's trailing end `A` (no slack in the hand-over), from the tip at
+//!    `β'` (a tail's end at its end angle `+ e`). The turn is compared with the bound the
+//!    file states (`exit_turn_bound_deg`, [`crate::fences::exit_turn_bound`]; a turn at or
+//!    beyond it is a failure), must be in the rail's sense, and the tip must not catch the
+//!    next edge;
 //! 6. *hand-over*: carried along `+y` from where it left the tip, no hull vertex may reach
 //!    the fence it left, and the tip's path relative to the part must miss the part; then
 //!    the next fence's first contact.
@@ -47,7 +58,8 @@
 //! guaranteed (must be ≤ 1); the largest exit turn and its ratio to the bound (must be
 //! < 1), also among the adversarial passes alone; the largest share of a fence's length a
 //! contact used. Passes whose first contact is within the start margin of an unstable
-//! equilibrium are drawn again (the first fence's distance does not cover them).
+//! equilibrium at the first fence's stated push angle are drawn again (the first fence's
+//! distance does not cover them; the margin is at least `ε`).
 //!
 //! # What is not
 //!
@@ -107,4 +119,4 @@ mod world;
 
 pub use evidence::{SimEvidence, DEFAULT_PASSES};
 pub use run::{simulate_design, simulate_design_with};
-pub use steps::{SimSteps, ALIGN_STEP, EXIT_STEP, MAX_SLIDE_STEPS, SLIDE_STEP};
+pub use steps::{FenceAngles, SimSteps, ALIGN_STEP, EXIT_STEP, MAX_SLIDE_STEPS, SLIDE_STEP};

@@ -12,9 +12,9 @@ use crate::fences::exit::simulate_exit_observed;
 use crate::fences::part::edge_of_normal;
 use crate::fences::sim::align::align;
 use crate::fences::sim::failure::{SimFailure, Step};
-use crate::fences::sim::steps::{SimSteps, MAX_SLIDE_STEPS, SLIDE_STEP};
+use crate::fences::sim::steps::{FenceAngles, SimSteps, MAX_SLIDE_STEPS, SLIDE_STEP};
 use crate::fences::sim::tail::simulate_tail_observed;
-use crate::fences::sim::world::Belt;
+use crate::fences::sim::world::{tail_points_at, Belt};
 use crate::fences::tail::TailShape;
 use crate::geometry::hull::edge_normal;
 use crate::geometry::polygon::Part;
@@ -51,7 +51,26 @@ pub(super) struct Ctx<'a> {
     pub(super) seed: u64,
     pub(super) tol: &'a Tolerances,
     pub(super) steps: &'a SimSteps,
-    pub(super) belt: &'a Belt<'a>,
+    /// Length tolerance of the belt's checks ([`Belt::eps`]).
+    pub(super) eps: f64,
+}
+
+/// The fences' angle errors of a pass (radians, positive: the fence's angle to the belt's
+/// motion increased), `n` fences, the design's angle tolerance `eps`: drawn per fence independently
+/// from the pass's `rng` (`−ε`, `+ε` or uniform in `[−ε, ε]`, each with probability 1/3),
+/// or as `mode` fixes them without a draw.
+pub(super) fn angle_errors<R: Rng>(mode: FenceAngles, n: usize, eps: f64, rng: &mut R) -> Vec<f64> {
+    match mode {
+        FenceAngles::Nominal => vec![0.0; n],
+        FenceAngles::Fixed(e) => vec![e; n],
+        FenceAngles::Drawn => (0..n)
+            .map(|_| match rng.random_range(0..3u8) {
+                0 => -eps,
+                1 => eps,
+                _ => rng.random_range(-eps..=eps),
+            })
+            .collect(),
+    }
 }
 
 pub(super) fn one_pass(ctx: &Ctx, pass: usize) -> Pass {
@@ -72,7 +91,7 @@ pub(super) fn one_pass(ctx: &Ctx, pass: usize) -> Pass {
 }
 
 fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
-    let (part, design, tol, f, belt) = (ctx.part, ctx.design, ctx.tol, ctx.f, ctx.belt);
+    let (part, design, tol, f) = (ctx.part, ctx.design, ctx.tol, ctx.f);
     let mut rng = chunk_rng(ctx.seed, pass);
     let hull = part.hull();
     let m = hull.len();
@@ -85,7 +104,10 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     let sm = design.start_margin_deg.to_radians();
     let first = &design.fences[0];
     let phi1 = first.push_angle_deg.to_radians();
-    // Draw θ₀ until the first contact is at least the start margin from a breakpoint.
+    // Draw θ₀ until the first contact is at least the start margin from a breakpoint, at
+    // the first fence's stated push angle: the margin is what the design claims for the
+    // first fence's distance, stated at its nominal angle (the real fence, up to `ε` off,
+    // meets the part up to `ε` nearer a breakpoint; the margin is at least `ε`).
     let mut theta = 0.0;
     for _ in 0..1000 {
         theta = rng.random_range(0.0..TAU);
@@ -117,16 +139,29 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     } else {
         lo
     };
+    // The fences as set on this pass: each turned about its anchor by its angle error, its
+    // tail with it. Every geometric check ([`Belt::check`], the contact on the fence, the
+    // foot, the slide, the tip, the hand-over) uses these lines and chords.
+    let n = design.fences.len();
+    // `ε` is the design's stated fence angle tolerance (not `tol.angle`, the numerical
+    // tolerance of angle comparisons).
+    let eps = design.angle_tolerance_deg.to_radians();
+    let errors = angle_errors(ctx.steps.fence_angles, n, eps, &mut rng);
+    let belt = &Belt::of(design, hull, ctx.eps, &errors);
     // The part's lowest y does not matter: it moves along +y until it touches.
     let mut cm_y_floor = f64::NEG_INFINITY;
-    let n = design.fences.len();
-    for i in 0..n {
+    for (i, &e_i) in errors.iter().enumerate() {
         let fence = &design.fences[i];
         let line = belt.lines[i];
-        let beta = fence.angle_deg.to_radians();
-        let phi = fence.push_angle_deg.to_radians();
+        // The physical fence's angle `β' = β + e` and push angle (`φ = 360° − β'` on the
+        // left rail, `180° + β'` on the right: `φ' = φ ∓ e`), for the motion: the
+        // alignment (through `line`), the edge it ends on, the slide, the tail and the exit.
+        let beta = fence.angle_deg.to_radians() + e_i;
+        let phi_nominal = fence.push_angle_deg.to_radians();
+        let phi = phi_nominal - fence.side.exit_sense() * e_i;
         let at = |failure: SimFailure| SimFailure::at(i, failure);
-        // First contact: slide the part along +y until min n·(q − anchor) = 0.
+        // First contact with the fence as set (`line`): slide the part along +y until
+        // min n·(q − anchor) = 0; it must lie on the fence.
         let heights: Vec<f64> = hull
             .iter()
             .map(|h| line.n.dot(&rotate(*h, theta)))
@@ -155,8 +190,13 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             }));
         }
         belt.check(cm, theta, i, Step::FirstContact)?;
-        // Alignment.
-        let psi = angle::normalize(phi + PI - theta);
+        // Alignment. The edge expected is the push function's at the NOMINAL push angle:
+        // the design claims it there, keeping every entering window more than the angle
+        // tolerance from a breakpoint, so the fence set up to `ε` off gives the same edge.
+        // The alignment itself runs against the fence as set (`belt.lines[i]`), and the
+        // edge it ends on is read at the actual push angle `φ'` (the edge flush on the real
+        // fence faces it): it must be the expected one.
+        let psi = angle::normalize(phi_nominal + PI - theta);
         let expected = match f.locate(psi, tol.angle) {
             StepOutcome::Inside(k) => angle::normalize(f.steps[k].result),
             StepOutcome::Breakpoint(_) => return Err(at(SimFailure::Breakpoint)),
@@ -170,12 +210,13 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 want_deg: expected.to_degrees(),
             }));
         }
+        // The travel against the guarantee the design states (at its nominal angle).
         if fence.guaranteed_distance > 0.0 {
             out.travel_ratio = out.travel_ratio.max(al.travel / fence.guaranteed_distance);
         } else if al.travel > BELT_SIM_LENGTH * a {
             return Err(at(SimFailure::TravelWithoutGuarantee { travel: al.travel }));
         }
-        // Flush: the CM's foot F on the fence, between its anchor and its tip.
+        // Flush: the CM's foot F on the fence as set, between its anchor and its tip.
         let edge = edge_of_normal(part, expected, FENCE_NORMAL_MATCH)
             .ok_or_else(|| at(SimFailure::NoEdge { normal: expected }))?;
         let nu_v = angle::unit(edge_normal(hull, edge));
@@ -209,10 +250,13 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         } else {
             rng.random_range(EXIT_START_FRACTION_MIN..EXIT_START_FRACTION_MAX)
         };
+        // The tail turned with its fence: every tangent angle `+ e_i`.
         let tail = match &fence.tail {
-            Some(t) => {
-                Some(TailShape::from_tail(fence.side, t).map_err(|e| at(SimFailure::BadTail(e)))?)
-            }
+            Some(t) => Some(
+                TailShape::from_tail(fence.side, t)
+                    .map_err(|e| at(SimFailure::BadTail(e)))?
+                    .rotated(e_i),
+            ),
             None => None,
         };
         let c0 = if tail.is_some() {
@@ -233,9 +277,11 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             cm += line.t * (dist / k_slide as f64);
             belt.check(cm, theta_end, i, Step::Slide)?;
         }
+        // The tip of the fence as set.
         let junction = line.anchor + line.t * line.len;
         // The tail, the part's geometry checked at every step: then the exit starts at the
-        // tail's end, flush at its end angle, the contact where the tail left it.
+        // tail's end, flush at its end angle (`+ e_i`), the contact where the tail left it.
+        // A straight fence's exit starts at its tip at `β'`.
         let (tip, exit_beta, exit_start, theta_exit) = match &tail {
             None => (junction, beta, start, theta_end),
             Some(shape) => {
@@ -317,6 +363,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         if let Some(e) = exit_err {
             return Err(e);
         }
+        // The exit turn against the bound the design states.
         let bound = fence.exit_turn_bound_deg.to_radians();
         if ex.turn < -EXIT_TURN_SENSE_SLACK {
             return Err(at(SimFailure::ExitAgainstSense {
@@ -335,6 +382,7 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             }));
         }
         let theta_out = theta_exit + ex.turn * fence.side.exit_sense();
+        // The final orientation the design states, from the part's actual one.
         if i + 1 == n {
             let per = design.period_deg.to_radians();
             let fin = design
@@ -358,9 +406,9 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
             break;
         }
         // Hand-over: the part as it leaves the tip, carried along +y to the next fence. It
-        // must not meet this fence again on the way: no hull vertex reaches the fence's
-        // segment, and the tip's path relative to the part (−y from the tip) misses the
-        // part.
+        // must not meet this fence (as set, at `β'`) again on the way: no hull vertex
+        // reaches the fence's segment, and the tip's path relative to the part (−y from the
+        // tip) misses the part.
         theta = theta_out;
         let cm_free = tip + ex.cm_from_tip;
         let world = belt.world(cm_free, theta);
@@ -378,12 +426,10 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
                 }));
             }
         }
-        // On a tailed fence every point of the tail's polyline as well as its end: the part
-        // must pass all of them.
+        // On a tailed fence every point of the tail's polyline (turned with the fence) as
+        // well as its end: the part must pass all of them.
         let mut ends = vec![tip];
-        if let Some(t) = &fence.tail {
-            ends.extend(t.polyline.iter().map(|&(x, y)| Vec2::new(x, y)));
-        }
+        ends.extend(tail_points_at(design, i, e_i));
         for q in ends {
             for k in 0..m {
                 let (u, v) = (world[k], world[(k + 1) % m]);
@@ -399,4 +445,56 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
         cm_y_floor = cm_free.y;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The drawn errors: within `[−ε, ε]`, about a third at each corner and the rest
+    /// strictly inside, independent between fences, the same for the same pass; the
+    /// nominal and fixed errors draw nothing.
+    #[test]
+    fn the_angle_errors_mix_corners_and_interior_and_the_nominal_draws_nothing() {
+        let eps = 0.5f64.to_radians();
+        let (mut lo, mut hi, mut inside, mut differ) = (0, 0, 0, 0);
+        let passes = 3000;
+        for pass in 0..passes {
+            let e = angle_errors(FenceAngles::Drawn, 2, eps, &mut chunk_rng(7, pass));
+            assert_eq!(
+                e,
+                angle_errors(FenceAngles::Drawn, 2, eps, &mut chunk_rng(7, pass))
+            );
+            for &x in &e {
+                assert!(x.abs() <= eps, "{x}");
+                if x == -eps {
+                    lo += 1;
+                } else if x == eps {
+                    hi += 1;
+                } else {
+                    inside += 1;
+                }
+            }
+            if e[0] != e[1] {
+                differ += 1;
+            }
+        }
+        for k in [lo, hi, inside] {
+            assert!((1800..2200).contains(&k), "{lo} {hi} {inside}");
+        }
+        // Independent: equal (both at the same corner) in about 2/9 of the passes.
+        assert!(
+            (2100..2550).contains(&differ),
+            "{differ} of {passes} differ"
+        );
+        for (mode, want) in [
+            (FenceAngles::Nominal, 0.0),
+            (FenceAngles::Fixed(-eps), -eps),
+        ] {
+            let mut rng = chunk_rng(7, 1);
+            assert_eq!(angle_errors(mode, 3, eps, &mut rng), vec![want; 3]);
+            let x: f64 = rng.random();
+            assert_eq!(x, chunk_rng(7, 1).random::<f64>());
+        }
+    }
 }

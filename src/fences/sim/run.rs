@@ -5,8 +5,7 @@ use rayon::prelude::*;
 use crate::fences::design::FenceDesign;
 use crate::fences::sim::evidence::SimEvidence;
 use crate::fences::sim::pass::{one_pass, Ctx, Pass};
-use crate::fences::sim::steps::SimSteps;
-use crate::fences::sim::world::{line_of, tail_chords_of, Belt};
+use crate::fences::sim::steps::{FenceAngles, SimSteps};
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::mechanics::error::MechanicsError;
@@ -60,6 +59,15 @@ pub fn simulate_design_with(
             });
         }
     }
+    if let FenceAngles::Fixed(e) = steps.fence_angles {
+        if !e.is_finite() {
+            return Err(MechanicsError::InvalidParameter {
+                name: "fence angle error",
+                requirement: "finite",
+                value: e,
+            });
+        }
+    }
     let poly: Vec<Vec2> = part.vertices_about_cm();
     let sampler = SupportSampler::polygon(&poly, tol)?;
     let f = push_function(part, tol);
@@ -69,17 +77,6 @@ pub fn simulate_design_with(
         .corner_tripod(&mut chunk_rng(seed, usize::MAX))
         .is_ok();
     let adversarial = adversarial_supports(&poly, part.hull(), tol);
-    let belt = Belt {
-        hull: part.hull(),
-        width: design.belt_width,
-        lines: (0..design.fences.len())
-            .map(|i| line_of(design, i))
-            .collect(),
-        tail_chords: (0..design.fences.len())
-            .flat_map(|i| tail_chords_of(design, i))
-            .collect(),
-        eps: BELT_SIM_LENGTH * part.radius(),
-    };
     let ctx = Ctx {
         part,
         design,
@@ -90,7 +87,7 @@ pub fn simulate_design_with(
         seed,
         tol,
         steps,
-        belt: &belt,
+        eps: BELT_SIM_LENGTH * part.radius(),
     };
     let results: Vec<Pass> = (0..passes)
         .into_par_iter()

@@ -31,9 +31,16 @@ impl Line {
     }
 }
 
+/// Fence `i`'s line at its stated angle.
 pub(super) fn line_of(design: &FenceDesign, i: usize) -> Line {
+    line_at(design, i, 0.0)
+}
+
+/// Fence `i`'s line turned by the angle error `e` about its anchor: at angle `β + e` to the
+/// belt's motion (the right rail mirrors the left).
+pub(super) fn line_at(design: &FenceDesign, i: usize, e: f64) -> Line {
     let f = &design.fences[i];
-    let b = f.angle_deg.to_radians();
+    let b = f.angle_deg.to_radians() + e;
     let (sb, cb) = b.sin_cos();
     match f.side {
         Side::Left => Line {
@@ -64,7 +71,22 @@ pub(super) struct Belt<'a> {
     pub(super) eps: f64,
 }
 
-impl Belt<'_> {
+impl<'a> Belt<'a> {
+    /// The belt of `design` with fence `i` turned by `errors[i]` about its anchor, its tail
+    /// with it.
+    pub(super) fn of(design: &FenceDesign, hull: &'a [Vec2], eps: f64, errors: &[f64]) -> Self {
+        let n = design.fences.len();
+        Belt {
+            hull,
+            width: design.belt_width,
+            lines: (0..n).map(|i| line_at(design, i, errors[i])).collect(),
+            tail_chords: (0..n)
+                .flat_map(|i| tail_chords_at(design, i, errors[i]))
+                .collect(),
+            eps,
+        }
+    }
+
     pub(super) fn world(&self, cm: Vec2, th: f64) -> Vec<Vec2> {
         self.hull.iter().map(|h| cm + rotate(*h, th)).collect()
     }
@@ -187,16 +209,41 @@ impl Belt<'_> {
     }
 }
 
-/// The chords of fence `i`'s tail as lines (none for a straight fence).
-pub(super) fn tail_chords_of(design: &FenceDesign, i: usize) -> Vec<(usize, Line)> {
+/// The world's rotation (counter-clockwise, radians) that turns a fence on `side` by the
+/// angle error `e`: increasing the angle to `+y` turns a left fence clockwise, a right one
+/// counter-clockwise.
+pub(super) fn world_turn(side: Side, e: f64) -> f64 {
+    match side {
+        Side::Left => -e,
+        Side::Right => e,
+    }
+}
+
+/// Fence `i`'s tail polyline (belt coordinates) turned by the angle error `e` about the
+/// fence's anchor with the fence (empty for a straight fence).
+pub(super) fn tail_points_at(design: &FenceDesign, i: usize, e: f64) -> Vec<Vec2> {
     let f = &design.fences[i];
     let Some(t) = &f.tail else {
         return Vec::new();
     };
-    t.polyline
+    let points = t.polyline.iter().map(|&(x, y)| Vec2::new(x, y));
+    if e == 0.0 {
+        // Exactly the file's points.
+        return points.collect();
+    }
+    let anchor = line_of(design, i).anchor;
+    let turn = world_turn(f.side, e);
+    points.map(|p| anchor + rotate(p - anchor, turn)).collect()
+}
+
+/// The chords of fence `i`'s tail as lines (none for a straight fence), turned by the angle
+/// error `e` about the fence's anchor.
+pub(super) fn tail_chords_at(design: &FenceDesign, i: usize, e: f64) -> Vec<(usize, Line)> {
+    let f = &design.fences[i];
+    tail_points_at(design, i, e)
         .windows(2)
         .filter_map(|w| {
-            let (p, q) = (Vec2::new(w[0].0, w[0].1), Vec2::new(w[1].0, w[1].1));
+            let (p, q) = (w[0], w[1]);
             let len = (q - p).norm();
             if len <= 0.0 {
                 return None;
@@ -225,6 +272,7 @@ pub(super) fn tail_chords_of(design: &FenceDesign, i: usize) -> Vec<(usize, Line
 mod tests {
     use super::*;
     use crate::fences::sim::failure::SimFailure;
+    use crate::fences::tail::TailShape;
 
     /// A 10 × 10 square about its centre against a left fence at 30° whose anchor is at
     /// the origin.
@@ -281,5 +329,119 @@ mod tests {
         // (it would have straddled the segment before).
         let beyond = at - l.n * 20.0;
         assert!(!crossed(belt.check(beyond, th, 0, Step::Slide)));
+    }
+
+    fn rectangle_design() -> FenceDesign {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("strategies")
+            .join("rectangle.fences.ron");
+        crate::fences::file::read(path).unwrap()
+    }
+
+    /// A fence set `e` off turns about its anchor, its tail with it: the tip where an
+    /// explicit rotation of the stated tip about the anchor puts it (about `L cos β · e`
+    /// across the belt: further into the belt on either rail at `e > 0`), the tail's turned
+    /// polyline starting at that tip and ending where the shape with every tangent angle
+    /// shifted by `e` ends from it (the arcs' formula, not the rotation).
+    #[test]
+    fn a_fence_set_off_its_angle_turns_about_its_anchor_with_its_tail() {
+        let d = rectangle_design();
+        let sides: Vec<Side> = d.fences.iter().map(|f| f.side).collect();
+        assert!(sides.contains(&Side::Left) && sides.contains(&Side::Right));
+        let e = d.angle_tolerance_deg.to_radians();
+        assert!(e > 0.0);
+        for (i, f) in d.fences.iter().enumerate() {
+            let nominal = line_of(&d, i);
+            let set = line_at(&d, i, e);
+            assert_eq!(set.anchor, nominal.anchor);
+            assert_eq!(set.len, nominal.len);
+            let r = nominal.t * nominal.len;
+            // Clockwise on the left rail, counter-clockwise on the right (written out).
+            let (sn, cs) = e.sin_cos();
+            let turned = match f.side {
+                Side::Left => Vec2::new(r.x * cs + r.y * sn, -r.x * sn + r.y * cs),
+                Side::Right => Vec2::new(r.x * cs - r.y * sn, r.x * sn + r.y * cs),
+            };
+            let tip = set.anchor + set.t * set.len;
+            assert!(
+                (tip - (nominal.anchor + turned)).norm() < 1e-9 * f.length,
+                "fence {i}: tip {tip:?}"
+            );
+            // Into the belt by about L cos β · e, upstream by about L sin β · e.
+            let b = f.angle_deg.to_radians();
+            let into = match f.side {
+                Side::Left => tip.x - (nominal.anchor + r).x,
+                Side::Right => (nominal.anchor + r).x - tip.x,
+            };
+            assert!(
+                (into / (f.length * b.cos() * e) - 1.0).abs() < 0.01,
+                "fence {i}: {into} into the belt"
+            );
+            assert!((nominal.anchor + r).y - tip.y > 0.99 * f.length * b.sin() * e);
+            // The part's side turns with the fence.
+            assert!((set.n.dot(&set.t)).abs() < 1e-12);
+            assert!((set.n - rotate(nominal.n, world_turn(f.side, e))).norm() < 1e-12);
+            let Some(t) = &f.tail else { continue };
+            let points = tail_points_at(&d, i, e);
+            assert_eq!(points.len(), t.polyline.len());
+            assert!(
+                (points[0] - tip).norm() < 1e-6,
+                "fence {i}: tail starts off the tip"
+            );
+            let shape = TailShape::from_tail(f.side, t).unwrap().rotated(e);
+            assert!((shape.start_angle() - b - e).abs() < 1e-9);
+            let arcs = shape.points(tip);
+            for (k, (p, q)) in points.iter().zip(&arcs).enumerate() {
+                assert!(
+                    (p - q).norm() < 1e-6,
+                    "fence {i}, point {k}: {p:?} vs {q:?}"
+                );
+            }
+            let end = shape.point_at(tip, shape.end_angle());
+            assert!((end - *points.last().unwrap()).norm() < 1e-6);
+            // Nominal: exactly the file's points and lines.
+            let file: Vec<Vec2> = t.polyline.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            assert_eq!(tail_points_at(&d, i, 0.0), file);
+            let chords = tail_chords_at(&d, i, e);
+            assert_eq!(chords.len(), file.len() - 1);
+            assert!((chords[0].1.anchor - tip).norm() < 1e-6);
+        }
+        let belt = Belt::of(&d, &[], 1e-9, &[e, -e]);
+        assert_eq!(belt.lines[0].t, line_at(&d, 0, e).t);
+        assert_eq!(belt.lines[1].t, line_at(&d, 1, -e).t);
+        assert_ne!(belt.lines[0].t, line_of(&d, 0).t);
+    }
+
+    /// The per-step check uses the fence as set: a square flush on a left fence near its
+    /// tip is through the fence turned by `+e` (which swings into the part's side by
+    /// `s · e` there) and clear of it turned by `−e`.
+    #[test]
+    fn the_checks_use_the_fence_as_set() {
+        let (hull, mut belt) = setup();
+        let nominal = belt.lines[0];
+        let th = -30f64.to_radians();
+        let flush = nominal.anchor + nominal.t * 90.0 + nominal.n * 5.0;
+        assert!(!crossed(belt.check(flush, th, 0, Step::Slide)));
+        let e = 0.5f64.to_radians();
+        for (err, through) in [(e, true), (-e, false)] {
+            let turn = world_turn(Side::Left, err);
+            belt.lines[0] = Line {
+                anchor: nominal.anchor,
+                t: rotate(nominal.t, turn),
+                n: rotate(nominal.n, turn),
+                len: nominal.len,
+            };
+            assert_eq!(
+                crossed(belt.check(flush, th, 0, Step::Slide)),
+                through,
+                "{err}"
+            );
+            // As deep as the turn puts the fence into the part at its nearest corner.
+            let deep = hull
+                .iter()
+                .map(|q| belt.lines[0].h(flush + rotate(*q, th)))
+                .fold(f64::INFINITY, f64::min);
+            assert!(if through { deep < -0.5 } else { deep >= -1e-9 }, "{deep}");
+        }
     }
 }
