@@ -73,7 +73,8 @@
 //!
 //! `cargo run --release --example fence_sim -- parts/NAME.ron strategies/NAME.fences.ron`
 //! (10,000 passes, seed 1), on the designs of `strategies/` (the catalog's belt, 12 part
-//! diameters, the default lane from one part diameter off the left rail to the middle):
+//! diameters, the default lane from one part diameter off the left rail to the middle),
+//! measured with every fence at its stated angle ([`FenceAngles::Nominal`]):
 //! the rectangle (780 mm belt, 2 fences) 0 failures, travel at most 0.913 of the guarantee,
 //! exit turn at most 0.9995 of its bound (0.83 for the adversarial supports), at most 0.69
 //! of a fence's length used; the square (1 fence) 0 failures, 0.851, 0.9996 (adversarial
@@ -84,6 +85,14 @@
 //! tip turn it less) and looser for the gear's short tooth tops, which the tip crosses
 //! before the part has turned all the way; the fence lengths are conservative by 1.2× to
 //! 1.7× (the length bound uses the disk of radius `a` and the whole guaranteed travel).
+//!
+//! With the fences set off their angles (the default, errors drawn within 0.5°), those
+//! designs, whose exit bounds are stated at the end angles without the tolerance, fail
+//! only by exit turns up to `ε` beyond them: the rectangle 281 passes (turn at most 1.277
+//! of the 1° bound), the square 122 (1.216); travel at most 0.981 and 0.970 of the
+//! guarantee, 0.668 of a fence's length. The triangle's fails at the right rail in 3,791
+//! passes (and 6 exit turns): its tail's end, 838 mm downstream of the anchor, moves about
+//! 7.3 mm towards that rail at `+ε`, and the layout left one part diameter to it.
 //!
 //! *The anchor rail.* With the lane starting at the left rail (the planner's default
 //! before it kept a clearance, `(0, W/2)`), a part entering within a few millimetres of the rail meets a left first
