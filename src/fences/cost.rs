@@ -133,7 +133,7 @@ pub(super) fn cheapest(
                 continue;
             }
             for (_, pf) in &options[0][i] {
-                let Ok((layout, _)) = start.place(0, pf, belt.width, belt.a, belt.d, check) else {
+                let Ok((layout, _)) = start.place(0, pf, belt.width, &belt.reach, check) else {
                     continue;
                 };
                 offer(
@@ -161,7 +161,7 @@ pub(super) fn cheapest(
                                 *f = f.with_tail(tail);
                                 let (layout, _) = w
                                     .before_last
-                                    .place(l - 1, f, belt.width, belt.a, belt.d, check)
+                                    .place(l - 1, f, belt.width, &belt.reach, check)
                                     .ok()?;
                                 Some((
                                     Way {
@@ -180,8 +180,7 @@ pub(super) fn cheapest(
             for (i, opts) in options[l].iter().enumerate() {
                 for (pred, pf) in opts {
                     let mut consider = |w: &Way, pf: &PlannedFence| {
-                        let Ok((layout, _)) =
-                            w.layout.place(l, pf, belt.width, belt.a, belt.d, check)
+                        let Ok((layout, _)) = w.layout.place(l, pf, belt.width, &belt.reach, check)
                         else {
                             return;
                         };
@@ -219,7 +218,7 @@ pub(super) fn cheapest(
                                         continue;
                                     };
                                     let Ok((layout, _)) =
-                                        w.layout.place(l, &pf, belt.width, belt.a, belt.d, check)
+                                        w.layout.place(l, &pf, belt.width, &belt.reach, check)
                                     else {
                                         continue;
                                     };
@@ -253,7 +252,7 @@ pub(super) fn cheapest(
         let Some(w) = best_of(&forward(false, Some(side))?) else {
             continue;
         };
-        let reason = layout(&w.fences, belt.width, belt.entry, belt.a, belt.d)
+        let reason = layout(&w.fences, belt.width, belt.entry, &belt.reach)
             .err()
             .map_or_else(
                 || "the design does not fit the belt".into(),

@@ -27,7 +27,8 @@ pub struct Fence {
     /// over the orientations that reach the fence (for the first fence, over every start at
     /// least the start margin from an unstable equilibrium).
     pub guaranteed_distance: f64,
-    /// Bound on the exit turn at the tip, degrees (`β`, `docs/fences.md`).
+    /// Bound on the exit turn at the tip, degrees: the fence's angle `β` or its tail's end
+    /// angle, plus the angle tolerance (the real fence may be set that far off; `docs/fences.md`).
     pub exit_turn_bound_deg: f64,
     /// The world orientations the part may have on leaving the tip, degrees, one window
     /// per final orientation of this fence (`from ≤ to`, unwrapped).

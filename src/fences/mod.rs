@@ -47,7 +47,7 @@ pub use catalog::CATALOG_BELT_DIAMETERS;
 pub use design::{Fence, FenceDesign, FenceEvidence};
 pub use error::FenceError;
 pub use exit::exit_turn_bound;
-pub use layout::{layout, length_needed, upstream_room, Layout, LayoutError, PlannedFence};
+pub use layout::{layout, length_needed, upstream_room, Layout, LayoutError, PlannedFence, Reach};
 pub use options::{DesignOptions, FIT_EXTRA_FENCES, MAX_FENCES, MAX_STATES};
 pub use part::{diameter, edge_of_normal, release_limit, releases_cleanly};
 pub use planner::{design, straight_end};

@@ -6,7 +6,7 @@ use crate::fences::belt::{Belt, Side};
 use crate::fences::design::{Fence, FenceDesign, FenceEvidence};
 use crate::fences::error::FenceError;
 use crate::fences::exit::exit_turn_bound;
-use crate::fences::layout::{layout, LayoutError, PlannedFence};
+use crate::fences::layout::{layout, LayoutError, PlannedFence, Reach};
 use crate::fences::options::{DesignOptions, FIT_EXTRA_FENCES};
 use crate::fences::part::diameter;
 use crate::fences::replay::{replay, FenceReplayReport};
@@ -78,6 +78,7 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
     let planner = Planner {
         part,
         diameter: d,
+        reach: Reach::of(part, &pt, opts.angle_tolerance),
         f: &f,
         opts,
         allowance: allowance + slack,
@@ -178,11 +179,10 @@ pub fn design(part: &Part, belt: &Belt, opts: &DesignOptions) -> Result<FenceDes
         .zip(&replay.fences)
         .map(|(p, r)| PlannedFence::new(p.side, p.beta, r.distance, r.tail.clone()))
         .collect();
-    let mut design = complete(part, belt, provisional, &replay, &replayed).map_err(|e| {
-        FenceError::LayoutMismatch {
+    let mut design = complete(part, belt, &planner.reach, provisional, &replay, &replayed)
+        .map_err(|e| FenceError::LayoutMismatch {
             reason: e.to_string(),
-        }
-    })?;
+        })?;
     let evidence = simulate_design(
         part,
         &design,
@@ -220,6 +220,8 @@ struct Planner<'a> {
     part: &'a Part,
     /// The part's diameter ([`diameter`]), computed once.
     diameter: f64,
+    /// The part's reach over its tolerances and the fences' ([`Reach`]).
+    reach: Reach,
     f: &'a StepFunction,
     opts: &'a DesignOptions,
     allowance: f64,
@@ -249,8 +251,7 @@ impl Planner<'_> {
         search::BeltGeometry {
             width: belt.width,
             entry: belt.lane(self.diameter),
-            a: self.part.radius(),
-            d: self.diameter,
+            reach: self.reach,
         }
     }
 
@@ -428,17 +429,12 @@ fn provisional_design(
 fn complete(
     part: &Part,
     belt: &Belt,
+    reach: &Reach,
     mut design: FenceDesign,
     replay: &FenceReplayReport,
     planned: &[PlannedFence],
 ) -> Result<FenceDesign, LayoutError> {
-    let (geom, belt_length) = layout(
-        planned,
-        belt.width,
-        belt.lane(diameter(part)),
-        part.radius(),
-        diameter(part),
-    )?;
+    let (geom, belt_length) = layout(planned, belt.width, belt.lane(diameter(part)), reach)?;
     for ((f, r), (&(y, len), p)) in design
         .fences
         .iter_mut()

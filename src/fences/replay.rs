@@ -50,7 +50,7 @@ pub struct FenceReplay {
     /// The worst guaranteed distance over what enters the fence.
     pub distance: f64,
     /// The bound on the turn after the part leaves the fence (radians): the fence's angle,
-    /// or its tail's end angle.
+    /// or its tail's end angle, plus the angle tolerance (the fence may be set that far off).
     pub exit_turn_bound: f64,
     /// The fence's tail recomputed for the edges it holds, when the design gives it one.
     pub tail: Option<TailShape>,
@@ -206,7 +206,8 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                         tol.angle + allowance,
                     ) => {}
                 Some(_) => problems.push(format!(
-                    "fence {}: the tip would catch the part on the edge after the one with                      normal {:.4}° (its corner is wider than 180° minus the fence angle)",
+                    "fence {}: the tip would catch the part on the edge after the one with \
+                     normal {:.4}° (its corner is wider than 180° minus the fence angle)",
                     i + 1,
                     normal.to_degrees()
                 )),
@@ -231,7 +232,8 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
             exit_windows_deg: windows,
             margin_deg: margin.map(f64::to_degrees),
             distance,
-            exit_turn_bound: gamma,
+            // The real fence (up to `ε` off) ends at up to `γ + ε` from the belt's motion.
+            exit_turn_bound: gamma + eps,
             tail,
         });
         thetas = flush_at_exit;

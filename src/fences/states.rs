@@ -9,7 +9,7 @@ use std::sync::Arc;
 use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
-use crate::fences::layout::PlannedFence;
+use crate::fences::layout::{PlannedFence, Reach};
 use crate::fences::part::{edge_of_normal, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
@@ -55,10 +55,8 @@ pub struct BeltGeometry {
     pub width: f64,
     /// Entry lane.
     pub entry: (f64, f64),
-    /// Part radius `a`.
-    pub a: f64,
-    /// Part diameter `D`.
-    pub d: f64,
+    /// The part's reach and the fences' angle tolerance.
+    pub reach: Reach,
 }
 
 /// A state: the rail of the last fence and its set of canonical results (sorted).

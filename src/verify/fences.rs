@@ -136,10 +136,11 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
                 phi.to_string(),
             );
         }
+        // The end's angle, plus the angle tolerance: the real fence may be set that far off.
         let bound = match &f.tail {
             Some(t) => t.end_angle_deg,
             None => crate::fences::exit_turn_bound(f.angle_deg.to_radians()).to_degrees(),
-        };
+        } + design.angle_tolerance_deg;
         if let (Some(t), Some(end)) = (&f.tail, design.tail_end_deg) {
             // The last fence's tail ends at the design's tail end; one before it may end
             // early, at an angle between that and the fence's.
@@ -194,7 +195,15 @@ pub fn verify_design(part: &Part, design: &FenceDesign, tol: &Tolerances) -> Vec
             )
         })
         .collect();
-    match layout(&planned, design.belt_width, design.entry, a, d) {
+    let reach = crate::fences::Reach::of(
+        part,
+        &crate::action::robust::PartTolerances {
+            cm: design.cm_tolerance,
+            vertex: design.vertex_tolerance,
+        },
+        design.angle_tolerance_deg.to_radians(),
+    );
+    match layout(&planned, design.belt_width, design.entry, &reach) {
         Err(reason) => push(
             "fences".into(),
             "a layout that fits".into(),

@@ -62,8 +62,9 @@ fn designs_for_the_parts_library_verify() {
     let mut designed = 0;
     // At a belt 12 part diameters wide with the defaults: these get designs; the others
     // are refused with their reasons (the T-part for its angle range, the L-bracket for its
-    // knife edge, the blob for a near-straight corner at the tail's end, the trapezoid and
-    // the offset-CM plate for the belt's width).
+    // knife edge, the blob for a near-straight corner at the tail's end, the 3-4-5
+    // triangle, the trapezoid and the offset-CM plate for the belt's width once every fence
+    // may be set off by the angle tolerance).
     for name in [
         "rectangle.ron",
         "square.ron",
@@ -71,7 +72,6 @@ fn designs_for_the_parts_library_verify() {
         "gear-24.ron",
         "five-sided.ron",
         "hinge-plate.ron",
-        "right-triangle-345.ron",
     ] {
         let p = load(name);
         let belt = Belt::new(12.0 * diameter(&p));
@@ -85,6 +85,10 @@ fn designs_for_the_parts_library_verify() {
         ("t-part.ron", "with fence angles 2.0°..80.0° a sequence"),
         ("l-bracket.ron", "knife edge"),
         ("blob-1000.ron", "would catch the part"),
+        (
+            "right-triangle-345.ron",
+            "the smallest belt width that fits a design is",
+        ),
         (
             "trapezoid.ron",
             "the smallest belt width that fits a design is",
@@ -103,7 +107,7 @@ fn designs_for_the_parts_library_verify() {
             other => panic!("{name}: {other:?}"),
         }
     }
-    assert_eq!(designed, 7);
+    assert_eq!(designed, 6);
 }
 
 /// Every committed design file reads back and verifies field by field (the simulation
