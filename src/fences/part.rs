@@ -6,6 +6,45 @@ use std::f64::consts::PI;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::guaranteed_advance;
+use crate::mechanics::error::MechanicsError;
+use crate::tol::{Tolerances, FENCE_ANGLE_SAMPLES};
+
+/// The guaranteed belt travel of a fence stated at `beta` on `side` that first meets the part
+/// at contact orientation `psi` (relative to the fence as set), for the fence set anywhere
+/// within `eps` of `beta`: the exact COR-locus bound
+/// ([`crate::mechanics::align::guaranteed_advance`]) at [`FENCE_ANGLE_SAMPLES`] face angles
+/// evenly across `[β − ε, β + ε]`, the largest. The bound varies smoothly with the face angle
+/// over so small a range; the belt simulation, which sets every fence off its angle by up to
+/// `ε`, checks it (`docs/fences.md`, *Distances over the angle tolerance*).
+///
+/// # Errors
+///
+/// As [`guaranteed_advance`].
+pub fn fence_advance(
+    part: &Part,
+    psi: f64,
+    side: Side,
+    beta: f64,
+    eps: f64,
+    tol: &Tolerances,
+) -> Result<f64, MechanicsError> {
+    let n = FENCE_ANGLE_SAMPLES;
+    let mut worst: f64 = 0.0;
+    for k in 0..n {
+        let b = if n > 1 && eps > 0.0 {
+            beta - eps + 2.0 * eps * k as f64 / (n - 1) as f64
+        } else {
+            beta
+        };
+        let d = guaranteed_advance(part, angle::normalize(psi), side.alpha(b), tol)?.exact;
+        worst = worst.max(d);
+        if eps <= 0.0 {
+            break;
+        }
+    }
+    Ok(worst)
+}
 
 /// The part's diameter: the largest distance between two hull vertices.
 pub fn diameter(part: &Part) -> f64 {

@@ -31,10 +31,9 @@ use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::fences::design::FenceDesign;
-use crate::fences::part::{edge_of_normal, releases_cleanly};
+use crate::fences::part::{edge_of_normal, fence_advance, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
-use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::push::push_function;
 use crate::mechanics::StepOutcome;
 use crate::tol::Tolerances;
@@ -100,7 +99,6 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
     for (i, fence) in design.fences.iter().enumerate() {
         let phi = fence.push_angle_deg.to_radians();
         let beta = fence.angle_deg.to_radians();
-        let alpha = fence.side.alpha(beta);
         // The part leaves a tailed fence at the tail's end angle, a straight one at its tip.
         let gamma = fence
             .tail
@@ -111,9 +109,11 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
         let mut next = Vec::new();
         if i == 0 {
             for s in &f.steps {
+                // The start margin is against the fence as set: the contact orientation of
+                // a start that far from the fence's breakpoints, at every angle it may have.
                 for psi in [s.from + sm, s.to - sm] {
-                    match guaranteed_advance(part, angle::normalize(psi), alpha, tol) {
-                        Ok(b) => distance = distance.max(b.exact),
+                    match fence_advance(part, psi, fence.side, beta, eps, tol) {
+                        Ok(d) => distance = distance.max(d),
                         Err(e) => problems.push(format!("fence 1: distance at {psi}: {e}")),
                     }
                 }
@@ -157,9 +157,12 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                     ));
                 }
                 margin = Some(margin.map_or(m, |x: f64| x.min(m)));
-                for psi in [psi_lo, psi_hi] {
-                    match guaranteed_advance(part, angle::normalize(psi), alpha, tol) {
-                        Ok(b) => distance = distance.max(b.exact),
+                // The fence set `e` off meets the window at contact orientations `e` further
+                // on: the window's ends widened by `eps` (still inside the capture interval:
+                // the margin exceeds it), each end's walk covering every start inside.
+                for psi in [psi_lo - eps, psi_hi + eps] {
+                    match fence_advance(part, psi, fence.side, beta, eps, tol) {
+                        Ok(d) => distance = distance.max(d),
                         Err(e) => problems.push(format!("fence {}: distance: {e}", i + 1)),
                     }
                 }

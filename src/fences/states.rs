@@ -10,10 +10,9 @@ use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::fences::layout::{PlannedFence, Reach};
-use crate::fences::part::{edge_of_normal, releases_cleanly};
+use crate::fences::part::{edge_of_normal, fence_advance, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
-use crate::mechanics::align::guaranteed_advance;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
@@ -468,16 +467,16 @@ impl<'a> Ctx<'a> {
         side: Side,
         beta: f64,
     ) -> Result<f64, MechanicsError> {
-        let alpha = side.alpha(beta);
         let phi = Self::phi(side, beta);
+        let eps = self.p.angle_tolerance;
         let mut worst: f64 = 0.0;
         let mut bound = |psi: f64| -> Result<(), MechanicsError> {
-            let b = guaranteed_advance(self.part, angle::normalize(psi), alpha, &self.tol)?;
-            worst = worst.max(b.exact);
+            worst = worst.max(fence_advance(self.part, psi, side, beta, eps, &self.tol)?);
             Ok(())
         };
         match windows {
             None => {
+                // The start margin is against the fence as set.
                 let sm = self.p.start_margin;
                 for s in &self.f.steps {
                     bound(s.from + sm)?;
@@ -485,10 +484,11 @@ impl<'a> Ctx<'a> {
                 }
             }
             Some(ws) => {
+                // The fence set off by up to `eps` meets each window that much further on.
                 for &w in ws {
                     let (_, (lo, hi)) = meet(self.f, phi, w, self.tol.angle);
-                    bound(lo)?;
-                    bound(hi)?;
+                    bound(lo - eps)?;
+                    bound(hi + eps)?;
                 }
             }
         }

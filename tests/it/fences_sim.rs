@@ -65,8 +65,10 @@ fn the_catalog_designs_pass_in_a_lane_clear_of_the_anchor_rail() {
             ev.max_travel_ratio > 0.3 && ev.max_travel_ratio <= 1.0,
             "{name}: {ev:?}"
         );
+        // At the stated angles the turns stay below the end's angle, a third of the bound
+        // (which adds the angle tolerance) on a tail to 1°.
         assert!(
-            ev.max_exit_turn_ratio > 0.5 && ev.max_exit_turn_ratio < 1.0,
+            ev.max_exit_turn_ratio > 0.3 && ev.max_exit_turn_ratio < 1.0,
             "{name}: {ev:?}"
         );
         assert!(
@@ -81,29 +83,20 @@ fn the_catalog_designs_pass_in_a_lane_clear_of_the_anchor_rail() {
     }
 }
 
-/// The fences set off their angles (the default: drawn per pass within the design's
-/// tolerance): the committed designs state each exit-turn bound at the fence's end angle,
-/// without the tolerance, so a part may turn by up to `ε` more than it states (an `exit`
-/// failure); nothing else fails. Not yet the triangle's: its layout leaves one part
-/// diameter between the nominal tail end and the right rail, and the tail's end, 838 mm
-/// downstream of the anchor, moves about 7.3 mm towards that rail at `+ε`, more than the
-/// 5.9 mm the triangle's height leaves (the belt's right rail crossed on the tail in about
-/// 38% of the passes).
+/// The catalog's designs with every fence set off its angle by a drawn error within the
+/// design's tolerance (turned about its anchor, tail and all): no failure of any kind, every
+/// travel within its guarantee and every exit turn below its stated bound (the end's angle
+/// plus the tolerance). Before the layout took the tolerance into account the triangle's
+/// tail end, 838 mm downstream of its anchor, moved 7.3 mm towards the right rail at `+ε`
+/// and the part crossed that rail in 3,791 of 10,000 passes.
 #[test]
 fn the_catalog_designs_pass_with_their_fences_set_off_their_angles() {
-    for name in ["rectangle", "square"] {
+    for name in ["rectangle", "square", "equilateral-triangle"] {
         let (p, d) = load(name);
         let ev = run(&p, &d, 5, 400);
-        for k in kinds(&ev) {
-            assert_eq!(k, "exit", "{name}: {:?}", ev.failure_kinds);
-        }
-        let most = d
-            .fences
-            .iter()
-            .map(|f| f.exit_turn_bound_deg)
-            .fold(0.0, f64::max);
+        assert_eq!(ev.failures, 0, "{name}: {:?}", ev.failure_kinds);
         assert!(
-            ev.max_exit_turn_deg < most + d.angle_tolerance_deg,
+            ev.max_exit_turn_ratio > 0.5 && ev.max_exit_turn_ratio < 1.0,
             "{name}: {ev:?}"
         );
         assert!(
@@ -119,8 +112,7 @@ fn the_catalog_designs_pass_with_their_fences_set_off_their_angles() {
 
 /// Every fence set `+ε` or `−ε` off: the largest exit turn (a corner tripod's, turning its
 /// edge almost to the belt's direction from the last tail's end angle) moves by the error,
-/// the largest travel changes; at `+ε` some turns pass the bound the file states without
-/// the tolerance, and nothing else fails.
+/// the largest travel changes, and nothing fails (the stated bound includes the tolerance).
 #[test]
 fn a_fence_set_off_its_angle_turns_the_part_by_its_error() {
     let (p, d) = load("rectangle");
@@ -139,15 +131,14 @@ fn a_fence_set_off_its_angle_turns_the_part_by_its_error() {
             (off.max_travel_ratio - nominal.max_travel_ratio).abs() > 1e-3,
             "{sign}: {off:?}"
         );
-        for k in kinds(&off) {
-            assert_eq!(k, "exit", "{sign}: {:?}", off.failure_kinds);
-        }
+        assert_eq!(off.failures, 0, "{sign}: {:?}", off.failure_kinds);
     }
 }
 
 /// Without angle errors (every fence at its stated angle, nothing drawn) the passes are
-/// those of the simulation before it set fences off their angles: the evidence of the
-/// designs as written (seed 4, 300 passes) as it measured them.
+/// those of the simulation before it set fences off their angles: the evidence of two
+/// designs frozen in `tests/designs/` (the catalog's before the layout took the angle
+/// tolerance into account; seed 4, 300 passes) as that simulator measured them.
 #[test]
 fn without_angle_errors_the_passes_are_those_at_the_stated_angles() {
     let tol = Tolerances::default();
@@ -170,7 +161,9 @@ fn without_angle_errors_the_passes_are_those_at_the_stated_angles() {
         ),
     ] {
         let p = pushplan::io::load_part_with(part_file(&format!("{name}.ron")), &tol).unwrap();
-        let path = root().join("strategies").join(format!("{name}.fences.ron"));
+        let path = root()
+            .join("tests/designs")
+            .join(format!("{name}.fences.ron"));
         let d = file::read(&path).unwrap();
         let ev = run_nominal(&p, &d, 4, 300);
         assert_eq!(ev.failures, 0, "{name}: {ev:?}");

@@ -11,8 +11,8 @@
 //! one hull vertex, at both ends of one hull edge, or at the CM's foot on one hull edge,
 //! balanced about the CM by two points on the opposite rim. It draws, per fence
 //! independently, the error `e ∈ [−ε, ε]` of the fence's angle as set (`ε` the design's
-//! `angle_tolerance_deg`; `−ε`, `+ε` or uniform, each with probability 1/3, after the draws
-//! above; [`FenceAngles`] sets them instead): the fence is turned by `e` about its anchor,
+//! `angle_tolerance_deg`; `−ε`, `+ε` or uniform, each with probability 1/3, after the support
+//! and before `θ₀`; [`FenceAngles`] sets them instead): the fence is turned by `e` about its anchor,
 //! its tail with it (every tangent angle `+ e`), positive `e` increasing its angle `β` to the
 //! belt's motion on either rail. Then, fence by fence, in the world (fences fixed, the belt
 //! carrying the part along `+y`), every geometric check and every motion against the fence
@@ -58,8 +58,10 @@
 //! guaranteed (must be ≤ 1); the largest exit turn and its ratio to the bound (must be
 //! < 1), also among the adversarial passes alone; the largest share of a fence's length a
 //! contact used. Passes whose first contact is within the start margin of an unstable
-//! equilibrium at the first fence's stated push angle are drawn again (the first fence's
-//! distance does not cover them; the margin is at least `ε`).
+//! equilibrium of the first fence as set (its push angle with its error) are drawn again
+//! (the first fence's distance does not cover them; it is bounded for such starts at every
+//! angle within the tolerance, [`crate::fences::part::fence_advance`]). The angle errors
+//! are drawn before `θ₀` for that reason.
 //!
 //! # What is not
 //!
@@ -86,13 +88,23 @@
 //! before the part has turned all the way; the fence lengths are conservative by 1.2× to
 //! 1.7× (the length bound uses the disk of radius `a` and the whole guaranteed travel).
 //!
-//! With the fences set off their angles (the default, errors drawn within 0.5°), those
-//! designs, whose exit bounds are stated at the end angles without the tolerance, fail
-//! only by exit turns up to `ε` beyond them: the rectangle 281 passes (turn at most 1.277
-//! of the 1° bound), the square 122 (1.216); travel at most 0.981 and 0.970 of the
-//! guarantee, 0.668 of a fence's length. The triangle's fails at the right rail in 3,791
-//! passes (and 6 exit turns): its tail's end, 838 mm downstream of the anchor, moves about
-//! 7.3 mm towards that rail at `+ε`, and the layout left one part diameter to it.
+//! With the fences set off their angles (the default, errors drawn within 0.5°), on the
+//! designs whose layout and distances hold over that tolerance (10,000 passes, seed 1): the
+//! rectangle 0 failures, travel at most 0.897 of the guarantee, exit turn at most 0.9992 of
+//! its bound (which adds the tolerance to the end's angle; 0.81 adversarial), 0.685 of a
+//! fence's length; the square 0, 0.911, 0.817, 0.682; the equilateral triangle 0, 0.541,
+//! 0.856, 0.607; the 24-tooth gear 0 failures but travel up to 1.037 of fence 2's guarantee
+//! (pass 2509, both fences set `+ε`, the part entering fence 2 0.38° from a breakpoint where
+//! it starts turning slowly): the exact bound at that pass's contact orientation and face
+//! angle is 85.26 mm against 87.74 simulated, but the same pass at a quarter of the
+//! alignment step simulates less, and the whole run's largest ratio is then 0.951. The
+//! stepper turns the part at the rate of each step's start, which near an equilibrium
+//! overstates the travel; at the default step a 10,000-pass run of that design reads above
+//! 1 and `plan fences --fence-sim-passes 10000` refuses it. (Before the layout took the
+//! tolerance into account, the triangle's old design crossed the right rail in 3,791 of
+//! 10,000 such passes: its tail's end, 838 mm downstream of the anchor, moved 7.3 mm towards
+//! that rail at `+ε`.) Run with `cargo run --release --example fence_sim -- PART DESIGN
+//! 10000 1 [DIVISOR]`, the divisor dividing the steps.
 //!
 //! *The anchor rail.* With the lane starting at the left rail (the planner's default
 //! before it kept a clearance, `(0, W/2)`), a part entering within a few millimetres of the rail meets a left first

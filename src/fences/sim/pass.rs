@@ -101,13 +101,20 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     let (support, family) = draw_belt(ctx.sampler, ctx.tripods, ctx.adversarial, pass, &mut rng)
         .map_err(SimFailure::Sampler)?;
     out.adversarial = family == Family::Adversarial;
+    // The fences as set on this pass: each turned about its anchor by its angle error, its
+    // tail with it. Every geometric check ([`Belt::check`], the contact on the fence, the
+    // foot, the slide, the tip, the hand-over) uses these lines and chords. `ε` is the
+    // design's stated fence angle tolerance (not `tol.angle`, the numerical tolerance of
+    // angle comparisons).
+    let n = design.fences.len();
+    let eps = design.angle_tolerance_deg.to_radians();
+    let errors = angle_errors(ctx.steps.fence_angles, n, eps, &mut rng);
     let sm = design.start_margin_deg.to_radians();
     let first = &design.fences[0];
-    let phi1 = first.push_angle_deg.to_radians();
-    // Draw θ₀ until the first contact is at least the start margin from a breakpoint, at
-    // the first fence's stated push angle: the margin is what the design claims for the
-    // first fence's distance, stated at its nominal angle (the real fence, up to `ε` off,
-    // meets the part up to `ε` nearer a breakpoint; the margin is at least `ε`).
+    let phi1 = first.push_angle_deg.to_radians() - first.side.exit_sense() * errors[0];
+    // Draw θ₀ until the first contact is at least the start margin from a breakpoint of
+    // the first fence as set (its push angle with its error): the first fence's distance
+    // covers such starts at every angle within the tolerance (`fences::part::fence_advance`).
     let mut theta = 0.0;
     for _ in 0..1000 {
         theta = rng.random_range(0.0..TAU);
@@ -139,14 +146,6 @@ fn run_pass(ctx: &Ctx, pass: usize, out: &mut Pass) -> Result<(), SimFailure> {
     } else {
         lo
     };
-    // The fences as set on this pass: each turned about its anchor by its angle error, its
-    // tail with it. Every geometric check ([`Belt::check`], the contact on the fence, the
-    // foot, the slide, the tip, the hand-over) uses these lines and chords.
-    let n = design.fences.len();
-    // `ε` is the design's stated fence angle tolerance (not `tol.angle`, the numerical
-    // tolerance of angle comparisons).
-    let eps = design.angle_tolerance_deg.to_radians();
-    let errors = angle_errors(ctx.steps.fence_angles, n, eps, &mut rng);
     let belt = &Belt::of(design, hull, ctx.eps, &errors);
     // The part's lowest y does not matter: it moves along +y until it touches.
     let mut cm_y_floor = f64::NEG_INFINITY;
