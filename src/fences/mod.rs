@@ -49,6 +49,6 @@ pub use error::FenceError;
 pub use exit::exit_turn_bound;
 pub use layout::{layout, length_needed, upstream_room, Layout, LayoutError, PlannedFence, Reach};
 pub use options::{DesignOptions, FIT_EXTRA_FENCES, MAX_FENCES, MAX_STATES};
-pub use part::{diameter, edge_of_normal, release_limit, releases_cleanly};
+pub use part::{diameter, edge_of_normal, fence_advance, release_limit, releases_cleanly};
 pub use planner::{design, straight_end};
 pub use tail::{Tail, DEFAULT_TAIL_END_DEG};

@@ -60,7 +60,7 @@
 //! contact used. Passes whose first contact is within the start margin of an unstable
 //! equilibrium of the first fence as set (its push angle with its error) are drawn again
 //! (the first fence's distance does not cover them; it is bounded for such starts at every
-//! angle within the tolerance, [`crate::fences::part::fence_advance`]). The angle errors
+//! angle within the tolerance, [`crate::fences::fence_advance`]). The angle errors
 //! are drawn before `θ₀` for that reason.
 //!
 //! # What is not
