@@ -320,3 +320,22 @@ fn bad_steps_are_refused() {
     let e = simulate_design_with(&p, &d, 1, 10, &Tolerances::default(), &steps).unwrap_err();
     assert!(e.to_string().contains("alignment step"), "{e}");
 }
+
+/// The 24-tooth gear's design with both fences set `+ε`: some parts enter fence 2 a
+/// fraction of a degree from a breakpoint, where they start turning slowly, and the
+/// stepper's travel at the default step overstates theirs (1.01 of the guarantee over these
+/// 2,000 passes before passes reading above it were run again at finer steps). Every pass
+/// ends within its guarantee, and nothing fails.
+#[test]
+fn the_gear_holds_its_guarantee_with_both_fences_set_off() {
+    let tol = Tolerances::default();
+    let part = pushplan::io::load_part_with(part_file("gear-24.ron"), &tol).unwrap();
+    let d = file::read(root().join("strategies").join("gear-24.fences.ron")).unwrap();
+    let eps = d.angle_tolerance_deg.to_radians();
+    let ev = run_at(&part, &d, 1, 2000, FenceAngles::Fixed(eps));
+    assert_eq!(ev.failures, 0, "{:?}", ev.failure_kinds);
+    assert!(
+        ev.max_travel_ratio > 0.8 && ev.max_travel_ratio <= 1.0,
+        "{ev:?}"
+    );
+}

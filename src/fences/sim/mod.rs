@@ -93,14 +93,15 @@
 //! rectangle 0 failures, travel at most 0.897 of the guarantee, exit turn at most 0.9992 of
 //! its bound (which adds the tolerance to the end's angle; 0.81 adversarial), 0.685 of a
 //! fence's length; the square 0, 0.911, 0.817, 0.682; the equilateral triangle 0, 0.541,
-//! 0.856, 0.607; the 24-tooth gear 0 failures but travel up to 1.037 of fence 2's guarantee
-//! (pass 2509, both fences set `+ε`, the part entering fence 2 0.38° from a breakpoint where
-//! it starts turning slowly): the exact bound at that pass's contact orientation and face
-//! angle is 85.26 mm against 87.74 simulated, but the same pass at a quarter of the
-//! alignment step simulates less, and the whole run's largest ratio is then 0.951. The
-//! stepper turns the part at the rate of each step's start, which near an equilibrium
-//! overstates the travel; at the default step a 10,000-pass run of that design reads above
-//! 1 and `plan fences --fence-sim-passes 10000` refuses it. (Before the layout took the
+//! 0.856, 0.607; the 24-tooth gear 0 failures, travel at most 0.9995. The stepper turns the
+//! part at the rate of each step's start, which near an equilibrium overstates the travel:
+//! at the default step the gear's pass 2509 (both fences set `+ε`, the part entering fence 2
+//! 0.38° from a breakpoint, where it starts turning slowly) read 1.037 of fence 2's
+//! guarantee, while the exact bound at its contact orientation and face angle is 85.26 mm
+//! against 87.74 simulated; a pass whose travel reads above a guarantee is therefore run
+//! again at alignment steps 4 and 16 times finer and the finest result kept
+//! (`pass::one_pass`; test `the_gear_holds_its_guarantee_with_both_fences_set_off`).
+//! (Before the layout took the
 //! tolerance into account, the triangle's old design crossed the right rail in 3,791 of
 //! 10,000 such passes: its tail's end, 838 mm downstream of the anchor, moved 7.3 mm towards
 //! that rail at `+ε`.) Run with `cargo run --release --example fence_sim -- PART DESIGN

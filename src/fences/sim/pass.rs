@@ -41,6 +41,7 @@ pub(super) struct Pass {
     pub(super) tail_lever_ratio: f64,
 }
 
+#[derive(Clone, Copy)]
 pub(super) struct Ctx<'a> {
     pub(super) part: &'a Part,
     pub(super) design: &'a FenceDesign,
@@ -73,7 +74,37 @@ pub(super) fn angle_errors<R: Rng>(mode: FenceAngles, n: usize, eps: f64, rng: &
     }
 }
 
+/// One pass ([`run_pass`]); where its travel reads above a fence's guarantee, the same pass
+/// (the same draws) again at alignment steps [`TRAVEL_REFINE_DIVISOR`] times finer, up to
+/// [`TRAVEL_REFINE_ROUNDS`] times, and the finest result kept. The stepper turns the part
+/// at the rate of each step's start, which overstates the travel where the part starts
+/// turning slowly (near an equilibrium): the 24-tooth gear's pass 2509, both fences set
+/// `+ε`, read 1.037 of fence 2's guarantee at the default step and below 1 at a quarter of
+/// it (the exact bound of its contact orientation and face angle is 85.26 mm). A pass that
+/// stays above at the finest step is reported as it is.
 pub(super) fn one_pass(ctx: &Ctx, pass: usize) -> Pass {
+    let mut out = one_pass_at(ctx, pass);
+    let mut steps = *ctx.steps;
+    for _ in 0..TRAVEL_REFINE_ROUNDS {
+        if out.failure.is_some() || out.travel_ratio <= 1.0 {
+            break;
+        }
+        steps.align /= TRAVEL_REFINE_DIVISOR;
+        let finer = Ctx {
+            steps: &steps,
+            ..*ctx
+        };
+        out = one_pass_at(&finer, pass);
+    }
+    out
+}
+
+/// How much finer each refinement of [`one_pass`] makes the alignment steps.
+const TRAVEL_REFINE_DIVISOR: f64 = 4.0;
+/// How many refinements [`one_pass`] makes at most (down to 1/16 of the step).
+const TRAVEL_REFINE_ROUNDS: usize = 2;
+
+fn one_pass_at(ctx: &Ctx, pass: usize) -> Pass {
     let mut out = Pass {
         failure: None,
         adversarial: false,
