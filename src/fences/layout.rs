@@ -47,7 +47,7 @@ impl Reach {
                 .fold(0.0, f64::max);
             height = height.max(h);
         }
-        let d = crate::fences::diameter(part) + 2.0 * pt.vertex;
+        let d = crate::fences::part::diameter(part) + 2.0 * pt.vertex;
         Self {
             a: part.radius() + pt.cm + pt.vertex,
             d,
