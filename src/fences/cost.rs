@@ -10,6 +10,11 @@ use crate::fences::states::{exit_window, BeltGeometry, Ctx, Key, Move};
 use crate::fences::tail::TailShape;
 use crate::mechanics::error::MechanicsError;
 
+/// Every move into each state (by layer, by state: `None` until needed) at each of its
+/// candidate angles, as `(predecessor, fence)`: what the cost pass lays out, kept by the
+/// search across the belts it is asked about.
+pub(super) type Options = Vec<Vec<Option<Vec<(usize, PlannedFence)>>>>;
+
 /// A way into a state: the belt laid out so far and the fences, with the layout before
 /// the last fence (so that the next move may end it early or make it straight).
 #[derive(Clone)]
@@ -30,6 +35,7 @@ pub(super) fn cheapest(
     goals: &[usize],
     belt: BeltGeometry,
     want_misfits: bool,
+    options: &mut Options,
 ) -> Result<(Option<Vec<PlannedFence>>, Vec<(Vec<PlannedFence>, String)>), MechanicsError> {
     let last = layers.len() - 1;
     // States that lead to a goal, layer by layer backwards.
@@ -47,29 +53,33 @@ pub(super) fn cheapest(
         }
     }
     // Every useful move at each of its candidate angles, with the fence's distance (after
-    // a tailed predecessor) and tail, once.
-    let mut options: Vec<Vec<Vec<(usize, PlannedFence)>>> = Vec::with_capacity(last + 1);
+    // a tailed predecessor) and tail, once for every belt (`options`: they do not depend on
+    // the belt).
+    if options.len() <= last {
+        options.resize_with(last + 1, Vec::new);
+    }
     for l in 0..=last {
-        let mut ol = Vec::with_capacity(layers[l].len());
+        options[l].resize_with(layers[l].len(), || None);
         for (i, key) in layers[l].iter().enumerate() {
+            if !useful[l][i] || options[l][i].is_some() {
+                continue;
+            }
             let mut oi = Vec::new();
-            if useful[l][i] {
-                for mv in &moves[l][i] {
-                    let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
-                    for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
-                        let Some(pf) =
-                            ctx.fence(windows.as_deref(), key.side, beta, &key.results, key.end)?
-                        else {
-                            continue;
-                        };
-                        oi.push((mv.pred, pf));
-                    }
+            for mv in &moves[l][i] {
+                let windows = (l > 0).then(|| ctx.windows(&layers[l - 1][mv.pred]));
+                for beta in ctx.candidates(mv.class, windows.as_deref(), key.side) {
+                    let Some(pf) =
+                        ctx.fence(windows.as_deref(), key.side, beta, &key.results, key.end)?
+                    else {
+                        continue;
+                    };
+                    oi.push((mv.pred, pf));
                 }
             }
-            ol.push(oi);
+            options[l][i] = Some(oi);
         }
-        options.push(ol);
     }
+    let options = &*options;
     let index: Vec<HashMap<Key, usize>> = layers
         .iter()
         .map(|l| l.iter().cloned().enumerate().map(|(i, k)| (k, i)).collect())
@@ -132,19 +142,19 @@ pub(super) fn cheapest(
             if first_side.is_some_and(|s| s != key.side) {
                 continue;
             }
-            for (_, pf) in &options[0][i] {
+            if !useful[0][i] {
+                continue;
+            }
+            for (_, pf) in options[0][i].iter().flatten() {
                 let Ok((layout, _)) = start.place(0, pf, belt.width, &belt.reach, check) else {
                     continue;
                 };
-                offer(
-                    &mut ways[i],
-                    Way {
-                        layout,
-                        before_last: start,
-                        fences: vec![pf.clone()],
-                        keys: vec![key.clone()],
-                    },
-                );
+                offer(&mut ways[i], Head::of(layout, start, Some(pf)), || Way {
+                    layout,
+                    before_last: start,
+                    fences: vec![pf.clone()],
+                    keys: vec![key.clone()],
+                });
             }
         }
         for l in 1..=last {
@@ -178,16 +188,18 @@ pub(super) fn cheapest(
                 })
                 .collect();
             for (i, opts) in options[l].iter().enumerate() {
-                for (pred, pf) in opts {
+                if !useful[l][i] {
+                    continue;
+                }
+                for (pred, pf) in opts.iter().flatten() {
                     let mut consider = |w: &Way, pf: &PlannedFence| {
                         let Ok((layout, _)) = w.layout.place(l, pf, belt.width, &belt.reach, check)
                         else {
                             return;
                         };
-                        offer(
-                            &mut next[i],
-                            w.then(pf.clone(), layers[l][i].clone(), layout),
-                        );
+                        offer(&mut next[i], Head::of(layout, w.layout, Some(pf)), || {
+                            w.then(pf.clone(), layers[l][i].clone(), layout)
+                        });
                     };
                     for w in &ways[*pred] {
                         consider(w, pf);
@@ -222,7 +234,11 @@ pub(super) fn cheapest(
                                     else {
                                         continue;
                                     };
-                                    offer(&mut next[i], w.then(pf, key.clone(), layout));
+                                    offer(
+                                        &mut next[i],
+                                        Head::of(layout, w.layout, Some(&pf)),
+                                        || w.then(pf, key.clone(), layout),
+                                    );
                                 }
                             }
                         }
@@ -279,26 +295,52 @@ impl Way {
     }
 }
 
-/// Adds `w` to a state's set of ways unless one there is at least as good in belt so far
-/// and in the lane it hands on (`x` range the next fence must catch), and before its last
-/// fence when that fence may still end early, dropping those `w` beats; at most
-/// [`WAYS_PER_STATE`] kept, taken in turn as the shortest, the lowest lane and the highest.
-fn offer(set: &mut Vec<Way>, w: Way) {
+/// What decides whether one way is as good as another ([`offer`]): its layout, the layout
+/// before its last fence, and that fence's rail, angle and whether it is straight.
+#[derive(Clone, Copy)]
+struct Head {
+    layout: Layout,
+    before_last: Layout,
+    last: Option<(Side, u64, bool)>,
+}
+
+impl Head {
+    /// The head of a way whose last fence is `last`.
+    fn of(layout: Layout, before_last: Layout, last: Option<&PlannedFence>) -> Self {
+        Self {
+            layout,
+            before_last,
+            last: last.map(|f| (f.side, f.beta.to_bits(), f.tail.is_none())),
+        }
+    }
+}
+
+impl Way {
+    fn head(&self) -> Head {
+        Head::of(self.layout, self.before_last, self.fences.last())
+    }
+}
+
+/// Adds the way `make` builds (whose head is `h`) to a state's set of ways unless one there
+/// is at least as good in belt so far and in the lane it hands on (`x` range the next fence
+/// must catch), and before its last fence when that fence may still end early, dropping
+/// those it beats; at most [`WAYS_PER_STATE`] kept, taken in turn as the shortest, the
+/// lowest lane and the highest. The way is built only when it is kept.
+fn offer(set: &mut Vec<Way>, h: Head, make: impl FnOnce() -> Way) {
     let le = |a: &Layout, b: &Layout| a.next_y <= b.next_y && a.xh <= b.xh && a.xl >= b.xl;
     // `a` is as good as `b` for every way on: its layout, and the layout before its last
     // fence with the same last fence (which the next move may end early).
-    let dominates = |a: &Way, b: &Way| {
+    let dominates = |a: &Head, b: &Head| {
         le(&a.layout, &b.layout)
             && (le(&a.before_last, &b.before_last)
-                && a.fences.last().map(|f| (f.side, f.beta.to_bits()))
-                    == b.fences.last().map(|f| (f.side, f.beta.to_bits()))
-                || b.fences.last().is_none_or(|f| f.tail.is_none()))
+                && a.last.map(|(s, b, _)| (s, b)) == b.last.map(|(s, b, _)| (s, b))
+                || b.last.is_none_or(|(_, _, straight)| straight))
     };
-    if set.iter().any(|b| dominates(b, &w)) {
+    if set.iter().any(|b| dominates(&b.head(), &h)) {
         return;
     }
-    set.retain(|b| !dominates(&w, b));
-    set.push(w);
+    set.retain(|b| !dominates(&h, &b.head()));
+    set.push(make());
     if set.len() > WAYS_PER_STATE {
         // Keep the shortest, the one that hands on the lowest lane (best for a next fence
         // on the left rail) and the highest (the right rail), in turn.

@@ -328,9 +328,9 @@ impl Planner<'_> {
                 max_angle: f64::max(hi, hi0).to_radians(),
                 ..*belt
             };
-            let Ok(s) = self.search(&wider) else {
-                continue;
-            };
+            // Only whether a sequence exists matters here (its belt is the user's next
+            // question), so nothing is laid out.
+            let s = self.searcher(&wider).explore();
             if let Some(n) = s.fewest {
                 return format!(
                     "with fence angles {:.1}°..{:.1}° a sequence of {n} fence(s) exists \
@@ -347,7 +347,7 @@ impl Planner<'_> {
         }
         let caught = match widest_found {
             Some(s) => s.caught,
-            None => self.search(&widest).is_ok_and(|s| s.caught),
+            None => self.searcher(&widest).explore().caught,
         };
         if caught {
             "no wider range up to 2°..80° gives one either: at every such angle the tip would \

@@ -119,6 +119,8 @@ pub struct Search<'a> {
     seen: std::collections::HashSet<Key>,
     /// What exploring found: counts, the reason it ended, the closest, the fewest.
     explored: Found,
+    /// The cost pass's moves at their candidate angles, computed once for every belt.
+    options: crate::fences::cost::Options,
     /// No layer comes after the last one.
     ended: bool,
 }
@@ -149,6 +151,7 @@ impl<'a> Search<'a> {
             moves: Vec::new(),
             seen: first.iter().cloned().collect(),
             explored: Found::default(),
+            options: Vec::new(),
             ended: false,
             ctx,
         };
@@ -292,6 +295,14 @@ impl<'a> Search<'a> {
         true
     }
 
+    /// What exploring finds without laying anything out: grows layers until one holds a
+    /// goal or the search ends (the fewest fences that orient the part, or why none do,
+    /// whatever the belt's width). [`Found::best`] and [`Found::misfits`] stay empty.
+    pub fn explore(&mut self) -> Found {
+        while self.explored.fewest.is_none() && self.grow() {}
+        self.explored.clone()
+    }
+
     /// The shortest design of the fewest fences that fits `belt` (module docs, *Cost*),
     /// exploring further layers as needed; with `misfits`, the designs that orient the part
     /// but do not fit, for the report.
@@ -310,7 +321,13 @@ impl<'a> Search<'a> {
                 let layers = &self.layers[..=l];
                 let moves = &self.moves[..=l];
                 match crate::fences::cost::cheapest(
-                    &self.ctx, layers, moves, &goals, belt, misfits,
+                    &self.ctx,
+                    layers,
+                    moves,
+                    &goals,
+                    belt,
+                    misfits,
+                    &mut self.options,
                 )? {
                     (Some(b), _) => {
                         best = Some(b);
@@ -378,4 +395,61 @@ fn first_fence_refusal(ctx: &Ctx<'_>, all: &[u32]) -> String {
         why.push(format!("on the {} rail {reason}", side.name()));
     }
     format!("no first fence can be built: {}", why.join("; "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::action::kind::PlanKind;
+    use crate::fences::layout::Reach;
+    use crate::fences::options::DesignOptions;
+    use crate::tol::FENCE_NORMAL_MATCH;
+
+    fn t_part() -> Part {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/parts/t-part.ron");
+        crate::io::load_part_with(path, &Tolerances::default()).expect("t-part")
+    }
+
+    fn params(part: &Part, lo_deg: f64, hi_deg: f64) -> SearchParams {
+        let opts = DesignOptions::default();
+        let pt = opts.part_tolerances_for(part);
+        SearchParams {
+            min_angle: lo_deg.to_radians(),
+            max_angle: hi_deg.to_radians(),
+            angle_tolerance: opts.angle_tolerance,
+            allowance: PlanKind::Push.angle_allowance(part, &pt),
+            start_margin: opts.start_margin,
+            max_fences: opts.max_fences,
+            max_states: opts.max_states,
+            normal_match: FENCE_NORMAL_MATCH,
+            tail_end: opts.tail_end,
+            part_tolerances: pt,
+        }
+    }
+
+    /// Exploring alone finds what the whole search finds of whether a sequence exists: the
+    /// same fewest fences, or none with the same reason, and lays nothing out.
+    #[test]
+    fn exploring_finds_the_fewest_fences_the_search_finds() {
+        let part = t_part();
+        let tol = Tolerances::default();
+        let f = crate::mechanics::push::push_function(&part, &tol);
+        let opts = DesignOptions::default();
+        let pt = opts.part_tolerances_for(&part);
+        let d = crate::fences::part::diameter(&part);
+        for (lo, hi, fewest) in [(5.0, 60.0, None), (2.0, 80.0, Some(4))] {
+            let p = params(&part, lo, hi);
+            let explored = Search::new(&part, &f, &tol, p).explore();
+            let belt = BeltGeometry {
+                width: 12.0 * d,
+                entry: (d, 6.0 * d),
+                reach: Reach::of(&part, &pt, opts.angle_tolerance),
+            };
+            let searched = search(&part, &f, &tol, p, belt).expect("search");
+            assert_eq!(explored.fewest, fewest, "{lo}..{hi}");
+            assert_eq!(explored.fewest, searched.fewest, "{lo}..{hi}");
+            assert_eq!(explored.reason, searched.reason, "{lo}..{hi}");
+            assert!(explored.best.is_none() && explored.misfits.is_empty());
+        }
+    }
 }
