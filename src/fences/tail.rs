@@ -40,6 +40,7 @@
 //! tail reaches `γ = 0`, so a tail stops at `γ_end` and the part leaves its end like a
 //! straight fence's tip at `γ_end`, turning by less than `γ_end` ([`super::exit`]).
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::action::robust::PartTolerances;
@@ -462,7 +463,7 @@ pub fn design_tail(
     }
     let delta = spec.part_tolerances.cm + spec.part_tolerances.vertex;
     let a = part.radius() + delta;
-    let mut nums: Vec<(Numerator, f64)> = Vec::new();
+    let mut levers: Vec<(f64, f64)> = Vec::new();
     for &edge in edges {
         let lever = edge_lever(part, edge, side)?;
         if lever.e <= delta {
@@ -474,15 +475,20 @@ pub fn design_tail(
             });
         }
         let h = lever.h - delta;
-        let es: Vec<f64> = if delta > 0.0 {
-            vec![lever.e - delta, lever.e, lever.e + delta]
+        if delta > 0.0 {
+            levers.extend([(lever.e - delta, h), (lever.e, h), (lever.e + delta, h)]);
         } else {
-            vec![lever.e]
-        };
-        for e in es {
-            nums.push((Numerator::new(a, e, h, tol)?, h));
+            levers.push((lever.e, h));
         }
     }
+    // Each lever's locus on its own (the costly part, one boundary each): in parallel,
+    // the first error in the edges' order reported.
+    let nums: Vec<(Numerator, f64)> = levers
+        .par_iter()
+        .map(|&(e, h)| Numerator::new(a, e, h, tol).map(|n| (n, h)))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<_, _>>()?;
     let n = spec.pieces.max(1);
     let (l0, l1) = (spec.beta.sin().ln(), spec.end.sin().ln());
     let mut nodes = Vec::with_capacity(n + 1);
