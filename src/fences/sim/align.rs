@@ -191,13 +191,13 @@ mod tests {
                         len: 1e4,
                     },
                 };
-                let belt = Belt {
-                    hull: p.hull(),
-                    width: w,
-                    lines: vec![line],
-                    tail_chords: Vec::new(),
-                    eps: crate::tol::BELT_SIM_LENGTH * p.radius(),
-                };
+                let belt = Belt::new(
+                    p.hull(),
+                    w,
+                    vec![line],
+                    Vec::new(),
+                    crate::tol::BELT_SIM_LENGTH * p.radius(),
+                );
                 let phi = side.push_angle(beta);
                 let alpha = side.alpha(beta);
                 for i in 0..20 {

@@ -55,9 +55,11 @@
 //! 24-gon's (unit test `halving_the_step_changes_the_lever_ratio_little`). A simulation
 //! takes about a thousand steps (`β = 40°` to 1°), a few COR solutions each.
 
+use std::cell::Cell;
+
 use crate::fences::exit::{simulate_exit, ExitSim};
 use crate::fences::tail::TailShape;
-use crate::math::{rotate, Vec2};
+use crate::math::{rotate, rotate_sc, Vec2};
 use crate::mechanics::cor::cor_from;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::support::Support;
@@ -120,6 +122,23 @@ struct Run<'a> {
     sense: f64,
     /// The part's size (largest hull vertex distance from the CM).
     scale: f64,
+    /// The last [`COR_MEMO`] CORs solved for, keyed by the exact bits of their lever and
+    /// warm start (a fresh solve gives the same bits): a step asks for the COR where it
+    /// starts twice (whether the part turns, then the explicit turn), and again at every
+    /// halving, with the same start.
+    memo: Cell<([Option<CorMemo>; COR_MEMO], usize)>,
+}
+
+/// How many COR solutions a tail simulation remembers ([`Run::cor_at`]).
+const COR_MEMO: usize = 4;
+
+/// A COR solution ([`Run::cor_at`]) with the exact bits of the lever and warm start it was
+/// solved for.
+#[derive(Clone, Copy)]
+struct CorMemo {
+    k: u64,
+    start: Option<(u64, u64)>,
+    cor: Option<Vec2>,
 }
 
 fn down() -> Vec2 {
@@ -165,6 +184,7 @@ impl<'a> Run<'a> {
             theta0: out_world - g.nu,
             sense,
             scale: hull.iter().map(|v| v.norm()).fold(0.0, f64::max),
+            memo: Cell::new(([None; COR_MEMO], 0)),
         })
     }
 
@@ -211,32 +231,55 @@ impl<'a> Run<'a> {
                 self.tol,
             )
         };
+        let bits = (k.to_bits(), start.map(|s| (s.x.to_bits(), s.y.to_bits())));
+        let (mut memo, next) = self.memo.get();
+        if let Some(m) = memo.iter().flatten().find(|m| (m.k, m.start) == bits) {
+            return Ok(m.cor);
+        }
         let sol = solve(k, start)
             .or_else(|_| solve(k, None))
             .or_else(|_| solve(k * (1.0 + TAIL_COR_NUDGE), None))
             .or_else(|_| solve(k * (1.0 - TAIL_COR_NUDGE), None));
-        Ok(sol?.cor)
+        let cor = sol?.cor;
+        memo[next] = Some(CorMemo {
+            k: bits.0,
+            start: bits.1,
+            cor,
+        });
+        self.memo.set((memo, (next + 1) % COR_MEMO));
+        Ok(cor)
     }
 
     /// The pose after turning by `dth` (counter-clockwise) about `r_w` (belt frame) and
     /// advancing the tail along `−y` until it touches the edge's line at its point of the
     /// edge's new angle; `None` when the edge is along the motion.
     fn turn(&self, q: &Pose, r_w: Vec2, dth: f64) -> Option<Pose> {
+        self.turn_with_lever(q, r_w, dth).map(|(q1, _)| q1)
+    }
+
+    /// [`Self::turn`] and the lever where it ends ([`Self::lever`], from the same sine,
+    /// cosine and tail point: the same bits, computed once).
+    fn turn_with_lever(&self, q: &Pose, r_w: Vec2, dth: f64) -> Option<(Pose, f64)> {
         let p1 = r_w + rotate(q.p - r_w, dth);
         let th1 = q.th + dth;
-        let n_w = rotate(self.g.nu_v, th1);
+        let (s1, c1) = th1.sin_cos();
+        let n_w = rotate_sc(self.g.nu_v, s1, c1);
         let denom = n_w.dot(&down());
         if denom.abs() <= EXIT_MEET_DENOMINATOR {
             return None;
         }
-        let c0 = q.s + self.curve.at(self.gamma(th1));
-        let x = -n_w.dot(&(c0 - (p1 + rotate(self.g.p0, th1)))) / denom;
-        Some(Pose {
+        let at = self.curve.at(self.gamma(th1));
+        let c0 = q.s + at;
+        let x = -n_w.dot(&(c0 - (p1 + rotate_sc(self.g.p0, s1, c1)))) / denom;
+        let q1 = Pose {
             p: p1,
             th: th1,
             s: q.s + down() * x,
             travel: q.travel + x,
-        })
+        };
+        // `rotate(v, −θ)`: sin is odd, cos even.
+        let k = (rotate_sc(q1.s + at - q1.p, -s1, c1) - self.g.foot).dot(&self.g.dir);
+        Some((q1, k))
     }
 
     /// The pose after the tail advances by `dx` with the part translating along the force
@@ -340,8 +383,8 @@ impl Run<'_> {
             return Ok(None);
         };
         Ok(self
-            .turn(q, q.p + rotate(r, q.th), dth)
-            .map(|q1| (q1, self.lever(&q1), r)))
+            .turn_with_lever(q, q.p + rotate(r, q.th), dth)
+            .map(|(q1, k)| (q1, k, r)))
     }
 
     /// The backward-Euler turn by `dth` from `q` (lever `k0`): about the COR of the contact

@@ -69,22 +69,89 @@ pub(super) struct Belt<'a> {
     pub(super) tail_chords: Vec<(usize, Line)>,
     /// Length tolerance: 1e-9 of the part radius.
     pub(super) eps: f64,
+    /// Every segment's box (the fences' lines, then the chords), and each fence's chords as
+    /// a run of [`Belt::tail_chords`] with the box around them: the checks skip what lies
+    /// wholly outside the part's box ([`Belt::new`]).
+    boxes: Vec<Aabb>,
+    tail_runs: Vec<TailRun>,
+}
+
+/// One fence's chords in [`Belt::tail_chords`]: their box, and whether their boxes rise
+/// along the belt one after the other (a tail's tangents lie within a right angle of the
+/// belt's motion, so they do; the check then looks only at those within the part's `y`).
+struct TailRun {
+    bounds: Aabb,
+    chords: std::ops::Range<usize>,
+    rising: bool,
+}
+
+/// An axis-aligned box: `(lo, hi)`.
+type Aabb = (Vec2, Vec2);
+
+fn segment_box(l: &Line) -> Aabb {
+    let end = l.anchor + l.t * l.len;
+    (l.anchor.inf(&end), l.anchor.sup(&end))
+}
+
+fn disjoint(a: &Aabb, b: &Aabb) -> bool {
+    a.1.x < b.0.x || a.0.x > b.1.x || a.1.y < b.0.y || a.0.y > b.1.y
 }
 
 impl<'a> Belt<'a> {
+    /// The belt of these fences' lines and tail chords (chords of one fence consecutive).
+    pub(super) fn new(
+        hull: &'a [Vec2],
+        width: f64,
+        lines: Vec<Line>,
+        tail_chords: Vec<(usize, Line)>,
+        eps: f64,
+    ) -> Self {
+        let boxes: Vec<Aabb> = lines
+            .iter()
+            .chain(tail_chords.iter().map(|(_, l)| l))
+            .map(segment_box)
+            .collect();
+        let mut tail_runs: Vec<TailRun> = Vec::new();
+        for (j, (k, _)) in tail_chords.iter().enumerate() {
+            let b = boxes[lines.len() + j];
+            match tail_runs.last_mut() {
+                Some(run) if tail_chords[run.chords.start].0 == *k => {
+                    let prev = boxes[lines.len() + j - 1];
+                    run.rising &= b.0.y >= prev.0.y && b.1.y >= prev.1.y;
+                    run.bounds = (run.bounds.0.inf(&b.0), run.bounds.1.sup(&b.1));
+                    run.chords.end = j + 1;
+                }
+                _ => tail_runs.push(TailRun {
+                    bounds: b,
+                    chords: j..j + 1,
+                    rising: true,
+                }),
+            }
+        }
+        Belt {
+            hull,
+            width,
+            lines,
+            tail_chords,
+            eps,
+            boxes,
+            tail_runs,
+        }
+    }
+
     /// The belt of `design` with fence `i` turned by `errors[i]` about its anchor, its tail
     /// with it.
     pub(super) fn of(design: &FenceDesign, hull: &'a [Vec2], eps: f64, errors: &[f64]) -> Self {
         let n = design.fences.len();
-        Belt {
+        Belt::new(
             hull,
-            width: design.belt_width,
-            lines: (0..n).map(|i| line_at(design, i, errors[i])).collect(),
-            tail_chords: (0..n)
+            design.belt_width,
+            (0..n).map(|i| line_at(design, i, errors[i])).collect(),
+            (0..n)
                 .flat_map(|i| tail_chords_at(design, i, errors[i]))
                 .collect(),
             eps,
-        }
+        )
     }
 
     pub(super) fn world(&self, cm: Vec2, th: f64) -> Vec<Vec2> {
@@ -102,8 +169,12 @@ impl<'a> Belt<'a> {
         step: Step,
     ) -> Result<(), SimFailure> {
         let (sn, cs) = th.sin_cos();
-        for (j, q) in self.hull.iter().enumerate() {
-            let q = cm + rotate_sc(*q, sn, cs);
+        let world: Vec<Vec2> = self
+            .hull
+            .iter()
+            .map(|q| cm + rotate_sc(*q, sn, cs))
+            .collect();
+        for (j, q) in world.iter().enumerate() {
             if q.x < -self.eps {
                 return Err(SimFailure::at(
                     fence,
@@ -133,30 +204,41 @@ impl<'a> Belt<'a> {
         // inside; a part wholly beyond a fence's line has passed its end.
         let deep = BELT_SIM_CROSSING_FACTOR * self.eps;
         let m = self.hull.len();
-        let world: Vec<Vec2> = self
-            .hull
-            .iter()
-            .map(|q| cm + rotate_sc(*q, sn, cs))
-            .collect();
-        let segments = self
-            .lines
-            .iter()
-            .enumerate()
-            .chain(self.tail_chords.iter().map(|(k, l)| (*k, l)));
         // The hull's box: a segment wholly outside it cannot pass through the hull, and
-        // most of the tails' chords are far from the part at any step.
+        // most of the tails' chords are far from the part at any step (a whole tail is
+        // skipped when its box is).
         let (mut lo, mut hi) = (world[0], world[0]);
         for q in &world {
             lo = lo.inf(q);
             hi = hi.sup(q);
         }
-        for (k, l) in segments {
-            let end = l.anchor + l.t * l.len;
-            if l.anchor.x.max(end.x) < lo.x
-                || l.anchor.x.min(end.x) > hi.x
-                || l.anchor.y.max(end.y) < lo.y
-                || l.anchor.y.min(end.y) > hi.y
-            {
+        let part_box = (lo, hi);
+        let n_lines = self.lines.len();
+        let chords = self
+            .tail_runs
+            .iter()
+            .filter(|run| !disjoint(&run.bounds, &part_box))
+            .flat_map(|run| {
+                let r = run.chords.clone();
+                if !run.rising {
+                    return r;
+                }
+                // The chords whose boxes reach the part's lowest `y`, up to the first that
+                // starts above its highest (the others are disjoint from it).
+                let b = &self.boxes[n_lines + r.start..n_lines + r.end];
+                let from = b.partition_point(|c| c.1.y < part_box.0.y);
+                let to = b.partition_point(|c| c.0.y <= part_box.1.y);
+                r.start + from..r.start + to.max(from)
+            })
+            .map(|j| (n_lines + j, self.tail_chords[j].0, &self.tail_chords[j].1));
+        let segments = self
+            .lines
+            .iter()
+            .enumerate()
+            .map(|(k, l)| (k, k, l))
+            .chain(chords);
+        for (b, k, l) in segments {
+            if disjoint(&self.boxes[b], &part_box) {
                 continue;
             }
             let (mut t0, mut t1) = (0.0, l.len);
@@ -291,13 +373,7 @@ mod tests {
             n: Vec2::new(cb, -sb),
             len: 100.0,
         };
-        let belt = Belt {
-            hull,
-            width: 200.0,
-            lines: vec![line],
-            tail_chords: Vec::new(),
-            eps: 1e-9,
-        };
+        let belt = Belt::new(hull, 200.0, vec![line], Vec::new(), 1e-9);
         (hull.to_vec(), belt)
     }
 
