@@ -17,10 +17,7 @@ use crate::fences::tail::Tail;
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
 use crate::mechanics::StepFunction;
-use crate::tol::{
-    BELT_WIDTH_BISECTION_RELATIVE, FENCE_ANGLE_LIMIT_SLACK_DEG, FENCE_NORMAL_MATCH,
-    LANE_FIT_RELATIVE,
-};
+use crate::tol::{BELT_WIDTH_BISECTION_RELATIVE, FENCE_ANGLE_LIMIT_SLACK_DEG, LANE_FIT_RELATIVE};
 
 /// Designs the fences for `part` on `belt`: fewest fences that fit, then shortest belt, verified by
 /// exact replay and by the belt simulation before it is returned.
@@ -231,19 +228,13 @@ struct Planner<'a> {
 impl Planner<'_> {
     /// The search's parameters for the angle range of `belt`.
     fn params(&self, belt: &Belt) -> search::SearchParams {
-        let (part, opts) = (self.part, self.opts);
-        search::SearchParams {
-            min_angle: belt.min_angle,
-            max_angle: belt.max_angle,
-            angle_tolerance: opts.angle_tolerance,
-            allowance: self.allowance,
-            start_margin: opts.start_margin,
-            max_fences: opts.max_fences,
-            max_states: opts.max_states,
-            normal_match: FENCE_NORMAL_MATCH + self.slack,
-            tail_end: opts.tail_end,
-            part_tolerances: opts.part_tolerances_for(part),
-        }
+        search::SearchParams::of(
+            self.part,
+            self.opts,
+            (belt.min_angle, belt.max_angle),
+            self.allowance,
+            self.slack,
+        )
     }
 
     /// The belt's geometry as the layout needs it.

@@ -403,7 +403,6 @@ mod tests {
     use crate::action::kind::PlanKind;
     use crate::fences::layout::Reach;
     use crate::fences::options::DesignOptions;
-    use crate::tol::FENCE_NORMAL_MATCH;
 
     fn t_part() -> Part {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/parts/t-part.ron");
@@ -413,18 +412,9 @@ mod tests {
     fn params(part: &Part, lo_deg: f64, hi_deg: f64) -> SearchParams {
         let opts = DesignOptions::default();
         let pt = opts.part_tolerances_for(part);
-        SearchParams {
-            min_angle: lo_deg.to_radians(),
-            max_angle: hi_deg.to_radians(),
-            angle_tolerance: opts.angle_tolerance,
-            allowance: PlanKind::Push.angle_allowance(part, &pt),
-            start_margin: opts.start_margin,
-            max_fences: opts.max_fences,
-            max_states: opts.max_states,
-            normal_match: FENCE_NORMAL_MATCH,
-            tail_end: opts.tail_end,
-            part_tolerances: pt,
-        }
+        let allowance = PlanKind::Push.angle_allowance(part, &pt);
+        let range = (lo_deg.to_radians(), hi_deg.to_radians());
+        SearchParams::of(part, &opts, range, allowance, 0.0)
     }
 
     /// Exploring alone finds what the whole search finds of whether a sequence exists: the

@@ -10,6 +10,7 @@ use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::fences::belt::Side;
 use crate::fences::layout::{PlannedFence, Reach};
+use crate::fences::options::DesignOptions;
 use crate::fences::part::{edge_of_normal, fence_advance, releases_cleanly};
 use crate::fences::tail::{design_tail, TailShape, TailSpec, TAIL_PIECES};
 use crate::geometry::polygon::Part;
@@ -17,7 +18,7 @@ use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
 use crate::tol::{
-    FENCE_CANDIDATE_SPACING_DEG, FENCE_CELL_INSET_DEG, FENCE_CRITICAL_DEDUP,
+    FENCE_CANDIDATE_SPACING_DEG, FENCE_CELL_INSET_DEG, FENCE_CRITICAL_DEDUP, FENCE_NORMAL_MATCH,
     FENCE_ORIENTATION_DEDUP,
 };
 
@@ -45,6 +46,33 @@ pub struct SearchParams {
     pub tail_end: f64,
     /// The part tolerances the tails hold for.
     pub part_tolerances: PartTolerances,
+}
+
+impl SearchParams {
+    /// The parameters of a search for `part` with design options `opts` over fence angles
+    /// `min_angle..max_angle` (radians), every margin keeping `allowance` (the part
+    /// tolerances' angle allowance, plus the symmetry slack of a part planned on its
+    /// symmetrized function), results matched to edges within `slack` more than exactly.
+    pub fn of(
+        part: &Part,
+        opts: &DesignOptions,
+        (min_angle, max_angle): (f64, f64),
+        allowance: f64,
+        slack: f64,
+    ) -> Self {
+        Self {
+            min_angle,
+            max_angle,
+            angle_tolerance: opts.angle_tolerance,
+            allowance,
+            start_margin: opts.start_margin,
+            max_fences: opts.max_fences,
+            max_states: opts.max_states,
+            normal_match: FENCE_NORMAL_MATCH + slack,
+            tail_end: opts.tail_end,
+            part_tolerances: opts.part_tolerances_for(part),
+        }
+    }
 }
 
 /// The belt the layout is checked on.

@@ -465,8 +465,8 @@ impl Run<'_> {
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..80 {
             let mid = 0.5 * (lo + hi);
-            match self.turn(q, r_w, dth * mid) {
-                Some(q1) if self.lever(&q1) < self.g.e => lo = mid,
+            match self.turn_with_lever(q, r_w, dth * mid) {
+                Some((_, k)) if k < self.g.e => lo = mid,
                 _ => hi = mid,
             }
             if hi - lo <= EXIT_BISECTION_RELATIVE {

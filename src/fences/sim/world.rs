@@ -154,8 +154,13 @@ impl<'a> Belt<'a> {
         )
     }
 
+    /// The hull's vertices in the world, the part's CM at `cm` turned by `th`.
     pub(super) fn world(&self, cm: Vec2, th: f64) -> Vec<Vec2> {
-        self.hull.iter().map(|h| cm + rotate(*h, th)).collect()
+        let (sn, cs) = th.sin_cos();
+        self.hull
+            .iter()
+            .map(|h| cm + rotate_sc(*h, sn, cs))
+            .collect()
     }
 
     /// Every hull vertex on the belt (`0 ≤ x ≤ W`) and on the part's side of every fence
@@ -168,12 +173,7 @@ impl<'a> Belt<'a> {
         fence: usize,
         step: Step,
     ) -> Result<(), SimFailure> {
-        let (sn, cs) = th.sin_cos();
-        let world: Vec<Vec2> = self
-            .hull
-            .iter()
-            .map(|q| cm + rotate_sc(*q, sn, cs))
-            .collect();
+        let world = self.world(cm, th);
         for (j, q) in world.iter().enumerate() {
             if q.x < -self.eps {
                 return Err(SimFailure::at(
