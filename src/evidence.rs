@@ -89,6 +89,8 @@ struct RunOutcome {
     steps: usize,
     max_ratio: f64,
     failure: Option<String>,
+    /// The start drawn (`ψ₀`), for [`Evidence::starts_digest`].
+    start: Option<f64>,
 }
 
 /// The support of a push run's family `family` ([`draw_cycling`], module docs), counted in
@@ -193,6 +195,7 @@ fn run_once(
         fail(&mut out, "no start outside the start margin".into());
         return out;
     };
+    out.start = Some(psi0);
     // 2. The support (pushes).
     let support = match (plan.kind.mechanics().samples_supports(), sampler) {
         (true, Some(s)) => match draw_support(s, corners, r % 4, &mut rng, &mut out) {
@@ -328,6 +331,7 @@ pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerance
                     simulated_steps: 0,
                     failures: runs,
                     max_ratio: 0.0,
+                    starts_digest: starts_digest(std::iter::empty()),
                     first_failure: Some(format!("no supports inside the part: {e}")),
                 }
             }
@@ -365,8 +369,22 @@ pub fn compute(part: &Part, plan: &Plan, runs: usize, seed: u64, tol: &Tolerance
         simulated_steps: outcomes.iter().map(|o| o.steps).sum(),
         failures: outcomes.iter().filter(|o| o.failure.is_some()).count(),
         max_ratio: (max_ratio * scale).round() / scale,
+        starts_digest: starts_digest(outcomes.iter().map(|o| o.start)),
         first_failure: outcomes.iter().find_map(|o| o.failure.clone()),
     }
+}
+
+/// [`Evidence::starts_digest`] of the runs' starts, in run order (`None`: a run that drew
+/// none).
+fn starts_digest(starts: impl Iterator<Item = Option<f64>>) -> String {
+    let mut h = crate::hash::StableHasher::new();
+    for s in starts {
+        match s {
+            Some(x) => h.write(&x.to_bits().to_le_bytes()),
+            None => h.write(&[0xff]),
+        }
+    }
+    format!("{:016x}", h.finish())
 }
 
 /// The result of [`check`]: the evidence a file states against the one recomputed from its
@@ -383,21 +401,52 @@ impl EvidenceCheck {
     /// Whether the two are the same (the ratio to its 6 decimals, within one unit of the
     /// last place for round-off across platforms).
     pub fn matches(&self) -> bool {
+        self.differences().is_empty()
+    }
+}
+
+impl EvidenceCheck {
+    /// Each field of the evidence whose stated value differs from the recomputed one:
+    /// `(field, stated, recomputed)`, the field as written in the file (`evidence.failures`).
+    pub fn differences(&self) -> Vec<(String, String, String)> {
         let (a, b) = (&self.stated, &self.recomputed);
-        (
-            a.runs,
-            a.seed,
-            a.tripods,
-            a.k_point_supports,
-            a.rim_supports,
-        ) == (
-            b.runs,
-            b.seed,
-            b.tripods,
-            b.k_point_supports,
-            b.rim_supports,
-        ) && (a.simulated_steps, a.failures) == (b.simulated_steps, b.failures)
-            && (a.max_ratio - b.max_ratio).abs() <= 1.5 * 10f64.powi(-RATIO_DECIMALS)
+        let mut out = Vec::new();
+        let mut count = |name: &str, x: usize, y: usize| {
+            if x != y {
+                out.push((format!("evidence.{name}"), x.to_string(), y.to_string()));
+            }
+        };
+        count("runs", a.runs, b.runs);
+        count("tripods", a.tripods, b.tripods);
+        count("k_point_supports", a.k_point_supports, b.k_point_supports);
+        count("rim_supports", a.rim_supports, b.rim_supports);
+        count("simulated_steps", a.simulated_steps, b.simulated_steps);
+        count("failures", a.failures, b.failures);
+        if a.seed != b.seed {
+            out.push((
+                "evidence.seed".into(),
+                a.seed.to_string(),
+                b.seed.to_string(),
+            ));
+        }
+        if (a.max_ratio - b.max_ratio).abs() > 1.5 * 10f64.powi(-RATIO_DECIMALS) {
+            out.push((
+                "evidence.max_ratio".into(),
+                a.max_ratio.to_string(),
+                b.max_ratio.to_string(),
+            ));
+        }
+        if a.starts_digest != b.starts_digest {
+            out.push((
+                "evidence.starts_digest".into(),
+                format!("{:?}", a.starts_digest),
+                format!(
+                    "{:?} (the runs drawn from seed {})",
+                    b.starts_digest, b.seed
+                ),
+            ));
+        }
+        out
     }
 }
 

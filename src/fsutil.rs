@@ -1,8 +1,149 @@
-//! File-system helpers: atomic writes, and writes to an output path that may be a device,
-//! a FIFO or a symlink.
+//! File-system helpers: reading an input file (a regular file, up to a size limit), atomic
+//! writes, and writes to an output path that may be a device, a FIFO or a symlink.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The default limit on the size of an input file (part, DXF, strategy, design, report):
+/// 64 MiB, far above any part or plan (the 1,000-vertex blob's part file is 40 kB), and
+/// small enough that a wrong path is refused before it fills the memory.
+pub const DEFAULT_INPUT_LIMIT: u64 = 64 << 20;
+
+static INPUT_LIMIT: AtomicU64 = AtomicU64::new(DEFAULT_INPUT_LIMIT);
+
+/// Sets the size limit of [`read_input`] for the process (the command line's
+/// `--max-input-size`).
+pub fn set_input_limit(bytes: u64) {
+    INPUT_LIMIT.store(bytes, Ordering::Relaxed);
+}
+
+/// The size limit of [`read_input`] (bytes).
+pub fn input_limit() -> u64 {
+    INPUT_LIMIT.load(Ordering::Relaxed)
+}
+
+/// Reads an input file: only a regular file (a symlink to one is followed), of at most
+/// [`input_limit`] bytes.
+///
+/// # Errors
+///
+/// An [`std::io::Error`] of kind [`std::io::ErrorKind::InvalidInput`] for a FIFO, a device,
+/// a socket or a directory (a FIFO would block the reader for ever, `/dev/zero` fill the
+/// memory), of kind [`std::io::ErrorKind::FileTooLarge`] for a file above the limit (or one
+/// that grows past it while read), or the error of opening or reading it.
+///
+/// # Examples
+///
+/// ```
+/// let text = pushplan::fsutil::read_input("parts/square.ron".as_ref())?;
+/// assert!(text.starts_with(b"//"));
+/// let dir = pushplan::fsutil::read_input("parts".as_ref()).unwrap_err();
+/// assert_eq!(dir.kind(), std::io::ErrorKind::InvalidInput);
+/// # Ok::<(), std::io::Error>(())
+/// ```
+pub fn read_input(path: &Path) -> std::io::Result<Vec<u8>> {
+    let limit = input_limit();
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a FIFO, a device or a socket)"
+        };
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, what));
+    }
+    let too_large = |n: u64| {
+        std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!(
+                "{n} bytes or more, above the input limit of {limit} bytes (raise it with \
+                 --max-input-size)"
+            ),
+        )
+    };
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)?
+        .take(limit + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// [`read_input`] as UTF-8 text.
+///
+/// # Errors
+///
+/// As [`read_input`], and [`std::io::ErrorKind::InvalidData`] for a file that is not UTF-8.
+pub fn read_input_text(path: &Path) -> std::io::Result<String> {
+    String::from_utf8(read_input(path)?)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
+}
+
+/// Whether `a` and `b` name the same existing file (through links, other spellings and hard
+/// links: the same device and inode on Unix, the same canonical path elsewhere). `false`
+/// when either does not exist.
+///
+/// # Examples
+///
+/// ```
+/// use std::path::Path;
+/// use pushplan::fsutil::same_file;
+/// assert!(same_file(Path::new("parts/square.ron"), Path::new("parts/../parts/square.ron")));
+/// assert!(!same_file(Path::new("parts/square.ron"), Path::new("parts/rectangle.ron")));
+/// assert!(!same_file(Path::new("parts/square.ron"), Path::new("no/such/file")));
+/// ```
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (file_id(a), file_id(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// The identity of an existing file or folder: its device and inode on Unix, its canonical
+/// path elsewhere; `None` when it does not exist.
+pub fn file_id(path: &Path) -> Option<FileId> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata(path)
+            .ok()
+            .map(|m| FileId::Inode(m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        std::fs::canonicalize(path).ok().map(FileId::Path)
+    }
+}
+
+/// What [`file_id`] returns.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum FileId {
+    /// Device and inode.
+    Inode(u64, u64),
+    /// Canonical path.
+    Path(std::path::PathBuf),
+}
+
+/// The builder of the temporary file an output is written to before it is renamed into
+/// place: `.pushplan*.tmp`, with the permissions [`std::fs::File::create`] would give the
+/// file (read-write for everyone, less the umask), not a temporary file's owner-only ones,
+/// so that every output of a run (plans, designs, reports) gets the same mode.
+pub fn output_temporary() -> tempfile::Builder<'static, 'static> {
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".pushplan").suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder
+}
 
 /// Writes `bytes` to `path` atomically: to a temporary file in the same folder, synced,
 /// then renamed into place, so that `path` is never left half-written and a reader sees
@@ -38,14 +179,9 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".pushplan").suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut tmp = builder.tempfile_in(dir).map_err(without_temporary_path)?;
+    let mut tmp = output_temporary()
+        .tempfile_in(dir)
+        .map_err(without_temporary_path)?;
     // Through the `File`: `NamedTempFile`'s own `Write` names the temporary file in errors.
     tmp.as_file_mut().write_all(bytes)?;
     tmp.as_file().sync_all()?;

@@ -105,7 +105,7 @@ pub fn load_part_opts(
     {
         return dxf::load_dxf_with(path, dxf_opts, tol);
     }
-    let bytes = std::fs::read(path).map_err(|source| PartFileError::Read {
+    let bytes = crate::fsutil::read_input(path).map_err(|source| PartFileError::Read {
         path: path.to_path_buf(),
         source,
     })?;

@@ -189,7 +189,7 @@ pub fn to_ron(file: &StrategyFile, header: &str) -> Result<String, StrategyFileE
 /// ```
 pub fn read(path: impl AsRef<Path>) -> Result<StrategyFile, StrategyFileError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| StrategyFileError::Read {
+    let text = crate::fsutil::read_input_text(path).map_err(|source| StrategyFileError::Read {
         path: path.to_path_buf(),
         source,
     })?;

@@ -124,7 +124,7 @@ pub fn merge_reports(dir: &Path) -> Result<MergedReport, ReportError> {
     let mut names: HashMap<String, String> = HashMap::new();
     let mut identity: Option<(usize, usize, String, String, PathBuf)> = None;
     for f in &files {
-        let text = std::fs::read(f).map_err(|e| ReportError::Read {
+        let text = crate::fsutil::read_input(f).map_err(|e| ReportError::Read {
             path: f.clone(),
             message: e.to_string(),
         })?;

@@ -277,7 +277,7 @@ pub fn run_batch(
     progress: &(dyn Fn(BatchProgress) + Sync),
 ) -> Result<BatchOutcome, BatchError> {
     let start = Instant::now();
-    let catalog = scan(Walker::new(inputs)?, opts.shard);
+    let catalog = scan(Walker::new(inputs)?.skipping(&opts.out_dir), opts.shard);
     if catalog.files == 0 {
         return Err(BatchError::NoParts {
             paths: inputs
@@ -320,7 +320,7 @@ pub fn run_batch(
     let unreadable = Mutex::new(Vec::<(String, String)>::new());
     let done = AtomicUsize::new(0);
     let mut clashes = Clashes::new(&catalog.clashes);
-    let walker = Walker::new(inputs)?;
+    let walker = Walker::new(inputs)?.skipping(&opts.out_dir);
     walker
         .filter_map(|item| match item {
             WalkItem::Part(path) => {
@@ -401,10 +401,7 @@ pub fn run_batch(
 /// `path` atomically.
 fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".pushplan")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
+    let mut tmp = crate::fsutil::output_temporary().tempfile_in(dir)?;
     {
         let mut w = std::io::BufWriter::new(tmp.as_file_mut());
         let text = serde_json::to_string_pretty(head).map_err(std::io::Error::from)?;

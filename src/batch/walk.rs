@@ -1,6 +1,6 @@
 //! The walk over a catalog's inputs and the first pass that counts them.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 
@@ -30,10 +30,31 @@ pub enum WalkItem {
 /// as is; an input folder is walked depth first, each folder's entries sorted by name,
 /// keeping `*.ron` and `*.dxf` files (any case) and not following symbolic links to
 /// folders. Only one folder's listing is held at a time per level.
+///
+/// Each file is walked once, however often the inputs reach it (a folder given twice, a
+/// file and its folder, a hard link: by [`crate::fsutil::file_id`]). The batch's output
+/// folder is not walked ([`Walker::skipping`]), nor, inside a folder, the files the batch
+/// writes: strategy files and fence designs (`*.push.ron`, `*.squeeze.ron`,
+/// `*.push-grasp.ron`, `*.fences.ron`), so that a second run over a catalog holding its
+/// own output does not plan its plans as parts.
 #[derive(Debug)]
 pub struct Walker {
-    /// Pending entries, last first.
-    stack: Vec<PathBuf>,
+    /// Pending entries, last first, with whether each was an input (given by name).
+    stack: Vec<(PathBuf, bool)>,
+    /// The files walked so far.
+    seen: HashSet<crate::fsutil::FileId>,
+    /// A folder not to walk (the output folder).
+    skip: Option<crate::fsutil::FileId>,
+}
+
+/// Whether `path` is named as the batch names its outputs: `<stem>.<kind>.ron`.
+fn is_output_name(path: &Path) -> bool {
+    let Some(name) = path.file_name().and_then(OsStr::to_str) else {
+        return false;
+    };
+    crate::action::FileKind::ALL
+        .iter()
+        .any(|k| name.ends_with(&format!(".{}.ron", k.name())))
 }
 
 fn is_part_file(path: &Path) -> bool {
@@ -62,9 +83,19 @@ impl Walker {
                 });
             }
         }
-        let mut stack = inputs.to_vec();
+        let mut stack: Vec<(PathBuf, bool)> = inputs.iter().map(|p| (p.clone(), true)).collect();
         stack.reverse();
-        Ok(Walker { stack })
+        Ok(Walker {
+            stack,
+            seen: HashSet::new(),
+            skip: None,
+        })
+    }
+
+    /// The walk without the folder `out` (the batch's output folder), when it exists.
+    pub fn skipping(mut self, out: &Path) -> Walker {
+        self.skip = crate::fsutil::file_id(out);
+        self
     }
 }
 
@@ -72,7 +103,7 @@ impl Iterator for Walker {
     type Item = WalkItem;
 
     fn next(&mut self) -> Option<WalkItem> {
-        while let Some(path) = self.stack.pop() {
+        while let Some((path, given)) = self.stack.pop() {
             let Ok(link) = std::fs::symlink_metadata(&path) else {
                 continue; // vanished since listed
             };
@@ -86,9 +117,15 @@ impl Iterator for Walker {
                 link.is_dir()
             };
             if !is_dir {
-                if is_part_file(&path) {
-                    return Some(WalkItem::Part(path));
+                if is_part_file(&path) && (given || !is_output_name(&path)) {
+                    let first = crate::fsutil::file_id(&path).is_none_or(|id| self.seen.insert(id));
+                    if first {
+                        return Some(WalkItem::Part(path));
+                    }
                 }
+                continue;
+            }
+            if self.skip.is_some() && crate::fsutil::file_id(&path) == self.skip {
                 continue;
             }
             match std::fs::read_dir(&path) {
@@ -97,7 +134,7 @@ impl Iterator for Walker {
                         rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
                     names.sort();
                     names.reverse();
-                    self.stack.extend(names);
+                    self.stack.extend(names.into_iter().map(|p| (p, false)));
                 }
                 Err(e) => {
                     return Some(WalkItem::Unreadable {

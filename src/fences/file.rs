@@ -101,7 +101,7 @@ fn legacy_tag(text: &str) -> Option<String> {
 /// [`DesignFileError::Io`] or [`DesignFileError::Parse`].
 pub fn read(path: impl AsRef<Path>) -> Result<FenceDesign, DesignFileError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| DesignFileError::Io {
+    let text = crate::fsutil::read_input_text(path).map_err(|source| DesignFileError::Io {
         path: path.display().to_string(),
         source,
     })?;

@@ -53,7 +53,7 @@ pub fn file_kind(text: &str) -> Option<FileKind> {
 /// when none matches), so that the reader of the kind it claims to be reports what is
 /// wrong with it.
 pub fn kind_of_file(file: &Path) -> FileKind {
-    let tag = std::fs::read_to_string(file)
+    let tag = crate::fsutil::read_input_text(file)
         .ok()
         .and_then(|text| file_kind(&text));
     tag.unwrap_or_else(|| {

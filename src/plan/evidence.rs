@@ -29,6 +29,11 @@ pub struct Evidence {
     /// The largest simulated travel over the guaranteed one (must be at most 1), rounded to
     /// 6 decimals; 0 when no step has a finite guaranteed distance.
     pub max_ratio: f64,
+    /// A digest of the starts the runs drew, in run order (16 hex digits,
+    /// [`crate::hash::StableHasher`] of their bits): another seed draws other starts, so a
+    /// changed `seed` is caught even where the other figures would not show it (a squeeze
+    /// plan's evidence draws no supports and its ratio is the same from every start).
+    pub starts_digest: String,
     /// The first failed run's description, when any failed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_failure: Option<String>,

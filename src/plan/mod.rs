@@ -260,10 +260,10 @@ pub struct StrategyFile {
     pub symmetry_slack_deg: Option<f64>,
     /// Verification evidence.
     pub verification: VerificationEvidence,
-    /// Monte-Carlo evidence from the quasi-static simulator ([`crate::evidence`]); absent
-    /// in files written without it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[serde(serialize_with = "ser_inner", deserialize_with = "de_inner")]
+    /// Monte-Carlo evidence from the quasi-static simulator ([`crate::evidence`]). Always
+    /// in the file: `evidence: None` in a file written without it (`--evidence 0`), so
+    /// that a file whose evidence was cut out is refused, not read as one without.
+    #[serde(serialize_with = "ser_inner", deserialize_with = "de_evidence")]
     pub evidence: Option<evidence::Evidence>,
 }
 
@@ -372,6 +372,16 @@ impl StrategyFile {
                 "must be finite and not negative",
             ));
         }
+        for (field, v) in [
+            ("cm_tolerance", self.cm_tolerance),
+            ("vertex_tolerance", self.vertex_tolerance),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(bad(field.into(), "must be finite and not negative"));
+                }
+            }
+        }
         if !(self.start_margin_deg.is_finite() && self.start_margin_deg >= 0.0) {
             return Err(bad(
                 "start_margin_deg".into(),
@@ -420,10 +430,29 @@ fn ser_inner<T: Serialize, S: serde::Serializer>(v: &Option<T>, s: S) -> Result<
     }
 }
 
-fn de_inner<'de, T: Deserialize<'de>, D: serde::Deserializer<'de>>(
+/// The evidence field: `None`, or the evidence's own struct (no `Some(…)` around it).
+fn de_evidence<'de, D: serde::Deserializer<'de>>(
     d: D,
-) -> Result<Option<T>, D::Error> {
-    T::deserialize(d).map(Some)
+) -> Result<Option<evidence::Evidence>, D::Error> {
+    struct V;
+    impl<'de> serde::de::Visitor<'de> for V {
+        type Value = Option<evidence::Evidence>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("the evidence `(runs: …, …)`, or `None` for a plan without evidence")
+        }
+        fn visit_none<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        // JSON's `null`.
+        fn visit_unit<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+            evidence::Evidence::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                .map(Some)
+        }
+    }
+    d.deserialize_any(V)
 }
 
 fn de_some<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {

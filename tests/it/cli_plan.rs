@@ -141,7 +141,7 @@ fn verify_refuses_a_plan_whose_hash_differs() {
         "--part",
         &part_file("rectangle.ron"),
     ]);
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(1), "a verdict, not an error");
     let e = text(&out.stderr);
     assert!(
         e.contains("geometry hash differs") && e.contains("edited.ron"),
@@ -157,7 +157,7 @@ fn verify_refuses_a_plan_whose_hash_differs() {
         "--part",
         &part_file("square.ron"),
     ]);
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(1), "a verdict, not an error");
 }
 
 #[test]
@@ -190,7 +190,9 @@ fn tampered_angle_is_not_verified() {
 }
 
 #[test]
-fn bad_strategy_files_exit_2_naming_file_and_field() {
+/// A malformed strategy file is refused (exit 1: a verdict on what it states), naming the
+/// file and the field; a file that cannot be read is an error (exit 2).
+fn bad_strategy_files_exit_1_naming_file_and_field() {
     let t = Tmp::new();
     let good = committed("rectangle.squeeze.ron");
     let cases = [
@@ -218,7 +220,7 @@ fn bad_strategy_files_exit_2_naming_file_and_field() {
     for (name, body, want) in cases {
         std::fs::write(t.path(name), body).unwrap();
         let out = t.run(&["verify", name, "--part", &part_file("rectangle.ron")]);
-        assert_eq!(out.status.code(), Some(2), "{name}");
+        assert_eq!(out.status.code(), Some(1), "{name}");
         let e = text(&out.stderr);
         assert!(e.contains(name) && e.contains(want), "{name}: {e}");
     }

@@ -116,6 +116,10 @@ fn a_strategy_file_asking_for_endless_evidence_is_refused() {
             &part.display().to_string(),
         ],
     );
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "refused: a verdict on what the file states"
+    );
     assert!(crate::cli_support::text(&o.stderr).contains("evidence.runs"));
 }

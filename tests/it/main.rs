@@ -18,6 +18,7 @@ mod cli_align;
 mod cli_fences;
 mod cli_grasp;
 mod cli_hygiene;
+mod cli_inputs;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
@@ -32,6 +33,7 @@ mod fuzz_bodies;
 mod grasp_props;
 mod grasp_sim;
 mod knife_edges;
+mod leaves;
 mod locus_closed_forms;
 mod locus_sampling;
 mod part_input;
@@ -48,6 +50,7 @@ mod synthetic;
 mod tolerances;
 mod verify_fence_fields;
 mod verify_fields;
+mod verify_plan_leaves;
 
 /// Proptest settings with `cases` cases whose failures are kept beside the test's source
 /// file, in `tests/it/<module>.proptest-regressions`, and rerun first.

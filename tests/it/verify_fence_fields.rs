@@ -7,13 +7,12 @@
 //! file is refused when its outputs no longer answer it, and may verify when they still do
 //! (a one-fence design on a wider belt is that design too).
 
+use crate::cli_support::root;
+use crate::leaves::{at, leaves, names, tamper};
 use pushplan::fences::FenceDesign;
 use pushplan::io::load_part;
 use pushplan::verify::fences::verify_design;
 use pushplan::Tolerances;
-use serde_json::Value;
-
-use crate::cli_support::root;
 
 /// The request a design answers: changing one of these asks another question, which the
 /// file's other fields may or may not still answer.
@@ -39,80 +38,6 @@ fn is_choice(path: &str) -> bool {
     path.strip_prefix("fences[")
         .and_then(|r| r.split_once("]."))
         .is_some_and(|(i, rest)| i.parse::<usize>().is_ok() && CHOICES.contains(&rest))
-}
-
-/// Every leaf of `v` with its path (`a.b[2].c`), arrays longer than 6 sampled at their
-/// first, middle and last entries.
-fn leaves(v: &Value, path: String, out: &mut Vec<String>) {
-    match v {
-        Value::Object(m) => {
-            for (k, x) in m {
-                let p = if path.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{path}.{k}")
-                };
-                leaves(x, p, out);
-            }
-        }
-        Value::Array(a) => {
-            let n = a.len();
-            let picks: Vec<usize> = if n > 6 {
-                vec![0, n / 2, n - 1]
-            } else {
-                (0..n).collect()
-            };
-            for i in picks {
-                leaves(&a[i], format!("{path}[{i}]"), out);
-            }
-        }
-        Value::Null => {}
-        _ => out.push(path),
-    }
-}
-
-/// The leaf at `path`, mutable.
-fn at<'a>(v: &'a mut Value, path: &str) -> &'a mut Value {
-    let mut cur = v;
-    for part in path.split('.') {
-        let (name, idx) = match part.find('[') {
-            Some(i) => (&part[..i], Some(&part[i..])),
-            None => (part, None),
-        };
-        cur = &mut cur[name];
-        if let Some(idx) = idx {
-            for i in idx.split(['[', ']']).filter(|s| !s.is_empty()) {
-                cur = &mut cur[i.parse::<usize>().unwrap()];
-            }
-        }
-    }
-    cur
-}
-
-/// The leaf changed: numbers by 1 % and a little (integers by one), strings and rails to
-/// another value, flags flipped.
-fn tamper(v: &mut Value) {
-    *v = match v.take() {
-        Value::Bool(b) => Value::Bool(!b),
-        Value::Number(n) if n.is_u64() => Value::from(n.as_u64().unwrap() + 1),
-        Value::Number(n) => {
-            let x = n.as_f64().unwrap();
-            Value::from(x * 1.01 + 0.01)
-        }
-        Value::String(s) if s == "Left" => Value::String("Right".into()),
-        Value::String(s) if s == "Right" => Value::String("Left".into()),
-        Value::String(s) => Value::String(format!("{s}x")),
-        other => other,
-    };
-}
-
-/// Whether mismatch field `field` names the leaf at `path` (the same, or a prefix of it
-/// at a `.` or `[`).
-fn names(field: &str, path: &str) -> bool {
-    path == field
-        || path
-            .strip_prefix(field)
-            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
 }
 
 fn check(file: &str) -> usize {

@@ -226,10 +226,10 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
         &st.stats,
     ));
     let mut t = String::new();
-    let u = part.units();
+    let u = crate::output::shown(part.units());
     t += &format!(
         "align {} ({}) at {deg}°, fence moving along {}°, face at {}°\n",
-        part.name(),
+        crate::output::shown(part.name()),
         path.display(),
         args.push_angle,
         args.fence_angle
@@ -248,7 +248,7 @@ fn part_mode(args: &AlignArgs) -> anyhow::Result<Output> {
         final_theta.to_degrees(),
         al.contacts.iter().map(|c| c.vertex).collect::<Vec<_>>()
     );
-    t += &table_rows(b, &st, u);
+    t += &table_rows(b, &st, &u);
     let picture = part_picture(&part, &al, psi, alpha, st.stats.curves);
     Ok((out, t, picture))
 }

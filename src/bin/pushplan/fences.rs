@@ -62,6 +62,13 @@ pub fn run(args: &FencesArgs) -> anyhow::Result<ExitCode> {
             ("--svg", args.out.svg.as_deref()),
         ],
     )?;
+    crate::output::check_outputs_apart(
+        &[("part file", &args.part)],
+        &[
+            ("-o", args.output.as_deref()),
+            ("--svg", args.out.svg.as_deref()),
+        ],
+    )?;
     args.tolerances.check()?;
     anyhow::ensure!(
         args.tolerances.angle_tol < 10.0,
@@ -158,11 +165,11 @@ fn windows_text(w: &[(f64, f64)]) -> String {
 
 /// The table of a design (also used by `verify`).
 pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::io::Result<()> {
-    let u = &d.units;
+    let u = crate::output::shown(&d.units);
     writeln!(
         out,
         "part {} ({source}): {} fence{} on a belt {} {u} wide, {:.3} {u} long (entry lane {}..{})",
-        d.part,
+        crate::output::shown(&d.part),
         d.fences.len(),
         if d.fences.len() == 1 { "" } else { "s" },
         d.belt_width,

@@ -114,6 +114,10 @@ fn range_deg(s: &str) -> Result<(f64, f64), String> {
 /// Runs the command.
 pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.out.json, &[("--svg", args.out.svg.as_deref())])?;
+    crate::output::check_outputs_apart(
+        &[("part file", &args.part)],
+        &[("--svg", args.out.svg.as_deref())],
+    )?;
     args.tolerances.check()?;
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
@@ -201,8 +205,13 @@ fn print(args: &GraspArgs, j: &GraspReport, hinge: bool) -> std::io::Result<()> 
     if args.out.json {
         return crate::output::print_json(&mut out, j);
     }
-    let u = &j.units;
-    writeln!(out, "grasp {} ({})", j.part, args.part.display())?;
+    let u = crate::output::shown(&j.units);
+    writeln!(
+        out,
+        "grasp {} ({})",
+        crate::output::shown(&j.part),
+        args.part.display()
+    )?;
     writeln!(
         out,
         "  opening {:.4} {u}, closure ratio κ = {:.6} ({} = {}), pushing jaw along {}°, slant {}°",

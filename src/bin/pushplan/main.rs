@@ -23,6 +23,10 @@ mod verify;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The largest input file read (part, DXF, strategy, design or report), in bytes;
+    /// larger files, and anything but a regular file (a FIFO, a device), are refused.
+    #[arg(long, global = true, value_name = "BYTES", default_value_t = pushplan::fsutil::DEFAULT_INPUT_LIMIT)]
+    max_input_size: u64,
 }
 
 #[derive(Debug, Subcommand)]
@@ -60,6 +64,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    pushplan::fsutil::set_input_limit(cli.max_input_size);
     let result = match cli.command {
         Command::Align(args) => align::run(args),
         Command::Grasp(args) => grasp::run(&args),

@@ -61,6 +61,40 @@ pub fn write_output(path: &Path, bytes: &[u8], flag: &str) -> anyhow::Result<()>
         .with_context(|| format!("{flag} {}: writing the file", path.display()))
 }
 
+/// Refuses an output that is one of the inputs (`pushplan plan push p.ron -o p.ron` would
+/// replace the part with its plan), or two outputs that are the same file
+/// ([`pushplan::fsutil::same_file`]: through links too).
+pub fn check_outputs_apart(
+    inputs: &[(&str, &Path)],
+    outputs: &[(&str, Option<&Path>)],
+) -> anyhow::Result<()> {
+    let outs: Vec<(&str, &Path)> = outputs
+        .iter()
+        .filter_map(|&(flag, p)| p.filter(|p| !is_stdout(p)).map(|p| (flag, p)))
+        .collect();
+    for (i, &(flag, out)) in outs.iter().enumerate() {
+        for &(what, input) in inputs {
+            if pushplan::fsutil::same_file(out, input) {
+                anyhow::bail!(
+                    "{flag} {}: that is the {what} {} (the output would replace it); write \
+                     elsewhere",
+                    out.display(),
+                    input.display()
+                );
+            }
+        }
+        for &(other, o) in &outs[..i] {
+            if pushplan::fsutil::same_file(out, o) || out == o {
+                anyhow::bail!(
+                    "{other} and {flag} both write {}; give them different files",
+                    out.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Refuses two outputs meant for standard output: `--json` (or the table) and an output
 /// flag given `-`.
 pub fn check_one_stdout(json: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
@@ -192,9 +226,34 @@ pub fn verdict_exit(
     })
 }
 
+/// `s` for a terminal: control characters (escape codes, NUL, newlines, tabs) written as
+/// Rust escapes (`\u{1b}`, `\0`, `\n`), everything else as is. Part names and units come
+/// from files, and a name holding an escape code must not drive the terminal.
+pub fn shown(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.chars().any(char::is_control) {
+        return std::borrow::Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn control_characters_are_shown_escaped() {
+        assert_eq!(shown("plate-1"), "plate-1");
+        assert_eq!(shown("a\u{1b}[31mb\nc\0"), "a\\u{1b}[31mb\\nc\\0");
+        assert_eq!(shown("größe µm"), "größe µm");
+    }
 
     #[test]
     fn a_step_distance_error_quotes_degrees_and_its_cause_once() {

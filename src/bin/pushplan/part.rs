@@ -26,6 +26,10 @@ pub struct PartArgs {
 /// Runs the command.
 pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.out.json, &[("--svg", args.out.svg.as_deref())])?;
+    crate::output::check_outputs_apart(
+        &[("part file", &args.part)],
+        &[("--svg", args.out.svg.as_deref())],
+    )?;
     let tol = Tolerances::default();
     let part = args.dxf.load(&args.part, &tol)?;
     let analysis = PartAnalysis::new(&part, &tol);
@@ -46,7 +50,12 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
     if args.out.json {
         crate::output::print_json(&mut out, summary)?;
     } else {
-        writeln!(out, "part {} ({})", summary.name, args.part.display())?;
+        writeln!(
+            out,
+            "part {} ({})",
+            crate::output::shown(&summary.name),
+            args.part.display()
+        )?;
         writeln!(
             out,
             "  vertices {}, hull vertices {}, area {:.4} {u}², CM ({:.4}, {:.4}){}, radius a {:.4} {u}",
@@ -57,7 +66,7 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
             summary.center_of_mass[1],
             if summary.center_of_mass_given { " given" } else { " (centroid)" },
             summary.radius,
-            u = summary.units
+            u = crate::output::shown(&summary.units)
         )?;
         writeln!(
             out,
@@ -103,7 +112,7 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
                      {:.3}°",
                     k.len(),
                     summary.cm_tolerance,
-                    summary.units,
+                    crate::output::shown(&summary.units),
                     k[0].hull_edge,
                     k[0].normal_angle_deg
                 )?;

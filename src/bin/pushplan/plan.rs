@@ -165,6 +165,10 @@ pub const HEADER: &str = "Written by `pushplan plan`; replay with `pushplan veri
 /// Runs `pushplan plan KIND` for a plan kind.
 pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
     check_one_stdout(args.json, &[("-o", args.output.as_deref())])?;
+    crate::output::check_outputs_apart(
+        &[("part file", &args.part)],
+        &[("-o", args.output.as_deref())],
+    )?;
     let tol = Tolerances::default();
     args.tolerances.check()?;
     let part = args.dxf.load(&args.part, &tol)?;
@@ -173,6 +177,25 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         args.opening.is_none() || kind == PlanKind::PushGrasp,
         "--opening applies to push-grasp plans only, not {}",
         kind.name()
+    );
+    // Starts at least the margin from every breakpoint exist only in a step wider than
+    // twice the margin.
+    let widest = kind
+        .function(&part, &tol)
+        .steps
+        .iter()
+        .map(|s| s.to - s.from)
+        .fold(0.0, f64::max)
+        .to_degrees();
+    anyhow::ensure!(
+        2.0 * args.start_margin < widest,
+        "--start-margin {}° leaves no start to plan for: the widest step of {}'s {} function \
+         is {:.3}° wide, so the margin must be below {:.3}°",
+        args.start_margin,
+        crate::output::shown(part.name()),
+        kind.name(),
+        widest,
+        widest / 2.0
     );
     let opts = PlanOptions {
         tolerances: tol,
@@ -240,8 +263,14 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         ),
         None => None,
     };
-    print(args, pp, file, part.units(), limits.as_ref())
-        .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
+    print(
+        args,
+        pp,
+        file,
+        &crate::output::shown(part.units()),
+        limits.as_ref(),
+    )
+    .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -284,7 +313,7 @@ fn print(
     writeln!(
         out,
         "part {} ({}): {} plan of {} step{} ({})",
-        file.part,
+        crate::output::shown(&file.part),
         args.part.display(),
         file.kind.name(),
         file.steps.len(),

@@ -23,8 +23,10 @@ use crate::output::opt_deg;
 /// When the file carries simulated evidence, recompute it from its seed and runs with the
 /// quasi-static simulator and say whether it matches.
 ///
-/// Exit status: 0 verified, 1 the plan does not orient the part, a stated field is not
-/// what the part gives, or the simulated evidence differs or fails, 2 error (bad file, part not found, geometry hash differs).
+/// Exit status: 0 verified; 1 refused: the plan does not orient the part, a stated field is
+/// not what the part gives, the simulated evidence differs or fails, the file is malformed
+/// (a field missing, unknown or out of range) or made for another geometry; 2 error (a file
+/// or the part cannot be read).
 #[derive(Debug, clap::Args)]
 pub struct VerifyArgs {
     /// The strategy file or fence design (RON).
@@ -51,8 +53,18 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         args.part.as_deref(),
         &args.dxf.options(),
         &tol,
-    )
-    .map_err(|e| verify_error(e, design))?;
+    );
+    let c = match c {
+        Ok(c) => c,
+        Err(e) if is_verdict(&e) => {
+            // The file was read and is refused: a verdict on its content, not an error of
+            // the run.
+            eprintln!("{:#}", verify_error(e, design));
+            eprintln!("NOT VERIFIED: the file is refused (see above)");
+            return Ok(ExitCode::from(1));
+        }
+        Err(e) => return Err(verify_error(e, design)),
+    };
     let c = match c {
         FileCheck::Plan(c) => *c,
         FileCheck::Design(c) => return verify_design(args, &c),
@@ -72,6 +84,26 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         )
     };
     crate::output::verdict_exit(printed, ok)
+}
+
+/// Whether a file that could not be checked is refused for what it states (exit 1): it is
+/// malformed (a field missing, unknown or out of range), made for another geometry, or asks
+/// for what cannot be recomputed. A file or part that cannot be read is an error (exit 2).
+pub fn is_verdict(e: &VerifyFileError) -> bool {
+    use pushplan::fences::file::DesignFileError;
+    use pushplan::strategy::StrategyFileError;
+    match e {
+        VerifyFileError::ReadPlan(StrategyFileError::Parse { .. })
+        | VerifyFileError::ReadDesign(DesignFileError::Parse { .. })
+        | VerifyFileError::InvalidPlan { .. }
+        | VerifyFileError::GeometryMismatch { .. }
+        | VerifyFileError::Replay { .. }
+        | VerifyFileError::Evidence { .. } => true,
+        VerifyFileError::ReadPlan(_)
+        | VerifyFileError::ReadDesign(_)
+        | VerifyFileError::NotAPartName { .. }
+        | VerifyFileError::Part(_) => false,
+    }
 }
 
 /// The message of a file that could not be checked (`design`: a fence design), naming
@@ -108,7 +140,8 @@ pub fn verify_error(e: VerifyFileError, design: bool) -> anyhow::Error {
         }
         VerifyFileError::ReadPlan(e) => anyhow::Error::new(e),
         VerifyFileError::ReadDesign(e) => anyhow::Error::new(e),
-        VerifyFileError::Part(e) => anyhow::Error::new(e),
+        VerifyFileError::Part(e) => anyhow::Error::new(e)
+            .context("loading the file's part (give the part file with --part)"),
         other @ (VerifyFileError::InvalidPlan { .. }
         | VerifyFileError::Replay { .. }
         | VerifyFileError::Evidence { .. }) => anyhow::anyhow!("{other}"),
@@ -131,7 +164,7 @@ fn print_table(
         args.plan.display(),
         file.kind.name(),
         file.steps.len(),
-        file.part,
+        crate::output::shown(&file.part),
         part_path.display()
     )?;
     writeln!(
@@ -197,6 +230,12 @@ fn print_table(
                     (true, false) => "matches the file, but the plan FAILS it".to_string(),
                 }
             )?;
+            for (field, stated, recomputed) in e.differences() {
+                writeln!(
+                    out,
+                    "  mismatch: {field}: the file states {stated}, recomputed {recomputed}"
+                )?;
+            }
             if let Some(f) = &r.first_failure {
                 writeln!(out, "  first failed run: {f}")?;
             }

@@ -93,7 +93,7 @@ pub fn load_dxf_with(
             format!("must be a positive length, got {}", opts.chord_tol),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|source| PartFileError::Read {
+    let bytes = crate::fsutil::read_input(path).map_err(|source| PartFileError::Read {
         path: path.to_path_buf(),
         source,
     })?;
