@@ -30,7 +30,7 @@ pub struct Evidence {
     /// 6 decimals; 0 when no step has a finite guaranteed distance.
     pub max_ratio: f64,
     /// A digest of the starts the runs drew, in run order (16 hex digits,
-    /// [`crate::hash::StableHasher`] of their bits): another seed draws other starts, so a
+    /// the crate's stable hash of their bits): another seed draws other starts, so a
     /// changed `seed` is caught even where the other figures would not show it (a squeeze
     /// plan's evidence draws no supports and its ratio is the same from every start).
     pub starts_digest: String,
