@@ -227,7 +227,7 @@ pub fn verdict_exit(
 }
 
 /// `s` for a terminal: control characters (escape codes, NUL, newlines, tabs) written as
-/// Rust escapes (`\u{1b}`, `\0`, `\n`), everything else as is. Part names and units come
+/// Rust escapes (`\u{1b}`, `\u{0}`, `\n`), everything else as is. Part names and units come
 /// from files, and a name holding an escape code must not drive the terminal.
 pub fn shown(s: &str) -> std::borrow::Cow<'_, str> {
     if !s.chars().any(char::is_control) {
@@ -251,7 +251,7 @@ mod tests {
     #[test]
     fn control_characters_are_shown_escaped() {
         assert_eq!(shown("plate-1"), "plate-1");
-        assert_eq!(shown("a\u{1b}[31mb\nc\0"), "a\\u{1b}[31mb\\nc\\0");
+        assert_eq!(shown("a\u{1b}[31mb\nc\0"), "a\\u{1b}[31mb\\nc\\u{0}");
         assert_eq!(shown("größe µm"), "größe µm");
     }
 
