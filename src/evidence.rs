@@ -403,9 +403,7 @@ impl EvidenceCheck {
     pub fn matches(&self) -> bool {
         self.differences().is_empty()
     }
-}
 
-impl EvidenceCheck {
     /// Each field of the evidence whose stated value differs from the recomputed one:
     /// `(field, stated, recomputed)`, the field as written in the file (`evidence.failures`).
     pub fn differences(&self) -> Vec<(String, String, String)> {
