@@ -20,18 +20,30 @@ use crate::cli_support::{root, run, text};
 /// simulation) and the tests fast.
 const PASSES: &str = "40";
 
-/// A copy of `parts/` in `dir/parts` (so that `pushplan verify dir/OUT/NAME.fences.ron`
+/// The parts of `parts/` these tests run: those the designer decides in well under a
+/// second on both belts (the others take up to minutes each, and every test designs each
+/// part several times; `strategies.rs` and `cli_fences.rs` cover them). On a 400 belt the
+/// square has a design and the rest are refused; on a 700 belt the triangle and the gear
+/// have one too, so going back to 400 removes files.
+const PARTS: [&str; 6] = [
+    "blob-1000",
+    "equilateral-triangle",
+    "gear-24",
+    "l-bracket",
+    "square",
+    "t-part",
+];
+
+/// A copy of [`PARTS`] in `dir/parts` (so that `pushplan verify dir/OUT/NAME.fences.ron`
 /// finds `dir/parts/NAME.ron`, as it does for `strategies/`).
 fn parts_copy(dir: &Path) -> Vec<String> {
     let parts = dir.join("parts");
     std::fs::create_dir(&parts).unwrap();
     let mut names = Vec::new();
-    for e in std::fs::read_dir(root().join("parts")).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "ron") {
-            std::fs::copy(&p, parts.join(p.file_name().unwrap())).unwrap();
-            names.push(p.file_stem().unwrap().to_string_lossy().into_owned());
-        }
+    for name in PARTS {
+        let file = format!("{name}.ron");
+        std::fs::copy(root().join("parts").join(&file), parts.join(&file)).unwrap();
+        names.push(name.to_string());
     }
     names.sort();
     names
@@ -200,10 +212,7 @@ fn designs_are_those_of_plan_fences_verify_and_reruns_skip_them() {
     let names = parts_copy(d);
     let at400 = expected(d, &names, "400");
     let designed = at400.values().filter(|w| w.is_ok()).count();
-    assert!(
-        designed >= 1,
-        "no part of parts/ has a design on a 400 belt"
-    );
+    assert!(designed >= 1, "no part has a design on a 400 belt");
     assert!(
         designed < names.len(),
         "every part has a design on a 400 belt"

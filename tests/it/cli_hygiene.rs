@@ -199,8 +199,8 @@ fn a_closed_pipe_ends_every_command_quietly_with_exit_0() {
     }
 }
 
-fn strategies_json(dir: &Path, extra: &[&str]) -> (Output, Value) {
-    let parts = root().join("parts");
+/// `pushplan strategies --parts PARTS --json EXTRA` in `dir`.
+fn strategies_json(dir: &Path, parts: &Path, extra: &[&str]) -> (Output, Value) {
     let mut args = vec!["strategies", "--parts", parts.to_str().unwrap(), "--json"];
     args.extend_from_slice(extra);
     let out = run(dir, &args);
@@ -225,7 +225,9 @@ fn states(v: &Value) -> Vec<(String, String)> {
 
 #[test]
 fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
-    let (out, v) = strategies_json(root(), &["--check"]);
+    let out = crate::cli_support::committed_check();
+    let v: Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", text(&out.stdout)));
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
     let s = states(&v);
     // 12 parts, three kinds, and a fence design file each.
@@ -293,11 +295,17 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
         .unwrap()
         .ends_with("blob-1000.ron"));
 
+    // A small catalog (the whole one takes minutes a run): the square (every kind and a
+    // fence design) and the L-bracket (no push-grasp, no fences).
     let dir = tempfile::tempdir().unwrap();
+    let parts = tempfile::tempdir().unwrap();
+    for p in ["square.ron", "l-bracket.ron"] {
+        std::fs::copy(root().join("parts").join(p), parts.path().join(p)).unwrap();
+    }
     std::fs::write(dir.path().join("square.push.ron"), "stale").unwrap();
     std::fs::write(dir.path().join("gone.push.ron"), "orphan").unwrap();
     std::fs::write(dir.path().join("gone.fences.ron"), "orphan").unwrap();
-    let (out, v) = strategies_json(dir.path(), &["--out", ".", "--check"]);
+    let (out, v) = strategies_json(dir.path(), parts.path(), &["--out", ".", "--check"]);
     assert_eq!(out.status.code(), Some(1));
     let s = states(&v);
     assert!(
@@ -311,7 +319,7 @@ fn strategies_json_reports_every_file_and_keeps_the_exit_codes() {
         serde_json::json!(["./gone.fences.ron", "./gone.push.ron"])
     );
 
-    let (out, v) = strategies_json(dir.path(), &["--out", "."]);
+    let (out, v) = strategies_json(dir.path(), parts.path(), &["--out", "."]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
     let s = states(&v);
     assert!(

@@ -1,5 +1,6 @@
 //! `strategies/` must be what `pushplan strategies` writes from `parts/` (golden files):
-//! this runs the real binary with `--check`. Regenerate with
+//! this runs the real binary with `--check` (once, shared with `cli_hygiene.rs`:
+//! [`crate::cli_support::committed_check`]). Regenerate with
 //! `cargo run --release -- strategies`.
 
 use std::path::Path;
@@ -21,14 +22,7 @@ fn committed_strategies_are_up_to_date_and_verify() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let parts = root.join("parts");
     let out_dir = root.join("strategies");
-    let out = run(&[
-        "strategies",
-        "--parts",
-        parts.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--check",
-    ]);
+    let out = crate::cli_support::committed_check();
     assert_eq!(
         out.status.code(),
         Some(0),

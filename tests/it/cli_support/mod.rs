@@ -27,3 +27,26 @@ pub fn part_file(name: &str) -> String {
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
+
+/// `pushplan strategies --check --json` over the committed `parts/` and `strategies/`, run
+/// once per test binary and shared by the tests that read it (it re-plans and re-designs
+/// the whole catalog: minutes).
+pub fn committed_check() -> &'static Output {
+    static CHECK: std::sync::OnceLock<Output> = std::sync::OnceLock::new();
+    CHECK.get_or_init(|| {
+        let parts = root().join("parts");
+        let out = root().join("strategies");
+        run(
+            root(),
+            &[
+                "strategies",
+                "--parts",
+                parts.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--check",
+                "--json",
+            ],
+        )
+    })
+}
