@@ -52,6 +52,7 @@ use super::robust::PartTolerances;
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::{Step, StepFunction};
 use crate::tol::Tolerances;
@@ -286,12 +287,15 @@ impl Branching {
     ///
     /// # Errors
     ///
-    /// As [`crate::mechanics::align::exact_advance_until`].
+    /// As [`crate::mechanics::align::exact_advance_until`]. `pad` is the tolerance set
+    /// (see [`crate::action::capabilities`]'s `direct_distance`; [`Padding::NONE`] when
+    /// planning).
     pub(crate) fn knife_step_distance(
         &self,
         part: &Part,
         psi_start: f64,
         result: f64,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
         self.kind.mechanics().branch_step_distance(
@@ -299,6 +303,7 @@ impl Branching {
             psi_start,
             result,
             self.arc_end(result),
+            pad,
             tol,
         )
     }
@@ -336,9 +341,13 @@ impl ActionModel for BranchModel<'_> {
         result: f64,
     ) -> Result<f64, MechanicsError> {
         if self.branching.is_knife_normal(result) {
-            return self
-                .branching
-                .knife_step_distance(self.part, psi_start, result, &self.tol);
+            return self.branching.knife_step_distance(
+                self.part,
+                psi_start,
+                result,
+                &Padding::NONE,
+                &self.tol,
+            );
         }
         self.inner.step_distance(action, psi_start, result)
     }

@@ -5,6 +5,7 @@
 //! `KindMechanics`; `PlanKind::mechanics` is the one list that names them.
 
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::support::Support;
 use crate::mechanics::StepFunction;
@@ -73,6 +74,10 @@ pub struct SimulatedStep {
     pub trace: Option<Vec<(f64, f64)>>,
 }
 
+/// A kind's direct step distance `(ψ_start, result) ↦ d` for one part and one tolerance
+/// set ([`KindMechanics::direct_distances`]).
+pub type DirectDistances<'p> = Box<dyn Fn(f64, f64) -> Result<f64, MechanicsError> + 'p>;
+
 /// The capabilities of one plan kind (module docs). Implemented by a unit type in the
 /// kind's own file.
 pub trait KindMechanics: Sync {
@@ -87,12 +92,22 @@ pub trait KindMechanics: Sync {
     /// kind's function of `part` can move within `tols` ([`crate::action::robust`]).
     fn angle_allowance(&self, part: &Part, tols: &PartTolerances) -> f64;
 
+    /// How far (radians) the ends of a first step's covered starts (the start margin from
+    /// the breakpoints of the part as made) move towards the nominal part's breakpoints:
+    /// the breakpoints' movement, unless the kind's distance measures the start from the
+    /// part's own breakpoint (a push: [`crate::mechanics::align::padded_advance`]).
+    fn start_widening(&self, part: &Part, tols: &PartTolerances) -> f64 {
+        self.angle_allowance(part, tols)
+    }
+
     /// How a refusal names a knife edge of this kind.
     fn knife_words(&self) -> KnifeWords;
 
     /// The guaranteed distance of a step from `psi` to `result` computed directly from the
-    /// part's geometry (no table), which verification recomputes every stated distance
-    /// with.
+    /// part's geometry (no table), over the tolerance set `pad` (every part and action
+    /// within it; [`Padding::NONE`]: the nominal part), which verification recomputes every
+    /// stated distance with. The caller widens `psi` by the entering orientation's own
+    /// uncertainty; `pad` covers the rest (see [`crate::mechanics::align::padded_advance`]).
     ///
     /// # Errors
     ///
@@ -102,8 +117,21 @@ pub trait KindMechanics: Sync {
         part: &Part,
         psi: f64,
         result: f64,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError>;
+
+    /// [`Self::direct_distance`] for many steps of one part and one tolerance set: what
+    /// verification calls for every class at every step. The default calls it each time;
+    /// a kind whose direct distance builds something of the part's first builds it once.
+    fn direct_distances<'p>(
+        &'p self,
+        part: &'p Part,
+        pad: Padding,
+        tol: Tolerances,
+    ) -> DirectDistances<'p> {
+        Box::new(move |psi, result| self.direct_distance(part, psi, result, &pad, &tol))
+    }
 
     /// Why this kind's step function cannot represent `part`, if it cannot (a push-grasp
     /// whose push and squeeze functions do not compose into a step function).
@@ -129,6 +157,7 @@ pub trait KindMechanics: Sync {
         psi_start: f64,
         result: f64,
         arc_end: Option<f64>,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError>;
 

@@ -43,12 +43,21 @@
 //! The drop of the radius function, `ρ(ψ_start) − ρ(result)`, is a lower bound on the same
 //! advance (the fence must at least follow the CM's height above it); the tests check that
 //! the exact bound never falls below it.
+//!
+//! # Over the tolerance set
+//!
+//! The functions above are for the part as drawn; the planners cost their steps with them.
+//! What a plan *states* is a bound over its whole tolerance set ([`Padding`]): the padded
+//! push of [`padded_push_step_distance`] ([`crate::mechanics::align::padded_advance`] has the
+//! derivation) and the padded squeeze of [`padded_squeeze_step_distance`], from the far end
+//! of the orientations that may enter the step (the caller's:
+//! [`crate::verify::ToleranceSet`]).
 
 use std::f64::consts::FRAC_PI_2;
 
 use crate::geometry::polygon::Part;
 use crate::geometry::support_index::SupportIndex;
-use crate::mechanics::align::{exact_advance, AdvanceTable};
+use crate::mechanics::align::{exact_advance, padded_advance, AdvanceTable, Padding};
 use crate::mechanics::error::MechanicsError;
 use crate::tol::Tolerances;
 
@@ -174,6 +183,57 @@ pub fn push_step_distance(
     let psi = crate::angle::normalize(psi_start);
     let walked = exact_advance(part, psi, FRAC_PI_2, tol)?;
     Ok(reaching(walked, result, tol))
+}
+
+/// [`push_step_distance`] over the tolerance set `pad`: the padded advance of
+/// [`crate::mechanics::align::padded_advance`] (an over-estimate of the exact bound's
+/// largest value over every part and fence within `pad`), `+∞` when the nominal walk does
+/// not end at `result`. The caller passes the far end of the entering orientations as
+/// `psi_start`. Equal to [`push_step_distance`] for [`Padding::NONE`].
+///
+/// # Errors
+///
+/// As [`push_step_distance`].
+pub fn padded_push_step_distance(
+    part: &Part,
+    psi_start: f64,
+    result: f64,
+    pad: &Padding,
+    tol: &Tolerances,
+) -> Result<f64, MechanicsError> {
+    let psi = crate::angle::normalize(psi_start);
+    let walked = padded_advance(part, psi, pad, tol)?;
+    Ok(reaching(walked, result, tol))
+}
+
+/// [`squeeze_step_distance`] over the tolerance set `pad`: `+ 4δ_v`. On a part whose
+/// vertices are each within `δ_v` of their place, every width is within `2δ_v` of the
+/// nominal one at the same orientation; the start (the caller's far end of the entering
+/// orientations) is the widest the part can enter with, and the result, a local minimum
+/// of the width, is at most `2δ_v` wider than the part as made ends at, wherever within
+/// its normal's turn that is. The jaws' angle does not enter: they close along their own
+/// normal. The CM does not enter either (module docs).
+pub fn padded_squeeze_step_distance(
+    part: &Part,
+    psi_start: f64,
+    result: f64,
+    pad: &Padding,
+) -> f64 {
+    squeeze_step_distance(part, psi_start, result) + 4.0 * pad.vertex
+}
+
+/// What a push-grasp's closure from the pushed normal may add over the tolerance set
+/// `pad`: `4δ_v` as a squeeze ([`padded_squeeze_step_distance`]), and the width's change
+/// while the pushed normal turns by up to the largest normal turn `ν` of the part (`|w'| ≤
+/// 2a`, so at most `2aν`): the pushed edge is a push-stable edge, not a local maximum of
+/// the width.
+pub fn closure_allowance(part: &Part, pad: &Padding) -> f64 {
+    let h = part.hull();
+    let m = h.len();
+    let nu = (0..m)
+        .map(|e| pad.normal_turn((h[(e + 1) % m] - h[e]).norm()))
+        .fold(0.0, f64::max);
+    4.0 * pad.vertex + 2.0 * part.radius() * nu
 }
 
 /// The advance `exact` if the walk ends at `result`, else `+∞`.

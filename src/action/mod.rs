@@ -138,6 +138,12 @@ impl PlanKind {
         self.mechanics().angle_allowance(part, tols)
     }
 
+    /// How far (radians) a first step's covered starts widen on the nominal part's
+    /// function (`KindMechanics::start_widening`).
+    pub fn start_widening(self, part: &Part, tols: &PartTolerances) -> f64 {
+        self.mechanics().start_widening(part, tols)
+    }
+
     /// The action model of `part` for this kind.
     ///
     /// # Examples

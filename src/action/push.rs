@@ -1,17 +1,17 @@
 //! Fence pushes: the push function and the exact COR-locus bound of
 //! [`PushStepDistances`] for a fence face perpendicular to its motion.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 
 use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
-use super::distance::{push_step_distance, PushStepDistances};
+use super::distance::{padded_push_step_distance, PushStepDistances};
 use super::error::StepSimulationError;
 use super::robust::{
     breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
 };
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::polygon::Part;
-use crate::mechanics::align::exact_advance_until;
+use crate::mechanics::align::{padded_advance_until, Padding};
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
 use crate::mechanics::simulate::{push_step_options, simulate_part};
@@ -65,6 +65,13 @@ impl KindMechanics for PushKind {
         breakpoint_allowance(part, Breakpoints::FromCenterOfMass, tols)
     }
 
+    fn start_widening(&self, _part: &Part, _tols: &PartTolerances) -> f64 {
+        // The push bound takes its first contact's angle from the part's own breakpoint
+        // (its lever arm is at least `(R − δ) sin t` there); a push-grasp's closure does
+        // not depend on the start.
+        0.0
+    }
+
     fn knife_words(&self) -> KnifeWords {
         KnifeWords {
             what: "the CM's foot",
@@ -78,9 +85,10 @@ impl KindMechanics for PushKind {
         part: &Part,
         psi: f64,
         result: f64,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        push_step_distance(part, psi, result, tol)
+        padded_push_step_distance(part, psi, result, pad, tol)
     }
 
     fn branch_step_distance(
@@ -89,9 +97,11 @@ impl KindMechanics for PushKind {
         psi_start: f64,
         result: f64,
         _arc_end: Option<f64>,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        Ok(exact_advance_until(part, psi_start, FRAC_PI_2, result, tol)?.unwrap_or(f64::INFINITY))
+        let until = padded_advance_until(part, psi_start, result, pad, tol)?;
+        Ok(until.unwrap_or(f64::INFINITY))
     }
 
     fn samples_supports(&self) -> bool {

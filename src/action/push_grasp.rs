@@ -38,6 +38,11 @@
 //! [`crate::grasp::plan_closure_limits`] gives the fastest closure for which every step is
 //! guaranteed, and `pushplan plan push-grasp --opening W` prints it.
 //!
+//! What a plan states is this distance over its tolerance set (verification's direct
+//! distance, [`crate::verify::ToleranceSet`]): the padded push of
+//! [`super::distance::padded_push_step_distance`] and the closure plus
+//! [`super::distance::closure_allowance`].
+//!
 //! # Guarantee
 //!
 //! The push part is the bound the quasi-static simulator checks (`tests/it/align_sim.rs`,
@@ -46,8 +51,10 @@
 
 use std::f64::consts::PI;
 
-use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
-use super::distance::{push_step_distance, width, PushStepDistances};
+use super::capabilities::{
+    DirectDistances, KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput,
+};
+use super::distance::{closure_allowance, padded_push_step_distance, width, PushStepDistances};
 use super::error::StepSimulationError;
 use super::push::PushKind;
 use super::robust::{KnifeEdge, PartTolerances};
@@ -55,6 +62,7 @@ use super::squeeze::SqueezeKind;
 use super::{kind::PlanKind, model::Action, model::ActionModel};
 use crate::angle;
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::{detect_period, push_function};
 use crate::mechanics::simulate::{push_step_options, simulate_part};
@@ -174,7 +182,9 @@ pub struct PushGraspModel<'p> {
     squeeze_fn: StepFunction,
     push: PushStepDistances<'p>,
     part: &'p Part,
-    direct: bool,
+    /// `Some(pad)`: the direct distances over the tolerance set `pad` (verification);
+    /// `None`: the nominal tables (planning).
+    direct: Option<Padding>,
     tol: Tolerances,
 }
 
@@ -188,7 +198,7 @@ pub fn push_grasp_model<'p>(part: &'p Part, tol: &Tolerances) -> PushGraspModel<
         squeeze_fn,
         push: PushStepDistances::new(part, tol),
         part,
-        direct: false,
+        direct: None,
         tol: *tol,
     }
 }
@@ -221,17 +231,20 @@ impl PushGraspModel<'_> {
         let Some(r1) = unwrapped_result(&self.push_fn, psi_start, self.tol.angle) else {
             return Err(unstable(psi_start));
         };
-        let push = if self.direct {
-            push_step_distance(self.part, psi_start, r1, &self.tol)?
-        } else {
-            self.push.get(psi_start, r1)?
+        let push = match &self.direct {
+            Some(pad) => padded_push_step_distance(self.part, psi_start, r1, pad, &self.tol)?,
+            None => self.push.get(psi_start, r1)?,
         };
         let r2 = squeeze_of(&self.squeeze_fn, r1);
         let reaches = angle::diff(r2, result).abs() <= self.tol.angle;
+        let closure = (width(self.part, r1) - width(self.part, r2)).max(0.0);
         Ok(PushGraspDistance {
             pushed: r1,
             push: if reaches { push } else { f64::INFINITY },
-            closure: (width(self.part, r1) - width(self.part, r2)).max(0.0),
+            closure: match &self.direct {
+                Some(pad) => closure + closure_allowance(self.part, pad),
+                None => closure,
+            },
         })
     }
 
@@ -310,10 +323,11 @@ pub(crate) fn push_grasp_step_distance(
     part: &Part,
     psi_start: f64,
     result: f64,
+    pad: &Padding,
     tol: &Tolerances,
 ) -> Result<f64, MechanicsError> {
     let mut m = push_grasp_model(part, tol);
-    m.direct = true;
+    m.direct = Some(*pad);
     m.guaranteed(psi_start, result)
 }
 
@@ -370,6 +384,13 @@ impl KindMechanics for PushGraspKind {
             .max(SqueezeKind.angle_allowance(part, tols))
     }
 
+    fn start_widening(&self, _part: &Part, _tols: &PartTolerances) -> f64 {
+        // The push bound takes its first contact's angle from the part's own breakpoint
+        // (its lever arm is at least `(R − δ) sin t` there); a push-grasp's closure does
+        // not depend on the start.
+        0.0
+    }
+
     fn knife_words(&self) -> KnifeWords {
         KnifeWords {
             what: "the CM's foot (push) or the other jaw's contact (squeeze)",
@@ -383,9 +404,22 @@ impl KindMechanics for PushGraspKind {
         part: &Part,
         psi: f64,
         result: f64,
+        pad: &Padding,
         tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        push_grasp_step_distance(part, psi, result, tol)
+        push_grasp_step_distance(part, psi, result, pad, tol)
+    }
+
+    fn direct_distances<'p>(
+        &'p self,
+        part: &'p Part,
+        pad: Padding,
+        tol: Tolerances,
+    ) -> DirectDistances<'p> {
+        // The model (functions and tables) once, not for every call.
+        let mut m = push_grasp_model(part, &tol);
+        m.direct = Some(pad);
+        Box::new(move |psi, result| m.guaranteed(psi, result))
     }
 
     fn unrepresentable(&self, part: &Part, tol: &Tolerances) -> Option<String> {
@@ -404,6 +438,7 @@ impl KindMechanics for PushGraspKind {
         _psi_start: f64,
         _result: f64,
         _arc_end: Option<f64>,
+        _pad: &Padding,
         _tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
         Err(MechanicsError::InvalidParameter {

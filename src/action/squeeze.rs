@@ -2,13 +2,14 @@
 //! [`SqueezeStepDistances`].
 
 use super::capabilities::{KindMechanics, KindNames, KnifeWords, SimulatedStep, StepInput};
-use super::distance::{squeeze_step_distance, SqueezeStepDistances};
+use super::distance::{padded_squeeze_step_distance, SqueezeStepDistances};
 use super::error::StepSimulationError;
 use super::robust::{
     breakpoint_allowance, edge_knives, Breakpoints, EdgeContact, KnifeEdge, PartTolerances,
 };
 use super::{kind::PlanKind, model::FunctionModel, model::StepDistances};
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::squeeze::squeeze_function;
 use crate::mechanics::squeeze_sim::simulate_squeeze;
@@ -73,9 +74,10 @@ impl KindMechanics for SqueezeKind {
         part: &Part,
         psi: f64,
         result: f64,
+        pad: &Padding,
         _tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        Ok(squeeze_step_distance(part, psi, result))
+        Ok(padded_squeeze_step_distance(part, psi, result, pad))
     }
 
     fn branch_step_distance(
@@ -84,13 +86,11 @@ impl KindMechanics for SqueezeKind {
         psi_start: f64,
         result: f64,
         arc_end: Option<f64>,
+        pad: &Padding,
         _tol: &Tolerances,
     ) -> Result<f64, MechanicsError> {
-        Ok(squeeze_step_distance(
-            part,
-            psi_start,
-            arc_end.unwrap_or(result),
-        ))
+        let end = arc_end.unwrap_or(result);
+        Ok(padded_squeeze_step_distance(part, psi_start, end, pad))
     }
 
     fn samples_supports(&self) -> bool {

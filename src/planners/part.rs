@@ -20,7 +20,8 @@ use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
 use crate::planners::{costs::StepCosts, dispatch::plan_with, options::PlanOptions};
 use crate::verify::{
-    recompute_steps, verify_branching, verify_plan, verify_plan_modulo, VerifyReport,
+    recompute_steps, verify_branching, verify_plan, verify_plan_modulo, Recomputed, ToleranceSet,
+    VerifyReport,
 };
 
 /// Which planner produced [`PartPlan::plan`].
@@ -120,10 +121,25 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
         return plan_branches(part, kind, opts, &tols, &knives, allowance);
     }
     let model = kind.model(part, &opts.tolerances);
+    let set = ToleranceSet::of(kind, part, opts.angle_tolerance, Some(tols));
     let mut pp = match plan_with_allowance(model.as_ref(), opts, allowance) {
-        Ok(pp) => pp,
+        Ok(mut pp) => {
+            // The planners cost steps on the nominal part; the plan states bounds over the
+            // whole tolerance set.
+            let re = recompute_steps(
+                kind,
+                part,
+                &pp.function,
+                &pp.plan.angles(),
+                pp.plan.start_margin,
+                &set,
+                &opts.tolerances,
+            );
+            state_bounds(&mut pp, &re, part)?;
+            pp
+        }
         Err(PlanError::Unorientable { reason }) => {
-            match plan_near_symmetric(part, model.as_ref(), opts, allowance)? {
+            match plan_near_symmetric(part, model.as_ref(), opts, allowance, &set)? {
                 Some(pp) => pp,
                 None => return Err(PlanError::Unorientable { reason }),
             }
@@ -132,6 +148,33 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
     };
     pp.plan.part_tolerances = Some(tols);
     Ok(pp)
+}
+
+/// Sets the plan's step distances to the recomputed bounds over its tolerance set,
+/// refusing a plan with a step no finite distance guarantees on every part within it.
+fn state_bounds(pp: &mut PartPlan, re: &Recomputed, part: &Part) -> Result<(), PlanError> {
+    for (k, (step, r)) in pp.plan.steps.iter_mut().zip(&re.steps).enumerate() {
+        let d = r
+            .guaranteed_distance
+            .clone()
+            .map_err(|e| PlanError::Unorientable {
+                reason: e.to_string(),
+            })?;
+        if !d.is_finite() {
+            return Err(PlanError::Unorientable {
+                reason: format!(
+                    "step {} of the {} plan has no finite guaranteed distance over the \
+                     tolerance set (a lever arm within the CM and vertex tolerances of zero, \
+                     or an entering orientation that may reach a breakpoint); part {}",
+                    k + 1,
+                    pp.plan.kind.name(),
+                    part.name()
+                ),
+            });
+        }
+        step.guaranteed_distance = d;
+    }
+    Ok(())
 }
 
 /// A plan modulo the larger symmetry the part has to within the tolerances, when its own
@@ -146,6 +189,7 @@ fn plan_near_symmetric(
     model: &dyn ActionModel,
     opts: &PlanOptions,
     allowance: f64,
+    set: &ToleranceSet,
 ) -> Result<Option<PartPlan>, PlanError> {
     let own = model.function();
     let slack = opts.angle_tolerance + allowance;
@@ -173,17 +217,13 @@ fn plan_near_symmetric(
         own,
         &angles,
         pp.plan.start_margin,
+        set,
         &opts.tolerances,
     );
     for (step, r) in pp.plan.steps.iter_mut().zip(&re.steps) {
         step.margin = r.margin;
-        step.guaranteed_distance =
-            r.guaranteed_distance
-                .clone()
-                .map_err(|e| PlanError::Unorientable {
-                    reason: e.to_string(),
-                })?;
     }
+    state_bounds(&mut pp, &re, part)?;
     // Where the part itself ends (its copies end within `off` of these).
     if let (Some(&base), Some(normal)) = (pp.report.final_orientations.first(), re.final_normal) {
         let k = (std::f64::consts::TAU / period).round() as usize;
@@ -220,7 +260,7 @@ fn plan_branches(
         .expect("a part with knife edges has branches");
     let model = branching.model(part, &opts.tolerances);
     let robust = PlanOptions {
-        angle_tolerance: opts.angle_tolerance + allowance,
+        angle_tolerance: 2.0 * opts.angle_tolerance + allowance,
         ..opts.clone()
     };
     let mut plan = match plan_branching(&branching, &model, &robust) {
@@ -232,23 +272,27 @@ fn plan_branches(
         }
         Err(e) => return Err(e),
     };
-    let (report, _) = verify_branching(
+    let set = ToleranceSet::of(kind, part, opts.angle_tolerance, Some(*tols));
+    let (report, re) = verify_branching(
         &branching,
         part,
         &plan.angles(),
         plan.start_margin,
+        &set,
         &opts.tolerances,
     )?;
-    plan.angle_tolerance = (plan.angle_tolerance - allowance).max(0.0);
+    plan.angle_tolerance = opts.angle_tolerance;
     plan.part_tolerances = Some(*tols);
-    Ok(PartPlan {
+    let mut pp = PartPlan {
         search_steps: Some(plan.steps.len()),
         plan,
         function: branching.function.clone(),
         report,
         goldberg_steps: None,
         planner: PlannerUsed::Branching,
-    })
+    };
+    state_bounds(&mut pp, &re, part)?;
+    Ok(pp)
 }
 
 /// Why a part with knife edges is refused, in words (see [`crate::action::robust`]).
@@ -330,8 +374,9 @@ pub fn plan_model(model: &dyn ActionModel, opts: &PlanOptions) -> Result<PartPla
     plan_with_allowance(model, opts, 0.0)
 }
 
-/// [`plan_model`] with every step's margin kept above the angle tolerance plus
-/// `allowance` (radians: how far the breakpoints may move on a part within its
+/// [`plan_model`] with every step's margin kept above twice the angle tolerance (each
+/// action may err on its own, so the normal entering a step may be off by both errors)
+/// plus `allowance` (radians: how far the breakpoints may move on a part within its
 /// tolerances); the plan states the angle tolerance alone.
 fn plan_with_allowance(
     model: &dyn ActionModel,
@@ -341,8 +386,9 @@ fn plan_with_allowance(
     // One set of kept step distances for both planners (Goldberg's algorithm repeats many
     // of the search's steps).
     let costs = StepCosts::new(model);
+    let stated = opts.angle_tolerance;
     let robust = PlanOptions {
-        angle_tolerance: opts.angle_tolerance + allowance,
+        angle_tolerance: 2.0 * opts.angle_tolerance + allowance,
         ..opts.clone()
     };
     let opts = &robust;
@@ -369,7 +415,7 @@ fn plan_with_allowance(
     let function = model.function().clone();
     let report = verify_plan(&function, &plan.angles(), &opts.tolerances)?;
     let mut plan = plan;
-    plan.angle_tolerance = (plan.angle_tolerance - allowance).max(0.0);
+    plan.angle_tolerance = stated;
     Ok(PartPlan {
         search_steps: (planner == PlannerUsed::Search).then_some(plan.steps.len()),
         plan,
@@ -391,7 +437,7 @@ fn branch_tolerance_reason(
 ) -> String {
     let exists = |tolerance: f64| {
         let o = PlanOptions {
-            angle_tolerance: tolerance + allowance,
+            angle_tolerance: 2.0 * tolerance + allowance,
             ..opts.clone()
         };
         !matches!(
@@ -404,8 +450,9 @@ fn branch_tolerance_reason(
     }
     let lo = largest_with(0.0, opts.angle_tolerance, exists);
     format!(
-        "no plan that orients every branch keeps every step farther than the angle tolerance \
-         {:.3}° from a breakpoint; the largest angle tolerance any such plan keeps is {:.4}°",
+        "no plan that orients every branch holds for action angles each within {:.3}° (every \
+         step farther than twice that, plus the breakpoints' movement, from a breakpoint); \
+         the largest angle tolerance any such plan keeps is {:.4}°",
         opts.angle_tolerance.to_degrees(),
         lo.to_degrees()
     )
@@ -440,11 +487,11 @@ fn tolerance_reason(
     allowance: f64,
     reason: String,
 ) -> PlanError {
-    // `opts.angle_tolerance` includes the allowance; the figures stated are the fence or
-    // jaw tolerance alone.
+    // `opts.angle_tolerance` is the margin kept, twice the tolerance plus the allowance;
+    // the figures stated are the fence or jaw tolerance alone.
     let exists = |tolerance: f64| {
         let o = PlanOptions {
-            angle_tolerance: tolerance + allowance,
+            angle_tolerance: 2.0 * tolerance + allowance,
             ..opts.clone()
         };
         !matches!(
@@ -452,15 +499,15 @@ fn tolerance_reason(
             Err(PlanError::Unorientable { .. })
         )
     };
-    let requested = opts.angle_tolerance - allowance;
+    let requested = 0.5 * (opts.angle_tolerance - allowance);
     let largest = |from: f64, to: f64| largest_with(from, to, exists);
     if requested <= opts.tolerances.angle || !exists(0.0) {
-        if allowance <= 0.0 || !exists(-allowance) {
+        if allowance <= 0.0 || !exists(-0.5 * allowance) {
             return PlanError::Unorientable { reason };
         }
         // The part tolerances alone leave no room: the largest margin any plan keeps is
         // less than what they move the breakpoints by.
-        let margin = allowance + largest(-allowance, 0.0);
+        let margin = allowance + 2.0 * largest(-0.5 * allowance, 0.0);
         return PlanError::Unorientable {
             reason: format!(
                 "no {} plan holds on every part within the CM and vertex tolerances: they \
@@ -477,9 +524,10 @@ fn tolerance_reason(
     let lo = largest(0.0, requested);
     PlanError::Unorientable {
         reason: format!(
-            "no {} plan keeps every step farther than the angle tolerance {:.3}° from a \
-             breakpoint; the largest angle tolerance any plan keeps is {:.4}° (plans exist \
-             below it: set the fences or jaws that precisely, or accept a smaller tolerance)",
+            "no {} plan holds for action angles each within {:.3}° (every step farther than \
+             twice that, plus the breakpoints' movement, from a breakpoint); the largest \
+             angle tolerance any plan keeps is {:.4}° (plans exist below it: set the fences \
+             or jaws that precisely, or accept a smaller tolerance)",
             model.kind().name(),
             requested.to_degrees(),
             lo.to_degrees()

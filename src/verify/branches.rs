@@ -18,34 +18,37 @@
 use std::f64::consts::PI;
 
 use super::error::DistanceError;
-use super::recompute::{first_step, worsen, Recomputed};
+use super::recompute::{first_step, worsen_range, Recomputed, ToleranceSet};
 use super::replay::{ClassFailure, VerifyReport};
 use crate::action::branches::Branching;
 use crate::angle;
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::StepOutcome;
 use crate::plan::error::PlanError;
 use crate::tol::Tolerances;
 
-/// The direct distance of a step of `b`'s kind from `psi` to `result`.
+/// The direct distance of a step of `b`'s kind from `psi` to `result`, over `pad`.
 fn distance(
     b: &Branching,
     part: &Part,
     psi: f64,
     result: f64,
+    pad: &Padding,
     tol: &Tolerances,
 ) -> Result<f64, DistanceError> {
     if b.is_knife_normal(result) {
-        b.knife_step_distance(part, psi, result, tol)
+        b.knife_step_distance(part, psi, result, pad, tol)
             .map_err(|reason| DistanceError { psi, reason })
     } else {
-        super::recompute::direct_distance(b.kind, part, psi, result, tol)
+        super::recompute::direct_distance(b.kind, part, psi, result, pad, tol)
     }
 }
 
 /// Replays the world action angles `angles` (radians) over every branch of the function
 /// with branches `b` of `part` (see the module docs), recomputing each step's margin and
-/// distance (the first step's over the starts at least `start_margin` from a breakpoint).
+/// distance (the first step's over the starts at least `start_margin` from a breakpoint),
+/// each distance a bound over the tolerance set `set`.
 ///
 /// # Errors
 ///
@@ -56,12 +59,14 @@ pub fn verify_branching(
     part: &Part,
     angles: &[f64],
     start_margin: f64,
+    set: &ToleranceSet,
     tol: &Tolerances,
 ) -> Result<(VerifyReport, Recomputed), PlanError> {
     let f = &b.function;
     super::replay::check_input(f, angles, tol)?;
-    let d = |psi: f64, result: f64| distance(b, part, psi, result, tol);
-    let mut steps = first_step(f, angles.len(), start_margin, tol, d);
+    let pad = set.padding();
+    let d = |psi: f64, result: f64| distance(b, part, psi, result, &pad, tol);
+    let mut steps = first_step(f, angles.len(), start_margin, set.start_widening, tol, d);
     // The part-frame normals a step's outcome leaves facing the action: (lo, hi) about the
     // step's result.
     let outcome = |i: usize| b.arcs[i].unwrap_or((f.steps[i].result, f.steps[i].result));
@@ -100,9 +105,8 @@ pub fn verify_branching(
             min_margin = Some(min_margin.map_or(margin, |m: f64| m.min(margin)));
             let step = &mut steps[k];
             step.margin = Some(step.margin.map_or(margin, |m| m.min(margin)));
-            for x in [x_lo, x_hi] {
-                worsen(&mut step.guaranteed_distance, d, x, st.result - x);
-            }
+            let w = set.entry_widening();
+            worsen_range(&mut step.guaranteed_distance, d, &st, (x_lo, x_hi), w);
             // The new outcome, unwrapped next to ψ.
             let shift = psi_lo - x_lo;
             let (o_lo, o_hi) = outcome(i);

@@ -39,6 +39,12 @@
 //! worst over every start at least the file's `start_margin_deg` from a breakpoint: the
 //! distance grows from a step's result towards both of its breakpoints, so that is the
 //! worse of the two covered ends of each step.
+//!
+//! Every recomputed distance is a bound over the tolerance set the file states
+//! ([`ToleranceSet`]): the kind's distance over its padding, from the ends of the
+//! orientations that may enter each step on a part within the tolerances with every action
+//! off by up to the angle tolerance on its own. Margins are checked against twice the angle
+//! tolerance plus the breakpoints' movement, for the same reason.
 
 mod branches;
 pub mod error;
@@ -49,6 +55,6 @@ mod strategy;
 
 pub use branches::verify_branching;
 pub(crate) use recompute::recompute_steps;
-pub use recompute::{Recomputed, RecomputedStep};
+pub use recompute::{Recomputed, RecomputedStep, ToleranceSet};
 pub use replay::{verify_plan, verify_plan_modulo, ClassFailure, VerifyReport};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};

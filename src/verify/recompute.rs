@@ -11,10 +11,82 @@ use std::f64::consts::PI;
 
 use super::error::DistanceError;
 use crate::action::kind::PlanKind;
+use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::geometry::polygon::Part;
+use crate::mechanics::align::Padding;
 use crate::mechanics::{StepFunction, StepOutcome};
 use crate::tol::Tolerances;
+
+/// The tolerance set a plan's distances are bounds over: every action's angle within
+/// `angle` of the plan's, on its own, and the part within `part` of the drawing.
+///
+/// - A first step meets every start; it is costed over the starts at least the start
+///   margin from every breakpoint *of the part as made*: over the nominal starts at least
+///   the margin less `start_widening` from the nominal ones (the breakpoints' movement for
+///   a squeeze; none for a push, whose bound measures the start from the part's own
+///   breakpoint).
+/// - A later step meets the part on the normal the step before left facing it, off by
+///   both actions' angle errors and by the turn of that stable edge's normal: within
+///   `2·angle + allowance` of the nominal one.
+/// - The rest (lever arms, radius, contact switches, the end, the fence's face angle, the
+///   widths) is the kind's padding ([`Padding`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToleranceSet {
+    /// Each action's angle lies within this (radians) of the plan's, independently.
+    pub angle: f64,
+    /// The CM and vertex tolerances.
+    pub part: PartTolerances,
+    /// How far a breakpoint or a stable normal moves within `part` (radians): the kind's
+    /// [`PlanKind::angle_allowance`].
+    pub allowance: f64,
+    /// How far a first step's covered starts widen on the nominal function (radians): the
+    /// kind's [`PlanKind::start_widening`].
+    pub start_widening: f64,
+}
+
+impl ToleranceSet {
+    /// The nominal part and exact actions.
+    pub const NOMINAL: ToleranceSet = ToleranceSet {
+        angle: 0.0,
+        part: PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        },
+        allowance: 0.0,
+        start_widening: 0.0,
+    };
+
+    /// The set of a plan of `kind` for `part`: angle tolerance `angle` (radians) and the
+    /// part tolerances `part` (`None`: exact).
+    pub fn of(kind: PlanKind, part: &Part, angle: f64, tols: Option<PartTolerances>) -> Self {
+        let tols = tols.unwrap_or(PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        });
+        ToleranceSet {
+            angle,
+            part: tols,
+            allowance: kind.angle_allowance(part, &tols),
+            start_widening: kind.start_widening(part, &tols),
+        }
+    }
+
+    /// The padding of the kind's distances.
+    pub fn padding(&self) -> Padding {
+        Padding {
+            cm: self.part.cm,
+            vertex: self.part.vertex,
+            angle: self.angle,
+        }
+    }
+
+    /// How far (radians) a later step's entering normal may be from the nominal one:
+    /// `2·angle + allowance`.
+    pub fn entry_widening(&self) -> f64 {
+        2.0 * self.angle + self.allowance
+    }
+}
 
 /// One step of a plan, recomputed.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +120,8 @@ impl Recomputed {
     }
 }
 
-/// The direct guaranteed distance of a step of `kind` from `psi` to `result`.
+/// The direct guaranteed distance of a step of `kind` from `psi` to `result`, over the
+/// padding `pad`.
 ///
 /// The one `match` on [`PlanKind`] outside [`crate::action`]: the planners cost steps through
 /// the kind's model and its tables, and verification must not, so it names each kind's
@@ -58,10 +131,35 @@ pub(super) fn direct_distance(
     part: &Part,
     psi: f64,
     result: f64,
+    pad: &Padding,
     tol: &Tolerances,
 ) -> Result<f64, DistanceError> {
-    let d = kind.mechanics().direct_distance(part, psi, result, tol);
+    let d = kind
+        .mechanics()
+        .direct_distance(part, psi, result, pad, tol);
     d.map_err(|reason| DistanceError { psi, reason })
+}
+
+/// The worst of `worst` and the distances from the ends of the normals `[lo − w, hi + w]`
+/// entering step `st` (unwrapped next to it), each turning to its result: `+∞` when the
+/// widened range reaches a breakpoint (no margin covers it).
+pub(super) fn worsen_range(
+    worst: &mut Result<f64, DistanceError>,
+    distance: impl Fn(f64, f64) -> Result<f64, DistanceError>,
+    st: &crate::mechanics::Step,
+    (lo, hi): (f64, f64),
+    w: f64,
+) {
+    let (lo, hi) = (lo - w, hi + w);
+    if lo <= st.from || hi >= st.to {
+        if let Ok(d) = worst {
+            *d = f64::INFINITY;
+        }
+        return;
+    }
+    for x in [lo, hi] {
+        worsen(worst, &distance, x, st.result - x);
+    }
 }
 
 /// The worst of `worst` and the distance from `psi` (any angle) turning by `rotation`.
@@ -80,11 +178,14 @@ pub(super) fn worsen(
 /// One unset entry per step of an `n`-step plan, the first with its distance: the worst
 /// over every start at least `start_margin` from a breakpoint of `f` (the distance grows
 /// from a step's result towards both breakpoints, so the worse of the two covered ends of
-/// each step; an end outside the step, or on its result, covers nothing).
+/// each step; an end outside the step, or on its result, covers nothing), each end moved
+/// `widening` towards its breakpoint (the breakpoints' movement within the part
+/// tolerances), at most onto it.
 pub(super) fn first_step(
     f: &StepFunction,
     n: usize,
     start_margin: f64,
+    widening: f64,
     tol: &Tolerances,
     distance: impl Fn(f64, f64) -> Result<f64, DistanceError>,
 ) -> Vec<RecomputedStep> {
@@ -96,15 +197,22 @@ pub(super) fn first_step(
         .collect();
     if let Some(first) = steps.first_mut() {
         for s in &f.steps {
-            for end in [s.from + start_margin, s.to - start_margin] {
+            for (end, out) in [
+                (s.from + start_margin, -widening),
+                (s.to - start_margin, widening),
+            ] {
                 if end <= s.from || end >= s.to || (end - s.result).abs() <= tol.angle {
                     continue;
                 }
+                // Past the breakpoint the part as made may start in the next step; its
+                // distance is at most the one from the breakpoint itself (a squeeze's width
+                // is largest there; a push does not widen).
+                let far = (end + out).clamp(s.from, s.to);
                 worsen(
                     &mut first.guaranteed_distance,
                     &distance,
-                    end,
-                    s.result - end,
+                    far,
+                    s.result - far,
                 );
             }
         }
@@ -114,7 +222,8 @@ pub(super) fn first_step(
 
 /// Recomputes the margins and guaranteed distances of the plan of world action angles
 /// `angles` (radians) on `f`, the step function of `kind` for `part`, with the first step
-/// costed over the starts at least `start_margin` (radians) from a breakpoint.
+/// costed over the starts at least `start_margin` (radians) from a breakpoint, every
+/// distance a bound over the tolerance set `set` ([`ToleranceSet`]).
 ///
 /// - The first step meets every normal: inside step `[from, to)` with result `r` the
 ///   distance grows from `r` towards both breakpoints, so the worst covered start is at one
@@ -130,10 +239,15 @@ pub(crate) fn recompute_steps(
     f: &StepFunction,
     angles: &[f64],
     start_margin: f64,
+    set: &ToleranceSet,
     tol: &Tolerances,
 ) -> Recomputed {
-    let distance = |psi: f64, result: f64| direct_distance(kind, part, psi, result, tol);
-    let mut steps = first_step(f, angles.len(), start_margin, tol, distance);
+    let pad = set.padding();
+    let direct = kind.mechanics().direct_distances(part, pad, *tol);
+    let distance =
+        |psi: f64, result: f64| direct(psi, result).map_err(|reason| DistanceError { psi, reason });
+    let widening = set.start_widening;
+    let mut steps = first_step(f, angles.len(), start_margin, widening, tol, distance);
     let Some(&phi1) = angles.first() else {
         return Recomputed {
             steps,
@@ -154,7 +268,8 @@ pub(crate) fn recompute_steps(
             let margin = (x - st.from).min(st.to - x);
             let step = &mut steps[k];
             step.margin = Some(step.margin.map_or(margin, |m| m.min(margin)));
-            worsen(&mut step.guaranteed_distance, distance, psi, st.result - x);
+            let w = set.entry_widening();
+            worsen_range(&mut step.guaranteed_distance, distance, &st, (x, x), w);
             normal = st.result;
             theta = phi + PI - (st.result + (psi - x));
         }
@@ -180,7 +295,15 @@ mod tests {
         let p = rect();
         let f = PlanKind::Squeeze.function(&p, &tol);
         let m = 1f64.to_radians();
-        let r = recompute_steps(PlanKind::Squeeze, &p, &f, &[0.0], m, &tol);
+        let r = recompute_steps(
+            PlanKind::Squeeze,
+            &p,
+            &f,
+            &[0.0],
+            m,
+            &ToleranceSet::NOMINAL,
+            &tol,
+        );
         let diag = 25f64.atan2(60.0);
         // Width along ψ of the rectangle: 60 |cos ψ| + 25 |sin ψ|.
         let w = |psi: f64| 60.0 * psi.cos().abs() + 25.0 * psi.sin().abs();
@@ -199,7 +322,15 @@ mod tests {
         let tol = Tolerances::default();
         let p = rect();
         let f = PlanKind::Squeeze.function(&p, &tol);
-        let r = recompute_steps(PlanKind::Squeeze, &p, &f, &[0.0, PI / 4.0], 0.0, &tol);
+        let r = recompute_steps(
+            PlanKind::Squeeze,
+            &p,
+            &f,
+            &[0.0, PI / 4.0],
+            0.0,
+            &ToleranceSet::NOMINAL,
+            &tol,
+        );
         let diag = 25f64.atan2(60.0);
         // Normals 0 and π/2 turned by 45°: 45° is (45° − 22.6°) from the diagonal at 22.6°,
         // 135° is (157.4° − 135°) from the next diagonal: the same 22.38°.

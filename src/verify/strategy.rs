@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::branches::verify_branching;
 use super::error::DistanceError;
-use super::recompute::{recompute_steps, Recomputed};
+use super::recompute::{recompute_steps, Recomputed, ToleranceSet};
 use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
 use crate::action::robust::PartTolerances;
@@ -178,9 +178,20 @@ pub fn verify_strategy(
     };
     // How far the breakpoints and normals move within the stated tolerances.
     let allowance = stated_tols.map_or(0.0, |t| file.kind.angle_allowance(part, &t));
+    // Every distance is recomputed as a bound over the whole tolerance set the file states.
+    let set = ToleranceSet {
+        angle: plan.angle_tolerance,
+        part: stated_tols.unwrap_or(PartTolerances {
+            cm: 0.0,
+            vertex: 0.0,
+        }),
+        allowance,
+        start_widening: stated_tols.map_or(0.0, |t| file.kind.start_widening(part, &t)),
+    };
     let (report, recomputed, symmetry_slack) = match &branching {
         Some(b) => {
-            let (report, recomputed) = verify_branching(b, part, &angles, plan.start_margin, tol)?;
+            let (report, recomputed) =
+                verify_branching(b, part, &angles, plan.start_margin, &set, tol)?;
             (report, recomputed, None)
         }
         None => {
@@ -198,7 +209,8 @@ pub fn verify_strategy(
                 Some(off) => verify_plan_modulo(&f, &angles, tol, plan.period, off)?,
                 None => verify_plan(&f, &angles, tol)?,
             };
-            let recomputed = recompute_steps(file.kind, part, &f, &angles, plan.start_margin, tol);
+            let recomputed =
+                recompute_steps(file.kind, part, &f, &angles, plan.start_margin, &set, tol);
             (report, recomputed, within)
         }
     };
@@ -350,15 +362,18 @@ impl Comparison<'_> {
             knives,
             360.0,
         );
-        let need = file.angle_tolerance_deg + allowance.to_degrees();
+        // Each action may be off by the angle tolerance on its own: the normal entering a
+        // step may be off by twice it, plus the breakpoints' and normals' movement.
+        let need = 2.0 * file.angle_tolerance_deg + allowance.to_degrees();
         if let Some(m) = self.report.min_margin.map(f64::to_degrees) {
             if m <= need {
                 self.push(
                     "angle_tolerance_deg",
                     FieldValue::Number(file.angle_tolerance_deg),
                     FieldValue::Text(format!(
-                        "the smallest margin is {m:.6}°, not above the tolerance plus the \
-                         breakpoints' movement within the part tolerances ({need:.6}°)"
+                        "the smallest margin is {m:.6}°, not above twice the tolerance (two \
+                         actions' independent errors) plus the breakpoints' movement within \
+                         the part tolerances ({need:.6}°)"
                     )),
                 );
             }

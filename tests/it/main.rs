@@ -47,6 +47,7 @@ mod push_grasp_plans;
 mod step_distance_tables;
 mod strategies;
 mod synthetic;
+mod tolerance_set;
 mod tolerances;
 mod verify_fence_fields;
 mod verify_fields;

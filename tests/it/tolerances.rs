@@ -170,7 +170,7 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
     );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(
-        text(&out.stderr).contains("angle tolerance 0.500°"),
+        text(&out.stderr).contains("action angles each within 0.500°"),
         "{}",
         text(&out.stderr)
     );
@@ -185,7 +185,7 @@ fn the_cli_exits_1_naming_the_angle_tolerance() {
             exact[2],
             exact[3],
             "--angle-tol",
-            "0.0005",
+            "0.0004",
             // Its steps meet the part within 10⁻⁵ rad of unstable equilibria, where the
             // simulator's COR solver may not converge: no simulated evidence is asked of it.
             "--evidence",

@@ -95,11 +95,17 @@ fn cases() -> Vec<Case> {
             fields: &["steps[1].guaranteed_distance"],
         },
         // The tolerances the plan is said to hold for: an angle tolerance above its
-        // smallest margin (22.4°), and a CM tolerance within which edges flip.
+        // smallest margin (22.4°), and a CM tolerance within which edges flip. The
+        // distances are bounds over the angle tolerance too: they no longer match.
         Case {
             file: "rectangle.push.ron",
             edit: |f| f.angle_tolerance_deg = 30.0,
-            fields: &["angle_tolerance_deg"],
+            fields: &[
+                "steps[0].guaranteed_distance",
+                "steps[1].guaranteed_distance",
+                "angle_tolerance_deg",
+                "total_guaranteed_distance",
+            ],
         },
         Case {
             file: "rectangle.push.ron",
@@ -107,8 +113,11 @@ fn cases() -> Vec<Case> {
             // there, and it does not orient every branch.
             edit: |f| f.cm_tolerance = Some(20.0),
             fields: &[
+                "steps[0].guaranteed_distance",
+                "steps[1].guaranteed_distance",
                 "knife_normals_deg",
                 "angle_tolerance_deg",
+                "total_guaranteed_distance",
                 "verification.verified",
             ],
         },

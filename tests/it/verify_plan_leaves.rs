@@ -11,9 +11,10 @@
 //! draws other runs, refused by the evidence fields they change. The tolerances and the
 //! start margin are the question the file answers: changed, the file is refused when its
 //! answers no longer hold, and may still verify when they do: a plan that holds within
-//! 0.5° holds within 0.505°, and its distances are those of the part as drawn
-//! (docs/mechanics.md, *Tolerances and knife edges*), so a raised CM or vertex tolerance
-//! verifies while no knife edge or margin says otherwise.
+//! 0.5° holds within 0.505°. Its distances are bounds over the tolerances it states,
+//! recomputed for the tolerances the file states: a 1 % change moves them by less than
+//! verify's comparison allows, a larger one is refused by the distances it changes
+//! ([`a_cm_tolerance_raised_in_the_file_is_refused_by_the_distances`]).
 
 use pushplan::evidence::check as check_evidence;
 use pushplan::io::load_part;
@@ -151,4 +152,43 @@ fn a_file_without_its_evidence_block_is_refused() {
     let none = format!("{}    evidence: None,\n)\n", &text[..start]);
     let file: StrategyFile = ron::from_str(&none).unwrap();
     assert_eq!(file.evidence, None);
+}
+
+/// A CM tolerance raised in a committed file tenfold (the rectangle's push) or set to 0 is
+/// refused by the distances it changes: they are bounds over the tolerances the file
+/// states, and recomputed for them. (Before issue 19 both verified.)
+#[test]
+fn a_cm_tolerance_raised_in_the_file_is_refused_by_the_distances() {
+    for name in [
+        "rectangle.push.ron",
+        "rectangle.squeeze.ron",
+        "hinge-plate.push.ron",
+    ] {
+        let text = std::fs::read_to_string(root().join("strategies").join(name)).unwrap();
+        let file: StrategyFile = ron::from_str(&text).unwrap();
+        let part = load_part(root().join("parts").join(format!("{}.ron", file.part))).unwrap();
+        let stated = file.cm_tolerance.unwrap();
+        // A squeeze's closure depends on the vertex tolerance (0 in the file), not on the
+        // CM's: that one is raised instead.
+        let squeeze = name.contains("squeeze");
+        let values = if squeeze {
+            vec![10.0 * stated]
+        } else {
+            vec![10.0 * stated, 0.0]
+        };
+        for changed in values {
+            let mut f = file.clone();
+            if squeeze {
+                f.vertex_tolerance = Some(changed);
+            } else {
+                f.cm_tolerance = Some(changed);
+            }
+            let fields = refused_fields(&f, &part)
+                .unwrap_or_else(|| panic!("{name}: tolerance {changed} verified"));
+            assert!(
+                fields.iter().any(|f| f.ends_with("guaranteed_distance")),
+                "{name}: tolerance {changed}: refused as {fields:?}"
+            );
+        }
+    }
 }

@@ -371,8 +371,8 @@ fn print(
     if let (Some(cm), Some(vertex)) = (file.cm_tolerance, file.vertex_tolerance) {
         writeln!(
             out,
-            "  holds for fence or jaw angles within {}° of the plan's, a CM within {:.4} {units} \
-             and vertices within {:.4} {units} of the part file's",
+            "  holds, distances included, for fence or jaw angles each within {}° of the plan's, a \
+             CM within {:.4} {units} and vertices within {:.4} {units} of the part file's",
             crate::output::deg3(file.angle_tolerance_deg),
             cm,
             vertex

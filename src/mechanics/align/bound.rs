@@ -5,12 +5,13 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::geometry::polygon::Part;
 use crate::math::Vec2;
+use crate::mechanics::align::padded::truncated;
 use crate::mechanics::align::walk::{checked_walk, piece_integral, t_of, Walk};
 use crate::mechanics::distance::{paper_eq45, paper_eq48, DiskFence};
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::locus::Rotation;
+use crate::tol;
 use crate::tol::Tolerances;
-use crate::{angle, tol};
 
 /// One contact vertex and the range of `ψ` over which it touches the fence.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -228,33 +229,11 @@ pub fn exact_advance_until(
 ) -> Result<Option<f64>, MechanicsError> {
     let h = part.hull();
     let w = checked_walk(h, psi_start, alpha, tol)?;
-    let near = |x: f64| angle::diff(x, until).abs() <= 64.0 * tol.angle;
-    if near(w.psi_start) && w.pieces.is_empty() {
-        return Ok(Some(0.0));
-    }
-    for (k, &(_, from, to)) in w.pieces.iter().enumerate() {
-        let lo = from.min(to);
-        let hi = from.max(to);
-        // `until` unwrapped next to the piece.
-        let u = from + angle::diff(until, from);
-        let inside = u >= lo - 64.0 * tol.angle && u <= hi + 64.0 * tol.angle;
-        if inside {
-            let mut pieces = w.pieces[..k].to_vec();
-            let (v, from, _) = w.pieces[k];
-            if (u - from).abs() > 0.0 {
-                pieces.push((v, from, u));
-            }
-            let partial = Walk {
-                psi_start: w.psi_start,
-                psi_final: u,
-                sense: w.sense,
-                pieces,
-                stable_edge: w.stable_edge,
-            };
-            return Ok(Some(exact_of(h, part.radius(), alpha, &partial).0));
-        }
-    }
-    Ok(None)
+    Ok(match truncated(&w, until, tol) {
+        None => None,
+        Some(None) => Some(0.0),
+        Some(Some(partial)) => Some(exact_of(h, part.radius(), alpha, &partial).0),
+    })
 }
 
 /// The largest exact bound over every start `ψ ∈ [psi_lo, psi_hi]` (one push-function step:
@@ -290,6 +269,7 @@ mod tests {
     use std::f64::consts::TAU;
 
     use super::*;
+    use crate::angle;
     use crate::mechanics::distance::tip_lever_advance;
     use crate::mechanics::push::push_function;
     use approx::assert_relative_eq;

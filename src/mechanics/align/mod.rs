@@ -102,6 +102,7 @@
 mod bound;
 mod disk;
 mod frame;
+mod padded;
 mod quadrature;
 mod table;
 mod walk;
@@ -112,5 +113,6 @@ pub use bound::{
 };
 pub use disk::{disk_bound_trace, disk_exact_bound};
 pub use frame::{orientation_after, psi_facing_fence};
+pub use padded::{padded_advance, padded_advance_until, Padding};
 pub use quadrature::{exact_bound_by_locus, gauss_legendre};
 pub use table::AdvanceTable;
