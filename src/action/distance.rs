@@ -228,12 +228,7 @@ pub fn padded_squeeze_step_distance(
 /// 2a`, so at most `2aν`): the pushed edge is a push-stable edge, not a local maximum of
 /// the width.
 pub fn closure_allowance(part: &Part, pad: &Padding) -> f64 {
-    let h = part.hull();
-    let m = h.len();
-    let nu = (0..m)
-        .map(|e| pad.normal_turn((h[(e + 1) % m] - h[e]).norm()))
-        .fold(0.0, f64::max);
-    4.0 * pad.vertex + 2.0 * part.radius() * nu
+    4.0 * pad.vertex + 2.0 * part.radius() * pad.largest_normal_turn(part.hull())
 }
 
 /// The advance `exact` if the walk ends at `result`, else `+∞`.

@@ -182,9 +182,10 @@ pub struct PushGraspModel<'p> {
     squeeze_fn: StepFunction,
     push: PushStepDistances<'p>,
     part: &'p Part,
-    /// `Some(pad)`: the direct distances over the tolerance set `pad` (verification);
-    /// `None`: the nominal tables (planning).
-    direct: Option<Padding>,
+    /// `Some((pad, closure allowance))`: the direct distances over the tolerance set `pad`
+    /// (verification), the closure's allowance computed once; `None`: the nominal tables
+    /// (planning).
+    direct: Option<(Padding, f64)>,
     tol: Tolerances,
 }
 
@@ -232,7 +233,7 @@ impl PushGraspModel<'_> {
             return Err(unstable(psi_start));
         };
         let push = match &self.direct {
-            Some(pad) => padded_push_step_distance(self.part, psi_start, r1, pad, &self.tol)?,
+            Some((pad, _)) => padded_push_step_distance(self.part, psi_start, r1, pad, &self.tol)?,
             None => self.push.get(psi_start, r1)?,
         };
         let r2 = squeeze_of(&self.squeeze_fn, r1);
@@ -241,10 +242,7 @@ impl PushGraspModel<'_> {
         Ok(PushGraspDistance {
             pushed: r1,
             push: if reaches { push } else { f64::INFINITY },
-            closure: match &self.direct {
-                Some(pad) => closure + closure_allowance(self.part, pad),
-                None => closure,
-            },
+            closure: closure + self.direct.map_or(0.0, |(_, allowance)| allowance),
         })
     }
 
@@ -327,7 +325,7 @@ pub(crate) fn push_grasp_step_distance(
     tol: &Tolerances,
 ) -> Result<f64, MechanicsError> {
     let mut m = push_grasp_model(part, tol);
-    m.direct = Some(*pad);
+    m.direct = Some((*pad, closure_allowance(part, pad)));
     m.guaranteed(psi_start, result)
 }
 
@@ -418,7 +416,7 @@ impl KindMechanics for PushGraspKind {
     ) -> DirectDistances<'p> {
         // The model (functions and tables) once, not for every call.
         let mut m = push_grasp_model(part, &tol);
-        m.direct = Some(pad);
+        m.direct = Some((pad, closure_allowance(part, &pad)));
         Box::new(move |psi, result| m.guaranteed(psi, result))
     }
 

@@ -121,11 +121,8 @@ impl Recomputed {
 }
 
 /// The direct guaranteed distance of a step of `kind` from `psi` to `result`, over the
-/// padding `pad`.
-///
-/// The one `match` on [`PlanKind`] outside [`crate::action`]: the planners cost steps through
-/// the kind's model and its tables, and verification must not, so it names each kind's
-/// direct distance here (a new kind fails to compile until it is given one).
+/// padding `pad`: the kind's own, not the planners' tables. One call, for the replay of
+/// branches; [`recompute_steps`] takes the kind's distances for a whole plan at once.
 pub(super) fn direct_distance(
     kind: PlanKind,
     part: &Part,

@@ -176,18 +176,10 @@ pub fn verify_strategy(
         }
         None => None,
     };
-    // How far the breakpoints and normals move within the stated tolerances.
-    let allowance = stated_tols.map_or(0.0, |t| file.kind.angle_allowance(part, &t));
-    // Every distance is recomputed as a bound over the whole tolerance set the file states.
-    let set = ToleranceSet {
-        angle: plan.angle_tolerance,
-        part: stated_tols.unwrap_or(PartTolerances {
-            cm: 0.0,
-            vertex: 0.0,
-        }),
-        allowance,
-        start_widening: stated_tols.map_or(0.0, |t| file.kind.start_widening(part, &t)),
-    };
+    // Every distance is recomputed as a bound over the whole tolerance set the file states;
+    // its allowance is how far the breakpoints and normals move within it.
+    let set = ToleranceSet::of(file.kind, part, plan.angle_tolerance, stated_tols);
+    let allowance = set.allowance;
     let (report, recomputed, symmetry_slack) = match &branching {
         Some(b) => {
             let (report, recomputed) =

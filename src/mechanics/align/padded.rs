@@ -83,6 +83,15 @@ impl Padding {
     }
 }
 
+impl Padding {
+    /// The largest normal turn over the edges of `hull` ([`Padding::normal_turn`]).
+    pub fn largest_normal_turn(&self, hull: &[Vec2]) -> f64 {
+        (0..hull.len())
+            .map(|e| edge_turn(hull, e, self))
+            .fold(0.0, f64::max)
+    }
+}
+
 /// The normal turn of hull edge `e` (from `h[e]` to `h[e + 1]`).
 fn edge_turn(h: &[Vec2], e: usize, pad: &Padding) -> f64 {
     let m = h.len();
@@ -203,9 +212,7 @@ pub fn padded_advance_until(
     let Some(partial) = partial.filter(|p| !p.pieces.is_empty()) else {
         return Ok(Some(0.0));
     };
-    let end = (0..h.len())
-        .map(|e| edge_turn(h, e, pad))
-        .fold(0.0, f64::max);
+    let end = pad.largest_normal_turn(h);
     Ok(Some(padded_of(h, part.radius(), &partial, end, pad)))
 }
 
