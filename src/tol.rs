@@ -171,6 +171,13 @@ pub(crate) const TICK_AT_ZERO: f64 = 1e-12;
 /// catching any edit of the stated angles in their first six decimals.
 pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;
 
+/// Largest magnitude of a DXF polyline bulge (`tan(θ/4)`, dimensionless) read as a
+/// straight segment: `1e-12`. Such an arc's sagitta is below `10⁻¹²` of its chord (under
+/// a picometre on a metre-long edge), while its centre lies `1/(4·bulge)` chords away, so
+/// flattening it would only add round-off; a bulge of `1e-300` would put the centre beyond
+/// f64's range.
+pub(crate) const STRAIGHT_BULGE: f64 = 1e-12;
+
 // Verification.
 
 /// Relative tolerance (times the larger magnitude) for comparing a strategy file's stated

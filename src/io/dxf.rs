@@ -7,12 +7,15 @@
 //!   size), or a `CIRCLE`;
 //! - arcs and polyline bulges are flattened to chords no farther than
 //!   [`DxfOptions::chord_tol`] from the arc (default [`DEFAULT_CHORD_TOL`] in the drawing's
-//!   units), with at least 4 chords per arc and at most [`MAX_CHORDS_PER_ARC`];
+//!   units), with at least 4 chords per arc and at most [`MAX_CHORDS_PER_ARC`]; a bulge
+//!   below `1e-12` in magnitude is a straight segment, and a NaN or infinite bulge is an
+//!   error naming the entity;
 //! - several closed loops: the one of largest area is the part, the others must lie inside
 //!   it and are **holes**: they move the area centroid (the default center of mass, which
 //!   the part then states explicitly) but not the convex hull;
 //! - units from the header's `$INSUNITS` (`mm`, `in`, ...; `unitless` when absent or 0, as
-//!   in R12 files, which predate it);
+//!   in R12 files, which predate it); a value outside the AutoCAD table (an integer from 0
+//!   to 24) is an error naming `$INSUNITS`;
 //! - the part's name is the file's stem.
 //!
 //! Other entities (text, dimensions, hatches, blocks, splines, ellipses) are ignored: a
@@ -24,6 +27,7 @@
 //! RON part file ([`crate::geometry::polygon::Part::new`]).
 
 mod entities;
+mod header;
 mod load;
 mod loops;
 mod options;

@@ -400,3 +400,141 @@ fn every_command_takes_the_chord_tolerance() {
         text(&o.stderr)
     );
 }
+
+/// `save`, then `edit` of the written text (the `dxf` crate writes doubles with 12
+/// decimals, so a bulge of `1e-300` or NaN has to be written over a placeholder).
+fn save_edited(
+    dir: &Path,
+    name: &str,
+    ents: Vec<EntityType>,
+    edit: &dyn Fn(&str) -> String,
+) -> PathBuf {
+    let p = save(dir, name, ents, Units::Millimeters);
+    let written = std::fs::read_to_string(&p).unwrap();
+    let edited = edit(&written);
+    assert_ne!(edited, written, "the edit changed nothing");
+    std::fs::write(&p, edited).unwrap();
+    p
+}
+
+/// A 10 × 10 square whose right edge has bulge `0.25`, for `save_edited` to replace.
+fn square_with_placeholder_bulge() -> Vec<EntityType> {
+    let sq = [
+        (0.0, 0.0, 0.0),
+        (10.0, 0.0, 0.25),
+        (10.0, 10.0, 0.0),
+        (0.0, 10.0, 0.0),
+    ];
+    vec![lw(&sq, true)]
+}
+
+#[test]
+fn a_non_finite_bulge_is_refused_naming_the_entity() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bulge) in [
+        ("nan.dxf", "NaN"),
+        ("inf.dxf", "inf"),
+        ("minus.dxf", "-inf"),
+    ] {
+        let edit = |t: &str| t.replace(" 42\r\n0.25\r\n", &format!(" 42\r\n{bulge}\r\n"));
+        let p = save_edited(dir.path(), name, square_with_placeholder_bulge(), &edit);
+        let m = message(&p);
+        assert!(
+            m.contains(name)
+                && m.contains(&format!(
+                    " (LWPOLYLINE): vertex 1 has bulge {bulge} (group code 42)"
+                ))
+                && m.contains("not a finite number"),
+            "{m}"
+        );
+    }
+}
+
+#[test]
+fn a_tiny_bulge_is_a_straight_edge_and_a_small_one_stays_on_its_chord() {
+    let dir = tempfile::tempdir().unwrap();
+    for bulge in ["1e-300", "-1e-300", "1e-13", "5e-324"] {
+        let edit = |t: &str| t.replace(" 42\r\n0.25\r\n", &format!(" 42\r\n{bulge}\r\n"));
+        let p = save_edited(
+            dir.path(),
+            "tiny.dxf",
+            square_with_placeholder_bulge(),
+            &edit,
+        );
+        let part = load_part(&p).unwrap_or_else(|e| panic!("bulge {bulge}: {e}"));
+        assert_eq!(part.vertices().len(), 4, "bulge {bulge}");
+        assert!((part.area() - 100.0).abs() < 1e-12, "bulge {bulge}");
+    }
+    // Just above the threshold the edge is an arc of sagitta 5·10⁻¹⁰ (inwards: the bulge
+    // is negative), flattened from a centre 2.5·10¹¹ away: its points stay within that of
+    // the chord x = 10.
+    let edit = |t: &str| t.replace(" 42\r\n0.25\r\n", " 42\r\n-1e-10\r\n");
+    let p = save_edited(
+        dir.path(),
+        "flat.dxf",
+        square_with_placeholder_bulge(),
+        &edit,
+    );
+    let part = load_part(&p).unwrap();
+    for v in part.vertices().iter().filter(|v| v.x > 5.0) {
+        assert!(v.x <= 10.0 + 1e-12 && v.x >= 10.0 - 1e-9, "{v:?}");
+    }
+    assert!((part.area() - 100.0).abs() < 1e-8, "{}", part.area());
+}
+
+/// Replaces the value of `$INSUNITS` in a text DXF file.
+fn with_insunits(t: &str, value: &str) -> String {
+    let mut lines: Vec<&str> = t.split("\r\n").collect();
+    let i = lines.iter().position(|l| l.trim() == "$INSUNITS").unwrap();
+    assert_eq!(lines[i + 1].trim(), "70");
+    lines[i + 2] = value;
+    lines.join("\r\n")
+}
+
+#[test]
+fn an_insunits_value_outside_the_table_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = [
+        (0.0, 0.0, 0.0),
+        (4.0, 0.0, 0.0),
+        (4.0, 4.0, 0.0),
+        (0.0, 4.0, 0.0),
+    ];
+    for value in ["99", "-1", "25", "2.5"] {
+        let edit = |t: &str| with_insunits(t, &format!("{value:>6}"));
+        let p = save_edited(dir.path(), "units.dxf", vec![lw(&sq, true)], &edit);
+        let m = message(&p);
+        assert!(
+            m.contains("units.dxf")
+                && m.contains(&format!("$INSUNITS: {value} is not a unit"))
+                && m.contains("0 to 24"),
+            "{value}: {m}"
+        );
+    }
+    // The table's ends are units: 0 (unitless) and 24 (US survey miles).
+    for (value, units) in [("0", "unitless"), ("24", "us-mi"), ("4.0", "mm")] {
+        let edit = |t: &str| with_insunits(t, &format!("{value:>6}"));
+        let p = save_edited(dir.path(), "units.dxf", vec![lw(&sq, true)], &edit);
+        let part = load_part(&p).unwrap_or_else(|e| panic!("{value}: {e}"));
+        assert_eq!(part.units(), units);
+    }
+    // A binary file: the value is the 16-bit integer after the variable's name.
+    let mut d = Drawing::new();
+    d.header.version = dxf::enums::AcadVersion::R2018;
+    d.header.default_drawing_units = Units::Millimeters;
+    d.add_entity(Entity::new(lw(&sq, true)));
+    let p = dir.path().join("binary.dxf");
+    d.save_file_binary(&p).unwrap();
+    let mut bytes = std::fs::read(&p).unwrap();
+    let key = b"$INSUNITS\0\x46\0";
+    let at = bytes.windows(key.len()).position(|w| w == key).unwrap() + key.len();
+    assert_eq!(&bytes[at..at + 2], &[4, 0]);
+    assert_eq!(load_part(&p).unwrap().units(), "mm");
+    bytes[at] = 99;
+    std::fs::write(&p, &bytes).unwrap();
+    let m = message(&p);
+    assert!(
+        m.contains("binary.dxf") && m.contains("$INSUNITS: 99 is not a unit"),
+        "{m}"
+    );
+}

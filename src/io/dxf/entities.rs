@@ -5,6 +5,7 @@ use thiserror::Error as ThisError;
 
 use crate::io::dxf::options::MAX_CHORDS_PER_ARC;
 use crate::math::Vec2;
+use crate::tol::STRAIGHT_BULGE;
 
 /// A piece of outline from one entity: its points in order, closed or open.
 #[derive(Debug, Clone)]
@@ -34,12 +35,31 @@ pub(super) enum EntityError {
         /// The radius.
         radius: f64,
     },
+    /// A vertex's bulge (group code 42) is NaN or infinite.
+    #[error("vertex {vertex} has bulge {bulge} (group code 42), which is not a finite number")]
+    BulgeNotFinite {
+        /// The vertex's index in the polyline.
+        vertex: usize,
+        /// The bulge.
+        bulge: f64,
+    },
     /// A point of the flattened entity is not finite.
     #[error("point {index} is not finite")]
     PointNotFinite {
         /// The point's index in the piece.
         index: usize,
     },
+}
+
+/// How many chords flatten an arc of radius `r` sweeping `sweep` radians within
+/// `chord_tol` (at least 4, at most [`MAX_CHORDS_PER_ARC`]).
+fn chord_count(r: f64, sweep: f64, chord_tol: f64) -> usize {
+    let per = if chord_tol < r {
+        2.0 * (1.0 - chord_tol / r).acos()
+    } else {
+        std::f64::consts::PI
+    };
+    ((sweep.abs() / per).ceil() as usize).clamp(4, MAX_CHORDS_PER_ARC)
 }
 
 /// Points of the arc from angle `a0` sweeping `sweep` (radians, signed) about `c` with
@@ -53,12 +73,7 @@ pub(super) fn arc_points(
     chord_tol: f64,
     out: &mut Vec<Vec2>,
 ) {
-    let per = if chord_tol < r {
-        2.0 * (1.0 - chord_tol / r).acos()
-    } else {
-        std::f64::consts::PI
-    };
-    let n = ((sweep.abs() / per).ceil() as usize).clamp(4, MAX_CHORDS_PER_ARC);
+    let n = chord_count(r, sweep, chord_tol);
     for k in 1..n {
         let a = a0 + sweep * k as f64 / n as f64;
         out.push(c + r * Vec2::new(a.cos(), a.sin()));
@@ -66,9 +81,44 @@ pub(super) fn arc_points(
     out.push(end);
 }
 
+/// Points of the arc from `p` to `q` with bulge `b` (`tan` of a quarter of its signed
+/// sweep), without `p` and `q`. Each point is `p` plus the rotation's displacement of `p`
+/// about the centre, so a flat arc (a far centre) costs no precision; a bulge below
+/// [`STRAIGHT_BULGE`] in magnitude is a straight segment and adds no point.
+fn bulge_points(p: Vec2, q: Vec2, b: f64, chord_tol: f64, out: &mut Vec<Vec2>) {
+    let d = q - p;
+    if b.abs() < STRAIGHT_BULGE || d.norm() == 0.0 {
+        return;
+    }
+    let sweep = 4.0 * b.atan();
+    // From the centre to p: the centre is (1 − b²)/(4b) chords to the left of the midpoint.
+    let v = -0.5 * d - Vec2::new(-d.y, d.x) * ((1.0 - b * b) / (4.0 * b));
+    let n = chord_count(v.norm(), sweep, chord_tol);
+    for k in 1..n {
+        let phi = sweep * k as f64 / n as f64;
+        let (sin, cos_m1) = (phi.sin(), -2.0 * (0.5 * phi).sin().powi(2));
+        out.push(p + Vec2::new(cos_m1 * v.x - sin * v.y, sin * v.x + cos_m1 * v.y));
+    }
+}
+
 /// The points of a polyline with bulges (`(x, y, bulge)`), flattened; a closed polyline
 /// gets its closing segment's bulge too.
-pub(super) fn bulged(vertices: &[(f64, f64, f64)], closed: bool, chord_tol: f64) -> Vec<Vec2> {
+///
+/// # Errors
+///
+/// [`EntityError::BulgeNotFinite`] for a NaN or infinite bulge (on any vertex, used or
+/// not).
+pub(super) fn bulged(
+    vertices: &[(f64, f64, f64)],
+    closed: bool,
+    chord_tol: f64,
+) -> Result<Vec<Vec2>, EntityError> {
+    if let Some(i) = vertices.iter().position(|v| !v.2.is_finite()) {
+        return Err(EntityError::BulgeNotFinite {
+            vertex: i,
+            bulge: vertices[i].2,
+        });
+    }
     let mut out = Vec::with_capacity(vertices.len());
     let n = vertices.len();
     for i in 0..n {
@@ -79,19 +129,22 @@ pub(super) fn bulged(vertices: &[(f64, f64, f64)], closed: bool, chord_tol: f64)
             break;
         }
         let (qx, qy, _) = vertices[(i + 1) % n];
-        let q = Vec2::new(qx, qy);
-        let d = q - p;
-        if b == 0.0 || !b.is_finite() || d.norm() == 0.0 {
-            continue;
-        }
-        let theta = 4.0 * b.atan();
-        let c = 0.5 * (p + q) + Vec2::new(-d.y, d.x) * ((1.0 - b * b) / (4.0 * b));
-        let r = (p - c).norm();
-        let a0 = (p.y - c.y).atan2(p.x - c.x);
-        arc_points(c, r, a0, theta, q, chord_tol, &mut out);
-        out.pop(); // q comes as the next vertex (or is the first, closing the loop)
+        bulge_points(p, Vec2::new(qx, qy), b, chord_tol, &mut out);
     }
-    out
+    Ok(out)
+}
+
+/// The name of an outline entity's type (`LWPOLYLINE`, ...), or `None` for an entity that
+/// is not outline.
+pub(super) fn kind(e: &EntityType) -> Option<&'static str> {
+    Some(match e {
+        EntityType::LwPolyline(_) => "LWPOLYLINE",
+        EntityType::Polyline(_) => "POLYLINE",
+        EntityType::Line(_) => "LINE",
+        EntityType::Arc(_) => "ARC",
+        EntityType::Circle(_) => "CIRCLE",
+        _ => return None,
+    })
 }
 
 /// The entity's outline piece, or `None` for an entity that is not outline.
@@ -123,7 +176,7 @@ pub(super) fn piece(
                 .collect();
             (
                 "LWPOLYLINE",
-                bulged(&v, p.is_closed(), chord_tol),
+                bulged(&v, p.is_closed(), chord_tol)?,
                 p.is_closed(),
             )
         }
@@ -138,7 +191,7 @@ pub(super) fn piece(
                 .collect();
             (
                 "POLYLINE",
-                bulged(&v, p.is_closed(), chord_tol),
+                bulged(&v, p.is_closed(), chord_tol)?,
                 p.is_closed(),
             )
         }
@@ -197,4 +250,31 @@ pub(super) fn piece(
         points,
         closed,
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_half_turn_bulge_is_a_semicircle_and_a_tiny_one_adds_no_point() {
+        let (p, q) = (Vec2::new(30.0, 0.0), Vec2::new(30.0, 10.0));
+        let mut out = Vec::new();
+        bulge_points(p, q, 1.0, 0.01, &mut out);
+        assert!(out.len() > 4);
+        let c = Vec2::new(30.0, 5.0);
+        for v in &out {
+            assert!(((v - c).norm() - 5.0).abs() < 1e-12 && v.x > 30.0, "{v:?}");
+        }
+        for b in [1e-300, -1e-13, 0.0] {
+            out.clear();
+            bulge_points(p, q, b, 0.01, &mut out);
+            assert!(out.is_empty(), "bulge {b}: {out:?}");
+        }
+        let e = bulged(&[(0.0, 0.0, 0.0), (1.0, 0.0, f64::NAN)], false, 0.01);
+        assert!(matches!(
+            e,
+            Err(EntityError::BulgeNotFinite { vertex: 1, .. })
+        ));
+    }
 }

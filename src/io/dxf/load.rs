@@ -5,7 +5,8 @@ use std::path::Path;
 use dxf::enums::Units;
 
 use crate::geometry::polygon::Part;
-use crate::io::dxf::entities::piece;
+use crate::io::dxf::entities::{kind, piece};
+use crate::io::dxf::header::bad_insunits;
 use crate::io::dxf::loops::{centroid, find_crossing, inside, invalid, join, signed_area};
 use crate::io::dxf::options::DxfOptions;
 use crate::io::{error::PartFileError, error::PartProblem};
@@ -130,6 +131,16 @@ pub fn parse_dxf(
             )
         })?
         .map_err(|e| invalid(path, String::new(), format!("malformed DXF: {e}")))?;
+    if let Some(v) = bad_insunits(bytes) {
+        return Err(invalid(
+            path,
+            "$INSUNITS".into(),
+            format!(
+                "{} is not a unit of the AutoCAD table (an integer from 0 to 24)",
+                v.escape_debug()
+            ),
+        ));
+    }
     let units = unit_name(drawing.header.default_drawing_units);
     let mut pieces = Vec::new();
     let mut problems = Vec::new();
@@ -139,10 +150,14 @@ pub fn parse_dxf(
         match piece(e, opts.chord_tol) {
             Ok(Some(p)) => pieces.push(p),
             Ok(None) => {}
-            Err(m) => problems.push(PartProblem::new(
-                format!("entity {}", e.common.handle.as_string()),
-                m.to_string(),
-            )),
+            Err(m) => {
+                let handle = e.common.handle.as_string();
+                let field = match kind(&e.specific) {
+                    Some(k) => format!("entity {handle} ({k})"),
+                    None => format!("entity {handle}"),
+                };
+                problems.push(PartProblem::new(field, m.to_string()));
+            }
         }
     }
     if !problems.is_empty() {
