@@ -7,12 +7,12 @@ use serde::Serialize;
 
 use crate::action::kind::PlanKind;
 use crate::action::robust::{KnifeEdge, PartTolerances};
+use crate::geometry::stable::{push_critical_points, squeeze_critical_points};
 use crate::geometry::stable::{push_stable_edges_from, squeeze_stable_from};
 use crate::geometry::{polygon::Part, radius, stable::SqueezeStable, stable::StableEdge};
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
-use crate::tol::MIN_WELL_DEPTH_RATIO;
 
 /// The derived mechanics of one part (radians, part frame).
 #[derive(Debug, Clone, PartialEq)]
@@ -53,9 +53,8 @@ impl PartAnalysis {
         // and squeeze_function, with ρ, w and their extrema computed once.
         let rho = part.radius_function();
         let w = radius::diameter_function(&rho, tol);
-        let depth = MIN_WELL_DEPTH_RATIO * part.radius();
-        let crit_rho = rho.critical_points(tol.angle, depth);
-        let crit_w = w.critical_points(tol.angle, depth);
+        let crit_rho = push_critical_points(part, &rho, tol);
+        let crit_w = squeeze_critical_points(part, &w, tol);
         let tolerances = PartTolerances::default_for(part);
         PartAnalysis {
             push_knife_edges: PlanKind::Push.knife_edges(part, &tolerances),

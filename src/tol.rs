@@ -101,7 +101,11 @@ pub const MIN_AREA_RATIO: f64 = 1e-8;
 /// pair is merged away). 10⁻⁶ · a is 30 nm on a 30 mm part, far below any real part's
 /// flatness, and it keeps every remaining well at least about 10⁻³ rad wide (a well of
 /// angular width `θ` is about `ρ θ²/2` deep), so the step functions carry no steps that
-/// no physical push could resolve.
+/// no physical push could resolve. The exception is a part with rotational symmetry of
+/// order `k` whose wells are all that shallow (a regular polygon of more than about 2,200
+/// sides): merging them one by one would leave one arbitrary well, so wells go with their
+/// images and the last one of each turn of `2π/k` stays (`geometry::stable`); the
+/// knife-edge check refuses to plan on such wells.
 pub const MIN_WELL_DEPTH_RATIO: f64 = 1e-6;
 
 /// How many angle tolerances ([`Tolerances::angle`]) a push start must lie from every edge

@@ -24,9 +24,9 @@
 //!   the edge slides the foot), or where the two jaws' contacts overlap by less than `2δ_v +
 //!   w tan asin(2δ_v/|e|)` (squeeze, `w` the width): the part may stop on that edge or go on. Such an edge is a *knife edge*
 //!   (`edge_knives`); so is a stable edge whose well is shallower than
-//!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (a CM
-//!   over a hull vertex: a neutral equilibrium; a finely tessellated round part: thousands
-//!   of such wells). A plan through a knife edge would hold for one side only, so
+//!   [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a`, which the step functions merge away (or,
+//!   the last of each turn of a symmetric part, keep): a CM over a hull vertex (a neutral
+//!   equilibrium), a finely tessellated round part (thousands of such wells). A plan through a knife edge would hold for one side only, so
 //!   [`crate::planners::part::plan_part`] plans both: a step onto a knife edge has a set of
 //!   outcomes, and the plan orients every branch ([`super::branches`]). When no plan does,
 //!   or most edges are knife edges (a nearly round part), the part is refused, naming the

@@ -31,7 +31,12 @@
 //! the piece ends and then removes adjacent max/min pairs closer than the angle tolerance,
 //! or whose values differ by less than a depth tolerance ([`crate::tol::MIN_WELL_DEPTH_RATIO`]
 //! times `a`, shallowest first): degenerate equilibria, e.g. a CM projecting onto a hull
-//! vertex, or wells a few nanometres deep. Removing pairs keeps the alternation.
+//! vertex, or wells a few nanometres deep. Removing pairs keeps the alternation. For a part
+//! with rotational symmetry, pairs go with their images
+//! ([`crate::geometry::stable`]'s critical points), so the extrema keep the symmetry: a
+//! regular 4000-gon, whose 4000 wells are all shallower than the depth tolerance, keeps
+//! them all (one a turn of `2π/4000`; the knife-edge check then refuses to plan on them)
+//! rather than the one that happened to be merged last.
 //!
 //! # Properties
 //!
@@ -165,6 +170,63 @@ impl PiecewiseSinusoid {
     /// adjacent max/min pairs closer than `angle_tol` in angle or `depth_tol` in value
     /// removed, shallowest first (see the module docs).
     pub fn critical_points(&self, angle_tol: f64, depth_tol: f64) -> Vec<CriticalPoint> {
+        self.critical_points_symmetric(angle_tol, depth_tol, 1, 0.0)
+    }
+
+    /// [`Self::critical_points`] of a function that a turn of `2π/order` leaves unchanged
+    /// (within `value_tol`): pairs are removed orbit by orbit (a pair with its images one,
+    /// two, ... turns of `2π/order` on), so the points keep the symmetry, and the last pair
+    /// in each turn is kept, shallow or not. The symmetry used is the largest divisor `d` of
+    /// `order` under which the extrema found are symmetric: as many in each turn of `2π/d`,
+    /// each with the kind of its image and a value within `value_tol` of it (and its image
+    /// less than half a turn from where the turn puts it); with none, pairs are removed one
+    /// by one as in [`Self::critical_points`].
+    pub(crate) fn critical_points_symmetric(
+        &self,
+        angle_tol: f64,
+        depth_tol: f64,
+        order: usize,
+        value_tol: f64,
+    ) -> Vec<CriticalPoint> {
+        let mut out = self.extrema();
+        let order = (1..=order.max(1))
+            .rev()
+            .find(|&d| order % d == 0 && symmetric_under(&out, d, value_tol))
+            .unwrap_or(1);
+        // Remove degenerate adjacent pairs, shallowest first, with their images.
+        loop {
+            let n = out.len();
+            if n <= 2 * order {
+                break;
+            }
+            let mut best: Option<(usize, f64)> = None;
+            for i in 0..n {
+                let j = (i + 1) % n;
+                let gap = if j == 0 {
+                    out[0].angle + TAU - out[i].angle
+                } else {
+                    out[j].angle - out[i].angle
+                };
+                let depth = (out[j].value - out[i].value).abs();
+                if (gap <= angle_tol || depth <= depth_tol) && best.is_none_or(|(_, d)| depth < d) {
+                    best = Some((i, depth));
+                }
+            }
+            let Some((i, _)) = best else { break };
+            let shift = n / order;
+            let mut keep = vec![true; n];
+            for t in 0..order {
+                keep[(i + t * shift) % n] = false;
+                keep[(i + 1 + t * shift) % n] = false;
+            }
+            let mut flags = keep.into_iter();
+            out.retain(|_| flags.next().expect("one flag a point"));
+        }
+        out
+    }
+
+    /// Every local extremum in angle order, alternating between maxima and minima.
+    fn extrema(&self) -> Vec<CriticalPoint> {
         let m = self.pieces.len();
         let mut out = Vec::new();
         if m == 0 {
@@ -219,30 +281,6 @@ impl PiecewiseSinusoid {
                 kink(k, a[k + 1], &mut out);
             }
         }
-        // Remove degenerate adjacent pairs, shallowest first.
-        loop {
-            let n = out.len();
-            if n <= 2 {
-                break;
-            }
-            let mut best: Option<(usize, f64)> = None;
-            for i in 0..n {
-                let j = (i + 1) % n;
-                let gap = if j == 0 {
-                    out[0].angle + TAU - out[i].angle
-                } else {
-                    out[j].angle - out[i].angle
-                };
-                let depth = (out[j].value - out[i].value).abs();
-                if (gap <= angle_tol || depth <= depth_tol) && best.is_none_or(|(_, d)| depth < d) {
-                    best = Some((i, depth));
-                }
-            }
-            let Some((i, _)) = best else { break };
-            let j = (i + 1) % n;
-            out.remove(i.max(j));
-            out.remove(i.min(j));
-        }
         out
     }
 }
@@ -294,6 +332,26 @@ pub fn radius_function(hull: &[Vec2]) -> PiecewiseSinusoid {
         from = to;
     }
     PiecewiseSinusoid { pieces }
+}
+
+/// Whether the extrema `out` (in angle order) repeat `d` times in a turn: the point `n/d`
+/// places on from each is its image a turn of `2π/d` on, with its kind, a value within
+/// `value_tol` and an angle less than half that turn from the image's.
+fn symmetric_under(out: &[CriticalPoint], d: usize, value_tol: f64) -> bool {
+    let n = out.len();
+    if d == 1 {
+        return true;
+    }
+    if n == 0 || n % d != 0 {
+        return false;
+    }
+    let (shift, turn) = (n / d, TAU / d as f64);
+    (0..n).all(|i| {
+        let (a, b) = (&out[i], &out[(i + shift) % n]);
+        a.kind == b.kind
+            && (a.value - b.value).abs() <= value_tol
+            && angle::diff(b.angle, a.angle + turn).abs() < 0.5 * turn
+    })
 }
 
 /// The diameter function `w(ψ) = ρ(ψ) + ρ(ψ + π)` from the radius function; pieces
@@ -434,5 +492,35 @@ mod tests {
         for p in &w.pieces {
             assert!(p.width() > 0.0);
         }
+    }
+
+    #[test]
+    fn shallow_wells_of_a_symmetric_function_go_with_their_images() {
+        // A regular hexagon of radius 1: six wells 1 − cos 30° ≈ 0.134 deep, all below a
+        // depth tolerance of 1.
+        let hex: Vec<Vec2> = (0..6)
+            .map(|i| {
+                let t = i as f64 * PI / 3.0;
+                Vec2::new(t.cos(), t.sin())
+            })
+            .collect();
+        let rho = radius_function(&hex);
+        assert_eq!(rho.critical_points(1e-9, 0.01).len(), 12);
+        // One by one: merged down to one arbitrary well.
+        assert_eq!(rho.critical_points(1e-9, 1.0).len(), 2);
+        // With their images: the last well of each sixth of a turn stays.
+        let sym = rho.critical_points_symmetric(1e-9, 1.0, 6, 1e-9);
+        assert_eq!(sym.len(), 12);
+        for (i, c) in sym.iter().enumerate() {
+            let want = sym[i % 2].angle + (i / 2) as f64 * PI / 3.0;
+            assert!(angle::diff(c.angle, want).abs() < 1e-12, "{i}: {}", c.angle);
+        }
+        // Order 4 is no symmetry of the hexagon: its largest divisor that is, 2, is used.
+        assert_eq!(rho.critical_points_symmetric(1e-9, 1.0, 4, 1e-9).len(), 4);
+        // A tolerance that tells the images apart leaves the one-by-one merge.
+        let mut off = hex.clone();
+        off[1] *= 1.001;
+        let rho = radius_function(&off);
+        assert_eq!(rho.critical_points_symmetric(1e-9, 1.0, 6, 1e-9).len(), 2);
     }
 }

@@ -17,7 +17,12 @@
 //!
 //! Edges whose well is shallower than [`crate::tol::MIN_WELL_DEPTH_RATIO`]` · a` (a CM
 //! projecting within a hair of an edge's end) are not reported: they are merged away with
-//! their neighbouring maximum, exactly as the push function merges them.
+//! their neighbouring maximum, exactly as the push function merges them. A part with
+//! rotational symmetry of order `k` has them merged with their images (the width function
+//! with order `k` or `2k`, whichever is even, since it also has period π), so what is
+//! reported keeps the symmetry; the last well of each turn of `2π/k` is kept however
+//! shallow (a fine regular polygon keeps all its wells), and the knife-edge check
+//! ([`crate::action::robust`]) then refuses to plan on it.
 //!
 //! All angles are part-frame directions of outward normals (radians).
 
@@ -27,8 +32,7 @@ use crate::angle;
 use crate::geometry::{
     polygon::Part, radius::CriticalPoint, radius::Extremum, radius::PiecewiseSinusoid,
 };
-use crate::tol::Tolerances;
-use crate::tol::MIN_WELL_DEPTH_RATIO;
+use crate::tol::{Tolerances, MIN_WELL_DEPTH_RATIO};
 
 /// A push-stable hull edge.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,8 +109,41 @@ pub(crate) fn minima_with_capture(crit: &[CriticalPoint]) -> Vec<(CriticalPoint,
 /// ```
 pub fn push_stable_edges(part: &Part, tol: &Tolerances) -> Vec<StableEdge> {
     let rho = part.radius_function();
-    let crit = rho.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
-    push_stable_edges_from(part, &rho, &crit)
+    push_stable_edges_from(part, &rho, &push_critical_points(part, &rho, tol))
+}
+
+/// The critical points of `part`'s radius function `rho` that its push function and
+/// push-stable edges are built from: wells shallower than `MIN_WELL_DEPTH_RATIO · a` are
+/// merged away with their images under the part's rotational symmetry (module docs).
+pub(crate) fn push_critical_points(
+    part: &Part,
+    rho: &PiecewiseSinusoid,
+    tol: &Tolerances,
+) -> Vec<CriticalPoint> {
+    rho.critical_points_symmetric(
+        tol.angle,
+        MIN_WELL_DEPTH_RATIO * part.radius(),
+        part.symmetry_order(tol),
+        tol.length * part.radius(),
+    )
+}
+
+/// The critical points of `part`'s width function `w` that its squeeze function and
+/// squeeze-stable orientations are built from, as [`push_critical_points`]; the symmetry
+/// order is the part's or twice it, whichever is even (`w` has period π too), and values
+/// match within twice the radius function's tolerance (`w` is a sum of two of its values).
+pub(crate) fn squeeze_critical_points(
+    part: &Part,
+    w: &PiecewiseSinusoid,
+    tol: &Tolerances,
+) -> Vec<CriticalPoint> {
+    let k = part.symmetry_order(tol);
+    w.critical_points_symmetric(
+        tol.angle,
+        MIN_WELL_DEPTH_RATIO * part.radius(),
+        if k % 2 == 0 { k } else { 2 * k },
+        2.0 * tol.length * part.radius(),
+    )
 }
 
 /// [`push_stable_edges`] from an already computed radius function `rho` of `part` and its
@@ -144,7 +181,7 @@ pub(crate) fn push_stable_edges_from(
 /// circle (each appears with its opposite, `ψ + π`).
 pub fn squeeze_stable_orientations(part: &Part, tol: &Tolerances) -> Vec<SqueezeStable> {
     let w: PiecewiseSinusoid = part.diameter_function(tol);
-    squeeze_stable_from(&w.critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius()))
+    squeeze_stable_from(&squeeze_critical_points(part, &w, tol))
 }
 
 /// [`squeeze_stable_orientations`] from the width function's critical points.

@@ -38,10 +38,10 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::angle;
+use crate::geometry::stable::push_critical_points;
 use crate::geometry::{polygon::Part, radius::CriticalPoint, radius::Extremum};
 use crate::mechanics::step::{Step, StepFunction};
 use crate::tol::Tolerances;
-use crate::tol::MIN_WELL_DEPTH_RATIO;
 
 /// The push function of `part` (see the module docs for the convention).
 ///
@@ -59,9 +59,7 @@ use crate::tol::MIN_WELL_DEPTH_RATIO;
 /// assert!((r - 270f64.to_radians()).abs() < 1e-9);
 /// ```
 pub fn push_function(part: &Part, tol: &Tolerances) -> StepFunction {
-    let crit = part
-        .radius_function()
-        .critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
+    let crit = push_critical_points(part, &part.radius_function(), tol);
     steps_from_critical(&crit, tol)
 }
 

@@ -18,10 +18,10 @@
 //! - the function agrees with a numerical descent of the brute-force width.
 
 use crate::geometry::polygon::Part;
+use crate::geometry::stable::squeeze_critical_points;
 use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::step::StepFunction;
 use crate::tol::Tolerances;
-use crate::tol::MIN_WELL_DEPTH_RATIO;
 
 /// The squeeze function of `part` (see the module docs for the convention).
 ///
@@ -36,8 +36,6 @@ use crate::tol::MIN_WELL_DEPTH_RATIO;
 /// assert!((f.period - std::f64::consts::PI).abs() < 1e-12);
 /// ```
 pub fn squeeze_function(part: &Part, tol: &Tolerances) -> StepFunction {
-    let crit = part
-        .diameter_function(tol)
-        .critical_points(tol.angle, MIN_WELL_DEPTH_RATIO * part.radius());
+    let crit = squeeze_critical_points(part, &part.diameter_function(tol), tol);
     steps_from_critical(&crit, tol)
 }

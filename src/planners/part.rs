@@ -93,7 +93,7 @@ pub fn plan_part(part: &Part, kind: PlanKind, opts: &PlanOptions) -> Result<Part
         .part_tolerances
         .unwrap_or_else(|| PartTolerances::default_for(part));
     let knives = kind.knife_edges(part, &tols);
-    if !knives.is_empty() && nearly_round(part, &knives) {
+    if nearly_round(part, &knives) {
         return Err(PlanError::Unorientable {
             reason: knife_reason(part, kind, &tols, &knives),
         });
@@ -232,6 +232,32 @@ fn plan_near_symmetric(
     }
     pp.plan.symmetry_slack = Some(off);
     Ok(Some(pp))
+}
+
+/// Why no `kind` plan orients `part` whatever the options, when most of its hull edges are
+/// knife edges within `tols` (a nearly round part, a fine tessellation of a circle);
+/// `None` otherwise. [`plan_part`] refuses such a part before anything else, with this
+/// reason.
+///
+/// # Examples
+///
+/// ```
+/// use pushplan::{action::robust::PartTolerances, geometry::Part, plan::PlanKind};
+/// use pushplan::{planners::part::nearly_round_reason, Tolerances, Vec2};
+/// let tol = Tolerances::default();
+/// // A regular 4000-gon of radius 50: every well is 15 nm deep.
+/// let at = |i: usize| std::f64::consts::TAU * i as f64 / 4000.0;
+/// let v = (0..4000).map(|i| 50.0 * Vec2::new(at(i).cos(), at(i).sin())).collect();
+/// let p = Part::new("c", "mm", v, None, &tol).unwrap();
+/// let why = nearly_round_reason(&p, PlanKind::Push, &PartTolerances::default_for(&p));
+/// assert!(why.unwrap().contains("nearly round"));
+/// let v = [(0.0, 0.0), (60.0, 0.0), (60.0, 25.0), (0.0, 25.0)];
+/// let r = Part::new("r", "mm", v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(), None, &tol).unwrap();
+/// assert!(nearly_round_reason(&r, PlanKind::Push, &PartTolerances::default_for(&r)).is_none());
+/// ```
+pub fn nearly_round_reason(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Option<String> {
+    let knives = kind.knife_edges(part, tols);
+    nearly_round(part, &knives).then(|| knife_reason(part, kind, tols, &knives))
 }
 
 /// Whether most hull edges are knife edges: a nearly round part (a fine tessellation of a

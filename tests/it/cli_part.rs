@@ -173,3 +173,87 @@ fn svg_into_a_missing_directory_fails_cleanly() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("no/such/dir/x.svg"));
 }
+
+/// A part file of `n` vertices at `radius(t)` from the origin, at angles `t = 2πi/n`,
+/// written with 12 decimals.
+fn polar_part(name: &str, n: usize, radius: impl Fn(f64) -> f64) -> String {
+    let v: Vec<String> = (0..n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            let r = radius(t);
+            format!("({:.12}, {:.12})", r * t.cos(), r * t.sin())
+        })
+        .collect();
+    format!(
+        "Part(name: \"{name}\", units: \"mm\", vertices: [{}])",
+        v.join(", ")
+    )
+}
+
+/// The symmetry order and the push and squeeze periods (degrees) of `pushplan part --json`,
+/// with the numbers of push-stable edges and squeeze-stable orientations.
+fn periods(env: &TestEnv, file: &str) -> (u64, f64, f64, usize, usize) {
+    let out = env.run(&["part", file, "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    (
+        v["symmetry_order"].as_u64().unwrap(),
+        v["push_period_deg"].as_f64().unwrap(),
+        v["squeeze_period_deg"].as_f64().unwrap(),
+        v["stable_edges"].as_array().unwrap().len(),
+        v["squeeze_stable"].as_array().unwrap().len(),
+    )
+}
+
+/// A regular 4000-gon (and 3001-gon) of radius 50 mm has wells 15 nm (27 nm) deep, below the
+/// depth that counts (`MIN_WELL_DEPTH_RATIO · a`, 50 nm): merging them one by one left one
+/// arbitrary well, periods of 360° and a symmetry order of 4000. They are merged with their
+/// images now, so every well stays: the periods are those of the symmetry (the squeeze's
+/// divides 180°), and planning is refused as nearly round (exit 1), not for the margin.
+#[test]
+fn a_fine_regular_polygon_has_the_periods_of_its_symmetry() {
+    let env = TestEnv::new();
+    for (n, squeeze_order) in [(4000usize, 4000usize), (3001, 6002)] {
+        let file = format!("gon{n}.ron");
+        env.write(&file, &polar_part("gon", n, |_| 50.0));
+        let (order, push, squeeze, edges, squeeze_stable) = periods(&env, &file);
+        assert_eq!(order, n as u64);
+        assert!((push - 360.0 / n as f64).abs() < 1e-9, "{n}: push {push}°");
+        assert!(
+            (squeeze - 360.0 / squeeze_order as f64).abs() < 1e-9,
+            "{n}: squeeze {squeeze}°"
+        );
+        assert_eq!((edges, squeeze_stable), (n, squeeze_order));
+        for kind in ["push", "squeeze"] {
+            let out = env.run(&["plan", kind, &file, "-o", "plan.ron"]);
+            let err = text(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{n} {kind}: {err}");
+            assert!(err.contains("nearly round"), "{n} {kind}: {err}");
+        }
+    }
+    let out = env.run(&["part", "gon4000.ron"]);
+    assert!(
+        text(&out.stdout)
+            .contains("symmetry order 4000, push period 0.090°, squeeze period 0.090°"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+/// An 8-fold wobble of 1 µm on a 40 mm circle, drawn with 4000 vertices: eight wells 2 µm
+/// deep among thousands of 20 nm ones. Merging the shallow ones one by one left eight wells
+/// that no longer repeated every 45° (push period 360°, squeeze 90°).
+#[test]
+fn a_tessellated_symmetric_part_keeps_its_symmetry_when_wells_merge() {
+    let env = TestEnv::new();
+    env.write(
+        "wobble.ron",
+        &polar_part("wobble", 4000, |t| 40.0 + 0.001 * (8.0 * t).cos()),
+    );
+    let (order, push, squeeze, edges, squeeze_stable) = periods(&env, "wobble.ron");
+    assert_eq!((order, edges, squeeze_stable), (8, 8, 8));
+    assert!(
+        (push - 45.0).abs() < 1e-9 && (squeeze - 45.0).abs() < 1e-9,
+        "{push}° {squeeze}°"
+    );
+}

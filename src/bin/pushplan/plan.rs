@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use pushplan::error::PlanError;
 use pushplan::job::plans::{PlanJob, PlanStrategyError};
 use pushplan::plan::{PlanKind, StrategyFile};
-use pushplan::planners::part::{PartPlan, PlannerUsed};
+use pushplan::planners::part::{nearly_round_reason, PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
 use pushplan::report::plan::{ClosureLimits, PlanReport};
 use pushplan::Tolerances;
@@ -178,6 +178,16 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         "--opening applies to push-grasp plans only, not {}",
         kind.name()
     );
+    // A nearly round part is refused whatever the start margin (its steps are as narrow
+    // as its edges): say so rather than blame the margin.
+    if let Some(reason) = nearly_round_reason(&part, kind, &part_tolerances) {
+        crate::output::warn_line(format_args!(
+            "{}: no {} plan exists: {reason}",
+            args.part.display(),
+            kind.name()
+        ));
+        return Ok(ExitCode::from(1));
+    }
     // Starts at least the margin from every breakpoint exist only in a step wider than
     // twice the margin.
     let widest = kind
