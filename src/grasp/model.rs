@@ -108,6 +108,9 @@ pub struct Verdict {
 pub enum RangeEnd {
     /// The closure: beyond it the other jaw may touch before the part is aligned.
     Closure,
+    /// The opening: beyond it the part's width as it turns reaches the opening, so it may
+    /// touch the other jaw whatever the closure (also at a closure ratio of 0).
+    Opening,
     /// `tol.angle` short of an unstable equilibrium (both sides possible; no finite push
     /// covers it).
     UnstableEquilibrium,
@@ -363,31 +366,40 @@ impl<'p> GraspModel<'p> {
                         end = RangeEnd::KnifeEdge;
                     }
                 }
-                let ok = |t: f64| {
+                // Why the start `t` from r is not guaranteed, if it is not: the width it
+                // sweeps reaches the opening, its push has no finite bound (too near the
+                // unstable equilibrium), or the closure leaves too little push.
+                let why_not = |t: f64| -> Option<RangeEnd> {
                     let psi = r + dir * t;
-                    let d = self.push_of(psi, r);
                     let (lo, hi) = if dir > 0.0 { (r, psi) } else { (psi, r) };
-                    kappa * d + self.max_width(lo, hi) < opening
+                    let w = self.max_width(lo, hi);
+                    if w >= opening {
+                        return Some(RangeEnd::Opening);
+                    }
+                    let d = self.push_of(psi, r);
+                    if !d.is_finite() {
+                        return Some(RangeEnd::UnstableEquilibrium);
+                    }
+                    (kappa * d + w >= opening).then_some(RangeEnd::Closure)
                 };
                 if limit <= 0.0 {
                     return (0.0, end);
                 }
-                if ok(limit) {
+                let Some(mut why) = why_not(limit) else {
                     return (limit, end);
-                }
+                };
                 let (mut good, mut bad) = (0.0, limit);
                 for _ in 0..BISECTION_STEPS {
                     let mid = 0.5 * (good + bad);
                     if mid <= good || mid >= bad {
                         break;
                     }
-                    if ok(mid) {
-                        good = mid;
-                    } else {
-                        bad = mid;
+                    match why_not(mid) {
+                        None => good = mid,
+                        Some(w) => (bad, why) = (mid, w),
                     }
                 }
-                (good, RangeEnd::Closure)
+                (good, why)
             };
             let (t_up, up_end) = side(1.0, s.to - r);
             let (t_down, down_end) = side(-1.0, r - s.from);

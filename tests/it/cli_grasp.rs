@@ -212,3 +212,85 @@ fn plan_push_grasp_reports_the_closure_of_every_step() {
         text(&out.stderr)
     );
 }
+
+/// The ends of the guaranteed ranges of `pushplan grasp PART --opening W --closure K`, as
+/// `(aligned_deg, from_deg, to_deg, from_end, to_end)`.
+fn range_ends(part: &str, opening: &str, closure: &str) -> Vec<(f64, f64, f64, String, String)> {
+    let (j, code) = json(&[
+        "grasp",
+        part,
+        "--opening",
+        opening,
+        "--closure",
+        closure,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{j:#}");
+    j["ranges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["aligned_deg"].as_f64().unwrap(),
+                r["from_deg"].as_f64().unwrap(),
+                r["to_deg"].as_f64().unwrap(),
+                r["from_end"].as_str().unwrap().to_string(),
+                r["to_end"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// With `--closure 0` the other jaw never closes in: a range ends where the width the part
+/// sweeps reaches the opening (`opening`) or short of an unstable equilibrium, never at the
+/// closure; and the two copies of a range of the (2-fold symmetric) rectangle, 180° apart,
+/// end alike. Both used to fail: the push near an equilibrium has no finite bound, and a
+/// closure of 0 times an infinite push (NaN) was taken for a closure too fast, on one copy
+/// of the range but not the other.
+#[test]
+fn range_ends_name_what_ends_them_alike_on_both_copies_of_a_symmetric_range() {
+    let rect = part_file("rectangle.ron");
+    for (opening, closure, want) in [
+        ("50", "0", "opening"),
+        ("80", "0", "unstable-equilibrium"),
+        ("50", "0.5", "closure"),
+    ] {
+        let ranges = range_ends(&rect, opening, closure);
+        assert!(!ranges.is_empty());
+        for (aligned, from, to, from_end, to_end) in &ranges {
+            assert_eq!(
+                (from_end.as_str(), to_end.as_str()),
+                (want, want),
+                "{ranges:?}"
+            );
+            let copy = ranges
+                .iter()
+                .find(|r| ((r.0 - aligned).rem_euclid(360.0) - 180.0).abs() < 1e-9)
+                .unwrap_or_else(|| panic!("no copy of the range aligned at {aligned}°"));
+            assert!(
+                ((copy.1 - from).rem_euclid(360.0) - 180.0).abs() < 1e-6
+                    && ((copy.2 - to).rem_euclid(360.0) - 180.0).abs() < 1e-6,
+                "{ranges:?}"
+            );
+        }
+    }
+    // No part of the library ends a range at the closure when there is none.
+    for e in std::fs::read_dir(root().join("parts")).unwrap() {
+        let part = e.unwrap().path().display().to_string();
+        for (_, _, _, from_end, to_end) in range_ends(&part, "80", "0") {
+            assert!(from_end != "closure" && to_end != "closure", "{part}");
+        }
+    }
+    // The table says the same.
+    let out = run(
+        root(),
+        &["grasp", &rect, "--opening", "50", "--closure", "0"],
+    );
+    let table = text(&out.stdout);
+    assert_eq!(
+        table.matches("ends: opening / opening").count(),
+        2,
+        "{table}"
+    );
+}

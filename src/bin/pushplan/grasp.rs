@@ -191,6 +191,7 @@ fn exit(ranges: &[GuaranteedRange], v: Option<&Verdict>, r: Option<&Requirement>
 fn end_text(e: pushplan::grasp::RangeEnd) -> &'static str {
     match e {
         pushplan::grasp::RangeEnd::Closure => "closure",
+        pushplan::grasp::RangeEnd::Opening => "opening",
         pushplan::grasp::RangeEnd::UnstableEquilibrium => "unstable equilibrium",
         pushplan::grasp::RangeEnd::KnifeEdge => "knife edge",
     }
