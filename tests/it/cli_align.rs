@@ -172,7 +172,7 @@ fn bad_input_exits_2_with_a_message_naming_the_flag_or_file() {
                 "--to",
                 "60",
             ],
-            "contact distance",
+            "--contact-distance 2",
         ),
         (
             vec![
@@ -222,4 +222,64 @@ fn bad_input_exits_2_with_a_message_naming_the_flag_or_file() {
         assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
+}
+
+/// A contact farther from the CM than the disk's radius is impossible: it is refused naming
+/// `--contact-distance` and `--radius` with the range that is accepted, before the angles
+/// are looked at (it used to blame `--from/--to`); 0 is refused by the flag itself, and the
+/// help states the range that is accepted.
+#[test]
+fn a_contact_beyond_the_radius_blames_the_disk_flags_with_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = |c: &str, from: &str| {
+        let args = [
+            "align",
+            "--disk",
+            "--radius",
+            "1",
+            "--contact-distance",
+            c,
+            "--edge-angle",
+            "70",
+            "--from",
+            from,
+            "--to",
+            "60",
+            "--samples",
+            "0",
+        ];
+        let out = run(dir.path(), &args);
+        (out.status.code(), text(&out.stderr))
+    };
+    // Good angles (the paper's) and bad ones (a turn the wrong way): the radius is blamed.
+    for from in ["40", "0"] {
+        let (code, err) = disk("2", from);
+        assert_eq!(code, Some(2), "{err}");
+        assert!(
+            err.contains("--contact-distance 2")
+                && err.contains("--radius 1")
+                && err.contains("greater than 0 and at most 1")
+                && !err.contains("--from"),
+            "{err}"
+        );
+    }
+    let (code, err) = disk("0", "40");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--contact-distance") && err.contains("greater than 0"),
+        "{err}"
+    );
+    // The largest contact distance, the radius itself, is taken.
+    let (code, err) = disk("1", "40");
+    assert_eq!(code, Some(0), "{err}");
+    let help = text(&run(dir.path(), &["align", "--help"]).stdout);
+    let line = help
+        .lines()
+        .skip_while(|l| !l.contains("--contact-distance"))
+        .nth(1)
+        .unwrap_or_default();
+    assert!(
+        line.contains("greater than 0") && line.contains("(0, a]"),
+        "{help}"
+    );
 }

@@ -498,7 +498,7 @@ fn absurd_numeric_flags_are_refused_naming_the_flag_and_range() {
                 ],
             ),
             "--contact-distance",
-            "between 0 and 1e9",
+            "greater than 0 and at most 1e9",
         ),
     ];
     for (args, flag, range) in cases {

@@ -68,12 +68,12 @@ pub struct AlignArgs {
     /// Disk mode: radius `a` of the disk about the CM, in [1e-9, 1e9].
     #[arg(long, allow_hyphen_values = true, value_parser = crate::flags::length)]
     pub radius: Option<f64>,
-    /// Disk mode: distance `c` of the contact corner from the CM (at most the radius), in
-    /// [0, 1e9].
+    /// Disk mode: distance `c` of the contact corner from the CM, greater than 0 and at
+    /// most the radius: in (0, a].
     #[arg(
         long = "contact-distance",
         allow_hyphen_values = true,
-        value_parser = crate::flags::distance
+        value_parser = crate::flags::positive_distance
     )]
     pub contact_distance: Option<f64>,
     /// Disk mode: the fence face's angle `α` from the line of motion, degrees, in [1, 179]
@@ -285,6 +285,12 @@ fn disk(args: &AlignArgs) -> anyhow::Result<Output> {
     let tol = Tolerances::default();
     let a = need("--radius", args.radius)?;
     let c = need("--contact-distance", args.contact_distance)?;
+    anyhow::ensure!(
+        c <= a,
+        "--contact-distance {c} is farther from the CM than --radius {a}: the contact corner \
+         lies in the disk of radius a about the CM, so --contact-distance must be greater \
+         than 0 and at most {a} (or --radius at least {c})"
+    );
     let alpha_deg = need("--edge-angle", args.edge_angle)?;
     let alpha = fence_angle(alpha_deg, "--edge-angle")?;
     let b0d = need("--from", args.from)?;

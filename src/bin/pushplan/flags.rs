@@ -62,12 +62,24 @@ pub fn angle_deg(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// A distance from the CM in the part's units, in `[0, LENGTH_RANGE.1]`.
+/// A distance in the part's units, in `[0, LENGTH_RANGE.1]`.
 pub fn distance(s: &str) -> Result<f64, String> {
     let v = number(s)?;
     let hi = LENGTH_RANGE.1;
     if !(0.0..=hi).contains(&v) {
         return Err(format!("must be a distance between 0 and {hi:e}, got {s}"));
+    }
+    Ok(v)
+}
+
+/// A distance from the CM in the part's units, in `(0, LENGTH_RANGE.1]`.
+pub fn positive_distance(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let hi = LENGTH_RANGE.1;
+    if !(v > 0.0 && v <= hi) {
+        return Err(format!(
+            "must be a distance greater than 0 and at most {hi:e}, got {s}"
+        ));
     }
     Ok(v)
 }

@@ -27,14 +27,13 @@ pub fn disk_bound_trace(g: &DiskFence, beta_from: f64, beta_to: f64, n: usize) -
 ///
 /// # Errors
 ///
-/// As [`paper_eq45`], and [`MechanicsError::InvalidParameter`] when `c > a`.
+/// [`MechanicsError::InvalidParameter`] when `c > a` (checked first), then as
+/// [`paper_eq45`].
 pub fn disk_exact_bound(
     g: &DiskFence,
     beta_from: f64,
     beta_to: f64,
 ) -> Result<AdvanceBound, MechanicsError> {
-    let e45 = paper_eq45(g, beta_from, beta_to)?;
-    let e48 = paper_eq48(g, beta_from, beta_to)?;
     if g.c > g.a {
         return Err(MechanicsError::InvalidParameter {
             name: "contact distance",
@@ -42,6 +41,8 @@ pub fn disk_exact_bound(
             value: g.c,
         });
     }
+    let e45 = paper_eq45(g, beta_from, beta_to)?;
+    let e48 = paper_eq48(g, beta_from, beta_to)?;
     // k = c sin t with t = α + β − π/2 ∈ (0, π).
     let t0 = g.alpha + beta_from - FRAC_PI_2;
     let t1 = g.alpha + beta_to - FRAC_PI_2;
