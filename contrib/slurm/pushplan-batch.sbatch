@@ -1,14 +1,15 @@
 #!/bin/bash
 # Plan a catalog over a Slurm array job: each task plans one shard of the catalog (chosen by
-# `pushplan batch` from SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT) into the shared
+# `pushplan batch` from the task's place in the array: SLURM_ARRAY_TASK_ID, _MIN, _STEP
+# and _COUNT) into the shared
 # output folder and writes its report there; `pushplan report OUTDIR` then merges the shard
 # reports and checks that every part was planned exactly once.
 #
 #   sbatch --array=0-63 contrib/slurm/pushplan-batch.sbatch CATALOG OUTDIR [BATCH FLAGS...]
 #   pushplan report OUTDIR
 #
-# CATALOG and OUTDIR must be on a file system that every node sees. The array must be
-# contiguous with step 1 (0-63 or 1-64). Set PUSHPLAN to the binary's path if it is not on
+# CATALOG and OUTDIR must be on a file system that every node sees. The array must be a
+# range, with or without a step (0-63, 1-64, 0-252:4), not a list with gaps. Set PUSHPLAN to the binary's path if it is not on
 # the PATH of the compute nodes. A task exits 1 when some of its parts failed (see its
 # report), so Slurm marks it FAILED; a rerun of the array skips the plans already current.
 #SBATCH --job-name=pushplan-batch

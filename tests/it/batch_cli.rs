@@ -226,6 +226,81 @@ fn shards_merge_into_the_one_machine_run() {
     assert!(text(&o.stdout).contains("not shards of one run"));
 }
 
+/// `pushplan batch catalog -o OUT --evidence 2 --json` in a Slurm array task whose
+/// variables are `vars` (`(name suffix, value)`; the others unset).
+fn slurm_task(dir: &Path, out: &str, vars: &[(&str, &str)]) -> std::process::Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_pushplan"));
+    c.current_dir(dir)
+        .args(["batch", "catalog", "-o", out, "--evidence", "2", "--json"]);
+    for n in ["ID", "COUNT", "MIN", "MAX", "STEP"] {
+        c.env_remove(format!("SLURM_ARRAY_TASK_{n}"));
+    }
+    for (n, v) in vars {
+        c.env(format!("SLURM_ARRAY_TASK_{n}"), v);
+    }
+    c.output().unwrap()
+}
+
+/// `sbatch --array=0-12:4` runs tasks 0, 4, 8 and 12 of a 4-task array: they are shards
+/// 0 to 3 of 4 (task 4 used to be refused as "4/2: need 0 <= I < N"), which merge into the
+/// one-machine run; variables that do not describe one array are refused, naming them.
+#[test]
+fn a_stepped_slurm_array_is_sharded_by_its_place_in_the_array() {
+    let dir = tempfile::tempdir().unwrap();
+    catalog(dir.path(), 8);
+    let o = batch(
+        dir.path(),
+        &["catalog", "-o", "one", "--evidence", "2", "--json"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    for id in ["0", "4", "8", "12"] {
+        let vars = [
+            ("ID", id),
+            ("MIN", "0"),
+            ("MAX", "12"),
+            ("STEP", "4"),
+            ("COUNT", "4"),
+        ];
+        let o = slurm_task(dir.path(), "stepped", &vars);
+        assert_eq!(o.status.code(), Some(0), "task {id}: {}", text(&o.stderr));
+        let i = id.parse::<usize>().unwrap() / 4;
+        let shard = dir.path().join(format!("stepped/report.{i}-of-4.json"));
+        assert!(shard.is_file(), "task {id}");
+    }
+    assert_eq!(
+        outputs(&dir.path().join("one")),
+        outputs(&dir.path().join("stepped"))
+    );
+    let o = run(dir.path(), &["report", "stepped"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
+    assert!(text(&o.stdout).contains("every part was planned exactly once"));
+    for (vars, needle) in [
+        (
+            vec![
+                ("ID", "4"),
+                ("MIN", "0"),
+                ("MAX", "12"),
+                ("STEP", "4"),
+                ("COUNT", "3"),
+            ],
+            "SLURM_ARRAY_TASK_COUNT 3",
+        ),
+        (
+            vec![("ID", "6"), ("MIN", "0"), ("STEP", "4"), ("COUNT", "4")],
+            "SLURM_ARRAY_TASK_ID 6",
+        ),
+    ] {
+        let o = slurm_task(dir.path(), "bad", &vars);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{vars:?}: {err}");
+        assert!(
+            err.contains(needle) && err.contains("SLURM_ARRAY_TASK_STEP 4"),
+            "{err}"
+        );
+        assert!(!dir.path().join("bad").exists(), "{vars:?}");
+    }
+}
+
 #[test]
 fn a_killed_run_leaves_no_partial_file_and_a_rerun_finishes_it() {
     let dir = tempfile::tempdir().unwrap();

@@ -64,7 +64,9 @@ pub struct BatchArgs {
     #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub jobs: Option<u16>,
     /// Plan only shard I of N (0 <= I < N), chosen by a hash of each file's stem. Default
-    /// inside a Slurm array job: SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT.
+    /// inside a Slurm array job: the task's place in the array, (SLURM_ARRAY_TASK_ID −
+    /// SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP of SLURM_ARRAY_TASK_COUNT (a range with
+    /// a step, like --array=0-252:4, is fine; a list with gaps is refused).
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
     /// Simulated runs of each plan's Monte-Carlo evidence (quasi-static simulator, seed from
