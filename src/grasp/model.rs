@@ -4,12 +4,13 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::closure::critical_convergence;
+use crate::action::distance::padded_push_step_distance;
 use crate::action::kind::PlanKind;
 use crate::action::push_grasp::unwrapped_result;
 use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::geometry::{polygon::Part, radius::PiecewiseSinusoid};
-use crate::mechanics::align::exact_advance;
+use crate::mechanics::align::{exact_advance, Padding};
 use crate::mechanics::error::MechanicsError;
 use crate::mechanics::push::push_function;
 use crate::mechanics::step::{StepFunction, StepOutcome};
@@ -49,6 +50,12 @@ pub struct GraspModel<'p> {
     /// How close to a knife edge's normal a rotation may pass: `tol.angle` plus how far
     /// the push function's breakpoints and normals move within the part tolerances.
     knife_margin: f64,
+    /// The tolerance set the pushes and widths are bounds over ([`Padding::NONE`]: the
+    /// part as drawn, [`GraspModel::new`]).
+    pad: Padding,
+    /// How far (radians) the push function's breakpoints and stable normals move within
+    /// the part tolerances of `pad` (`0` for the part as drawn).
+    allowance: f64,
 }
 
 /// Why an orientation is not guaranteed, when it is not.
@@ -169,6 +176,60 @@ impl<'p> GraspModel<'p> {
     /// [`MechanicsError::InvalidParameter`] when `slant` is not within `(tol.angle, π −
     /// tol.angle)`.
     pub fn new(part: &'p Part, slant: f64, tol: &Tolerances) -> Result<Self, MechanicsError> {
+        Self::build(
+            part,
+            slant,
+            &PartTolerances::default_for(part),
+            Padding::NONE,
+            tol,
+        )
+    }
+
+    /// The model of `part` whose pushes, widths and critical closures are bounds over a
+    /// tolerance set: every part with its CM within `tols.cm` and its vertices within
+    /// `tols.vertex` of the drawing, and a jaw face up to `angle_tolerance` (radians) off
+    /// the direction it moves in. A verdict at `ψ` holds for every such part whose own
+    /// normal `ψ` faces the jaw (a jaw set off turns `ψ` too: [`super::TolerantGrasp`]
+    /// moves the starts):
+    ///
+    /// - the push `D` is the padded advance of [`crate::mechanics::align::padded_advance`]
+    ///   (an over-estimate of the exact bound over the set), from the start moved at least
+    ///   the breakpoints' movement `β` ([`PlanKind::angle_allowance`]) away from the stable
+    ///   normal (on both sides for a start within `β` of it: the part as made may rest up
+    ///   to that far from it);
+    /// - the swept width is the nominal one over the rotation extended by `β` past the
+    ///   stable normal, plus `2δ_v` (every width of a part whose vertices are within `δ_v`
+    ///   of their place is within `2δ_v` of the nominal one); the CM does not enter it;
+    /// - knife edges are those of `tols`, avoided by `tol.angle + β`.
+    ///
+    /// Equal to [`GraspModel::new`]'s numbers for exact tolerances, except that its knife
+    /// edges are those of `tols`.
+    ///
+    /// # Errors
+    ///
+    /// As [`GraspModel::new`].
+    pub fn over(
+        part: &'p Part,
+        slant: f64,
+        tols: &PartTolerances,
+        angle_tolerance: f64,
+        tol: &Tolerances,
+    ) -> Result<Self, MechanicsError> {
+        let pad = Padding {
+            cm: tols.cm,
+            vertex: tols.vertex,
+            angle: angle_tolerance,
+        };
+        Self::build(part, slant, tols, pad, tol)
+    }
+
+    fn build(
+        part: &'p Part,
+        slant: f64,
+        tols: &PartTolerances,
+        pad: Padding,
+        tol: &Tolerances,
+    ) -> Result<Self, MechanicsError> {
         if !(slant.is_finite() && slant > tol.angle && slant < PI - tol.angle) {
             return Err(MechanicsError::InvalidParameter {
                 name: "jaw slant",
@@ -186,10 +247,10 @@ impl<'p> GraspModel<'p> {
             }
         }
         peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let tols = PartTolerances::default_for(part);
-        let knife_margin = tol.angle + PlanKind::Push.angle_allowance(part, &tols);
+        let movement = PlanKind::Push.angle_allowance(part, tols);
+        let knife_margin = tol.angle + movement;
         let knives = PlanKind::Push
-            .knife_edges(part, &tols)
+            .knife_edges(part, tols)
             .iter()
             .map(|k| angle::normalize(k.normal))
             .collect();
@@ -202,7 +263,21 @@ impl<'p> GraspModel<'p> {
             peaks,
             knives,
             knife_margin,
+            pad,
+            allowance: if pad == Padding::NONE { 0.0 } else { movement },
         })
+    }
+
+    /// The tolerance set the model's numbers hold over ([`Padding::NONE`] for
+    /// [`GraspModel::new`]).
+    pub fn padding(&self) -> Padding {
+        self.pad
+    }
+
+    /// How far (radians) the breakpoints and stable normals move within the model's
+    /// tolerance set (`0` for [`GraspModel::new`]).
+    pub fn allowance(&self) -> f64 {
+        self.allowance
     }
 
     /// The part.
@@ -247,13 +322,52 @@ impl<'p> GraspModel<'p> {
     /// start inside step `step` of the push function; `(+∞, result)` when the bound cannot
     /// be computed (within `tol.angle` of an unstable equilibrium).
     fn push_of(&self, psi: f64, result: f64) -> f64 {
-        if (psi - result).abs() <= self.tol.angle {
+        let off = psi - result;
+        if self.pad == Padding::NONE {
+            if off.abs() <= self.tol.angle {
+                return 0.0;
+            }
+            return match exact_advance(self.part, angle::normalize(psi), self.slant, &self.tol) {
+                Ok((x, _)) => x * self.slant.sin(),
+                Err(_) => f64::INFINITY,
+            };
+        }
+        let b = self.allowance;
+        if off.abs() <= self.tol.angle && b == 0.0 && self.pad.vertex == 0.0 {
             return 0.0;
         }
-        match exact_advance(self.part, angle::normalize(psi), self.slant, &self.tol) {
-            Ok((x, _)) => x * self.slant.sin(),
-            Err(_) => f64::INFINITY,
-        }
+        // The start moved at least `β` away from the stable normal, on both sides when it
+        // lies within `β` of it (see `GraspModel::over`).
+        let starts = if off.abs() > b {
+            [psi, psi]
+        } else {
+            [result - b, result + b]
+        };
+        starts
+            .iter()
+            .map(|&s| {
+                padded_push_step_distance(self.part, s, result, &self.pad, &self.tol)
+                    .unwrap_or(f64::INFINITY)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The largest width the part passes through on its rotation from `psi` to `result`
+    /// (unwrapped next to it), over the model's tolerance set: the rotation extended by
+    /// the allowance past `result` and `2δ_v` added (see [`GraspModel::over`]).
+    fn swept(&self, psi: f64, result: f64) -> f64 {
+        let b = self.allowance;
+        let (lo, hi) = if psi < result {
+            (psi, result + b)
+        } else {
+            (result - b, psi)
+        };
+        let (lo, hi) = if (psi - result).abs() <= b {
+            (lo.min(result - b), hi.max(result + b))
+        } else {
+            (lo, hi)
+        };
+        self.max_width(lo, hi) + 2.0 * self.pad.vertex
     }
 
     /// Whether the rotation from `psi` to `result` passes within the knife margin of a
@@ -278,7 +392,7 @@ impl<'p> GraspModel<'p> {
     /// The verdict for a start with part-frame normal `psi` facing the pushing jaw.
     pub fn verdict_psi(&self, psi: f64, opening: f64, kappa: f64) -> Verdict {
         let psi = angle::normalize(psi);
-        let start_width = self.width(psi);
+        let start_width = self.width(psi) + 2.0 * self.pad.vertex;
         let Some(result) = self.result_of(psi) else {
             return Verdict {
                 theta: theta_of(psi),
@@ -298,11 +412,7 @@ impl<'p> GraspModel<'p> {
             };
         };
         let d = self.push_of(psi, result);
-        let swept = if psi < result {
-            self.max_width(psi, result)
-        } else {
-            self.max_width(result, psi)
-        };
+        let swept = self.swept(psi, result);
         let knife = self.passes_knife(psi, result);
         let room = opening - swept;
         let critical = if room <= 0.0 || knife {
@@ -350,7 +460,7 @@ impl<'p> GraspModel<'p> {
         let mut out = Vec::new();
         for s in &self.push.steps {
             let r = s.result;
-            if self.passes_knife(r, r) || self.width(r) >= opening {
+            if self.passes_knife(r, r) || self.swept(r, r) >= opening {
                 continue;
             }
             // Each side: how far from r a start may be (t) before the bound or a knife
@@ -371,8 +481,7 @@ impl<'p> GraspModel<'p> {
                 // unstable equilibrium), or the closure leaves too little push.
                 let why_not = |t: f64| -> Option<RangeEnd> {
                     let psi = r + dir * t;
-                    let (lo, hi) = if dir > 0.0 { (r, psi) } else { (psi, r) };
-                    let w = self.max_width(lo, hi);
+                    let w = self.swept(psi, r);
                     if w >= opening {
                         return Some(RangeEnd::Opening);
                     }

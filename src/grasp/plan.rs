@@ -8,12 +8,25 @@
 //! orientations`), so the worst covered start is one of the push step's ends, the start
 //! margin inside. A later step is met by each class of initial orientations at one normal,
 //! found by replaying the plan on the push-grasp function.
+//!
+//! # Over the plan's tolerance set
+//!
+//! The limits hold for every part and jaw within the tolerances the plan states: the
+//! verdicts are those of [`GraspModel::over`] (pushes and widths bounded over the part
+//! tolerances and the jaw's angle tolerance `ε`), the first step's worst starts are moved
+//! out by the breakpoints' movement `β` (the part as made has its own breakpoints, up to
+//! `β` from the drawing's), and a later step's entering normal is taken at both ends of
+//! its interval, `2ε + β` either side (the step before and this one each up to `ε` off, as
+//! the plan's margins allow). An end that a jaw that far off may start in another step
+//! gives the step a limit of `0`.
 
 use std::f64::consts::PI;
 
 use super::closure::critical_convergence;
 use super::model::{GraspModel, Verdict};
+use crate::action::kind::PlanKind;
 use crate::action::push_grasp::push_grasp_function;
+use crate::action::robust::PartTolerances;
 use crate::angle;
 use crate::geometry::polygon::Part;
 use crate::mechanics::error::MechanicsError;
@@ -64,7 +77,14 @@ pub fn plan_closure_limits(
             value: f64::NAN,
         });
     }
-    let model = GraspModel::new(part, 0.5 * PI, tol)?;
+    let tols = plan.part_tolerances.unwrap_or(PartTolerances {
+        cm: 0.0,
+        vertex: 0.0,
+    });
+    let eps = plan.angle_tolerance;
+    let model = GraspModel::over(part, 0.5 * PI, &tols, eps, tol)?;
+    let beta = PlanKind::Push.angle_allowance(part, &tols);
+    let widening = 2.0 * eps + PlanKind::PushGrasp.angle_allowance(part, &tols);
     let g = push_grasp_function(part, tol);
     let mut steps: Vec<StepLimit> = (0..plan.steps.len())
         .map(|index| StepLimit {
@@ -73,10 +93,16 @@ pub fn plan_closure_limits(
             worst: None,
         })
         .collect();
-    let mut worsen = |k: usize, psi: f64| {
+    let mut worsen = |k: usize, psi: f64, result: Option<f64>| {
         let v = model.verdict_psi(psi, opening, 0.0);
-        if steps[k].worst.is_none() || v.critical_closure < steps[k].critical_closure {
-            steps[k].critical_closure = v.critical_closure;
+        let elsewhere = match (result, v.psi_final) {
+            (Some(r), Some(f)) => angle::diff(r, f).abs() > tol.angle,
+            (Some(_), None) => true,
+            (None, _) => false,
+        };
+        let critical = if elsewhere { 0.0 } else { v.critical_closure };
+        if steps[k].worst.is_none() || critical < steps[k].critical_closure {
+            steps[k].critical_closure = critical;
             steps[k].worst = Some(v);
         }
     };
@@ -90,10 +116,13 @@ pub fn plan_closure_limits(
     }
     let m = plan.start_margin;
     for s in &model.push_function().steps {
-        for end in [s.from + m, s.to - m] {
-            if end > s.from && end < s.to {
-                worsen(0, end);
-            }
+        // A step the part as made may cover starts of (its own is up to β wider at each
+        // end); an end outside the nominal step may meet its breakpoint: limit 0.
+        if s.to - s.from + 2.0 * beta <= 2.0 * m {
+            continue;
+        }
+        for end in [s.from + m - beta, s.to - m + beta] {
+            worsen(0, end, Some(s.result));
         }
     }
     // Later steps: one class per push-grasp step, replayed.
@@ -103,7 +132,10 @@ pub fn plan_closure_limits(
         for (k, step) in plan.steps.iter().enumerate() {
             let psi = angle::normalize(step.angle + PI - theta);
             if k > 0 {
-                worsen(k, psi);
+                let at = model.verdict_psi(psi, opening, 0.0).psi_final;
+                for side in [-widening, widening] {
+                    worsen(k, psi + side, at);
+                }
             }
             let Some(r) = g.eval(psi, tol.angle) else {
                 break;

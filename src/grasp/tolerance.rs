@@ -1,7 +1,9 @@
 //! A grasp's verdicts made to hold for a jaw set up to an angle off and for a part as made:
-//! the guaranteed ranges eroded by the angle tolerance plus the breakpoints' movement
-//! ([`erosion`]), a verdict inside the nominal ranges but not the eroded ones downgraded to
-//! [`Doubt::Tolerance`], and a required range widened by the erosion at both ends.
+//! the model's pushes and widths are bounds over the part tolerances
+//! ([`GraspModel::over`]), the guaranteed ranges are eroded by the angle tolerance plus the
+//! breakpoints' movement ([`erosion`]), a verdict is the worst of the starts the jaw's
+//! angle interval gives (a start outside the eroded ranges downgraded to
+//! [`Doubt::Tolerance`]), and a required range is widened by the erosion at both ends.
 //!
 //! This is what `pushplan grasp` reports; [`TolerantGrasp`] gathers it so that every caller
 //! applies the tolerances the same way.
@@ -9,6 +11,8 @@
 use crate::action::kind::PlanKind;
 use crate::action::robust::PartTolerances;
 use crate::geometry::polygon::Part;
+use crate::mechanics::error::MechanicsError;
+use crate::tol::Tolerances;
 
 use super::{contains, eroded, Doubt, GraspModel, GuaranteedRange, Requirement, Verdict};
 
@@ -40,21 +44,34 @@ pub fn erosion(part: &Part, angle_tolerance: f64, tols: &PartTolerances) -> f64 
 /// A grasp model with its tolerances: the ranges, verdicts and requirements of
 /// [`GraspModel`] that hold for a jaw up to the angle tolerance off and a part as made.
 #[derive(Debug, Clone)]
-pub struct TolerantGrasp<'m, 'p> {
-    /// The nominal model.
-    pub model: &'m GraspModel<'p>,
+pub struct TolerantGrasp<'p> {
+    /// The model over the tolerance set ([`GraspModel::over`]).
+    pub model: GraspModel<'p>,
+    /// The jaw's angle tolerance (radians).
+    pub angle_tolerance: f64,
     /// How far each range end moves in ([`erosion`]), radians.
     pub erosion: f64,
 }
 
-impl<'m, 'p> TolerantGrasp<'m, 'p> {
-    /// The model `model` of a part, eroded for a jaw up to `angle_tolerance` (radians) off
-    /// and a part within `tols`.
-    pub fn new(model: &'m GraspModel<'p>, angle_tolerance: f64, tols: &PartTolerances) -> Self {
-        Self {
-            model,
-            erosion: erosion(model.part(), angle_tolerance, tols),
-        }
+impl<'p> TolerantGrasp<'p> {
+    /// The grasp of `part` by a jaw moving at `slant` (radians) to its face, set up to
+    /// `angle_tolerance` (radians) off, the part within `tols` of its drawing.
+    ///
+    /// # Errors
+    ///
+    /// As [`GraspModel::new`].
+    pub fn new(
+        part: &'p Part,
+        slant: f64,
+        angle_tolerance: f64,
+        tols: &PartTolerances,
+        tol: &Tolerances,
+    ) -> Result<Self, MechanicsError> {
+        Ok(Self {
+            model: GraspModel::over(part, slant, tols, angle_tolerance, tol)?,
+            angle_tolerance,
+            erosion: erosion(part, angle_tolerance, tols),
+        })
     }
 
     /// The guaranteed ranges for `opening` and closure ratio `kappa`, each eroded by
@@ -63,8 +80,11 @@ impl<'m, 'p> TolerantGrasp<'m, 'p> {
         eroded(&self.model.ranges(opening, kappa), self.erosion)
     }
 
-    /// The verdict for the world orientation `theta` (radians): the nominal one, but not
-    /// guaranteed ([`Doubt::Tolerance`]) when `theta` lies outside the eroded `ranges`.
+    /// The verdict for the world orientation `theta` (radians): the model's at `theta`,
+    /// with the push, swept width and closures the worst of the starts a jaw up to the
+    /// angle tolerance off gives (`theta ± ε`, those that end on the same stable normal),
+    /// not guaranteed ([`Doubt::Tolerance`]) when `theta` lies outside the eroded `ranges`
+    /// or a jaw that far off may start it in another step.
     pub fn verdict(
         &self,
         theta: f64,
@@ -73,6 +93,37 @@ impl<'m, 'p> TolerantGrasp<'m, 'p> {
         ranges: &[GuaranteedRange],
     ) -> Verdict {
         let mut v = self.model.verdict(theta, opening, kappa);
+        let eps = self.angle_tolerance;
+        if eps > 0.0 && v.psi_final.is_some() {
+            for side in [-eps, eps] {
+                let w = self.model.verdict(theta + side, opening, kappa);
+                let same = w
+                    .theta_final
+                    .zip(v.theta_final)
+                    .is_some_and(|(a, b)| crate::angle::diff(a, b).abs() <= 1e-9);
+                if !same {
+                    v.guaranteed = false;
+                    v.guaranteed_distance = f64::INFINITY;
+                    v.critical_closure = 0.0;
+                    v.critical_convergence = None;
+                    v.doubt.get_or_insert(Doubt::Tolerance);
+                    continue;
+                }
+                if w.guaranteed_distance > v.guaranteed_distance {
+                    v.guaranteed_distance = w.guaranteed_distance;
+                }
+                v.swept_width = v.swept_width.max(w.swept_width);
+                v.available_push = v.available_push.min(w.available_push);
+                if w.critical_closure < v.critical_closure {
+                    v.critical_closure = w.critical_closure;
+                    v.critical_convergence = w.critical_convergence;
+                }
+                if !w.guaranteed {
+                    v.guaranteed = false;
+                    v.doubt = v.doubt.or(w.doubt).or(Some(Doubt::Tolerance));
+                }
+            }
+        }
         if v.guaranteed && !contains(ranges, v.theta) {
             v.guaranteed = false;
             v.doubt = Some(Doubt::Tolerance);
@@ -116,13 +167,20 @@ mod tests {
         let tol = Tolerances::default();
         let m = GraspModel::new(&p, FRAC_PI_2, &tol).unwrap();
         let nominal = m.ranges(80.0, 1.0);
-        let g = TolerantGrasp::new(&m, 0.01, &EXACT);
+        // The model over a jaw 0.01 rad off, before the erosion.
+        let over = GraspModel::over(&p, FRAC_PI_2, &EXACT, 0.01, &tol).unwrap();
+        let before = over.ranges(80.0, 1.0);
+        let g = TolerantGrasp::new(&p, FRAC_PI_2, 0.01, &EXACT, &tol).unwrap();
         let ranges = g.ranges(80.0, 1.0);
-        assert_eq!(ranges.len(), nominal.len());
-        for (r, n) in ranges.iter().zip(&nominal) {
+        assert_eq!(ranges.len(), before.len());
+        for (r, n) in ranges.iter().zip(&before) {
             approx::assert_relative_eq!(r.measure(), n.measure() - 0.02, epsilon = 1e-12);
         }
-        let none = TolerantGrasp::new(&m, 0.0, &EXACT);
+        // A jaw off pushes farther (its face is slanted to its motion): no range grows.
+        for (b, n) in before.iter().zip(&nominal) {
+            assert!(b.measure() <= n.measure() + 1e-12);
+        }
+        let none = TolerantGrasp::new(&p, FRAC_PI_2, 0.0, &EXACT, &tol).unwrap();
         assert_eq!(none.ranges(80.0, 1.0), nominal);
     }
 
@@ -136,7 +194,7 @@ mod tests {
         // Just inside the nominal range, within the erosion of its end.
         let theta = r.from + 0.005;
         assert!(m.verdict(theta, 80.0, 1.0).guaranteed);
-        let g = TolerantGrasp::new(&m, 0.01, &EXACT);
+        let g = TolerantGrasp::new(&p, FRAC_PI_2, 0.01, &EXACT, &tol).unwrap();
         let ranges = g.ranges(80.0, 1.0);
         let v = g.verdict(theta, 80.0, 1.0, &ranges);
         assert!(!v.guaranteed);
@@ -150,11 +208,11 @@ mod tests {
     fn a_required_range_is_widened_by_the_erosion() {
         let p = rect();
         let tol = Tolerances::default();
-        let m = GraspModel::new(&p, FRAC_PI_2, &tol).unwrap();
-        let g = TolerantGrasp::new(&m, 0.01, &EXACT);
+        let g = TolerantGrasp::new(&p, FRAC_PI_2, 0.01, &EXACT, &tol).unwrap();
         let (from, to) = (0.2, 0.6);
         let req = g.requirement(from, to - from, 80.0, 1.0);
-        let wide = m.requirement(from - 0.01, to + 0.01, 80.0, 1.0);
+        let over = GraspModel::over(&p, FRAC_PI_2, &EXACT, 0.01, &tol).unwrap();
+        let wide = over.requirement(from - 0.01, to + 0.01, 80.0, 1.0);
         assert_eq!(req, wide);
     }
 }

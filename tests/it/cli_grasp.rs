@@ -47,8 +47,11 @@ fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
     let gamma = j["critical_convergence_deg"].as_f64().unwrap();
     assert!(gamma > 30.0 && gamma <= 90.0, "{gamma}");
     assert_eq!(j["range"]["guaranteed"], true);
-    // With the default jaw angle and part tolerances every range shrinks at both ends, by
-    // the same amount, and ±3° then needs a slower closure than γ = 30°.
+    // With the default jaw angle and part tolerances every range shrinks at both ends: by
+    // the angle tolerance plus the breakpoints' movement (the erosion) where an unstable
+    // equilibrium or a knife edge ends it, by more where the closure does (the pushes and
+    // widths are bounds over the part tolerances); ±3° then needs a slower closure than
+    // γ = 30°.
     let (d, code) = json(&[
         "grasp",
         &hinge,
@@ -65,15 +68,13 @@ fn the_hinge_plate_has_a_range_and_a_critical_convergence_angle() {
     let robust = d["guaranteed_ranges_deg"].as_array().unwrap();
     assert_eq!(robust.len(), ranges.len());
     let pair = |r: &serde_json::Value| (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
-    let (a0, b0) = pair(&ranges[0]);
-    let (a1, b1) = pair(&robust[0]);
-    let shrink = a1 - a0;
-    assert!(shrink > 0.5 && shrink < 0.6, "{shrink}");
-    for (r, e) in robust.iter().zip(ranges) {
+    let ends = d["ranges"].as_array().unwrap();
+    for ((r, e), info) in robust.iter().zip(ranges).zip(ends) {
         let ((a1, b1), (a0, b0)) = (pair(r), pair(e));
-        assert!((a1 - a0 - shrink).abs() < 1e-9 && (b0 - b1 - shrink).abs() < 1e-9);
+        for (shrink, end) in [(a1 - a0, &info["from_end"]), (b0 - b1, &info["to_end"])] {
+            assert!(shrink > 0.5 && shrink < 1.0, "{shrink} at {end}");
+        }
     }
-    assert!((b0 - b1 - shrink).abs() < 1e-9);
     assert_eq!(d["range"]["guaranteed"], false);
     let slower = d["range"]["critical_convergence_deg"].as_f64().unwrap();
     assert!(slower < 30.0 && slower < gamma, "{slower} vs {gamma}");

@@ -32,6 +32,7 @@ mod fences_tolerance;
 mod fuzz_bodies;
 mod grasp_props;
 mod grasp_sim;
+mod grasp_tolerance;
 mod knife_edges;
 mod leaves;
 mod locus_closed_forms;

@@ -35,7 +35,12 @@ const ANGLE_DEG: f64 = 0.5;
 /// The part moved to point `k` of its tolerance set: the CM on its circle in direction
 /// `k·45°`, the vertices on theirs (pattern `k mod 4`: in place, outward from the CM,
 /// inward, or each turned `137.5°` further than the one before).
-fn moved(part: &Part, tols: &PartTolerances, k: usize, tol: &Tolerances) -> Option<Part> {
+pub(crate) fn moved(
+    part: &Part,
+    tols: &PartTolerances,
+    k: usize,
+    tol: &Tolerances,
+) -> Option<Part> {
     let cm = part.center_of_mass();
     let dir = |t: f64| Vec2::new(t.cos(), t.sin());
     let c = cm + tols.cm * dir(k as f64 * PI / 4.0);
@@ -59,7 +64,7 @@ fn moved(part: &Part, tols: &PartTolerances, k: usize, tol: &Tolerances) -> Opti
 
 /// Angle error of action `i` in pattern `k`: `±ε` (all up, all down, alternating either
 /// way).
-fn action_error(k: usize, i: usize, eps: f64) -> f64 {
+pub(crate) fn action_error(k: usize, i: usize, eps: f64) -> f64 {
     let up = match k % 4 {
         0 => true,
         1 => false,
@@ -76,7 +81,7 @@ fn action_error(k: usize, i: usize, eps: f64) -> f64 {
 /// Supports of the moved part: diametral dipods on its circumscribed disk (the supports
 /// the COR-locus bound is for: any pressure within the disk of radius `a` about the CM;
 /// the slowest to turn), corner tripods inside its polygon, and a few random ones.
-fn supports(p: &Part, tol: &Tolerances, seed: u64) -> Vec<Support> {
+pub(crate) fn supports(p: &Part, tol: &Tolerances, seed: u64) -> Vec<Support> {
     let polygon = p.vertices_about_cm();
     let mut out: Vec<Support> = (0..8)
         .map(|j| diametral_dipod(p.radius(), j as f64 * PI / 8.0))
@@ -95,7 +100,7 @@ fn supports(p: &Part, tol: &Tolerances, seed: u64) -> Vec<Support> {
 
 /// The part-frame normals facing the first action to start from: each step's middle and
 /// its ends `margin` inside the moved part's own breakpoints.
-fn starts(verts: &[(f64, f64)], c: (f64, f64), kind: PlanKind, margin: f64) -> Vec<f64> {
+pub(crate) fn starts(verts: &[(f64, f64)], c: (f64, f64), kind: PlanKind, margin: f64) -> Vec<f64> {
     let f = match kind {
         PlanKind::Squeeze => common::squeeze_function(verts),
         _ => common::push_function(verts, c),

@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use pushplan::grasp::tolerance::TolerantGrasp;
-use pushplan::grasp::{Closure, GraspModel, GuaranteedRange, Requirement, Verdict};
+use pushplan::grasp::{Closure, GuaranteedRange, Requirement, Verdict};
 use pushplan::report::grasp::{GraspReport, GraspRequest, VerdictReport};
 use pushplan::Tolerances;
 
@@ -132,10 +132,11 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
         .map_err(|e| anyhow::anyhow!("{}", crate::output::mechanics_message(&e)))?;
     let kappa = closure.kappa();
     let slant = args.slant.to_radians();
-    let model = GraspModel::new(&part, slant, &tol)
-        .map_err(|e| anyhow::anyhow!("--slant: {}", crate::output::mechanics_message(&e)))?;
     let tols = args.tolerances.part_tolerances(&part)?;
-    let grasp = TolerantGrasp::new(&model, args.tolerances.angle_tol.to_radians(), &tols);
+    let angle_tol = args.tolerances.angle_tol.to_radians();
+    let grasp = TolerantGrasp::new(&part, slant, angle_tol, &tols, &tol)
+        .map_err(|e| anyhow::anyhow!("--slant: {}", crate::output::mechanics_message(&e)))?;
+    let model = &grasp.model;
     let ranges = grasp.ranges(args.opening, kappa);
     let verdict = args
         .orientation
@@ -145,7 +146,7 @@ pub fn run(args: &GraspArgs) -> anyhow::Result<ExitCode> {
         .map(|(a, b)| grasp.requirement(a.to_radians(), (b - a).to_radians(), args.opening, kappa));
     if let Some(svg) = &args.out.svg {
         let text = pushplan::render::grasp::grasp_svg(
-            &model,
+            model,
             args.opening,
             kappa,
             &ranges,
