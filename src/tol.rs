@@ -364,7 +364,3 @@ pub(crate) const DESIGN_FIELD_FLOOR: f64 = 1e-9;
 /// Radians within which a design file's stated push angle matches its fence's rail and
 /// angle.
 pub(crate) const DESIGN_PUSH_ANGLE_MATCH: f64 = 1e-8;
-
-/// How many face angles across `[β − ε, β + ε]` a fence's guaranteed travel is maximised
-/// over (`fences::fence_advance`): the ends, the middle and the quarter points.
-pub const FENCE_ANGLE_SAMPLES: usize = 5;

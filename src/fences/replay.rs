@@ -112,7 +112,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                 // The start margin is against the fence as set: the contact orientation of
                 // a start that far from the fence's breakpoints, at every angle it may have.
                 for psi in [s.from + sm, s.to - sm] {
-                    match fence_advance(part, psi, fence.side, beta, eps, tol) {
+                    match fence_advance(part, psi, fence.side, (beta, eps), &pt, tol) {
                         Ok(d) => distance = distance.max(d),
                         Err(e) => problems.push(format!("fence 1: distance at {psi}: {e}")),
                     }
@@ -161,7 +161,7 @@ pub fn replay(part: &Part, design: &FenceDesign, tol: &Tolerances) -> FenceRepla
                 // on: the window's ends widened by `eps` (still inside the capture interval:
                 // the margin exceeds it), each end's walk covering every start inside.
                 for psi in [psi_lo - eps, psi_hi + eps] {
-                    match fence_advance(part, psi, fence.side, beta, eps, tol) {
+                    match fence_advance(part, psi, fence.side, (beta, eps), &pt, tol) {
                         Ok(d) => distance = distance.max(d),
                         Err(e) => problems.push(format!("fence {}: distance: {e}", i + 1)),
                     }

@@ -499,7 +499,14 @@ impl<'a> Ctx<'a> {
         let eps = self.p.angle_tolerance;
         let mut worst: f64 = 0.0;
         let mut bound = |psi: f64| -> Result<(), MechanicsError> {
-            worst = worst.max(fence_advance(self.part, psi, side, beta, eps, &self.tol)?);
+            worst = worst.max(fence_advance(
+                self.part,
+                psi,
+                side,
+                (beta, eps),
+                &self.p.part_tolerances,
+                &self.tol,
+            )?);
             Ok(())
         };
         match windows {

@@ -208,3 +208,115 @@ fn a_fence_set_beyond_the_margin_fails_the_replay() {
         "failed at {e}°, margin {m}°"
     );
 }
+
+/// Every fence's stated distance bounds the simulated belt travel of parts moved to the
+/// boundary of the design's tolerance set (`tolerance_set::moved`: the CM on its circle in
+/// eight directions, the vertices on theirs), every fence set at either end of its angle
+/// interval (all up, all down, alternating), the part leaving each fence with no exit turn
+/// or the whole one: fence 1 from the ends of the moved part's own steps, the start margin
+/// inside, and from their middles (at most 24 of them, evenly);
+/// each later fence from where the one before left it (the moved part's own push function,
+/// the test's own, decides where it rests). The quasi-static simulator pushes the moved part
+/// with the fence's face at its angle; its travel along the fence's motion may not exceed
+/// the fence's `guaranteed_distance`.
+#[test]
+fn simulated_travel_of_moved_parts_stays_within_every_fence_distance() {
+    use pushplan::action::robust::PartTolerances;
+    use pushplan::mechanics::simulate::{simulate_part, SimOptions, STEP_TOLERANCE};
+    use pushplan::plan::PlanKind;
+
+    let tol = Tolerances::default();
+    let mut all = designs();
+    // A design with a vertex tolerance too.
+    let r = load("rectangle.ron");
+    let loose = DesignOptions {
+        sim_passes: 40,
+        part_tolerances: Some(PartTolerances {
+            cm: 0.02 * r.radius(),
+            vertex: 0.002 * r.radius(),
+        }),
+        ..DesignOptions::default()
+    };
+    let d = design(&r, &Belt::new(12.0 * diameter(&r)), &loose).unwrap();
+    assert!(d.vertex_tolerance > 0.0);
+    all.push((r, d));
+    let sim = SimOptions::default();
+    let (mut checked, mut worst, mut at) = (0usize, 0.0f64, String::new());
+    for (p, d) in &all {
+        let tols = PartTolerances {
+            cm: d.cm_tolerance,
+            vertex: d.vertex_tolerance,
+        };
+        let eps = d.angle_tolerance_deg.to_radians();
+        let sm = d.start_margin_deg.to_radians();
+        for k in 0..8 {
+            let q = crate::tolerance_set::moved(p, &tols, k, &tol).expect("moved part");
+            let verts: Vec<(f64, f64)> = q.vertices().iter().map(|v| (v.x, v.y)).collect();
+            let c = q.center_of_mass();
+            let f = crate::common::push_function(&verts, (c.x, c.y)).expect("push function");
+            let sups: Vec<_> = crate::tolerance_set::supports(&q, &tol, 40 + k as u64)
+                .into_iter()
+                .step_by(2)
+                .collect();
+            let all_starts = crate::tolerance_set::starts(&verts, (c.x, c.y), PlanKind::Push, sm);
+            let stride = all_starts.len().div_ceil(24).max(1);
+            let starts: Vec<f64> = all_starts.into_iter().step_by(stride).collect();
+            let n = d.fences.len();
+            for pattern in 0..4 {
+                let errs: Vec<f64> = (0..n)
+                    .map(|i| crate::tolerance_set::action_error(pattern, i, eps))
+                    .collect();
+                for turns in [vec![0.0; n], vec![1.0; n]] {
+                    for &psi0 in &starts {
+                        for sup in &sups {
+                            let mut psi = psi0;
+                            for (i, fence) in d.fences.iter().enumerate() {
+                                let beta = fence.angle_deg.to_radians() + errs[i];
+                                let alpha = fence.side.alpha(beta);
+                                let s = simulate_part(q.hull(), sup, psi, alpha, &sim, &tol)
+                                    .expect("the simulation runs");
+                                let stated = fence.guaranteed_distance;
+                                let ratio = s.advance
+                                    / (stated * (1.0 + STEP_TOLERANCE) + 1e-9 * p.radius());
+                                if ratio > worst {
+                                    worst = ratio;
+                                    at = format!(
+                                        "{} moved {k}, fence {} ({:+.3}°), from ψ {:.4}°: \
+                                         travel {} against {stated}",
+                                        d.part,
+                                        i + 1,
+                                        errs[i].to_degrees(),
+                                        psi.to_degrees(),
+                                        s.advance
+                                    );
+                                }
+                                checked += 1;
+                                // Where the part rests, and where it meets the next fence.
+                                let Some(r) = f.eval(psi, tol.angle) else {
+                                    break;
+                                };
+                                let Some(next) = d.fences.get(i + 1) else {
+                                    break;
+                                };
+                                let phi = fence.side.push_angle(beta);
+                                let sense = fence.side.exit_sense();
+                                let gamma = fence
+                                    .tail
+                                    .as_ref()
+                                    .map_or(beta, |t| t.end_angle_deg.to_radians() + errs[i]);
+                                let theta = phi + PI - r
+                                    + sense * (beta - gamma)
+                                    + sense * turns[i] * gamma;
+                                let nb = next.angle_deg.to_radians() + errs[i + 1];
+                                psi = angle::normalize(next.side.push_angle(nb) + PI - theta);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{checked} simulated fence pushes; worst travel/stated {worst:.4} ({at})");
+    assert!(checked > 1000, "only {checked} simulated pushes");
+    assert!(worst <= 1.0, "{at}");
+}
