@@ -130,19 +130,18 @@ pub enum FileId {
     Path(std::path::PathBuf),
 }
 
-/// The builder of the temporary file an output is written to before it is renamed into
-/// place: `.pushplan*.tmp`, with the permissions [`std::fs::File::create`] would give the
-/// file (read-write for everyone, less the umask), not a temporary file's owner-only ones,
-/// so that every output of a run (plans, designs, reports) gets the same mode.
-pub fn output_temporary() -> tempfile::Builder<'static, 'static> {
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".pushplan").suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    builder
+/// The temporary file an output is written to in `dir` before it is renamed into place:
+/// `.pushplan.PID@HOST.XXXXXX.tmp`, locked while it lives, so that a later batch can tell
+/// a dead writer's file from a live one's ([`crate::temporary`]), with the permissions
+/// [`std::fs::File::create`] would give the file (read-write for everyone, less the
+/// umask), not a temporary file's owner-only ones, so that every output of a run (plans,
+/// designs, reports) gets the same mode.
+///
+/// # Errors
+///
+/// The error of [`crate::temporary::create_in`].
+pub fn output_temporary_in(dir: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    crate::temporary::create_in(dir, crate::temporary::Temporary::Output)
 }
 
 /// Writes `bytes` to `path` atomically: to a temporary file in the same folder, synced,
@@ -179,9 +178,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = output_temporary()
-        .tempfile_in(dir)
-        .map_err(without_temporary_path)?;
+    let mut tmp = output_temporary_in(dir).map_err(without_temporary_path)?;
     // Through the `File`: `NamedTempFile`'s own `Write` names the temporary file in errors.
     tmp.as_file_mut().write_all(bytes)?;
     tmp.as_file().sync_all()?;

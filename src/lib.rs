@@ -20,6 +20,7 @@
 //! | the action model: what a plan kind's actions do and cost, the list of kinds | [`action`] |
 //! | plan and strategy-file types | [`plan`] |
 //! | strategy files on disk: rounding, RON text, read, atomic write | [`strategy`], [`fsutil`] |
+//! | temporary files a later run tells live from dead (writer's name, lock), and their removal | [`temporary`] |
 //! | push and squeeze planners: graph search, Goldberg's interval algorithm | [`planners`] |
 //! | exact replay of a plan over every initial orientation | [`verify`] |
 //! | fence alignment: contacts, stable edge, guaranteed advance; quasi-static simulator | [`mechanics::align`], [`mechanics::simulate`] |
@@ -92,6 +93,7 @@ pub mod planners;
 pub mod render;
 pub mod report;
 pub mod strategy;
+pub mod temporary;
 #[cfg(test)]
 mod testing;
 pub mod tol;

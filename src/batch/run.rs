@@ -1,7 +1,8 @@
 //! The run of a batch: every part of a shard planned in parallel, streamed to the report.
 
 use std::collections::HashMap;
-use std::io::{BufRead, Write};
+use std::fs::File;
+use std::io::{BufRead, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -24,6 +25,7 @@ use crate::job::envelope::{check_part_name, file_name};
 use crate::job::plans::PlanJob;
 use crate::job::run::{plan_job, Job};
 use crate::job::sync::{sync_file, SyncMode, Wanted};
+use crate::temporary::{create_in, remove_dead_in, Cleanup, Temporary};
 
 /// Progress of [`run_batch`], once per part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,6 +45,9 @@ pub struct BatchOutcome {
     pub report_path: Option<PathBuf>,
     /// The failed parts' records (for messages), in the order they finished.
     pub failures: Vec<PartRecord>,
+    /// The temporary files that dead runs had left in the output folder, removed before
+    /// this run started ([`remove_dead_in`]).
+    pub leftovers: Cleanup,
 }
 
 /// The name clashes of a walk ([`CatalogScan::clashes`](crate::batch::walk::CatalogScan)),
@@ -298,21 +303,19 @@ pub fn run_batch(
             message: "not a folder".into(),
         });
     }
+    // What killed runs left (their records, their half-written outputs), and only that:
+    // not the files of runs that still live (other shards sharing the folder).
+    let leftovers = remove_dead_in(&opts.out_dir).map_err(|e| out_err(&opts.out_dir, e))?;
     let header = opts.header();
     let fingerprint = opts.fingerprint();
     let fences_header = opts.fences_header();
-    // Records stream to a temporary file in the output folder (removed if the run stops).
-    let records = tempfile::Builder::new()
-        .prefix(".pushplan-records")
-        .tempfile_in(&opts.out_dir)
-        .map_err(|e| out_err(&opts.out_dir, e))?;
+    // Records stream to a temporary file in the output folder, locked while this run lives
+    // (removed when it ends; removed by a later run if this one is killed). Written and
+    // read back through this one open file: the run does not need its name again.
+    let records =
+        create_in(&opts.out_dir, Temporary::Records).map_err(|e| out_err(&opts.out_dir, e))?;
     let sink = Mutex::new((
-        std::io::BufWriter::new(
-            records
-                .as_file()
-                .try_clone()
-                .map_err(|e| out_err(&opts.out_dir, e))?,
-        ),
+        std::io::BufWriter::new(records.as_file()),
         BatchSummary::default(),
         Vec::<PartRecord>::new(),
         None::<std::io::Error>,
@@ -387,21 +390,22 @@ pub fn run_batch(
             unreadable,
             parts: Vec::new(),
         };
-        write_report(&path, &head, records.path()).map_err(|e| out_err(&path, e))?;
+        write_report(&path, &head, records.as_file()).map_err(|e| out_err(&path, e))?;
         report_path = Some(path);
     }
     Ok(BatchOutcome {
         summary,
         report_path,
         failures,
+        leftovers,
     })
 }
 
-/// Writes `head` with its `parts` taken from the JSON lines of `records`, streamed, to
-/// `path` atomically.
-fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Result<()> {
+/// Writes `head` with its `parts` taken from the JSON lines of the file `records` (read
+/// from its start), streamed, to `path` atomically.
+fn write_report(path: &Path, head: &BatchReport, mut records: &File) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    let mut tmp = crate::fsutil::output_temporary().tempfile_in(dir)?;
+    let mut tmp = crate::fsutil::output_temporary_in(dir)?;
     {
         let mut w = std::io::BufWriter::new(tmp.as_file_mut());
         let text = serde_json::to_string_pretty(head).map_err(std::io::Error::from)?;
@@ -411,7 +415,8 @@ fn write_report(path: &Path, head: &BatchReport, records: &Path) -> std::io::Res
             .ok_or_else(|| std::io::Error::other("report layout"))?;
         w.write_all(&text.as_bytes()[..cut])?;
         w.write_all(b"\"parts\": [")?;
-        let r = std::io::BufReader::new(std::fs::File::open(records)?);
+        records.rewind()?;
+        let r = std::io::BufReader::new(records);
         let mut first = true;
         for line in r.lines() {
             let line = line?;

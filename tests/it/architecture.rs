@@ -374,6 +374,7 @@ const LAYERS: &[(&str, usize)] = &[
     ("angle", 0),
     ("hash", 0),
     ("fsutil", 0),
+    ("temporary", 0),
     ("geometry", 1),
     ("io", 2),
     ("mechanics", 3),

@@ -13,6 +13,7 @@ mod align_sim;
 mod architecture;
 mod batch_cli;
 mod batch_fences;
+mod batch_hygiene;
 mod branches;
 mod cli_align;
 mod cli_fences;

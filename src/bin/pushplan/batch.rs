@@ -206,6 +206,20 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     if let Some(b) = bar.get() {
         b.finish_and_clear();
     }
+    let leftovers = &outcome.leftovers;
+    if !leftovers.removed.is_empty() {
+        warn_line(format_args!(
+            "note: removed {} temporary file(s) left in {} by runs that died",
+            leftovers.removed.len(),
+            opts.out_dir.display()
+        ));
+    }
+    for (path, e) in &leftovers.failed {
+        warn_line(format_args!(
+            "warning: {}: left by a run that died, but cannot be removed: {e}",
+            path.display()
+        ));
+    }
     for r in &outcome.failures {
         for m in crate::report::failure_messages(r) {
             warn_line(format_args!("error: {m}"));
