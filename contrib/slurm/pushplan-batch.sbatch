@@ -22,5 +22,5 @@ fi
 catalog=$1
 out=$2
 shift 2
-exec "${PUSHPLAN:-pushplan}" batch "$catalog" -o "$out" --json \
+exec "${PUSHPLAN:-pushplan}" batch "$catalog" -o "$out" \
     --jobs "${SLURM_CPUS_PER_TASK:-1}" "$@"

@@ -22,7 +22,7 @@ pub enum ReportError {
         message: String,
     },
     /// No report in the folder.
-    #[error("{path}: no batch report (report.json or report.I-of-N.json; run `pushplan batch` with --json)", path = path.display())]
+    #[error("{path}: no batch report (report.json or report.I-of-N.json; which `pushplan batch` writes)", path = path.display())]
     None {
         /// The folder.
         path: PathBuf,

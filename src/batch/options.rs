@@ -19,7 +19,8 @@ pub struct BatchOptions {
     pub out_dir: PathBuf,
     /// This run's shard.
     pub shard: Shard,
-    /// Whether to write the JSON report.
+    /// Whether to write the JSON report (`pushplan batch` always does, so that the
+    /// shards of a run can be merged).
     pub write_report: bool,
     /// Conveyor fence designs for every part too (`NAME.fences.ron`), on this job's belt;
     /// `None` for none ([`crate::batch::fences`]).

@@ -1,11 +1,11 @@
 //! `pushplan report OUTDIR --json`: the merged batch reports of an output folder
-//! ([`MergedReportJson`]).
+//! ([`MergedReportJson`]); `pushplan batch --json`: one run's outcome ([`BatchRunJson`]).
 
 use std::path::Path;
 
 use serde::Serialize;
 
-use crate::batch::{BatchSummary, MergedReport, PartRecord};
+use crate::batch::{BatchOptions, BatchOutcome, BatchSummary, MergedReport, PartRecord, Shard};
 
 use super::JsonReport;
 
@@ -67,6 +67,56 @@ impl MergedReportJson {
                 })
                 .collect(),
             ok: m.ok(),
+        }
+    }
+}
+
+/// What `pushplan batch --json` prints: the run's own outcome (its report, with every
+/// part's record, is the file `report`). Keys sorted ([`JsonReport::SORTED_KEYS`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct BatchRunJson {
+    /// The output folder.
+    pub dir: String,
+    /// The run's shard.
+    pub shard: Shard,
+    /// The report file written (`report.json`, `report.I-of-N.json` for a shard), when
+    /// one was.
+    pub report: Option<String>,
+    /// The run's summary.
+    pub summary: BatchSummary,
+    /// The failed parts' records.
+    pub failures: Vec<PartRecord>,
+    /// The temporary files that runs which died had left in the folder, removed before the
+    /// run started.
+    pub removed_leftovers: Vec<String>,
+    /// Those that could not be removed, with the error.
+    pub leftovers_not_removed: Vec<(String, String)>,
+    /// Whether every part was planned ([`BatchSummary::ok`]).
+    pub ok: bool,
+}
+
+impl JsonReport for BatchRunJson {
+    const SORTED_KEYS: bool = true;
+}
+
+impl BatchRunJson {
+    /// The report of a run with `opts` that ended with `outcome`.
+    pub fn new(opts: &BatchOptions, outcome: &BatchOutcome) -> Self {
+        let shown = |p: &Path| p.display().to_string();
+        Self {
+            dir: shown(&opts.out_dir),
+            shard: opts.shard,
+            report: outcome.report_path.as_deref().map(shown),
+            summary: outcome.summary.clone(),
+            failures: outcome.failures.clone(),
+            removed_leftovers: outcome.leftovers.removed.iter().map(|p| shown(p)).collect(),
+            leftovers_not_removed: outcome
+                .leftovers
+                .failed
+                .iter()
+                .map(|(p, e)| (shown(p), e.clone()))
+                .collect(),
+            ok: outcome.summary.ok(),
         }
     }
 }

@@ -59,10 +59,7 @@ fn catalog(dir: &Path, n: usize) -> PathBuf {
 fn a_catalog_is_planned_once_and_a_rerun_skips_current_plans() {
     let dir = tempfile::tempdir().unwrap();
     let parts = catalog(dir.path(), 12);
-    let o = batch(
-        dir.path(),
-        &["catalog", "-o", "out", "--json", "--evidence", "4"],
-    );
+    let o = batch(dir.path(), &["catalog", "-o", "out", "--evidence", "4"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let stdout = text(&o.stdout);
     assert!(stdout.contains("12 parts"), "{stdout}");
@@ -93,10 +90,7 @@ fn a_catalog_is_planned_once_and_a_rerun_skips_current_plans() {
     assert!(o.status.success(), "{}", text(&o.stdout));
     assert!(text(&o.stdout).contains("matches the file"));
     // A rerun writes nothing and leaves the bytes alone.
-    let o = batch(
-        dir.path(),
-        &["catalog", "-o", "out", "--json", "--evidence", "4"],
-    );
+    let o = batch(dir.path(), &["catalog", "-o", "out", "--evidence", "4"]);
     assert_eq!(o.status.code(), Some(0));
     let r = report(&dir.path().join("out/report.json"));
     assert_eq!(
@@ -110,10 +104,7 @@ fn a_catalog_is_planned_once_and_a_rerun_skips_current_plans() {
     assert_eq!(outputs(&dir.path().join("out")), first);
     // Remove one file and change the options of nothing: only that one is planned again.
     std::fs::remove_file(dir.path().join("out").join(name)).unwrap();
-    let o = batch(
-        dir.path(),
-        &["catalog", "-o", "out", "--json", "--evidence", "4"],
-    );
+    let o = batch(dir.path(), &["catalog", "-o", "out", "--evidence", "4"]);
     assert_eq!(o.status.code(), Some(0));
     let r = report(&dir.path().join("out/report.json"));
     assert_eq!(
@@ -122,10 +113,7 @@ fn a_catalog_is_planned_once_and_a_rerun_skips_current_plans() {
     );
     assert_eq!(outputs(&dir.path().join("out")), first);
     // Other options: everything is planned again.
-    let o = batch(
-        dir.path(),
-        &["catalog", "-o", "out", "--json", "--evidence", "3"],
-    );
+    let o = batch(dir.path(), &["catalog", "-o", "out", "--evidence", "3"]);
     assert_eq!(o.status.code(), Some(0));
     let r = report(&dir.path().join("out/report.json"));
     assert_eq!(

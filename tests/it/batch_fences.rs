@@ -100,7 +100,6 @@ fn fences_batch(dir: &Path, out: &str, width: &str, extra: &[&str]) -> std::proc
         width,
         "--fence-sim-passes",
         PASSES,
-        "--json",
     ];
     a.extend_from_slice(extra);
     batch(dir, &a)
@@ -273,7 +272,6 @@ fn designs_are_those_of_plan_fences_verify_and_reruns_skip_them() {
             "400",
             "--fence-sim-passes",
             "41",
-            "--json",
         ],
     );
     assert_eq!(o.status.code(), Some(0));
@@ -288,16 +286,7 @@ fn fences_join_the_plan_kinds_without_redoing_their_files() {
     parts_copy(d);
     let o = batch(
         d,
-        &[
-            "parts",
-            "-o",
-            "out",
-            "--kinds",
-            "push",
-            "--evidence",
-            "2",
-            "--json",
-        ],
+        &["parts", "-o", "out", "--kinds", "push", "--evidence", "2"],
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let pushes = report(&d.join("out/report.json")).summary.kinds["push"].written;
@@ -317,7 +306,6 @@ fn fences_join_the_plan_kinds_without_redoing_their_files() {
             PASSES,
             "--evidence",
             "2",
-            "--json",
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
@@ -339,7 +327,6 @@ fn fences_join_the_plan_kinds_without_redoing_their_files() {
             PASSES,
             "--evidence",
             "2",
-            "--json",
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
@@ -354,7 +341,7 @@ fn fences_join_the_plan_kinds_without_redoing_their_files() {
         assert_eq!(p.plans.len(), want.len(), "{p:?}");
     }
     // And without --belt-width there are no fences.
-    let o = batch(d, &["parts", "-o", "none", "--evidence", "2", "--json"]);
+    let o = batch(d, &["parts", "-o", "none", "--evidence", "2"]);
     assert_eq!(o.status.code(), Some(0));
     let r = report(&d.join("none/report.json"));
     assert!(!r.kinds.contains(&"fences".to_string()));

@@ -1,11 +1,13 @@
 //! `pushplan batch` and what it leaves in OUTDIR, through the real binary: the temporary
 //! files of killed runs are removed by the next run, and only those (never a live run's,
-//! never a user's file that looks like one).
+//! never a user's file that looks like one); every run, shard or not, writes its report,
+//! with the mode of the plans; `--json` chooses stdout only.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use pushplan::batch::BatchReport;
 use pushplan::temporary::{create_in, host_name, Temporary};
 
 use crate::cli_support::{root, run, text};
@@ -270,4 +272,121 @@ fn a_rerun_removes_what_killed_runs_left_and_nothing_else() {
     for u in &users {
         assert!(u.is_file(), "{}", u.display());
     }
+}
+
+fn report(path: &Path) -> BatchReport {
+    serde_json::from_slice(&std::fs::read(path).unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// `pushplan batch ARGS` in `dir` under the umask 022 (through `sh`).
+fn batch_umask_022(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg("umask 022 && exec \"$0\" batch \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_pushplan"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The mode bits (`0o777`) of every file in `dir`, by name.
+#[cfg(unix)]
+fn modes(dir: &Path) -> std::collections::BTreeMap<String, u32> {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .map(|e| {
+            let mode = e.metadata().unwrap().permissions().mode() & 0o777;
+            (e.file_name().to_string_lossy().into_owned(), mode)
+        })
+        .collect()
+}
+
+/// Shard runs without `--json` write their reports (`pushplan report` merges them into
+/// what a one-machine run gives), with the plans' mode; `--json` changes stdout only.
+#[cfg(unix)]
+#[test]
+fn shards_without_json_write_reports_that_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    small_catalog(d, "cat", &["square", "l-bracket", "equilateral-triangle"]);
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let o = batch_umask_022(
+            d,
+            &["cat", "-o", "sharded", "--evidence", "2", "--shard", &shard],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        let name = format!("report.{i}-of-2.json");
+        let stdout = text(&o.stdout);
+        assert!(
+            stdout.contains(&format!("report: sharded/{name}")),
+            "{stdout}"
+        );
+        let r = report(&d.join("sharded").join(&name));
+        assert_eq!((r.shard.index, r.shard.count, r.catalog_files), (i, 2, 3));
+    }
+    let o = run(d, &["report", "sharded"]);
+    let stdout = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("2 report(s) of 2 shard(s): 3 parts"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("every part was planned exactly once"),
+        "{stdout}"
+    );
+    // Every output, plans and reports, has the mode a plan has: 0644 under the umask 022.
+    let m = modes(&d.join("sharded"));
+    assert!(m.keys().any(|n| n.ends_with(".push.ron")), "{m:?}");
+    assert_eq!(m.keys().filter(|n| n.starts_with("report.")).count(), 2);
+    for (name, mode) in &m {
+        assert_eq!(*mode, 0o644, "{name}: {mode:o}");
+    }
+    // One machine, without --json: report.json, and the same counts as the shards merged.
+    let o = batch_umask_022(d, &["cat", "-o", "one", "--evidence", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let one = report(&d.join("one/report.json"));
+    assert_eq!(modes(&d.join("one")).values().max(), Some(&0o644));
+    assert_eq!(modes(&d.join("one")).values().min(), Some(&0o644));
+    let o = run(d, &["report", "sharded", "--json"]);
+    let merged: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        merged["summary"]["kinds"],
+        serde_json::to_value(&one.summary.kinds).unwrap()
+    );
+    // --json: the outcome on stdout, the report written as without it.
+    std::fs::remove_file(d.join("sharded/report.0-of-2.json")).unwrap();
+    let o = batch_umask_022(
+        d,
+        &[
+            "cat",
+            "-o",
+            "sharded",
+            "--evidence",
+            "2",
+            "--shard",
+            "0/2",
+            "--json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", text(&o.stdout)));
+    assert_eq!(v["report"], "sharded/report.0-of-2.json");
+    assert_eq!(v["ok"], true);
+    assert_eq!(
+        (v["shard"]["index"].as_u64(), v["shard"]["count"].as_u64()),
+        (Some(0), Some(2))
+    );
+    let r = report(&d.join("sharded/report.0-of-2.json"));
+    assert_eq!(v["summary"]["parts"].as_u64(), Some(r.parts.len() as u64));
+    let written: usize = r.summary.kinds.values().map(|k| k.written).sum();
+    assert_eq!(written, 0, "the rerun found every plan current");
+    let o = run(d, &["report", "sharded"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
 }

@@ -1,6 +1,8 @@
 //! `pushplan batch PATH... -o OUTDIR [--kinds K,...] [--jobs N] [--shard I/N] [--evidence N]
 //! [--chord-tol LEN] [--belt-width W [--fence-min-angle DEG] [--fence-max-angle DEG]
-//! [--entry X0,X1] [--fence-sim-passes N]] [--json]`: plan a catalog ([`pushplan::batch`]).
+//! [--entry X0,X1] [--fence-sim-passes N]] [--json]`: plan a catalog ([`pushplan::batch`])
+//! into OUTDIR, with its report (`report.json`, `report.I-of-N.json` for a shard) whether
+//! or not `--json` asks for the outcome as JSON on stdout.
 //!
 //! Kinds: every plan kind, and `fences` (conveyor fence designs, [`pushplan::batch::fences`])
 //! which needs a belt: `--kinds fences` without `--belt-width` is a usage error. Without
@@ -24,6 +26,7 @@ use pushplan::batch::{run_batch, BatchOptions, BatchOutcome, BatchProgress, Shar
 use pushplan::catalog::CatalogOptions;
 use pushplan::fences::DesignOptions;
 use pushplan::plan::PlanKind;
+use pushplan::report::batch::BatchRunJson;
 
 use crate::output::warn_line;
 
@@ -74,8 +77,9 @@ pub struct BatchArgs {
     pub evidence: usize,
     #[command(flatten)]
     pub dxf: crate::flags::DxfArgs,
-    /// Write the machine-readable report OUTDIR/report.json (report.I-of-N.json for a
-    /// shard) as well; `pushplan report OUTDIR` merges them.
+    /// Print the run's outcome as JSON on stdout instead of the table. The report
+    /// OUTDIR/report.json (report.I-of-N.json for a shard), which `pushplan report OUTDIR`
+    /// merges, is written either way.
     #[arg(long)]
     pub json: bool,
     /// Design conveyor fences for every part too (`OUTDIR/NAME.fences.ron`, as `pushplan
@@ -190,7 +194,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         catalog,
         out_dir: args.out.clone(),
         shard,
-        write_report: args.json,
+        write_report: true,
         fences,
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -226,7 +230,12 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let mut out = crate::output::stdout();
-    print_summary(&mut out, &opts, &outcome).context("writing to stdout")?;
+    if args.json {
+        crate::output::print_json(&mut out, &BatchRunJson::new(&opts, &outcome))
+    } else {
+        print_summary(&mut out, &opts, &outcome)
+    }
+    .context("writing to stdout")?;
     out.flush().context("writing to stdout")?;
     Ok(if outcome.summary.ok() {
         ExitCode::SUCCESS
@@ -258,12 +267,12 @@ fn print_summary(
     crate::report::print_table(out, s)?;
     crate::report::print_fences(out, s)?;
     if let Some(p) = &outcome.report_path {
-        writeln!(out, "report: {}", p.display())?;
-    } else if s.fences.as_ref().is_some_and(|f| f.refused > 0) {
-        writeln!(
-            out,
-            "  (--json writes OUTDIR/report.json with each refused part's reason)"
-        )?;
+        let why = if s.fences.as_ref().is_some_and(|f| f.refused > 0) {
+            " (with each refused part's reason)"
+        } else {
+            ""
+        };
+        writeln!(out, "report: {}{why}", p.display())?;
     }
     Ok(())
 }

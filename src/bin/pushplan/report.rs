@@ -18,7 +18,7 @@ use pushplan::report::batch::MergedReportJson;
 /// that every part was planned exactly once.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
-    /// The output folder of `pushplan batch --json`.
+    /// The output folder of `pushplan batch`.
     pub dir: PathBuf,
     /// Print the merged report as JSON.
     #[arg(long)]
