@@ -26,8 +26,10 @@
 //!    [`MIN_SIM_STEP`]), squeezes with [`simulate_squeeze`](crate::mechanics::squeeze_sim::simulate_squeeze);
 //! 4. a **failure** is a simulated travel above the step's guaranteed distance (beyond the
 //!    simulator's step tolerance [`STEP_TOLERANCE`] and round-off), a final orientation
-//!    that is not one of the plan's modulo its period, or a simulation that does not
-//!    finish. The largest ratio of simulated to guaranteed travel is kept; it must not
+//!    that is not one of the plan's (within [`FINAL_ORIENTATION_TOLERANCE`]: the plan
+//!    lists every orientation of a turn the part rests in, so a part symmetric only to
+//!    within its tolerances must end at its own copy's, not within the slack of another),
+//!    or a simulation that does not finish. The largest ratio of simulated to guaranteed travel is kept; it must not
 //!    exceed 1 (up to the same tolerance).
 //!
 //! # Squeezes: no support is sampled
@@ -273,16 +275,14 @@ fn run_once(
         }
         theta += rotation;
     }
-    // 4. The final orientation.
+    // 4. The final orientation: one the plan lists over a full turn (a part symmetric
+    // only to within its tolerances too: each copy ends at its own).
     let near = plan
         .final_orientations
         .iter()
-        .map(|&t| angle::dist_mod(theta, t, plan.period))
+        .map(|&t| angle::dist_mod(theta, t, 2.0 * PI))
         .fold(f64::INFINITY, f64::min);
-    // A part symmetric only to within its tolerances ends within the difference between
-    // its copies of the orientation claimed modulo the smaller period.
-    let allowed = FINAL_ORIENTATION_TOLERANCE + plan.symmetry_slack.unwrap_or(0.0);
-    if near > allowed && out.failure.is_none() {
+    if near > FINAL_ORIENTATION_TOLERANCE && out.failure.is_none() {
         fail(
             &mut out,
             format!(

@@ -43,7 +43,10 @@ pub struct Plan {
     pub kind: PlanKind,
     /// The actions, in order.
     pub steps: Vec<PlanStep>,
-    /// The final world orientation(s) `θ` in `[0, 2π)`, sorted: one per period in a turn.
+    /// The final world orientation(s) `θ` in `[0, 2π)`, sorted: one per period in a turn,
+    /// each one the part rests in (for a plan modulo a smaller period than its own
+    /// function's, [`Plan::symmetry_slack`], one per copy of that function: they agree
+    /// modulo `period` only to within the slack).
     pub final_orientations: Vec<f64>,
     /// The part-frame outward normal facing the last fence (or jaw) at the end, in
     /// `[0, period)`.

@@ -20,8 +20,8 @@ use crate::planners::branching::plan_branching;
 use crate::planners::goldberg::plan_goldberg_with;
 use crate::planners::{costs::StepCosts, dispatch::plan_with, options::PlanOptions};
 use crate::verify::{
-    recompute_steps, verify_branching, verify_plan, verify_plan_modulo, Recomputed, ToleranceSet,
-    VerifyReport,
+    reached_orientations, recompute_steps, verify_branching, verify_plan, verify_plan_modulo,
+    Recomputed, ToleranceSet, VerifyReport,
 };
 
 /// Which planner produced [`PartPlan::plan`].
@@ -224,10 +224,10 @@ fn plan_near_symmetric(
         step.margin = r.margin;
     }
     state_bounds(&mut pp, &re, part)?;
-    // Where the part itself ends (its copies end within `off` of these).
-    if let (Some(&base), Some(normal)) = (pp.report.final_orientations.first(), re.final_normal) {
-        let k = (std::f64::consts::TAU / period).round() as usize;
-        pp.plan.final_orientations = (0..k).map(|j| base + j as f64 * period).collect();
+    // Where the part itself ends: the replay on its own function, one orientation per
+    // copy (they agree modulo the smaller period only to within `off`).
+    if let Some(normal) = re.final_normal {
+        pp.plan.final_orientations = reached_orientations(own, &angles, &opts.tolerances)?;
         pp.plan.final_normal = normal.rem_euclid(period);
     }
     pp.plan.symmetry_slack = Some(off);

@@ -56,5 +56,7 @@ mod strategy;
 pub use branches::verify_branching;
 pub(crate) use recompute::recompute_steps;
 pub use recompute::{Recomputed, RecomputedStep, ToleranceSet};
-pub use replay::{verify_plan, verify_plan_modulo, ClassFailure, VerifyReport};
+pub use replay::{
+    reached_orientations, verify_plan, verify_plan_modulo, ClassFailure, VerifyReport,
+};
 pub use strategy::{default_part_path, verify_strategy, FieldMismatch, FieldValue, StrategyCheck};

@@ -167,6 +167,35 @@ pub fn verify_plan_modulo(
     })
 }
 
+/// The world orientations (radians, in `[0, 2π)`, sorted) a part whose push or squeeze
+/// function is `f` rests in after the world action angles `angles`: the final orientations
+/// of the exact replay on `f` itself ([`verify_plan`], modulo `f`'s period), each with its
+/// copies a period apart over a full turn. Every one is reached by some start, and every
+/// start that meets no breakpoint ends at one of them.
+///
+/// For a plan modulo a smaller period ([`verify_plan_modulo`], a part symmetric only to
+/// within its tolerances) these are where the part itself ends, which differ from one copy
+/// to the next by up to the ignored difference.
+///
+/// # Errors
+///
+/// As [`verify_plan`].
+pub fn reached_orientations(
+    f: &StepFunction,
+    angles: &[f64],
+    tol: &Tolerances,
+) -> Result<Vec<f64>, PlanError> {
+    let r = verify_plan(f, angles, tol)?;
+    let k = (2.0 * PI / f.period).round().max(1.0) as usize;
+    let mut v: Vec<f64> = r
+        .final_orientations
+        .iter()
+        .flat_map(|&t| (0..k).map(move |j| t + j as f64 * f.period))
+        .collect();
+    v.sort_by(f64::total_cmp);
+    Ok(v)
+}
+
 /// Refuses a function that breaks its invariants and a plan without steps or with an angle
 /// that is not finite.
 pub(super) fn check_input(
@@ -251,6 +280,19 @@ mod tests {
         assert!(r.is_verified(), "{r:?}");
         assert!((r.min_margin.unwrap() - (0.9 - PI / 4.0)).abs() < 1e-12);
         assert_eq!(r.unstable_equilibria.len(), 4);
+    }
+
+    #[test]
+    fn reached_orientations_are_the_copies_of_the_replay_over_a_turn() {
+        // Two squeezes orient the rectangle function modulo π: the replay's one final,
+        // and the same a half turn on.
+        let f = rect(0.9);
+        let tol = Tolerances::default();
+        let r = verify_plan(&f, &[0.0, -PI / 4.0], &tol).unwrap();
+        let got = reached_orientations(&f, &[0.0, -PI / 4.0], &tol).unwrap();
+        assert_eq!(got.len(), 2);
+        assert!((got[0] - r.final_orientations[0]).abs() < 1e-12);
+        assert!((got[1] - got[0] - PI).abs() < 1e-12);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::branches::verify_branching;
 use super::error::DistanceError;
 use super::recompute::{recompute_steps, Recomputed, ToleranceSet};
-use super::replay::{verify_plan, verify_plan_modulo, VerifyReport};
+use super::replay::{reached_orientations, verify_plan, verify_plan_modulo, VerifyReport};
 use crate::action::branches::Branching;
 use crate::action::robust::PartTolerances;
 use crate::geometry::polygon::Part;
@@ -114,7 +114,8 @@ impl StrategyCheck {
 ///   entering the step (for the first, over every start at least `start_margin_deg` from a
 ///   breakpoint), `inf` only when that is unbounded;
 /// - `total_guaranteed_distance`: the sum of the recomputed distances;
-/// - `final_orientations_deg` (one per period in a turn), `final_normal_deg` (modulo the
+/// - `final_orientations_deg` (the orientations the replay leaves the part in, one per
+///   period of its own function in a turn), `final_normal_deg` (modulo the
 ///   period) and `period_deg`;
 /// - `verification.*`: the replay's evidence ([`VerifyReport::evidence`]).
 ///
@@ -180,11 +181,17 @@ pub fn verify_strategy(
     // its allowance is how far the breakpoints and normals move within it.
     let set = ToleranceSet::of(file.kind, part, plan.angle_tolerance, stated_tols);
     let allowance = set.allowance;
-    let (report, recomputed, symmetry_slack) = match &branching {
+    let (report, recomputed, symmetry_slack, finals) = match &branching {
         Some(b) => {
             let (report, recomputed) =
                 verify_branching(b, part, &angles, plan.start_margin, &set, tol)?;
-            (report, recomputed, None)
+            // Every branch ends at the replay's orientation modulo the period.
+            let p = report.period;
+            let finals = report.final_orientations.first().map(|&base| {
+                let turns = (std::f64::consts::TAU / p).round() as usize;
+                (0..turns).map(|j| base + j as f64 * p).collect()
+            });
+            (report, recomputed, None, finals)
         }
         None => {
             let f = file.kind.function(part, tol);
@@ -203,7 +210,10 @@ pub fn verify_strategy(
             };
             let recomputed =
                 recompute_steps(file.kind, part, &f, &angles, plan.start_margin, &set, tol);
-            (report, recomputed, within)
+            // Where the part itself rests: for a plan modulo a smaller period, one
+            // orientation per copy of its own function, not the first copy's shifted.
+            let finals = Some(reached_orientations(&f, &angles, tol)?);
+            (report, recomputed, within, finals)
         }
     };
     let knife_normals: Vec<f64> = branching
@@ -218,6 +228,7 @@ pub fn verify_strategy(
         knife_normals: &knife_normals,
         allowance,
         symmetry_slack: symmetry_slack.map(f64::to_degrees),
+        finals: finals.unwrap_or_default(),
         out: Vec::new(),
     }
     .run();
@@ -271,6 +282,8 @@ struct Comparison<'a> {
     /// The difference between the copies of the part's function that a plan modulo a
     /// smaller period ignores (degrees), recomputed.
     symmetry_slack: Option<f64>,
+    /// The world orientations (radians) the replay leaves the part in over a full turn.
+    finals: Vec<f64>,
     out: Vec<FieldMismatch>,
 }
 
@@ -390,9 +403,7 @@ impl Comparison<'_> {
         }
         let p = report.period.to_degrees();
         if report.is_verified() {
-            let base = report.final_orientations[0].to_degrees();
-            let turns = (360.0 / p).round() as usize;
-            let finals = (0..turns).map(|j| base + j as f64 * p).collect();
+            let finals = self.finals.iter().map(|t| t.to_degrees()).collect();
             self.angles(
                 "final_orientations_deg",
                 &file.final_orientations_deg,

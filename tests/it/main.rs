@@ -29,6 +29,7 @@ mod fences_optimal;
 mod fences_sim;
 mod fences_tail;
 mod fences_tolerance;
+mod final_orientations;
 mod fuzz_bodies;
 mod grasp_props;
 mod grasp_sim;

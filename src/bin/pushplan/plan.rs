@@ -339,7 +339,7 @@ fn print(
     }
     writeln!(
         out,
-        "  final orientation{}: {} (period {:.3}°); total guaranteed distance {}",
+        "  final orientation{}: {} (period {:.3}°{}); total guaranteed distance {}",
         if file.final_orientations_deg.len() == 1 {
             ""
         } else {
@@ -351,6 +351,10 @@ fn print(
             .collect::<Vec<_>>()
             .join(", "),
         file.period_deg,
+        file.symmetry_slack_deg
+            .map_or_else(String::new, |s| format!(
+                ", alike modulo it to within the symmetry slack {s:.4}°"
+            )),
         crate::output::distance_text(file.total_guaranteed_distance)
     )?;
     writeln!(
