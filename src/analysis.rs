@@ -1,5 +1,7 @@
 //! Everything the `part` command shows about a part, computed once: stable edges, squeeze
-//! minima, push and squeeze functions, symmetry; and its JSON summary (degrees).
+//! minima, push and squeeze functions, symmetry, knife edges; and its JSON summary
+//! (degrees), with what `pushplan plan KIND` gives for each plan kind ([`PlanVerdict`],
+//! computed by [`crate::job::verdict`] through the same job as `plan`).
 //!
 //! This is the "analysis of a part" that the `part` bench times.
 
@@ -30,7 +32,8 @@ pub struct PartAnalysis {
     /// The part tolerances the knife edges are found with (the defaults for the part).
     pub tolerances: PartTolerances,
     /// Hull edges whose push stability flips within them, or whose well is too shallow
-    /// to count (see [`crate::action::robust`]): no push plan is claimed while any exists.
+    /// to count (see [`crate::action::robust`]): a plan branches at them or is refused
+    /// (the verdicts of [`PartSummary::plans`] say which).
     pub push_knife_edges: Vec<KnifeEdge>,
     /// The same for the squeeze.
     pub squeeze_knife_edges: Vec<KnifeEdge>,
@@ -69,8 +72,9 @@ impl PartAnalysis {
         }
     }
 
-    /// The JSON summary (degrees, part frame).
-    pub fn summary(&self, part: &Part) -> PartSummary {
+    /// The JSON summary (degrees, part frame), with `plans`, the verdict of each plan kind
+    /// ([`crate::job::verdict::plan_verdicts`]).
+    pub fn summary(&self, part: &Part, plans: Vec<PlanVerdict>) -> PartSummary {
         let c = part.center_of_mass();
         let g = part.centroid();
         PartSummary {
@@ -114,8 +118,47 @@ impl PartAnalysis {
             cm_tolerance: self.tolerances.cm,
             push_knife_edges: knives(&self.push_knife_edges),
             squeeze_knife_edges: knives(&self.squeeze_knife_edges),
+            plans,
         }
     }
+}
+
+/// What `pushplan plan KIND PART` does with its default options: plans (exit 0), finds no
+/// plan (exit 1, with the planner's reason) or fails (exit 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanOutcome {
+    /// A plan, replayed and with its simulated evidence.
+    Planned,
+    /// No plan exists (the reason says why).
+    NoPlan,
+    /// Planning failed otherwise (the reason says how).
+    Error,
+}
+
+/// The verdict of one plan kind for a part (`pushplan part`, `plans`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanVerdict {
+    /// The plan kind, as named on the command line (`push`, `squeeze`, `push-grasp`).
+    pub kind: String,
+    /// Planned, no plan, or an error.
+    pub outcome: PlanOutcome,
+    /// The plan's steps (planned only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+    /// The plan's total guaranteed distance, in the part's units (planned only; `null`
+    /// when unbounded).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub total_guaranteed_distance: Option<f64>,
+    /// The world orientations the part rests in (planned only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub final_orientations_deg: Vec<f64>,
+    /// The part-frame normals of the knife edges the plan branches at (planned only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub knife_normals_deg: Vec<f64>,
+    /// Why there is no plan, or the error (the message `plan` prints).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
 fn knives(k: &[KnifeEdge]) -> Vec<KnifeEdgeSummary> {
@@ -191,10 +234,12 @@ pub struct PartSummary {
     /// The CM tolerance the knife edges are found with (the default for the part).
     pub cm_tolerance: f64,
     /// Hull edges whose push stability flips within the default tolerances, or whose well
-    /// is too shallow to count: no push plan is claimed while any exists.
+    /// is too shallow to count: a push plan branches at them or is refused (see `plans`).
     pub push_knife_edges: Vec<KnifeEdgeSummary>,
     /// The same for the squeeze.
     pub squeeze_knife_edges: Vec<KnifeEdgeSummary>,
+    /// What `pushplan plan KIND` does for the part with its defaults, for each plan kind.
+    pub plans: Vec<PlanVerdict>,
 }
 
 /// A stable edge in the JSON summary.

@@ -15,7 +15,9 @@
 //! - "retract the file when no plan exists now" and the writing of a file that changed
 //!   ([`sync::sync_file`]), the same for every kind;
 //! - verify-a-file ([`plans::check_plan_file`], [`fences::check_design_file`]), which
-//!   `pushplan verify FILE` reaches by the file's own kind tag ([`verify::check_file`]).
+//!   `pushplan verify FILE` reaches by the file's own kind tag ([`verify::check_file`]);
+//! - the verdict of each plan kind that `pushplan part` states ([`verdict::plan_verdicts`]:
+//!   the plan job with `plan`'s defaults).
 //!
 //! `pushplan plan`, `strategies` ([`crate::catalog`]), `batch` and `report`
 //! ([`crate::batch`]) and `verify` go through the jobs and nothing else.
@@ -57,4 +59,5 @@ pub mod part_path;
 pub mod plans;
 pub mod run;
 pub mod sync;
+pub mod verdict;
 pub mod verify;

@@ -173,3 +173,63 @@ fn svg_into_a_missing_directory_fails_cleanly() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("no/such/dir/x.svg"));
 }
+
+/// `part` states, for each plan kind, what `plan KIND` does: for the L-bracket (a push
+/// knife edge) and the five-sided part (a squeeze knife edge), the text and JSON verdicts
+/// agree with `plan`'s exit status, its step count, its final orientations and, for a
+/// refusal, its reason; no knife edge is reported as "no plan claimed" any more.
+#[test]
+fn part_verdicts_are_what_plan_does() {
+    let dir = crate::cli_support::root();
+    let mut planned = 0;
+    let mut refused = 0;
+    for name in ["l-bracket.ron", "five-sided.ron"] {
+        let part = part_file(name);
+        let out = crate::cli_support::run(dir, &["part", &part, "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let verdicts = j["plans"].as_array().expect("plans");
+        let shown = crate::cli_support::run(dir, &["part", &part]);
+        assert_eq!(shown.status.code(), Some(0));
+        let shown = text(&shown.stdout);
+        assert!(!shown.contains("is claimed"), "{shown}");
+        assert_eq!(verdicts.len(), 3, "{j}");
+        for v in verdicts {
+            let kind = v["kind"].as_str().unwrap();
+            let plan = crate::cli_support::run(dir, &["plan", kind, &part, "--json"]);
+            match plan.status.code() {
+                Some(0) => {
+                    planned += 1;
+                    let p: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
+                    let n = p["steps"].as_array().unwrap().len();
+                    assert_eq!(v["outcome"], "planned", "{name} {kind}: {v}");
+                    assert_eq!(v["steps"].as_u64(), Some(n as u64), "{name} {kind}: {v}");
+                    assert_eq!(
+                        v["final_orientations_deg"], p["final_orientations_deg"],
+                        "{name} {kind}"
+                    );
+                    let line = format!("    {kind}: {n} step");
+                    assert!(shown.contains(&line), "{name}: no {line:?} in {shown}");
+                }
+                Some(1) => {
+                    refused += 1;
+                    let err = text(&plan.stderr);
+                    let reason = v["reason"].as_str().expect("a reason");
+                    assert_eq!(v["outcome"], "no_plan", "{name} {kind}: {v}");
+                    assert!(
+                        err.contains(&format!("no {kind} plan exists: {reason}")),
+                        "{name} {kind}: plan says {err}, part says {reason}"
+                    );
+                    let line = format!("    {kind}: no plan exists: {reason}");
+                    assert!(shown.contains(&line), "{name}: no {line:?} in {shown}");
+                }
+                code => panic!("{name} {kind}: plan exits {code:?}: {}", text(&plan.stderr)),
+            }
+        }
+    }
+    // Both outcomes are compared: the knife-edge plans and the push-grasp refusals.
+    assert!(
+        planned >= 4 && refused >= 2,
+        "{planned} planned, {refused} refused"
+    );
+}

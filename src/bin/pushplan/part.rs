@@ -4,13 +4,13 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use pushplan::analysis::{PartAnalysis, PartSummary};
+use pushplan::analysis::{PartAnalysis, PartSummary, PlanOutcome, PlanVerdict};
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, is_stdout, write_output};
 
-/// Show a part's hull, CM, circumscribed disk, stable edges, symmetry, and its push and
-/// squeeze functions.
+/// Show a part's hull, CM, circumscribed disk, stable edges, symmetry, its push and
+/// squeeze functions, and what `pushplan plan KIND` gives for each plan kind.
 #[derive(Debug, clap::Args)]
 pub struct PartArgs {
     /// The part file (RON).
@@ -40,7 +40,7 @@ pub fn run(args: &PartArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::SUCCESS);
         }
     }
-    let summary = analysis.summary(&part);
+    let summary = analysis.summary(&part, pushplan::job::verdict::plan_verdicts(&part));
     print(args, &summary).map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
 }
@@ -107,9 +107,8 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
             if !k.is_empty() {
                 writeln!(
                     out,
-                    "  {kind}: {} knife edge(s) within the CM tolerance {:.4} {}: no {kind} plan \
-                     is claimed (`pushplan plan {kind}` says why); first: hull edge {}, normal \
-                     {:.3}°",
+                    "  {kind}: {} knife edge(s) within the CM tolerance {:.4} {}: the part may \
+                     stop on such an edge or go on past it; first: hull edge {}, normal {:.3}°",
                     k.len(),
                     summary.cm_tolerance,
                     crate::output::shown(&summary.units),
@@ -118,7 +117,51 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
                 )?;
             }
         }
+        writeln!(out, "  plans (`pushplan plan KIND` with its defaults):")?;
+        for v in &summary.plans {
+            writeln!(out, "    {}: {}", v.kind, verdict_text(v, &summary.units))?;
+        }
         writeln!(out, "  geometry hash {}", summary.geometry_hash)?;
     }
     out.flush()
+}
+
+/// One plan kind's verdict in words.
+fn verdict_text(v: &PlanVerdict, units: &str) -> String {
+    let reason = || crate::output::shown(v.reason.as_deref().unwrap_or(""));
+    match v.outcome {
+        PlanOutcome::Planned => {
+            let n = v.steps.unwrap_or(0);
+            let finals = v
+                .final_orientations_deg
+                .iter()
+                .map(|t| format!("{}°", crate::output::deg3(*t)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let mut t = format!(
+                "{n} step{}, total guaranteed distance {} {}, final orientation{} {finals}",
+                if n == 1 { "" } else { "s" },
+                crate::output::distance_text(v.total_guaranteed_distance.unwrap_or(f64::NAN)),
+                crate::output::shown(units),
+                if v.final_orientations_deg.len() == 1 {
+                    ""
+                } else {
+                    "s"
+                },
+            );
+            if !v.knife_normals_deg.is_empty() {
+                t.push_str(&format!(
+                    "; branches at the knife edges (normals {})",
+                    v.knife_normals_deg
+                        .iter()
+                        .map(|n| format!("{}°", crate::output::deg3(*n)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
+            t
+        }
+        PlanOutcome::NoPlan => format!("no plan exists: {}", reason()),
+        PlanOutcome::Error => format!("error: {}", reason()),
+    }
 }
