@@ -13,6 +13,7 @@ use crate::mechanics::push::steps_from_critical;
 use crate::mechanics::StepFunction;
 use crate::tol::Tolerances;
 use crate::tol::MIN_WELL_DEPTH_RATIO;
+use crate::verify::{first_step_bound, StartCoverage};
 
 /// The derived mechanics of one part (radians, part frame).
 #[derive(Debug, Clone, PartialEq)]
@@ -114,8 +115,92 @@ impl PartAnalysis {
             cm_tolerance: self.tolerances.cm,
             push_knife_edges: knives(&self.push_knife_edges),
             squeeze_knife_edges: knives(&self.squeeze_knife_edges),
+            push_coverage: coverage_curve(part, PlanKind::Push, &self.tolerances),
+            squeeze_coverage: coverage_curve(part, PlanKind::Squeeze, &self.tolerances),
         }
     }
+}
+
+/// The start margins (degrees) of the distance-versus-coverage curve.
+pub const CURVE_MARGINS_DEG: [f64; 6] = [5.0, 2.0, 1.0, 0.5, 0.25, 0.1];
+
+/// The coverages of the distance-versus-coverage curve (beside [`CURVE_MARGINS_DEG`]).
+pub const CURVE_COVERAGES: [f64; 3] = [0.9, 0.99, 0.999];
+
+/// The first step of `kind`'s plans for `part` within `tols` and the default angle
+/// tolerance, at the margins of [`CURVE_MARGINS_DEG`] and at the largest margins covering
+/// [`CURVE_COVERAGES`] (where some margin does), widest margin first
+/// ([`crate::verify::first_step_bound`]).
+pub fn coverage_curve(part: &Part, kind: PlanKind, tols: &PartTolerances) -> CoverageCurve {
+    let tol = Tolerances::default();
+    let angle = crate::tol::DEFAULT_ANGLE_TOLERANCE;
+    let sc = match StartCoverage::new(part, kind, Some(*tols), &tol) {
+        Ok(sc) => sc,
+        Err(e) => {
+            return CoverageCurve {
+                rows: Vec::new(),
+                refused: Some(e.to_string()),
+            }
+        }
+    };
+    let widest = sc
+        .function
+        .steps
+        .iter()
+        .map(|s| s.to - s.from)
+        .fold(0.0, f64::max);
+    let mut margins: Vec<f64> = CURVE_MARGINS_DEG.iter().map(|m| m.to_radians()).collect();
+    margins.extend(
+        CURVE_COVERAGES
+            .iter()
+            .filter_map(|&p| sc.margin_for(p))
+            .filter(|&m| m >= crate::tol::MIN_START_MARGIN),
+    );
+    margins.retain(|&m| 2.0 * m < widest);
+    margins.sort_by(|a, b| b.total_cmp(a));
+    margins.dedup_by(|a, b| (*a - *b).abs() <= tol.angle);
+    let mut rows = Vec::with_capacity(margins.len());
+    for m in margins {
+        match first_step_bound(part, kind, Some(*tols), angle, m, &tol) {
+            Ok(f) => rows.push(CoverageRow {
+                start_margin_deg: m.to_degrees(),
+                start_coverage: f.coverage,
+                guaranteed_distance: f.guaranteed_distance.ok().filter(|d| d.is_finite()),
+            }),
+            Err(e) => {
+                return CoverageCurve {
+                    rows,
+                    refused: Some(e.to_string()),
+                }
+            }
+        }
+    }
+    CoverageCurve {
+        rows,
+        refused: None,
+    }
+}
+
+/// A kind's distance-versus-coverage curve in a [`PartSummary`] ([`coverage_curve`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoverageCurve {
+    /// The rows, widest margin first.
+    pub rows: Vec<CoverageRow>,
+    /// Why no (further) row could be computed (the knife edges cannot be branched at).
+    pub refused: Option<String>,
+}
+
+/// One row of a [`CoverageCurve`]: what a plan's first step states at one start margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoverageRow {
+    /// The start margin, degrees.
+    pub start_margin_deg: f64,
+    /// The fraction of starts at least that far from every unstable equilibrium, a lower
+    /// bound within the part tolerances.
+    pub start_coverage: f64,
+    /// The first step's guaranteed distance over those starts and the tolerance set
+    /// (`null`: unbounded, or not computable).
+    pub guaranteed_distance: Option<f64>,
 }
 
 fn knives(k: &[KnifeEdge]) -> Vec<KnifeEdgeSummary> {
@@ -195,6 +280,10 @@ pub struct PartSummary {
     pub push_knife_edges: Vec<KnifeEdgeSummary>,
     /// The same for the squeeze.
     pub squeeze_knife_edges: Vec<KnifeEdgeSummary>,
+    /// The push plans' first step against its start coverage ([`coverage_curve`]).
+    pub push_coverage: CoverageCurve,
+    /// The squeeze plans' first step against its start coverage.
+    pub squeeze_coverage: CoverageCurve,
 }
 
 /// A stable edge in the JSON summary.

@@ -116,6 +116,7 @@ pub fn round_for_file(mut file: StrategyFile) -> StrategyFile {
     file.period_deg = round(file.period_deg);
     file.total_guaranteed_distance = round_length(file.total_guaranteed_distance);
     file.start_margin_deg = round(file.start_margin_deg);
+    file.start_coverage = round(file.start_coverage);
     file.angle_tolerance_deg = round(file.angle_tolerance_deg);
     file.cm_tolerance = file.cm_tolerance.map(round_length);
     file.vertex_tolerance = file.vertex_tolerance.map(round_length);
@@ -256,6 +257,7 @@ mod tests {
             period_deg: 360.0,
             total_guaranteed_distance: 2.000_000_000_6,
             start_margin_deg: 1.0,
+            start_coverage: 0.9,
             angle_tolerance_deg: 0.5,
             cm_tolerance: None,
             vertex_tolerance: None,

@@ -173,6 +173,12 @@ pub const STATED_ANGLE_TOLERANCE_DEG: f64 = 1e-6;
 
 // Verification.
 
+/// Absolute tolerance for comparing a strategy file's stated start coverage (a fraction of
+/// a turn) with the recomputed one, default `1e-6`: both come from the same breakpoints,
+/// to round-off (about `1e-15`), and the files keep 9 decimals; `1e-6` (0.00036° of a
+/// turn) still catches any edit in the fraction's first six decimals.
+pub const STATED_FRACTION_TOLERANCE: f64 = 1e-6;
+
 /// Relative tolerance (times the larger magnitude) for comparing a strategy file's stated
 /// guaranteed distances with the ones `pushplan verify` recomputes, default `1e-6`. The
 /// planners cost steps from lookup tables and verification from the direct distances (the

@@ -54,6 +54,10 @@ pub struct Plan {
     /// far (radians) from an unstable equilibrium (see
     /// [`crate::planners::options::PlanOptions::start_margin`]).
     pub start_margin: f64,
+    /// The fraction of start orientations (over a full turn) the first step's distance
+    /// covers, those at least [`Plan::start_margin`] from every unstable equilibrium: a
+    /// lower bound over the part tolerances ([`crate::verify::start_coverage`]).
+    pub start_coverage: f64,
     /// Every action after the first keeps every orientation entering it farther than this
     /// (radians) from a breakpoint (see [`crate::planners::options::PlanOptions::angle_tolerance`]).
     pub angle_tolerance: f64,
@@ -235,6 +239,11 @@ pub struct StrategyFile {
     /// many degrees from an unstable equilibrium (a part balanced there may take arbitrarily
     /// long to leave it).
     pub start_margin_deg: f64,
+    /// The fraction of start orientations (over a full turn) at least `start_margin_deg`
+    /// from every unstable equilibrium, the starts the first step's distance covers: a lower
+    /// bound over every part within `cm_tolerance` and `vertex_tolerance`
+    /// ([`crate::verify::start_coverage`]), in `[0, 1]`.
+    pub start_coverage: f64,
     /// Every step after the first keeps every orientation entering it farther than this many
     /// degrees from a breakpoint: the fence or jaw angle may err by this much.
     pub angle_tolerance_deg: f64,
@@ -299,6 +308,7 @@ impl StrategyFile {
             period_deg: plan.period.to_degrees(),
             total_guaranteed_distance: plan.total_distance(),
             start_margin_deg: plan.start_margin.to_degrees(),
+            start_coverage: plan.start_coverage,
             angle_tolerance_deg: plan.angle_tolerance.to_degrees(),
             cm_tolerance: plan.part_tolerances.map(|t| t.cm),
             vertex_tolerance: plan.part_tolerances.map(|t| t.vertex),
@@ -388,6 +398,12 @@ impl StrategyFile {
                 "must be finite and not negative",
             ));
         }
+        if !(0.0..=1.0).contains(&self.start_coverage) {
+            return Err(bad(
+                "start_coverage".into(),
+                "must be a fraction between 0 and 1",
+            ));
+        }
         Ok(Plan {
             kind: self.kind,
             steps,
@@ -399,6 +415,7 @@ impl StrategyFile {
             final_normal: self.final_normal_deg.to_radians(),
             period: self.period_deg.to_radians(),
             start_margin: self.start_margin_deg.to_radians(),
+            start_coverage: self.start_coverage,
             angle_tolerance: self.angle_tolerance_deg.to_radians(),
             part_tolerances: match (self.cm_tolerance, self.vertex_tolerance) {
                 (Some(cm), Some(vertex)) => {
@@ -483,6 +500,7 @@ mod tests {
             final_normal: 0.25,
             period: PI,
             start_margin: 0.0,
+            start_coverage: 1.0,
             angle_tolerance: 0.01,
             part_tolerances: None,
             knife_normals: Vec::new(),

@@ -333,6 +333,7 @@ fn assemble(
         final_normal: r.rem_euclid(t.period),
         period: t.period,
         start_margin: opts.start_margin,
+        start_coverage: t.start_coverage(opts.start_margin),
         angle_tolerance: t.min_margin,
         part_tolerances: None,
         knife_normals: Vec::new(),

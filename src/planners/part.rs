@@ -174,6 +174,7 @@ fn state_bounds(pp: &mut PartPlan, re: &Recomputed, part: &Part) -> Result<(), P
         }
         step.guaranteed_distance = d;
     }
+    pp.plan.start_coverage = re.start_coverage;
     Ok(())
 }
 

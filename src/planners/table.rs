@@ -357,6 +357,15 @@ impl StepTable {
         Ok(cost)
     }
 
+    /// The fraction of starts over a turn at least `start_margin` from every breakpoint
+    /// (the function's own: [`crate::verify::start_coverage`] with no allowance).
+    pub fn start_coverage(&self, start_margin: f64) -> f64 {
+        let left_out: f64 = (0..self.per_period)
+            .map(|i| (self.breakpoint(i + 1) - self.breakpoint(i)).min(2.0 * start_margin))
+            .sum();
+        (1.0 - self.periods as f64 * left_out / TAU).clamp(0.0, 1.0)
+    }
+
     /// Turns relative moves into a world plan.
     pub fn assemble(
         &self,
@@ -399,6 +408,7 @@ impl StepTable {
             final_normal: self.results[last].rem_euclid(self.period),
             period: self.period,
             start_margin: opts.start_margin,
+            start_coverage: self.start_coverage(opts.start_margin),
             angle_tolerance: self.min_margin,
             part_tolerances: None,
             knife_normals: Vec::new(),

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::grasp::PlanLimits;
 use crate::plan::StrategyFile;
+use crate::verify::{CoverageChoice, FirstStep};
 
 use super::{finite, JsonReport};
 
@@ -20,6 +21,54 @@ pub struct PlanReport {
     /// The push-grasp plan's closure limits for the opening asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub closure_limits: Option<ClosureLimits>,
+    /// With `--coverage`: the margin it picked and what that costs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coverage_request: Option<CoverageRequest>,
+}
+
+/// The start margin `--coverage P` picked ([`crate::verify::choose_start_margin`]), and the
+/// first step there and at the default margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoverageRequest {
+    /// The fraction of starts asked for.
+    pub wanted: f64,
+    /// The first step at the margin picked (the plan's `start_margin_deg`).
+    pub chosen: FirstStepReport,
+    /// The first step at the default start margin.
+    pub default: FirstStepReport,
+}
+
+/// One first step: its start margin, the fraction of starts it covers and its guaranteed
+/// distance ([`crate::verify::FirstStep`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FirstStepReport {
+    /// The start margin, degrees.
+    pub start_margin_deg: f64,
+    /// The fraction of starts covered (a lower bound over the tolerances).
+    pub start_coverage: f64,
+    /// The first step's guaranteed distance over those starts, in the part's units
+    /// (`null`: unbounded, or not computable).
+    pub guaranteed_distance: Option<f64>,
+}
+
+impl From<&FirstStep> for FirstStepReport {
+    fn from(f: &FirstStep) -> Self {
+        FirstStepReport {
+            start_margin_deg: f.start_margin.to_degrees(),
+            start_coverage: f.coverage,
+            guaranteed_distance: f.guaranteed_distance.clone().ok().and_then(finite),
+        }
+    }
+}
+
+impl From<&CoverageChoice> for CoverageRequest {
+    fn from(c: &CoverageChoice) -> Self {
+        CoverageRequest {
+            wanted: c.wanted,
+            chosen: (&c.chosen).into(),
+            default: (&c.default).into(),
+        }
+    }
 }
 
 impl JsonReport for PlanReport {
@@ -96,6 +145,7 @@ mod tests {
         let report = PlanReport {
             file: planned.file.clone(),
             closure_limits: Some(ClosureLimits::from(&limits)),
+            coverage_request: None,
         };
         let v: serde_json::Value = serde_json::from_str(&report.to_json().unwrap()).unwrap();
         assert_eq!(v["kind"], "push_grasp");
@@ -107,7 +157,9 @@ mod tests {
         let without = PlanReport {
             file: planned.file,
             closure_limits: None,
+            coverage_request: None,
         };
-        assert!(!without.to_json().unwrap().contains("closure_limits"));
+        let json = without.to_json().unwrap();
+        assert!(!json.contains("closure_limits") && !json.contains("coverage_request"));
     }
 }

@@ -135,6 +135,7 @@ pub fn verify_branching(
         Recomputed {
             steps,
             final_normal,
+            start_coverage: super::covered::start_coverage(f, start_margin, set.allowance),
         },
     ))
 }

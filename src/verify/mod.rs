@@ -47,6 +47,8 @@
 //! tolerance plus the breakpoints' movement, for the same reason.
 
 mod branches;
+mod coverage;
+mod covered;
 pub mod error;
 pub mod fences;
 mod recompute;
@@ -54,6 +56,10 @@ mod replay;
 mod strategy;
 
 pub use branches::verify_branching;
+pub use coverage::{
+    choose_start_margin, first_step_bound, CoverageChoice, FirstStep, StartCoverage,
+};
+pub use covered::{margin_for_coverage, start_coverage};
 pub(crate) use recompute::recompute_steps;
 pub use recompute::{Recomputed, RecomputedStep, ToleranceSet};
 pub use replay::{verify_plan, verify_plan_modulo, ClassFailure, VerifyReport};

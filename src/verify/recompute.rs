@@ -108,6 +108,9 @@ pub struct Recomputed {
     /// The part-frame normal facing the last action at the end, in `[0, period)`, of the
     /// first class that meets no breakpoint (`None` if every class meets one).
     pub final_normal: Option<f64>,
+    /// The fraction of starts the first step's distance covers, a lower bound over the
+    /// tolerance set ([`super::start_coverage`]).
+    pub start_coverage: f64,
 }
 
 impl Recomputed {
@@ -245,10 +248,12 @@ pub(crate) fn recompute_steps(
         |psi: f64, result: f64| direct(psi, result).map_err(|reason| DistanceError { psi, reason });
     let widening = set.start_widening;
     let mut steps = first_step(f, angles.len(), start_margin, widening, tol, distance);
+    let start_coverage = super::covered::start_coverage(f, start_margin, set.allowance);
     let Some(&phi1) = angles.first() else {
         return Recomputed {
             steps,
             final_normal: None,
+            start_coverage,
         };
     };
     let mut final_normal = None;
@@ -275,6 +280,7 @@ pub(crate) fn recompute_steps(
     Recomputed {
         steps,
         final_normal,
+        start_coverage,
     }
 }
 

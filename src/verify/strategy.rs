@@ -16,6 +16,7 @@ use crate::plan::error::PlanError;
 use crate::plan::StrategyFile;
 use crate::tol::{
     Tolerances, STATED_ANGLE_TOLERANCE_DEG, STATED_DISTANCE_FLOOR, STATED_DISTANCE_RELATIVE,
+    STATED_FRACTION_TOLERANCE,
 };
 
 /// A value a strategy file states, or the one verification recomputes for it.
@@ -114,6 +115,9 @@ impl StrategyCheck {
 ///   entering the step (for the first, over every start at least `start_margin_deg` from a
 ///   breakpoint), `inf` only when that is unbounded;
 /// - `total_guaranteed_distance`: the sum of the recomputed distances;
+/// - `start_coverage`: the fraction of starts at least `start_margin_deg` from every
+///   breakpoint within the tolerances ([`super::start_coverage`]), within
+///   [`STATED_FRACTION_TOLERANCE`];
 /// - `final_orientations_deg` (one per period in a turn), `final_normal_deg` (modulo the
 ///   period) and `period_deg`;
 /// - `verification.*`: the replay's evidence ([`VerifyReport::evidence`]).
@@ -421,6 +425,13 @@ impl Comparison<'_> {
             total,
             &re.total_distance(),
         );
+        if (file.start_coverage - re.start_coverage).abs() > STATED_FRACTION_TOLERANCE {
+            self.push(
+                "start_coverage",
+                FieldValue::Number(file.start_coverage),
+                FieldValue::Number(re.start_coverage),
+            );
+        }
         let (stated, got) = (&file.verification, report.evidence());
         if stated.verified != got.verified {
             self.push(

@@ -22,6 +22,7 @@ mod cli_inputs;
 mod cli_locus;
 mod cli_part;
 mod cli_plan;
+mod coverage;
 mod dxf_parts;
 mod fences_designs;
 mod fences_exit;

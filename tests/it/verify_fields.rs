@@ -118,6 +118,7 @@ fn cases() -> Vec<Case> {
                 "knife_normals_deg",
                 "angle_tolerance_deg",
                 "total_guaranteed_distance",
+                "start_coverage",
                 "verification.verified",
             ],
         },
@@ -131,7 +132,23 @@ fn cases() -> Vec<Case> {
         Case {
             file: "rectangle.push.ron",
             edit: |f| f.start_margin_deg = 2.0,
-            fields: &["steps[0].guaranteed_distance", "total_guaranteed_distance"],
+            fields: &[
+                "steps[0].guaranteed_distance",
+                "total_guaranteed_distance",
+                "start_coverage",
+            ],
+        },
+        // The fraction of starts the first step covers: 48 unstable equilibria of the gear
+        // at 1° leave 26.7 % out, not 25.7 %; a rectangle's squeeze covers less than all.
+        Case {
+            file: "gear-24.push.ron",
+            edit: |f| f.start_coverage += 0.01,
+            fields: &["start_coverage"],
+        },
+        Case {
+            file: "rectangle.squeeze.ron",
+            edit: |f| f.start_coverage = 1.0,
+            fields: &["start_coverage"],
         },
         Case {
             file: "t-part.squeeze.ron",

@@ -98,6 +98,18 @@ pub fn start_margin_deg(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// A fraction of the starts for `--coverage`, strictly between 0 and 1.
+pub fn coverage_fraction(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if !(v > 0.0 && v < 1.0) {
+        return Err(format!(
+            "must be a fraction strictly between 0 and 1 (0.999: 99.9 % of all start \
+             orientations), got {s}"
+        ));
+    }
+    Ok(v)
+}
+
 /// A length in the part's units, in [`LENGTH_RANGE`].
 pub fn length(s: &str) -> Result<f64, String> {
     let v = number(s)?;

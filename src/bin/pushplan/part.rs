@@ -118,6 +118,33 @@ fn print(args: &PartArgs, summary: &PartSummary) -> std::io::Result<()> {
                 )?;
             }
         }
+        for (kind, c) in [
+            ("push", &summary.push_coverage),
+            ("squeeze", &summary.squeeze_coverage),
+        ] {
+            writeln!(
+                out,
+                "  {kind} plans' step 1, distance against coverage (the starts at least the \
+                 margin from an unstable equilibrium; bounds within the CM tolerance):"
+            )?;
+            for r in &c.rows {
+                writeln!(
+                    out,
+                    "    margin {:>9}°: covers {:>10}, guaranteed distance {}",
+                    if r.start_margin_deg < 0.01 {
+                        format!("{:.3e}", r.start_margin_deg)
+                    } else {
+                        format!("{:.3}", r.start_margin_deg)
+                    },
+                    crate::plan::percent(r.start_coverage),
+                    r.guaranteed_distance
+                        .map_or_else(|| "unbounded".into(), crate::output::distance_text)
+                )?;
+            }
+            if let Some(why) = &c.refused {
+                writeln!(out, "    no {kind} plan: {why}")?;
+            }
+        }
         writeln!(out, "  geometry hash {}", summary.geometry_hash)?;
     }
     out.flush()

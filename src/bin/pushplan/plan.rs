@@ -12,7 +12,8 @@ use pushplan::job::plans::{PlanJob, PlanStrategyError};
 use pushplan::plan::{PlanKind, StrategyFile};
 use pushplan::planners::part::{PartPlan, PlannerUsed};
 use pushplan::planners::PlanOptions;
-use pushplan::report::plan::{ClosureLimits, PlanReport};
+use pushplan::report::plan::{ClosureLimits, CoverageRequest, PlanReport};
+use pushplan::verify::{CoverageChoice, FirstStep};
 use pushplan::Tolerances;
 
 use crate::output::{check_one_stdout, is_stdout, opt_deg, write_output};
@@ -143,6 +144,17 @@ pub struct PlanArgs {
         value_parser = crate::flags::start_margin_deg
     )]
     pub start_margin: f64,
+    /// Pick the start margin instead: the largest whose first step covers at least this
+    /// fraction of all start orientations (strictly between 0 and 1, e.g. 0.999), a lower
+    /// bound over the CM and vertex tolerances; prints the first step's distance there
+    /// and at the default margin. Exit 1 when even the smallest margin allowed covers less.
+    #[arg(
+        long,
+        value_name = "P",
+        conflicts_with = "start_margin",
+        value_parser = crate::flags::coverage_fraction
+    )]
+    pub coverage: Option<f64>,
     #[command(flatten)]
     pub tolerances: crate::flags::ToleranceArgs,
     /// push-grasp only: the jaws' opening at first contact, in the part's units; prints,
@@ -178,6 +190,34 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         "--opening applies to push-grasp plans only, not {}",
         kind.name()
     );
+    let choice = match args.coverage {
+        Some(p) => {
+            let c = pushplan::verify::choose_start_margin(
+                &part,
+                kind,
+                Some(part_tolerances),
+                args.tolerances.angle_tol.to_radians(),
+                p,
+                &tol,
+            );
+            match c {
+                Ok(c) => Some(c),
+                Err(PlanError::Unorientable { reason }) => {
+                    crate::output::warn_line(format_args!(
+                        "{}: no {} plan for --coverage {p}: {reason}",
+                        args.part.display(),
+                        kind.name()
+                    ));
+                    return Ok(ExitCode::from(1));
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        None => None,
+    };
+    let start_margin = choice
+        .as_ref()
+        .map_or(args.start_margin, |c| c.chosen.start_margin.to_degrees());
     // Starts at least the margin from every breakpoint exist only in a step wider than
     // twice the margin.
     let widest = kind
@@ -188,10 +228,10 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         .fold(0.0, f64::max)
         .to_degrees();
     anyhow::ensure!(
-        2.0 * args.start_margin < widest,
+        2.0 * start_margin < widest,
         "--start-margin {}° leaves no start to plan for: the widest step of {}'s {} function \
          is {:.3}° wide, so the margin must be below {:.3}°",
-        args.start_margin,
+        start_margin,
         crate::output::shown(part.name()),
         kind.name(),
         widest,
@@ -201,7 +241,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         tolerances: tol,
         final_orientation: args.final_orientation.map(f64::to_radians),
         unique_modulo_full_turn: args.final_orientation.is_some() && !args.modulo_period,
-        start_margin: args.start_margin.to_radians(),
+        start_margin: start_margin.to_radians(),
         angle_tolerance: args.tolerances.angle_tol.to_radians(),
         part_tolerances: Some(part_tolerances),
         ..PlanOptions::default()
@@ -223,7 +263,7 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
                 format_args!(
                     "planning {} with --start-margin {}°",
                     args.part.display(),
-                    args.start_margin
+                    start_margin
                 ),
             ))
         }
@@ -269,9 +309,33 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
         file,
         &crate::output::shown(part.units()),
         limits.as_ref(),
+        choice.as_ref(),
     )
     .map_err(|e| anyhow::Error::new(e).context("writing to stdout"))?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A fraction as a percentage with three decimals, never rounded up to 100 %.
+pub fn percent(f: f64) -> String {
+    let p = (100_000.0 * f).floor() / 1000.0;
+    format!("{p:.3} %")
+}
+
+/// A start margin in degrees: four decimals, or four significant digits below 0.01°.
+fn margin_text(deg: f64) -> String {
+    if deg < 0.01 {
+        format!("{deg:.4e}")
+    } else {
+        format!("{deg:.4}")
+    }
+}
+
+/// A first step's guaranteed distance for a sentence.
+fn first_distance(f: &FirstStep) -> String {
+    match &f.guaranteed_distance {
+        Ok(d) => crate::output::distance_text(*d),
+        Err(e) => format!("none ({e})"),
+    }
 }
 
 /// The cross-check of the search against Goldberg's algorithm, in words.
@@ -301,12 +365,14 @@ fn print(
     file: &StrategyFile,
     units: &str,
     limits: Option<&pushplan::grasp::PlanLimits>,
+    choice: Option<&CoverageChoice>,
 ) -> std::io::Result<()> {
     let mut out = crate::output::stdout();
     if args.json {
         let report = PlanReport {
             file: file.clone(),
             closure_limits: limits.map(ClosureLimits::from),
+            coverage_request: choice.map(CoverageRequest::from),
         };
         return crate::output::print_json(&mut out, &report);
     }
@@ -355,11 +421,27 @@ fn print(
     )?;
     writeln!(
         out,
-        "  distances are in {}: {}; step 1 covers starts at least {}° from an unstable equilibrium",
+        "  distances are in {}: {}; step 1 covers the starts at least {}° from an unstable \
+         equilibrium, {} of all start orientations (at least, within the tolerances below); \
+         nearer starts get no guaranteed distance",
         units,
         file.kind.distance_meaning(),
-        crate::output::deg3(file.start_margin_deg)
+        crate::output::deg3(file.start_margin_deg),
+        percent(file.start_coverage)
     )?;
+    if let Some(c) = choice {
+        writeln!(
+            out,
+            "  --coverage {}: the largest start margin covering that is {}°; step 1 guarantees \
+             {} there, against {} at the default margin of {}° (covering {})",
+            c.wanted,
+            margin_text(c.chosen.start_margin.to_degrees()),
+            first_distance(&c.chosen),
+            first_distance(&c.default),
+            crate::output::deg3(c.default.start_margin.to_degrees()),
+            percent(c.default.coverage)
+        )?;
+    }
     let v = &file.verification;
     writeln!(
         out,
