@@ -118,7 +118,6 @@ fn cases() -> Vec<Case> {
                 "knife_normals_deg",
                 "angle_tolerance_deg",
                 "total_guaranteed_distance",
-                "start_coverage",
                 "verification.verified",
             ],
         },
