@@ -255,6 +255,9 @@ fn a_tessellated_symmetric_part_keeps_its_symmetry_when_wells_merge() {
     assert!(
         (push - 45.0).abs() < 1e-9 && (squeeze - 45.0).abs() < 1e-9,
         "{push}° {squeeze}°"
+    );
+}
+
 /// `part` states, for each plan kind, what `plan KIND` does: for the L-bracket (a push
 /// knife edge) and the five-sided part (a squeeze knife edge), the text and JSON verdicts
 /// agree with `plan`'s exit status, its step count, its final orientations and, for a
