@@ -251,9 +251,9 @@ pub fn print_table(out: &mut impl Write, d: &FenceDesign, source: &str) -> std::
     )?;
     writeln!(
         out,
-        "  distances are belt travel in {u}: the exact COR-locus bound, the largest over each \
-         fence's face angles within the angle tolerance; fence 1 covers starts at least {}° \
-         from an unstable equilibrium of the fence as set",
+        "  distances are belt travel in {u}: the COR-locus bound over every part within the CM \
+         and vertex tolerances and every face angle within the angle tolerance; fence 1 \
+         covers starts at least {}° from an unstable equilibrium of the fence as set",
         crate::output::deg3(d.start_margin_deg)
     )?;
     let v = &d.verification;
