@@ -176,6 +176,14 @@ pub const CURVE_COVERAGES: [f64; 3] = [0.9, 0.99, 0.999];
 pub fn coverage_curve(part: &Part, kind: PlanKind, tols: &PartTolerances) -> CoverageCurve {
     let tol = Tolerances::default();
     let angle = crate::tol::DEFAULT_ANGLE_TOLERANCE;
+    // A nearly round part has no plan (its edges are knife edges, its steps as narrow as
+    // they are): say so, without building the function with every knife edge a branch.
+    if let Some(why) = crate::planners::part::nearly_round_reason(part, kind, tols) {
+        return CoverageCurve {
+            rows: Vec::new(),
+            refused: Some(why),
+        };
+    }
     let sc = match StartCoverage::new(part, kind, Some(*tols), &tol) {
         Ok(sc) => sc,
         Err(e) => {
@@ -185,12 +193,7 @@ pub fn coverage_curve(part: &Part, kind: PlanKind, tols: &PartTolerances) -> Cov
             }
         }
     };
-    let widest = sc
-        .function
-        .steps
-        .iter()
-        .map(|s| s.to - s.from)
-        .fold(0.0, f64::max);
+    let widest = sc.widest_step();
     let mut margins: Vec<f64> = CURVE_MARGINS_DEG.iter().map(|m| m.to_radians()).collect();
     margins.extend(
         CURVE_COVERAGES

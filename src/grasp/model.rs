@@ -189,7 +189,7 @@ impl<'p> GraspModel<'p> {
     /// tolerance set: every part with its CM within `tols.cm` and its vertices within
     /// `tols.vertex` of the drawing, and a jaw face up to `angle_tolerance` (radians) off
     /// the direction it moves in. A verdict at `ψ` holds for every such part whose own
-    /// normal `ψ` faces the jaw (a jaw set off turns `ψ` too: [`super::TolerantGrasp`]
+    /// normal `ψ` faces the jaw (a jaw set off turns `ψ` too: [`super::tolerance::TolerantGrasp`]
     /// moves the starts):
     ///
     /// - the push `D` is the padded advance of [`crate::mechanics::align::padded_advance`]

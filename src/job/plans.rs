@@ -63,6 +63,23 @@ pub enum PlanStrategyError {
     /// The rounded file does not state a valid plan.
     #[error(transparent)]
     StatedPlan(PlanError),
+    /// The start margin leaves no start to plan for: every step of the kind's function is
+    /// at most twice as wide (no start lies that far from both its ends).
+    #[error(
+        "a start margin of {}° leaves no start to plan for: the widest step of the {kind} \
+         function is {:.3}° wide, so the margin must be below {:.3}°",
+        start_margin.to_degrees(),
+        widest.to_degrees(),
+        0.5 * widest.to_degrees()
+    )]
+    StartMargin {
+        /// The plan kind's name.
+        kind: &'static str,
+        /// The start margin asked for (radians).
+        start_margin: f64,
+        /// The widest step of the kind's function (radians).
+        widest: f64,
+    },
     /// The simulator's evidence contradicts the plan (a failed run or a simulated travel
     /// above the guaranteed one).
     #[error(
@@ -129,6 +146,27 @@ impl PlanJob {
     /// ```
     pub fn plan(&self, part: &Part) -> Result<PlannedStrategy, PlanStrategyError> {
         let (kind, opts) = (self.kind, &self.plan);
+        // Starts at least the margin from every breakpoint exist only in a step wider than
+        // twice the margin. A nearly round part is refused as such by the planner first
+        // (its steps are as narrow as its edges).
+        let tols = opts
+            .part_tolerances
+            .unwrap_or_else(|| crate::action::robust::PartTolerances::default_for(part));
+        if crate::planners::part::nearly_round_reason(part, kind, &tols).is_none() {
+            let widest = kind
+                .function(part, &opts.tolerances)
+                .steps
+                .iter()
+                .map(|s| s.to - s.from)
+                .fold(0.0, f64::max);
+            if 2.0 * opts.start_margin >= widest {
+                return Err(PlanStrategyError::StartMargin {
+                    kind: kind.name(),
+                    start_margin: opts.start_margin,
+                    widest,
+                });
+            }
+        }
         let plan = plan_part(part, kind, opts).map_err(PlanStrategyError::Plan)?;
         if !plan.report.is_verified() {
             return Err(PlanStrategyError::NotVerified {
@@ -286,6 +324,30 @@ pub fn check_plan_file(
 mod tests {
     use super::*;
     use crate::testing::square;
+
+    /// The square's push steps are 90° wide: a 46° margin leaves no start, a 44° one does,
+    /// for `plan`, `part` (`job::verdict`) and `batch` alike, since all run this job.
+    #[test]
+    fn a_start_margin_leaving_no_start_is_refused_by_the_job() {
+        let p = square();
+        let job = |deg: f64| {
+            let opts = PlanOptions {
+                start_margin: deg.to_radians(),
+                ..PlanOptions::default()
+            };
+            PlanJob::new(PlanKind::Push, opts, 0)
+        };
+        match job(46.0).plan(&p) {
+            Err(PlanStrategyError::StartMargin { widest, .. }) => {
+                assert!((widest.to_degrees() - 90.0).abs() < 1e-6, "{widest}");
+            }
+            other => panic!("expected a start margin refusal, got {other:?}"),
+        }
+        let v = crate::job::verdict::verdict(&job(46.0), &p);
+        assert_eq!(v.outcome, crate::analysis::PlanOutcome::Error);
+        assert!(v.reason.unwrap().contains("leaves no start"));
+        assert!(job(44.0).plan(&p).is_ok());
+    }
 
     #[test]
     fn a_square_gets_a_verified_rounded_file_with_its_evidence() {

@@ -217,6 +217,12 @@ fn plan_failure(path: &Path, kind: PlanKind, e: PlanStrategyError) -> JobFailure
             message: e.to_string(),
             unorientable,
         },
+        e @ PlanStrategyError::StartMargin { .. } => JobFailure::Plan {
+            path,
+            kind,
+            message: e.to_string(),
+            unorientable: false,
+        },
         PlanStrategyError::NotVerified { .. } => JobFailure::NotVerified { path, kind },
         PlanStrategyError::StatedPlan(e) => JobFailure::Render {
             message: format!("{}: {e}", path.display()),

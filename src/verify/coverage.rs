@@ -71,6 +71,16 @@ impl StartCoverage {
     pub fn margin_for(&self, fraction: f64) -> Option<f64> {
         margin_for_coverage(&self.function, self.allowance, fraction)
     }
+
+    /// The widest step of the function (radians): a start margin must stay below half of
+    /// it for the step to cover any start.
+    pub fn widest_step(&self) -> f64 {
+        self.function
+            .steps
+            .iter()
+            .map(|s| s.to - s.from)
+            .fold(0.0, f64::max)
+    }
 }
 
 /// A first step's start margin, the fraction of starts it covers and its guaranteed
@@ -176,12 +186,7 @@ pub fn choose_start_margin(
             ),
         });
     };
-    let widest = sc
-        .function
-        .steps
-        .iter()
-        .map(|s| s.to - s.from)
-        .fold(0.0, f64::max);
+    let widest = sc.widest_step();
     let cap = (0.5 * widest).min(0.5 * std::f64::consts::PI) - tol.angle;
     let margin = margin.min(cap).max(floor);
     let step = |m: f64| first_step_bound(part, kind, tols, angle_tolerance, m, tol);

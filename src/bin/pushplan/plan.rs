@@ -228,25 +228,6 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
     let start_margin = choice
         .as_ref()
         .map_or(args.start_margin, |c| c.chosen.start_margin.to_degrees());
-    // Starts at least the margin from every breakpoint exist only in a step wider than
-    // twice the margin.
-    let widest = kind
-        .function(&part, &tol)
-        .steps
-        .iter()
-        .map(|s| s.to - s.from)
-        .fold(0.0, f64::max)
-        .to_degrees();
-    anyhow::ensure!(
-        2.0 * start_margin < widest,
-        "--start-margin {}° leaves no start to plan for: the widest step of {}'s {} function \
-         is {:.3}° wide, so the margin must be below {:.3}°",
-        start_margin,
-        crate::output::shown(part.name()),
-        kind.name(),
-        widest,
-        widest / 2.0
-    );
     let opts = PlanOptions {
         tolerances: tol,
         final_orientation: args.final_orientation.map(f64::to_radians),
@@ -287,6 +268,15 @@ pub fn run(kind: PlanKind, args: &PlanArgs) -> anyhow::Result<ExitCode> {
             args.part.display(),
         ),
         Err(PlanStrategyError::StatedPlan(e)) => return Err(e.into()),
+        Err(PlanStrategyError::StartMargin { widest, .. }) => anyhow::bail!(
+            "--start-margin {}° leaves no start to plan for: the widest step of {}'s {} \
+             function is {:.3}° wide, so the margin must be below {:.3}°",
+            start_margin,
+            crate::output::shown(part.name()),
+            kind.name(),
+            widest.to_degrees(),
+            0.5 * widest.to_degrees()
+        ),
         Err(PlanStrategyError::Evidence { evidence: ev }) => anyhow::bail!(
             "{}: the {} plan's simulated evidence fails ({} of {} runs; largest \
              simulated/guaranteed {}): {}; nothing written",
