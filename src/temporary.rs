@@ -56,6 +56,12 @@ const RANDOM_CHARS: usize = 6;
 /// Attempts at a temporary file that keeps its lock and its name ([`create_in`]).
 const ATTEMPTS: usize = 16;
 
+/// The suffix a new temporary file has until its writer holds its lock: a name of that
+/// form is not a temporary file's ([`Writer::of_name`] refuses it), so a remover never
+/// sees a live writer's file unlocked. The locked file is then renamed to its own name
+/// (the lock goes with the open file).
+const STAGING: &str = ".new";
+
 impl Temporary {
     /// The fixed start of the name.
     fn prefix(self) -> &'static str {
@@ -166,8 +172,8 @@ impl Writer {
 ///
 /// # Errors
 ///
-/// The error of creating the file, or [`ErrorKind::WouldBlock`] if each of several new
-/// files was at once locked or removed by another process's [`remove_dead_in`].
+/// The error of creating or renaming the file, or [`ErrorKind::WouldBlock`] if each of
+/// several new files was taken by another process.
 pub fn create_in(dir: &Path, kind: Temporary) -> std::io::Result<NamedTempFile> {
     let prefix = format!("{}{}@{}.", kind.prefix(), std::process::id(), host_name());
     for _ in 0..ATTEMPTS {
@@ -181,15 +187,41 @@ pub fn create_in(dir: &Path, kind: Temporary) -> std::io::Result<NamedTempFile> 
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
+        let staged_suffix = format!("{}{STAGING}", kind.suffix());
+        builder.suffix(&staged_suffix);
         let tmp = builder.tempfile_in(dir)?;
         match tmp.as_file().try_lock() {
-            Ok(()) if names_file(tmp.path(), tmp.as_file()) => return Ok(tmp),
-            // Removed by a remover between its creation and the lock: another name.
-            Ok(()) => continue,
-            // A remover holds it (and will remove it): another name.
+            Ok(()) => {}
+            // Nothing else opens a staged file: another name.
             Err(TryLockError::WouldBlock) => continue,
             // No locks on this file system: the name alone identifies the writer.
-            Err(TryLockError::Error(_)) => return Ok(tmp),
+            Err(TryLockError::Error(_)) => {}
+        }
+        let (file, path) = tmp.into_parts();
+        let staged = path.keep().map_err(|e| e.error)?;
+        let name = staged
+            .file_name()
+            .and_then(|n| n.to_str())
+            .and_then(|n| n.strip_suffix(STAGING))
+            .map(str::to_owned);
+        let Some(name) = name else {
+            let _ = std::fs::remove_file(&staged);
+            continue;
+        };
+        let own = staged.with_file_name(name);
+        if std::fs::symlink_metadata(&own).is_ok() {
+            let _ = std::fs::remove_file(&staged);
+            continue;
+        }
+        if let Err(e) = std::fs::rename(&staged, &own) {
+            let _ = std::fs::remove_file(&staged);
+            return Err(e);
+        }
+        if names_file(&own, &file) {
+            return Ok(NamedTempFile::from_parts(
+                file,
+                tempfile::TempPath::try_from_path(own)?,
+            ));
         }
     }
     Err(std::io::Error::new(
@@ -330,6 +362,15 @@ mod tests {
                 other.try_lock_shared(),
                 Err(TryLockError::WouldBlock)
             ));
+            // A staged name (before its writer holds the lock) is no temporary file's, so
+            // a remover never takes a live writer's new file for a dead one's; none is left.
+            assert!(Writer::of_name(&format!("{name}{STAGING}")).is_none());
+            let left: Vec<_> = std::fs::read_dir(dir.path())
+                .unwrap()
+                .map(|e| e.unwrap().file_name().into_string().unwrap())
+                .filter(|n| n.ends_with(STAGING))
+                .collect();
+            assert!(left.is_empty(), "{left:?}");
             drop(tmp);
         }
     }
