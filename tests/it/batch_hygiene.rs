@@ -60,6 +60,19 @@ fn records_of(dir: &Path, child: &mut Child) -> PathBuf {
     }
 }
 
+/// Whether this process ignores SIGINT (and so the runs it starts do): bit 1 of `SigIgn`
+/// in `/proc/self/status`; `false` where that cannot be read.
+fn sigint_ignored() -> bool {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("SigIgn:"))
+                .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+        })
+        .is_some_and(|mask| mask & (1 << 1) != 0)
+}
+
 /// Copies parts of `parts/` into `dir/NAME`.
 fn small_catalog(dir: &Path, name: &str, parts: &[&str]) -> PathBuf {
     let to = dir.join(name);
@@ -115,13 +128,17 @@ fn a_rerun_removes_what_killed_runs_left_and_nothing_else() {
     assert!(killed_records.is_file());
     killed.kill().unwrap(); // SIGKILL
     killed.wait().unwrap();
+    // A background job of a non-interactive shell ignores SIGINT, and so do its children
+    // (this test's runs among them): there, Ctrl-C's signal cannot stop the run, and
+    // SIGTERM stands in for it.
+    let signal = if sigint_ignored() { "TERM" } else { "INT" };
     let st = Command::new("kill")
-        .args(["-s", "INT", &interrupted.id().to_string()])
+        .args(["-s", signal, &interrupted.id().to_string()])
         .status()
         .unwrap();
     assert!(st.success());
     let status = interrupted.wait().unwrap();
-    assert!(!status.success(), "SIGINT ended the run: {status:?}");
+    assert!(!status.success(), "SIG{signal} ended the run: {status:?}");
     assert!(killed_records.is_file() && interrupted_records.is_file());
     // A write that a kill cut short leaves `.pushplan.PID@HOST.XXXXXX.tmp`: one such file
     // of the SIGKILLed run (its pid and host, no process holding it).
