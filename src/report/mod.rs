@@ -53,7 +53,11 @@ pub trait JsonReport: Serialize {
     /// use pushplan::report::JsonReport;
     ///
     /// let file = pushplan::strategy::read("strategies/square.push.ron").unwrap();
-    /// let report = pushplan::report::plan::PlanReport { file, closure_limits: None };
+    /// let report = pushplan::report::plan::PlanReport {
+    ///     file,
+    ///     closure_limits: None,
+    ///     coverage_request: None,
+    /// };
     /// let json = report.to_json().unwrap();
     /// assert!(json.starts_with("{\n  \"angle_tolerance_deg\": "));
     /// ```
