@@ -338,18 +338,15 @@ impl<'p> GraspModel<'p> {
         }
         // The start moved at least `β` away from the stable normal, on both sides when it
         // lies within `β` of it (see `GraspModel::over`).
-        let starts = if off.abs() > b {
-            [psi, psi]
-        } else {
-            [result - b, result + b]
+        let bound = |s: f64| {
+            padded_push_step_distance(self.part, s, result, &self.pad, &self.tol)
+                .unwrap_or(f64::INFINITY)
         };
-        starts
-            .iter()
-            .map(|&s| {
-                padded_push_step_distance(self.part, s, result, &self.pad, &self.tol)
-                    .unwrap_or(f64::INFINITY)
-            })
-            .fold(0.0, f64::max)
+        if off.abs() > b {
+            bound(psi)
+        } else {
+            bound(result - b).max(bound(result + b))
+        }
     }
 
     /// The largest width the part passes through on its rotation from `psi` to `result`
@@ -357,17 +354,7 @@ impl<'p> GraspModel<'p> {
     /// the allowance past `result` and `2δ_v` added (see [`GraspModel::over`]).
     fn swept(&self, psi: f64, result: f64) -> f64 {
         let b = self.allowance;
-        let (lo, hi) = if psi < result {
-            (psi, result + b)
-        } else {
-            (result - b, psi)
-        };
-        let (lo, hi) = if (psi - result).abs() <= b {
-            (lo.min(result - b), hi.max(result + b))
-        } else {
-            (lo, hi)
-        };
-        self.max_width(lo, hi) + 2.0 * self.pad.vertex
+        self.max_width(psi.min(result - b), psi.max(result + b)) + 2.0 * self.pad.vertex
     }
 
     /// Whether the rotation from `psi` to `result` passes within the knife margin of a

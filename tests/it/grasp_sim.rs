@@ -39,7 +39,7 @@ fn supports(vertices: &[Vec2], tol: &Tolerances, seed: u64) -> Vec<Support> {
 
 /// The extent of `hull` (about the CM) beyond the pushing jaw at part-frame normal `psi`:
 /// brute force over the vertices.
-fn extent(hull: &[Vec2], psi: f64) -> f64 {
+pub(crate) fn extent(hull: &[Vec2], psi: f64) -> f64 {
     let u = angle::unit(psi);
     let hi = hull.iter().map(|h| h.dot(&u)).fold(f64::MIN, f64::max);
     let lo = hull.iter().map(|h| h.dot(&u)).fold(f64::MAX, f64::min);

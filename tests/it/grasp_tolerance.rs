@@ -88,14 +88,6 @@ fn supports(p: &Part, tol: &Tolerances, seed: u64) -> Vec<Support> {
     out
 }
 
-/// The width of `hull` across the jaws at part-frame normal `psi` (brute force).
-fn extent(hull: &[Vec2], psi: f64) -> f64 {
-    let u = angle::unit(psi);
-    let hi = hull.iter().map(|h| h.dot(&u)).fold(f64::MIN, f64::max);
-    let lo = hull.iter().map(|h| h.dot(&u)).fold(f64::MAX, f64::min);
-    hi - lo
-}
-
 /// What one simulated grasp did: its total push and the widest it was across the jaws,
 /// and the smallest gap to the other jaw at closure `kappa`.
 struct Sim {
@@ -118,7 +110,7 @@ fn simulate(hull: &[Vec2], sup: &Support, psi0: f64, opening: f64, kappa: f64) -
         gap: f64::INFINITY,
     };
     for &(rot, p) in &s.trace {
-        let w = extent(hull, psi0 + sense * rot);
+        let w = crate::grasp_sim::extent(hull, psi0 + sense * rot);
         out.width = out.width.max(w);
         out.gap = out.gap.min(opening - kappa * p - w);
     }
